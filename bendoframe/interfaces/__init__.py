@@ -1,0 +1,14 @@
+"""The abstract interfaces a plugin implements, one per kind."""
+
+from .discretiser import Discretiser, SemiDiscreteSystem
+from .effect import Effect
+from .geometry import Geometry
+from .params import Plugin, PluginParams
+from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
+from .wetting import MeniscusState, Side, WettingLaw
+
+__all__ = [
+    "DEFLECTION", "MOMENT", "SHEAR", "SLOPE",
+    "BeamSupport", "Discretiser", "Effect", "EndConditions", "Geometry", "MeniscusState",
+    "Plugin", "PluginParams", "SemiDiscreteSystem", "Side", "SupportConditions", "WettingLaw",
+]

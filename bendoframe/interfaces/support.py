@@ -1,0 +1,57 @@
+"""Beam supports: the conditions at the two ends of the strip.
+
+A support is linear conditions on the deflection ``w = h - h0`` and its first three
+derivatives at ``x = 0`` and at ``x = 1``: ``A @ (w, w', w'', w''') = r`` with ``A`` of
+shape (2, 4) at each end. The core transports them to the menisci (see
+:mod:`bendoframe.matching`); a support never writes the dry-region cubics itself.
+"""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .params import Plugin
+
+
+@dataclass(frozen=True)
+class EndConditions:
+    """Two linear conditions ``matrix @ (w, w_x, w_xx, w_xxx) = rhs`` at one end of the strip."""
+
+    matrix: np.ndarray
+    rhs: np.ndarray = field(default_factory=lambda: np.zeros(2))
+
+    def __post_init__(self) -> None:
+        matrix = np.asarray(self.matrix, dtype=float)
+        rhs = np.asarray(self.rhs, dtype=float)
+        if matrix.shape != (2, 4) or rhs.shape != (2,):
+            raise ValueError("an end has two conditions on (w, w_x, w_xx, w_xxx): matrix (2, 4), rhs (2,)")
+        if np.linalg.matrix_rank(matrix) != 2:
+            raise ValueError("the two conditions at an end must be independent")
+        object.__setattr__(self, "matrix", matrix)
+        object.__setattr__(self, "rhs", rhs)
+
+
+@dataclass(frozen=True)
+class SupportConditions:
+    """The conditions at the clamp side ``x = 0`` and at the far end ``x = 1``."""
+
+    at_0: EndConditions
+    at_1: EndConditions
+
+
+class BeamSupport(Plugin):
+    """How the strip is held at x = 0 and x = 1 (the paper: clamped at 0, free at 1)."""
+
+    #: True when the far end can move, so the drop is expected to leave at x = 1.
+    free_end: bool = True
+
+    @abstractmethod
+    def conditions(self) -> SupportConditions:
+        """Linear conditions on (w, w_x, w_xx, w_xxx) at both ends."""
+
+
+# The four rows an end condition is usually built from.
+DEFLECTION, SLOPE, MOMENT, SHEAR = np.eye(4)

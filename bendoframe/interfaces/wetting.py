@@ -1,0 +1,45 @@
+"""Wetting laws: the capillary pressure imposed at each meniscus."""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+from dataclasses import dataclass
+from enum import Enum
+
+from .params import Plugin
+
+
+class Side(str, Enum):
+    """Which meniscus: ``minus`` faces the clamp (x_-), ``plus`` the free end (x_+)."""
+
+    MINUS = "minus"
+    PLUS = "plus"
+
+
+@dataclass(frozen=True)
+class MeniscusState:
+    """What a wetting law may look at: the meniscus, the local gap and slope, the time.
+
+    ``velocity`` is the meniscus speed from the flow (dx/dt if it were free to move); it
+    is ``None`` where a discretiser cannot provide it.
+    """
+
+    side: Side
+    x: float
+    h: float
+    h_x: float
+    t: float
+    bendability: float
+    velocity: float | None = None
+
+
+class WettingLaw(Plugin):
+    """The pressure condition at a meniscus (supplement eq. S17: w_xxxx = -nu / h)."""
+
+    @abstractmethod
+    def pressure(self, state: MeniscusState) -> float:
+        """The dimensionless pressure ``w_xxxx`` just inside the drop at this meniscus.
+
+        Pressures are scaled with B H0 / L^4, so equal, constant contact angles give
+        ``-state.bendability / state.h``.
+        """

@@ -1,0 +1,77 @@
+"""From a scene to a result: assemble the model from plugins, discretise, integrate."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .integrate import integrate
+from .model import Model
+from .plugin_manager import Plugins, default_plugins
+from .provenance import provenance
+from .result import Result
+from .scene import Scene
+from .scene_io import SceneError, load_scene
+
+
+def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
+    """The :class:`Model` a scene describes, with each plugin created from its parameters."""
+    plugins = plugins or default_plugins()
+    ch, ph = scene.channel, scene.physics
+    try:
+        return Model(
+            bendability=scene.bendability,
+            volume=scene.volume,
+            x_plus0=scene.drop.x_plus,
+            support=plugins["support"].create(ch.support.name, ch.support.params),
+            geometry=plugins["geometry"].create(ch.geometry.name, ch.geometry.params),
+            wetting=plugins["wetting"].create(ph.wetting.name, ph.wetting.params),
+            effects=tuple(plugins["effect"].create(e.name, e.params) for e in ph.effects),
+        )
+    except ValueError as exc:
+        raise SceneError(str(exc)) from None
+
+
+def run_scene(
+    scene: Scene,
+    plugins: Plugins | None = None,
+    on_step: Callable[[float], None] | None = None,
+) -> Result:
+    """Run one scene; the result says how it ended and keeps everything computed."""
+    plugins = plugins or default_plugins()
+    model = build_model(scene, plugins)
+    num, ctl = scene.numerics, scene.run
+    discretiser = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params)
+    system = discretiser.build(model, num.cells)
+    profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
+    profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
+    traj = integrate(
+        system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
+        touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
+    )
+    return Result(
+        status=traj.status,
+        message=traj.message,
+        t=np.array(traj.t),
+        x_minus=np.array(traj.x_minus),
+        x_plus=np.array(traj.x_plus),
+        dx_plus=np.array(traj.dx_plus),
+        volume=np.array(traj.volume),
+        min_gap=np.array(traj.min_gap),
+        min_gap_x=np.array(traj.min_gap_x),
+        profile_t=np.array(traj.profile_t),
+        profile_x=profile_x if ctl.profiles else np.empty(0),
+        profile_h=np.array(traj.profile_h).reshape(len(traj.profile_t), len(profile_x) if ctl.profiles else 0),
+        stats=traj.stats,
+        wall_s=traj.wall_s,
+        scene=scene.model_dump(mode="json"),
+        provenance=provenance(plugins),
+        derived=scene.laboratory.derived() if scene.laboratory else {},
+    )
+
+
+def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Result:
+    """Load, validate and run a scene file."""
+    return run_scene(load_scene(path, overrides, plugins), plugins)

@@ -1,0 +1,1 @@
+"""bendoframe's built-in plugins, registered through entry points like any other package."""

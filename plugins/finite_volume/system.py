@@ -1,0 +1,207 @@
+"""The supplement's finite-volume scheme on the mapped drop (section "Numerical solution").
+
+The drop x_- < x < x_+ is mapped to 0 < z < 1, z = (x - x_-) / l with l = x_+ - x_-, and
+the unknown is U = l h (eq. S26), so that U_t + Q_z = 0 (eq. S27) with the flux
+
+    Q = -(U / l) [ U^2 D_zzzzz / (3 |nu| l^8) + (1 - z) dx_-/dt + z dx_+/dt ]      (S28)
+
+where D = l (h - h0) is the mapped deflection (D = U - l for the paper's parallel
+channel). ``n`` cells of width dz = 1/n hold U_j at their centres; three ghost points at
+each end carry the meniscus conditions:
+
+* two conditions from the support, transported to the meniscus by the core
+  (:func:`bendoframe.matching.meniscus_conditions`), fix the two inner ghosts;
+* the pressure condition w_xxxx = p (eq. S19, p from the wetting law) fixes the outer one.
+
+Face derivatives use centred, second-order stencils (4 points up to the third derivative,
+6 points for the fourth and fifth); U^3 at interior faces is the Zhornitskaya-Bertozzi
+average 2 a^2 b^2 / (a + b). The kinematic conditions (eq. S30) use a one-sided,
+second-order U at the meniscus.
+
+``boundary_flux = "conservative"`` sets the flux through the two meniscus faces to its
+exact value, zero, so the discrete volume dz * sum(U) is invariant; ``"paper"`` evaluates
+it from the face average and the ghost point as the supplement does, which leaks volume
+at O(dz^2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from bendoframe.fd_weights import fd_weights
+from bendoframe.interfaces import MeniscusState, SemiDiscreteSystem, Side
+from bendoframe.matching import dry_cubic, meniscus_conditions
+from bendoframe.model import Model
+
+_FACE4 = np.arange(-1.5, 2.0)  # stencil offsets about a face, 4 points
+_FACE6 = np.arange(-2.5, 3.0)  # 6 points
+_DRY_SAMPLES = 33  # points per dry region when searching for the narrowest gap
+
+
+class FiniteVolumeSystem(SemiDiscreteSystem):
+    """State ``y = (U_1 .. U_n, x_-, x_+)``; ``rhs`` accepts complex states (complex step)."""
+
+    complex_step = True
+
+    def __init__(self, model: Model, cells: int, conservative: bool = True) -> None:
+        n = cells
+        self.model = model
+        self.n = n
+        self.dz = dz = 1.0 / n
+        self.conservative = conservative
+        nu = model.bendability
+        # nu = 0: no capillary pressure, no deflection, no flow (the walls stay at h0).
+        self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
+        self.z_ext = (np.arange(-2, n + 4) - 0.5) * dz  # centres j = -2 .. n+3
+        self.z_faces = np.arange(n + 1) * dz
+        self.stencil4 = np.array([fd_weights(_FACE4, k) / dz**k for k in range(4)])
+        self.w4 = fd_weights(_FACE6, 4) / dz**4
+        self.w5 = fd_weights(_FACE6, 5) / dz**5
+        self.parallel = model.geometry.is_parallel()
+        length = model.volume
+        centres = model.x_minus0 + length * self.z_ext[3:-3]
+        self.y0 = np.concatenate([length * model.geometry.h0(centres), [model.x_minus0, model.x_plus0]])
+        self.jac_sparsity = self._sparsity()
+
+    # -- the pieces of the right-hand side -------------------------------------------------
+
+    def _mapped_h0(self, xm: float, length: float) -> np.ndarray:
+        """l h0 at every centre, ghosts included."""
+        if self.parallel:
+            return np.full(self.n + 6, length * self.model.geometry.h0(np.array([xm]))[0])
+        return length * self.model.geometry.h0(xm + length * self.z_ext)
+
+    def boundary(self, t: float, y: np.ndarray):
+        """Fill the ghosts; return the mapped deflection D (n + 6 points), l h0 there, and
+        the meniscus values (w, w', w'', w''') at x_- and x_+."""
+        n = self.n
+        U, xm, xp = y[:n], y[n], y[n + 1]
+        length = xp - xm
+        H = self._mapped_h0(xm, length)
+        D = np.empty(n + 6, dtype=y.dtype)
+        D[3 : n + 3] = U - H[3 : n + 3]
+        scale = length ** -np.arange(1.0, 5.0)  # d^k/dx^k (D / l) = D_(kz) / l^(k+1)
+        S = self.stencil4 * scale[:, None]  # (w, w', w'', w''') at a face from 4 values
+        (Rm, rm), (Rp, rp) = meniscus_conditions(self.model.conditions, xm, xp)
+        # x_-: the unknowns are D[1], D[2]; then D[0] from the pressure condition.
+        C = Rm @ S
+        D[1:3] = np.linalg.solve(C[:, :2], rm - C[:, 2:] @ D[3:5])
+        c_minus = S @ D[1:5]
+        p = self._pressure(Side.MINUS, t, xm, c_minus)
+        D[0] = (p * length**5 - self.w4[1:] @ D[1:6]) / self.w4[0]
+        # x_+: the unknowns are D[n+3], D[n+4]; then D[n+5].
+        C = Rp @ S
+        D[n + 3 : n + 5] = np.linalg.solve(C[:, 2:], rp - C[:, :2] @ D[n + 1 : n + 3])
+        c_plus = S @ D[n + 1 : n + 5]
+        p = self._pressure(Side.PLUS, t, xp, c_plus)
+        D[n + 5] = (p * length**5 - self.w4[:5] @ D[n : n + 5]) / self.w4[5]
+        return D, H, c_minus, c_plus
+
+    def _pressure(self, side: Side, t: float, x: float, c: np.ndarray) -> float:
+        geometry = self.model.geometry
+        xs = np.array([x])
+        state = MeniscusState(
+            side=side,
+            x=x,
+            h=geometry.h0(xs)[0] + c[0],
+            h_x=geometry.h0(xs, 1)[0] + c[1],
+            t=t,
+            bendability=self.model.bendability,
+        )
+        return self.model.wetting.pressure(state)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        n, dz = self.n, self.dz
+        U, xm, xp = y[:n], y[n], y[n + 1]
+        length = xp - xm
+        D, H, _, _ = self.boundary(t, y)
+        w5 = self.w5
+        D5 = (
+            w5[0] * D[0 : n + 1] + w5[1] * D[1 : n + 2] + w5[2] * D[2 : n + 3]
+            + w5[3] * D[3 : n + 4] + w5[4] * D[4 : n + 5] + w5[5] * D[5 : n + 6]
+        )
+        grad = self.mobility * D5 / length**8  # (U^2 D_5z / (3|nu| l^8)) / U^2
+        # Kinematic conditions (S30) with a one-sided second-order U at each meniscus.
+        u_minus = 1.5 * U[0] - 0.5 * U[1]
+        u_plus = 1.5 * U[-1] - 0.5 * U[-2]
+        dxm = -(u_minus**2) * grad[0]
+        dxp = -(u_plus**2) * grad[n]
+        Q = np.empty(n + 1, dtype=y.dtype)
+        a, b = U[:-1], U[1:]
+        zf = self.z_faces[1:n]
+        Q[1:n] = -(2.0 * a * a * b * b / (a + b) * grad[1:n] + 0.5 * (a + b) * ((1.0 - zf) * dxm + zf * dxp)) / length
+        if self.conservative:
+            Q[0] = Q[n] = 0.0
+        else:
+            g0 = D[2] + H[2]
+            gn = D[n + 3] + H[n + 3]
+            Q[0] = -(_zb(g0, U[0]) * grad[0] + 0.5 * (g0 + U[0]) * dxm) / length
+            Q[n] = -(_zb(U[-1], gn) * grad[n] + 0.5 * (U[-1] + gn) * dxp) / length
+        out = np.empty(n + 2, dtype=y.dtype)
+        out[:n] = -(Q[1:] - Q[:-1]) / dz
+        out[n] = dxm
+        out[n + 1] = dxp
+        return out
+
+    def _sparsity(self) -> sp.csr_matrix:
+        """A 7-point band, plus the columns every row sees through dx_-/dt, dx_+/dt and l."""
+        n = self.n
+        rows, cols = [], []
+        for offset in range(-3, 4):
+            i = np.arange(max(0, -offset), min(n, n - offset))
+            rows.append(i)
+            cols.append(i + offset)
+        shared = np.array([0, 1, 2, n - 3, n - 2, n - 1, n, n + 1])
+        every = np.arange(n + 2)
+        rows.append(np.repeat(every, shared.size))
+        cols.append(np.tile(shared, n + 2))
+        pattern = sp.coo_matrix(
+            (np.ones(sum(r.size for r in rows)), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(n + 2, n + 2),
+        ).tocsr()
+        pattern.data[:] = 1.0
+        return pattern
+
+    # -- what a researcher asks for -----------------------------------------------------
+
+    def menisci(self, y: np.ndarray) -> tuple[float, float]:
+        return float(y[self.n]), float(y[self.n + 1])
+
+    def volume(self, y: np.ndarray) -> float:
+        return float(self.dz * np.sum(y[: self.n]))
+
+    def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        n = self.n
+        x = np.asarray(x, dtype=float)
+        xm, xp = float(y[n]), float(y[n + 1])
+        _, _, c_minus, c_plus = self.boundary(0.0, y)
+        h0 = self.model.geometry.h0
+        length = xp - xm
+        z_nodes = np.concatenate([[0.0], self.z_ext[3:-3], [1.0]])
+        h_nodes = np.concatenate(
+            [h0(np.array([xm])) + c_minus[0], y[:n] / length, h0(np.array([xp])) + c_plus[0]]
+        )
+        h = np.interp((x - xm) / length, z_nodes, h_nodes)
+        left, right = x < xm, x > xp
+        h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
+        h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
+        return h
+
+    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
+        xm, xp = float(y[self.n]), float(y[self.n + 1])
+        x = np.concatenate(
+            [
+                np.linspace(0.0, xm, _DRY_SAMPLES),
+                xm + (xp - xm) * self.z_ext[3:-3],
+                np.linspace(xp, 1.0, _DRY_SAMPLES),
+            ]
+        )
+        h = self.profile(y, x)
+        i = int(np.argmin(h))
+        return float(h[i]), float(x[i])
+
+
+def _zb(a: float, b: float) -> float:
+    """The Zhornitskaya-Bertozzi face value of U^3: 2 a^2 b^2 / (a + b)."""
+    return 2.0 * a * a * b * b / (a + b)
