@@ -133,6 +133,11 @@ class Run(_Strict):
     profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
     profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
     output: str | None = Field(default=None, description="where to write the result (.npz)")
+    equilibrium_speed: float = Field(
+        default=1e-7, gt=0.0, lt=1.0,
+        description="a support without a free end: stop with status equilibrium once both menisci's "
+        "mean speed over the latest half of the run is below this",
+    )
 
 
 class Scene(_Strict):
