@@ -14,10 +14,18 @@ from .status import Status
 
 @dataclass(frozen=True)
 class Event:
-    """A run ends where ``g(y)`` crosses zero from above (``g > 0`` while the run goes on)."""
+    """A run ends where ``g(y)`` crosses zero from above (``g > 0`` while the run goes on).
+
+    With ``uses_time``, ``g`` is called as ``g(y, t)`` (an effect's event may depend on t).
+    """
 
     status: Status
-    g: Callable[[np.ndarray], float]
+    g: Callable[..., float]
+    uses_time: bool = False
+
+    def value(self, y: np.ndarray, t: float) -> float:
+        """``g`` at the state ``y`` and time ``t``."""
+        return self.g(y, t) if self.uses_time else self.g(y)
 
 
 def standard_events(system: SemiDiscreteSystem, touch_gap: float) -> list[Event]:
@@ -33,10 +41,44 @@ def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new
     """The earliest event that fires in (t_old, t_new], as ``(event, t)``, or ``None``."""
     found = None
     for event in events:
-        if event.g(y_new) > 0.0:
+        if event.value(y_new, t_new) > 0.0:
             continue
-        g = lambda t: event.g(dense(t))  # noqa: E731
+        g = lambda t: event.value(dense(t), t)  # noqa: E731
         t = t_old if g(t_old) <= 0.0 else brentq(g, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps)
         if found is None or t < found[1]:
             found = (event, t)
     return found
+
+
+class MeanSpeedWatch:
+    """``g(y, t)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
+
+    For ``equilibrium`` (a support without a free end, where the drop settles instead of
+    leaving). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus, with
+    x(t/2) interpolated between the accepted states seen so far: it does not use the
+    right-hand side, whose meniscus speeds carry the stiff modes' solver noise, and it
+    cannot fire during a fast start, which the secant includes. For a monotone approach
+    to rest the present speed is below the secant, so the test is conservative.
+    """
+
+    def __init__(self, system: SemiDiscreteSystem, speed: float) -> None:
+        self.system = system
+        self.speed = speed
+        x_minus, x_plus = system.menisci(system.y0)
+        self.history = [(0.0, x_minus, x_plus)]
+
+    def __call__(self, y: np.ndarray, t: float) -> float:
+        x_minus, x_plus = self.system.menisci(y)
+        if t > self.history[-1][0]:  # the first call of a step is at its accepted end
+            self.history.append((float(t), x_minus, x_plus))
+        if t <= 0.0:
+            return np.inf
+        times, minus, plus = np.array(self.history).T
+        half = 0.5 * t
+        moved = max(abs(x_minus - np.interp(half, times, minus)), abs(x_plus - np.interp(half, times, plus)))
+        return moved / half - self.speed
+
+
+def equilibrium_event(system: SemiDiscreteSystem, speed: float) -> Event:
+    """``equilibrium``: both menisci's mean speed over the latest half of the run is below ``speed``."""
+    return Event(Status.EQUILIBRIUM, MeanSpeedWatch(system, speed), uses_time=True)

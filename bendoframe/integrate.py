@@ -12,14 +12,16 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import BDF, LSODA, Radau
+from scipy.integrate import LSODA, Radau
 
 from .events import Event, first_crossing, standard_events
+from .fresh_bdf import NEWTON_MAXITER, FreshJacobianBDF
 from .interfaces import SemiDiscreteSystem
 from .jacobian import GroupedJacobian
 from .status import Status
+from .switching import ChatteringError, Switching
 
-METHODS = {"BDF": BDF, "Radau": Radau, "LSODA": LSODA}
+METHODS = {"BDF": FreshJacobianBDF, "Radau": Radau, "LSODA": LSODA}
 
 
 @dataclass
@@ -38,6 +40,7 @@ class Trajectory:
     profile_t: list[float] = field(default_factory=list)
     profile_h: list[np.ndarray] = field(default_factory=list)
     y_final: np.ndarray | None = None
+    state_changes: list[dict] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
     wall_s: float = 0.0
 
@@ -66,26 +69,42 @@ def integrate(
     profile_x: np.ndarray | None = None,
     extra_events: Sequence[Event] = (),
     on_step: Callable[[float], None] | None = None,
+    max_steps: int | None = None,
+    max_volume_drift: float | None = None,
 ) -> Trajectory:
     """Integrate ``system`` from t = 0 until an event fires, ``t_end``, or a failure.
 
     Parameters
     ----------
     method
-        ``BDF`` or ``Radau`` (scipy's stiff solvers; ``LSODA`` is accepted for comparison).
+        ``BDF`` (scipy's NDF formulas with a Jacobian refreshed within every step,
+        :class:`~bendoframe.fresh_bdf.FreshJacobianBDF`) or ``Radau`` (scipy's);
+        ``LSODA`` is accepted for comparison.
     touch_gap
         ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
     profile_times, profile_x
         Record h(profile_x) at these times (interpolated on the dense output).
     on_step
         Called with the time after every accepted step (progress bars).
+    max_steps
+        End with ``failed`` after this many accepted steps (``None``: no limit), so a run
+        whose steps collapse under round-off ends with a status instead of grinding on.
+    max_volume_drift
+        For a system that conserves volume exactly (``system.conserves_volume``), end with
+        ``failed`` once the relative drift exceeds this: the drift is then round-off in the
+        Newton solves, and the path past it cannot be trusted (``None``: no check).
     """
     traj = Trajectory()
     start = time.perf_counter()
-    events = standard_events(system, touch_gap) + list(extra_events)
+    events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
+    # State changes (issue 7): None unless the system has switches (a pinning wetting law).
+    switching = Switching(system) if system.switches() else None
+    retired = []  # solvers replaced at a state change, for the statistics
     wanted = sorted(t for t in profile_times if 0.0 <= t <= t_end)
     jac = None if system.has_jacobian else GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
     options = {"jac": system.jacobian if system.has_jacobian else jac}
+    if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
+        options["refreshes"] = NEWTON_MAXITER if system.has_jacobian else 0
     if method == "LSODA":
         options = {}
     solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
@@ -101,6 +120,11 @@ def integrate(
         except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             traj.status, traj.message = Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}"
             break
+        except RuntimeError as exc:  # scipy's sparse LU: "Factor is exactly singular"
+            if isinstance(exc, (NotImplementedError, RecursionError)):  # bugs, not numerics
+                raise
+            traj.status, traj.message = Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}"
+            break
         if solver.status == "failed":
             traj.status, traj.message = Status.FAILED, f"{message} (t={solver.t:.6g})"
             break
@@ -110,11 +134,39 @@ def integrate(
         dense = solver.dense_output()
         hit = first_crossing(events, dense, t_old, solver.t, solver.y)
         t_stop = hit[1] if hit else solver.t
+        if switching is not None:  # -- state changes: the run goes on past them --------
+            t_from, restart = t_old, False
+            try:
+                while not restart and (found := switching.first(dense, t_from, t_stop)) is not None:
+                    t_from = found[1]
+                    restart = switching.apply(*found)
+            except ChatteringError as exc:
+                traj.status, traj.message = Status.FAILED, str(exc)
+                break
+            if restart:
+                while wanted and wanted[0] <= t_from:
+                    t_p = wanted.pop(0)
+                    traj.profile_t.append(t_p)
+                    traj.profile_h.append(system.profile(dense(t_p), profile_x))
+                y = dense(t_from)
+                _record(traj, system, t_from, y)
+                retired.append(solver)
+                solver = METHODS[method](system.rhs, t_from, y, t_end, rtol=rtol, atol=atol, **options)
+                events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
+                continue
         while wanted and wanted[0] <= t_stop:
             t_p = wanted.pop(0)
             traj.profile_t.append(t_p)
             traj.profile_h.append(system.profile(dense(t_p), profile_x))
-        y = dense(t_stop) if hit else solver.y
+        y_new = dense(t_stop) if hit else solver.y
+        if max_volume_drift is not None and system.conserves_volume:
+            drift = abs(system.volume(y_new) / traj.volume[0] - 1.0)
+            if drift > max_volume_drift:  # the path kept is the trusted one, up to here
+                traj.status = Status.FAILED
+                traj.message = (f"volume would drift by {drift:.2g} at t={t_stop:.6g}, beyond "
+                                f"numerics.max_volume_drift = {max_volume_drift:g}: round-off in the solves")
+                break
+        y = y_new
         _record(traj, system, t_stop, y)
         if on_step is not None:
             on_step(t_stop)
@@ -124,12 +176,22 @@ def integrate(
         if solver.status == "finished":
             traj.status = Status.T_END
             break
+        if max_steps is not None and len(traj.t) - 1 >= max_steps:
+            traj.status = Status.FAILED
+            traj.message = f"gave up after {max_steps} steps at t={t_stop:.6g} (numerics.max_steps)"
+            break
     traj.y_final = np.asarray(y)
+    solvers = retired + [solver]
+    if switching is not None:
+        initial = getattr(system, "initial_modes", {})
+        traj.state_changes = [{"t": 0.0, "side": side.value, "before": None, "after": mode.value}
+                              for side, mode in initial.items()]
+        traj.state_changes += [change.as_dict() for change in switching.changes]
     traj.stats = {
         "steps": len(traj.t) - 1,
-        "rhs_evaluations": solver.nfev,
-        "jacobian_evaluations": solver.njev,
-        "lu_decompositions": solver.nlu,
+        "rhs_evaluations": sum(s.nfev for s in solvers),
+        "jacobian_evaluations": sum(s.njev for s in solvers),
+        "lu_decompositions": sum(s.nlu for s in solvers),
         "rhs_evaluations_in_jacobians": (jac.evaluations * len(jac.groups)) if jac else 0,
     }
     traj.wall_s = time.perf_counter() - start

@@ -1,7 +1,7 @@
 """From end supports to meniscus conditions: the dry regions, solved once for all supports.
 
-Outside the drop the strip is unloaded, w'''' = 0 (eqs. S14, S16), so the deflection is a
-cubic. Continuity of w, w', w'', w''' at a meniscus (eq. S18) makes that cubic the Taylor
+Outside the drop the strip is unloaded, w'''' = 0 (eqs. S12, S14), so the deflection is a
+cubic. Continuity of w, w', w'', w''' at a meniscus (eq. S16) makes that cubic the Taylor
 polynomial of the drop-side values ``c = (w, w', w'', w''')`` at the meniscus ``m``:
 
     w(x) = c0 + c1 (x - m) + c2 (x - m)^2 / 2 + c3 (x - m)^3 / 6.
@@ -11,8 +11,8 @@ condition ``A @ w^(0..3)(e) = r`` therefore becomes the meniscus condition
 
     (A @ T(e - m)) @ c = r,
 
-two conditions at each meniscus, which with the pressure condition (eq. S19) close the drop
-problem. For a clamped/free strip this reproduces eqs. S23-S24 (tested, not assumed).
+two conditions at each meniscus, which with the pressure condition (eq. S17) close the drop
+problem. For a clamped/free strip this reproduces eqs. S20, S22 and S23 (tested, not assumed).
 """
 
 from __future__ import annotations

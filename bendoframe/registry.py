@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.metadata
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any, Generic, TypeVar
 
 from .interfaces import Plugin
@@ -25,11 +26,17 @@ class Provider:
         return f"{self.module} ({self.distribution} {self.version})"
 
 
+@lru_cache(maxsize=1)
+def _distributions() -> dict[str, list[str]]:
+    """Top-level package -> distributions (scanning them all is slow: once per process)."""
+    return importlib.metadata.packages_distributions()
+
+
 def provider_of(cls: type) -> Provider:
     """The module that defines ``cls`` and the installed distribution holding it."""
     module = cls.__module__
     top = module.split(".")[0]
-    dists = importlib.metadata.packages_distributions().get(top, [])
+    dists = _distributions().get(top, [])
     if not dists:
         return Provider(module, None, None)
     return Provider(module, dists[0], importlib.metadata.version(dists[0]))

@@ -15,13 +15,20 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 from scipy.optimize import brentq
 
 from .status import Status
 
 _ARRAYS = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x", "profile_t", "profile_x", "profile_h")
 _START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
+
+
+def _hermite(t, t0, t1, x0, x1, v0, v1) -> float:
+    """The cubic through (t0, x0) and (t1, x1) with slopes v0 and v1, at t."""
+    dt = t1 - t0
+    s = (t - t0) / dt
+    return ((2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * dt * v0
+            + (-2 * s**3 + 3 * s**2) * x1 + (s**3 - s**2) * dt * v1)
 
 
 @dataclass
@@ -45,6 +52,9 @@ class Result:
     scene: dict[str, Any]
     provenance: dict[str, Any]
     derived: dict[str, float] = field(default_factory=dict)
+    #: Every change of a meniscus's state, in time order: ``{"t", "side", "before", "after"}``
+    #: (the modes at t = 0 with ``before = None``); empty unless the wetting law pins.
+    state_changes: list[dict[str, Any]] = field(default_factory=list)
 
     # -- quantities ----------------------------------------------------------------------
 
@@ -65,8 +75,9 @@ class Result:
         if below.size == 0:
             return None
         k = int(below[-1])
-        spline = CubicHermiteSpline(self.t[k : k + 2], xp[k : k + 2], self.dx_plus[k : k + 2])
-        t_cross = brentq(lambda s: float(spline(s)) - X, self.t[k], self.t[k + 1], xtol=1e-15)
+        t0, t1 = self.t[k], self.t[k + 1]
+        t_cross = brentq(lambda s: _hermite(s, t0, t1, xp[k], xp[k + 1], self.dx_plus[k], self.dx_plus[k + 1]) - X,
+                         t0, t1, xtol=1e-15)
         return t_end - t_cross
 
     @property
@@ -96,6 +107,8 @@ class Result:
             "steps": int(self.stats.get("steps", 0)),
             "wall_s": self.wall_s,
         }
+        if self.state_changes:
+            out["state_changes"] = self.state_changes
         if "capillary_time_s" in self.derived:
             out.update({"t_s": self.seconds(out["t"]), "t_07_s": self.seconds(out["t_07"]), **self.derived})
         return out
@@ -115,6 +128,7 @@ class Result:
             "provenance": self.provenance,
             "derived": self.derived,
             "summary": self.summary(),
+            "state_changes": self.state_changes,
         }
         arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -122,6 +136,9 @@ class Result:
         try:
             with os.fdopen(fd, "wb") as fh:
                 np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a result is not
             os.replace(tmp, path)
         except BaseException:
             os.unlink(tmp)
@@ -139,5 +156,5 @@ class Result:
         return cls(
             status=Status(meta["status"]), message=meta["message"], stats=meta["stats"],
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
-            derived=meta["derived"], **arrays,
+            derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
         )

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .events import equilibrium_event
 from .integrate import integrate
 from .model import Model
 from .plugin_manager import Plugins, default_plugins
@@ -49,7 +50,11 @@ def run_scene(
     profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
     traj = integrate(
         system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
+        max_steps=num.max_steps,
+        max_volume_drift=num.max_volume_drift,
         touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
+        # A strip without a free end holds the drop: it settles rather than leaving (issue 3).
+        extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
     )
     return Result(
         status=traj.status,
@@ -69,6 +74,7 @@ def run_scene(
         scene=scene.model_dump(mode="json"),
         provenance=provenance(plugins),
         derived=scene.laboratory.derived() if scene.laboratory else {},
+        state_changes=traj.state_changes,
     )
 
 

@@ -23,7 +23,8 @@ from .plugin_manager import Plugins, default_plugins
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+    # strict: a TOML `true` is not the number 1, nor "0.3" the number 0.3
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True, strict=True)
 
 
 class PluginSpec(_Strict):
@@ -106,6 +107,17 @@ class Numerics(_Strict):
     method: Literal["BDF", "Radau", "LSODA"] = Field(default="BDF", description="stiff integrator")
     rtol: float = Field(default=1e-6, gt=0.0, lt=1.0, description="relative tolerance")
     atol: float = Field(default=1e-9, gt=0.0, lt=1.0, description="absolute tolerance")
+    max_steps: int = Field(
+        default=100_000, ge=1, le=10**9,
+        description="give up, with status failed, after this many accepted steps",
+    )
+    max_volume_drift: float = Field(
+        default=1e-6, gt=0.0, le=1.0,
+        description=(
+            "end with status failed when a scheme that conserves volume exactly drifts by "
+            "more than this (relative): its linear solves have lost accuracy"
+        ),
+    )
 
     @field_validator("discretiser")
     @classmethod

@@ -11,4 +11,6 @@ class Status(str, Enum):
     REACHED_CLAMP = "reached_clamp"  # x_- = 0
     EQUILIBRIUM = "equilibrium"  # the menisci stopped moving (a support without a free end)
     T_END = "t_end"  # the requested end time
+    EVAPORATED = "evaporated"  # the drop shrank to the evaporation effect's end volume
+    PINNED = "pinned"  # both menisci pinned and the drop at rest: trapped by hysteresis
     FAILED = "failed"  # the integrator gave up, or the state left the physical range

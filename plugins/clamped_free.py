@@ -1,4 +1,4 @@
-"""The paper's strip: clamped at x = 0, free at x = 1 (eqs. S16-S17)."""
+"""The paper's strip: clamped at x = 0, free at x = 1 (eq. S15)."""
 
 import numpy as np
 

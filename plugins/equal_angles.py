@@ -5,7 +5,7 @@ from bendoframe.interfaces import MeniscusState, WettingLaw
 
 
 class EqualAngles(WettingLaw):
-    """Laplace pressure -gamma cos(theta) / h at both menisci: w_xxxx = -nu / h (eq. S19)."""
+    """Laplace pressure -gamma cos(theta) / h at both menisci: w_xxxx = -nu / h (eq. S17)."""
 
     name = "equal-angles"
 

@@ -1,4 +1,4 @@
-"""The core derives the meniscus conditions from the end supports (supplement eqs. S22-S24)."""
+"""The core derives the meniscus conditions from the end supports (supplement eqs. S20, S22, S23)."""
 
 import numpy as np
 import pytest
@@ -19,10 +19,10 @@ def _solve_second_third(R, r, w, w_x):
 
 
 @given(x_minus=positions, w=values, w_x=values)
-def test_clamped_side_equals_supplement_S23(x_minus, w, w_x):
+def test_clamped_side_equals_supplement_S22(x_minus, w, w_x):
     (Rm, rm), _ = meniscus_conditions(ClampedFree().conditions(), x_minus, 0.999)
     h_xx, h_xxx = _solve_second_third(Rm, rm, w, w_x)
-    # eq. S23 with h = 1 + w: h_xx = 2/x^2 (2 x h_x - 3h + 3), h_xxx = 6/x^3 (x h_x - 2h + 2)
+    # eq. S22 with h = 1 + w: h_xx = 2/x^2 (2 x h_x - 3h + 3), h_xxx = 6/x^3 (x h_x - 2h + 2)
     # the rows are scaled to unit norm, so agreement is to round-off relative to x^-3
     scale = x_minus**-3
     assert h_xx == pytest.approx(2 / x_minus**2 * (2 * x_minus * w_x - 3 * w), abs=1e-12 * scale)
@@ -30,7 +30,7 @@ def test_clamped_side_equals_supplement_S23(x_minus, w, w_x):
 
 
 @given(x_plus=positions, w=values, w_x=values)
-def test_free_side_equals_supplement_S24(x_plus, w, w_x):
+def test_free_side_equals_supplement_S23(x_plus, w, w_x):
     _, (Rp, rp) = meniscus_conditions(ClampedFree().conditions(), 0.001, x_plus)
     h_xx, h_xxx = _solve_second_third(Rp, rp, w, w_x)
     assert h_xx == pytest.approx(0.0, abs=1e-14)
@@ -38,12 +38,12 @@ def test_free_side_equals_supplement_S24(x_plus, w, w_x):
 
 
 @given(x_minus=positions, w=values, w_x=values)
-def test_dry_cubic_equals_supplement_S22(x_minus, w, w_x):
+def test_dry_cubic_equals_supplement_S20(x_minus, w, w_x):
     (Rm, rm), _ = meniscus_conditions(ClampedFree().conditions(), x_minus, 0.999)
     c = np.array([w, w_x, *_solve_second_third(Rm, rm, w, w_x)])
     x = np.linspace(0.0, x_minus, 7)
     s = x / x_minus
-    # eq. S22 (left region) with h = 1 + w
+    # eq. S20 (left region) with h = 1 + w
     printed = s**3 * (x_minus * w_x - 2 * w) + s**2 * (3 * w - x_minus * w_x)
     np.testing.assert_allclose(dry_cubic(c, x_minus, x), printed, atol=1e-12)
     # and the clamp holds: w(0) = w'(0) = 0

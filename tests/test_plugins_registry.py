@@ -78,8 +78,9 @@ def test_ill_posed_support_is_a_scene_error():
 
 
 def test_extra_plugin_object_registers_without_entry_points():
-    from tests.support_plugins import pinned_free
+    from bendoframe.plugin_manager import import_plugin_module
 
+    pinned_free = import_plugin_module(TEST_PLUGIN)
     plugins = collect(new_manager([pinned_free], entry_points=False))
     assert plugins["support"].names() == ["pinned-clamped", "pinned-free"]
     assert plugins["geometry"].names() == []

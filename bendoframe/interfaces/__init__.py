@@ -1,14 +1,16 @@
 """The abstract interfaces a plugin implements, one per kind."""
 
 from .discretiser import Discretiser, SemiDiscreteSystem
-from .effect import Effect
+from .effect import DropState, Effect, EffectEvent
 from .geometry import Geometry
 from .params import Plugin, PluginParams
 from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
-from .wetting import MeniscusState, Side, WettingLaw
+from .pinning import PinningLaw
+from .wetting import MeniscusMode, MeniscusState, Side, WettingLaw
 
 __all__ = [
     "DEFLECTION", "MOMENT", "SHEAR", "SLOPE",
     "BeamSupport", "Discretiser", "Effect", "EndConditions", "Geometry", "MeniscusState",
     "Plugin", "PluginParams", "SemiDiscreteSystem", "Side", "SupportConditions", "WettingLaw",
+    "DropState", "EffectEvent", "MeniscusMode", "PinningLaw",
 ]

@@ -28,6 +28,9 @@ class SemiDiscreteSystem(ABC):
     #: True when ``rhs`` is holomorphic and accepts complex ``y``: the Jacobian is then
     #: differentiated by complex step, exact to round-off; otherwise by central differences.
     complex_step: bool = False
+    #: True when the semi-discrete system keeps the drop volume exactly (a linear invariant):
+    #: any drift is then round-off, and the integrator may stop a run whose drift grows.
+    conserves_volume: bool = False
     #: Where x_- and x_+ sit in the state vector (for the meniscus speed).
     menisci_index: tuple[int, int] = (-2, -1)
 
@@ -44,13 +47,21 @@ class SemiDiscreteSystem(ABC):
         """True when :meth:`jacobian` is analytic."""
         return type(self).jacobian is not SemiDiscreteSystem.jacobian
 
+    def switches(self) -> list:
+        """Non-terminal events out of the present discrete state (:mod:`bendoframe.switching`)."""
+        return []
+
+    def extra_events(self) -> list:
+        """Terminal events the model's effects or wetting law add (:class:`bendoframe.events.Event`)."""
+        return []
+
     @abstractmethod
     def menisci(self, y: np.ndarray) -> tuple[float, float]:
         """The meniscus positions (x_-, x_+)."""
 
     @abstractmethod
     def volume(self, y: np.ndarray) -> float:
-        """The drop volume, the integral of h over x_- < x < x_+ (eq. S21 conserves it)."""
+        """The drop volume, the integral of h over x_- < x < x_+ (eq. S18 conserves it)."""
 
     @abstractmethod
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:

@@ -9,6 +9,14 @@ from enum import Enum
 from .params import Plugin
 
 
+class MeniscusMode(str, Enum):
+    """How a meniscus with contact-angle hysteresis behaves now."""
+
+    ADVANCING = "advancing"  # moving out of the drop, at the advancing angle
+    RECEDING = "receding"  # moving into the drop, at the receding angle
+    PINNED = "pinned"  # held still; its angle lies between the two
+
+
 class Side(str, Enum):
     """Which meniscus: ``minus`` faces the clamp (x_-), ``plus`` the free end (x_+)."""
 
@@ -21,7 +29,9 @@ class MeniscusState:
     """What a wetting law may look at: the meniscus, the local gap and slope, the time.
 
     ``velocity`` is the meniscus speed from the flow (dx/dt if it were free to move); it
-    is ``None`` where a discretiser cannot provide it.
+    is ``None`` where a discretiser cannot provide it. ``mode`` is the meniscus's pinning
+    state for a law that has one (:class:`~bendoframe.interfaces.pinning.PinningLaw`),
+    else ``None``.
     """
 
     side: Side
@@ -31,6 +41,7 @@ class MeniscusState:
     t: float
     bendability: float
     velocity: float | None = None
+    mode: MeniscusMode | None = None
 
 
 class WettingLaw(Plugin):

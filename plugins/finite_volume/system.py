@@ -1,9 +1,9 @@
 """The supplement's finite-volume scheme on the mapped drop (section "Numerical solution").
 
 The drop x_- < x < x_+ is mapped to 0 < z < 1, z = (x - x_-) / l with l = x_+ - x_-, and
-the unknown is U = l h (eq. S26), so that U_t + Q_z = 0 (eq. S27) with the flux
+the unknown is U = l h (eq. S25), so that U_t + Q_z = 0 (eq. S26) with the flux
 
-    Q = -(U / l) [ U^2 D_zzzzz / (3 |nu| l^8) + (1 - z) dx_-/dt + z dx_+/dt ]      (S28)
+    Q = -(U / l) [ U^2 D_zzzzz / (3 |nu| l^8) + (1 - z) dx_-/dt + z dx_+/dt ]      (S27)
 
 where D = l (h - h0) is the mapped deflection (D = U - l for the paper's parallel
 channel). ``n`` cells of width dz = 1/n hold U_j at their centres; three ghost points at
@@ -11,11 +11,11 @@ each end carry the meniscus conditions:
 
 * two conditions from the support, transported to the meniscus by the core
   (:func:`bendoframe.matching.meniscus_conditions`), fix the two inner ghosts;
-* the pressure condition w_xxxx = p (eq. S19, p from the wetting law) fixes the outer one.
+* the pressure condition w_xxxx = p (eq. S17, p from the wetting law) fixes the outer one.
 
 Face derivatives use centred, second-order stencils (4 points up to the third derivative,
 6 points for the fourth and fifth); U^3 at interior faces is the Zhornitskaya-Bertozzi
-average 2 a^2 b^2 / (a + b). The kinematic conditions (eq. S30) use a one-sided,
+average 2 a^2 b^2 / (a + b). The kinematic conditions (eq. S29) use a one-sided,
 second-order U at the meniscus.
 
 ``boundary_flux = "conservative"`` sets the flux through the two meniscus faces to its
@@ -29,10 +29,19 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from bendoframe.effect_terms import EffectTerms, dry_side, jumped_conditions
+from bendoframe.events import Event
 from bendoframe.fd_weights import fd_weights
-from bendoframe.interfaces import MeniscusState, SemiDiscreteSystem, Side
-from bendoframe.matching import dry_cubic, meniscus_conditions
+from bendoframe.jacobian import GroupedJacobian
+from bendoframe.interfaces import DropState, MeniscusMode, MeniscusState, PinningLaw, SemiDiscreteSystem, Side
+from bendoframe.pinning import initial_mode, pinning_switches
+from bendoframe.status import Status
+from bendoframe.matching import dry_cubic
 from bendoframe.model import Model
+
+from .jacobian import AnalyticJacobian
+from .small_linalg import solve_2x2
+from .transport import TransportedConditions
 
 _FACE4 = np.arange(-1.5, 2.0)  # stencil offsets about a face, 4 points
 _FACE6 = np.arange(-2.5, 3.0)  # 6 points
@@ -59,17 +68,33 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         self.w4 = fd_weights(_FACE6, 4) / dz**4
         self.w5 = fd_weights(_FACE6, 5) / dz**5
         self.parallel = model.geometry.is_parallel()
+        self._h0_parallel = float(model.geometry.h0(np.array([0.5]))[0])
+        self._transport = TransportedConditions(model.conditions)  # = matching.meniscus_conditions
+        self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
         length = model.volume
         centres = model.x_minus0 + length * self.z_ext[3:-3]
         self.y0 = np.concatenate([length * model.geometry.h0(centres), [model.x_minus0, model.x_plus0]])
         self.jac_sparsity = self._sparsity()
+        # Effects and pinning (issue 7): both None for the paper's model, which then runs
+        # exactly the code it ran before they existed.
+        self.effects = EffectTerms.of(model)
+        self.conserves_volume = conservative and not (self.effects is not None and self.effects.loss)
+        self.modes: dict[Side, MeniscusMode] | None = None
+        if isinstance(model.wetting, PinningLaw):
+            self._start_pinning()
+        # The analytic Jacobian covers the paper's model; effects and pinning switch terms
+        # on and off, so there the complex-step Jacobian over column groups is exact instead.
+        if self.effects is None and self.modes is None:
+            self._jacobian = AnalyticJacobian(self)
+        else:
+            self._jacobian = GroupedJacobian(self.rhs, self.jac_sparsity, complex_step=True)
 
     # -- the pieces of the right-hand side -------------------------------------------------
 
     def _mapped_h0(self, xm: float, length: float) -> np.ndarray:
         """l h0 at every centre, ghosts included."""
         if self.parallel:
-            return np.full(self.n + 6, length * self.model.geometry.h0(np.array([xm]))[0])
+            return np.full(self.n + 6, length * self._h0_parallel)
         return length * self.model.geometry.h0(xm + length * self.z_ext)
 
     def boundary(self, t: float, y: np.ndarray):
@@ -81,33 +106,45 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         H = self._mapped_h0(xm, length)
         D = np.empty(n + 6, dtype=y.dtype)
         D[3 : n + 3] = U - H[3 : n + 3]
-        scale = length ** -np.arange(1.0, 5.0)  # d^k/dx^k (D / l) = D_(kz) / l^(k+1)
-        S = self.stencil4 * scale[:, None]  # (w, w', w'', w''') at a face from 4 values
-        (Rm, rm), (Rp, rp) = meniscus_conditions(self.model.conditions, xm, xp)
+        inv = 1.0 / length  # d^k/dx^k (D / l) = D_(kz) / l^(k+1)
+        S = self.stencil4 * np.array([inv, inv * inv, inv**3, inv**4])[:, None]  # (w, w', w'', w''') at a face
+        (Rm, rm), (Rp, rp) = self._transport(xm, xp)
+        if self.effects is not None and self.effects.shear:
+            rm, rp = jumped_conditions(Rm, rm, Rp, rp, *self.effects.jumps(self._drop_state(t, y)))
         # x_-: the unknowns are D[1], D[2]; then D[0] from the pressure condition.
         C = Rm @ S
-        D[1:3] = np.linalg.solve(C[:, :2], rm - C[:, 2:] @ D[3:5])
+        D[1:3] = solve_2x2(C[:, :2], rm - C[:, 2:] @ D[3:5])
         c_minus = S @ D[1:5]
-        p = self._pressure(Side.MINUS, t, xm, c_minus)
-        D[0] = (p * length**5 - self.w4[1:] @ D[1:6]) / self.w4[0]
+        if self.modes is not None and self.modes[Side.MINUS] is MeniscusMode.PINNED:
+            D[0] = (self._pinned_d5(Side.MINUS, t, y) - self.w5[1:] @ D[1:6]) / self.w5[0]
+        else:
+            p = self._pressure(Side.MINUS, t, xm, c_minus)
+            D[0] = (p * length**5 - self.w4[1:] @ D[1:6]) / self.w4[0]
         # x_+: the unknowns are D[n+3], D[n+4]; then D[n+5].
         C = Rp @ S
-        D[n + 3 : n + 5] = np.linalg.solve(C[:, 2:], rp - C[:, :2] @ D[n + 1 : n + 3])
+        D[n + 3 : n + 5] = solve_2x2(C[:, 2:], rp - C[:, :2] @ D[n + 1 : n + 3])
         c_plus = S @ D[n + 1 : n + 5]
-        p = self._pressure(Side.PLUS, t, xp, c_plus)
-        D[n + 5] = (p * length**5 - self.w4[:5] @ D[n : n + 5]) / self.w4[5]
+        if self.modes is not None and self.modes[Side.PLUS] is MeniscusMode.PINNED:
+            D[n + 5] = (self._pinned_d5(Side.PLUS, t, y) - self.w5[:5] @ D[n : n + 5]) / self.w5[5]
+        else:
+            p = self._pressure(Side.PLUS, t, xp, c_plus)
+            D[n + 5] = (p * length**5 - self.w4[:5] @ D[n : n + 5]) / self.w4[5]
         return D, H, c_minus, c_plus
 
     def _pressure(self, side: Side, t: float, x: float, c: np.ndarray) -> float:
-        geometry = self.model.geometry
-        xs = np.array([x])
+        if self.parallel:
+            h0, h0_x = self._h0_parallel, 0.0
+        else:
+            xs = np.array([x])
+            h0, h0_x = self.model.geometry.h0(xs)[0], self.model.geometry.h0(xs, 1)[0]
         state = MeniscusState(
             side=side,
             x=x,
-            h=geometry.h0(xs)[0] + c[0],
-            h_x=geometry.h0(xs, 1)[0] + c[1],
+            h=h0 + c[0],
+            h_x=h0_x + c[1],
             t=t,
             bendability=self.model.bendability,
+            mode=None if self.modes is None else self.modes[side],
         )
         return self.model.wetting.pressure(state)
 
@@ -116,23 +153,33 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         U, xm, xp = y[:n], y[n], y[n + 1]
         length = xp - xm
         D, H, _, _ = self.boundary(t, y)
-        w5 = self.w5
-        D5 = (
-            w5[0] * D[0 : n + 1] + w5[1] * D[1 : n + 2] + w5[2] * D[2 : n + 3]
-            + w5[3] * D[3 : n + 4] + w5[4] * D[4 : n + 5] + w5[5] * D[5 : n + 6]
-        )
+        D5 = np.convolve(D, self.w5[::-1], mode="valid")  # sum_k w5[k] D[f + k] at faces f = 0..n
         grad = self.mobility * D5 / length**8  # (U^2 D_5z / (3|nu| l^8)) / U^2
-        # Kinematic conditions (S30) with a one-sided second-order U at each meniscus.
+        if self.effects is not None and self.effects.body:  # q = -h^3 (p_x - G) / (3|nu|)
+            G = self.effects.body_force(self._drop_state(t, y), xm + length * self.z_faces)
+            grad = grad - self.mobility * G / length**2
+        # Kinematic conditions (S29) with a one-sided second-order U at each meniscus.
         u_minus = 1.5 * U[0] - 0.5 * U[1]
         u_plus = 1.5 * U[-1] - 0.5 * U[-2]
         dxm = -(u_minus**2) * grad[0]
         dxp = -(u_plus**2) * grad[n]
+        if self.effects is not None and self.effects.loss:  # h dx/dt = q -/+ e at x_-/x_+
+            e_minus, e_plus = self.effects.losses(self._drop_state(t, y))
+            dxm = dxm + e_minus * length / u_minus
+            dxp = dxp - e_plus * length / u_plus
+        if self.modes is not None:  # a pinned meniscus holds still
+            if self.modes[Side.MINUS] is MeniscusMode.PINNED:
+                dxm = 0.0 * dxm
+            if self.modes[Side.PLUS] is MeniscusMode.PINNED:
+                dxp = 0.0 * dxp
         Q = np.empty(n + 1, dtype=y.dtype)
         a, b = U[:-1], U[1:]
         zf = self.z_faces[1:n]
         Q[1:n] = -(2.0 * a * a * b * b / (a + b) * grad[1:n] + 0.5 * (a + b) * ((1.0 - zf) * dxm + zf * dxp)) / length
         if self.conservative:
             Q[0] = Q[n] = 0.0
+            if self.effects is not None and self.effects.loss:  # exactly the evaporated flux
+                Q[0], Q[n] = -e_minus, e_plus
         else:
             g0 = D[2] + H[2]
             gn = D[n + 3] + H[n + 3]
@@ -143,6 +190,10 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         out[n] = dxm
         out[n + 1] = dxp
         return out
+
+    def jacobian(self, t: float, y: np.ndarray) -> sp.csc_matrix:
+        """df/dy, exact: analytic for the paper's model (:mod:`.jacobian`), else complex step."""
+        return self._jacobian(t, y)
 
     def _sparsity(self) -> sp.csr_matrix:
         """A 7-point band, plus the columns every row sees through dx_-/dt, dx_+/dt and l."""
@@ -176,6 +227,8 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         x = np.asarray(x, dtype=float)
         xm, xp = float(y[n]), float(y[n + 1])
         _, _, c_minus, c_plus = self.boundary(0.0, y)
+        if self.effects is not None and self.effects.shear:  # the dry cubics start past the jump
+            c_minus, c_plus = dry_side(c_minus, c_plus, *self.effects.jumps(self._drop_state(0.0, y)))
         h0 = self.model.geometry.h0
         length = xp - xm
         z_nodes = np.concatenate([[0.0], self.z_ext[3:-3], [1.0]])
@@ -189,6 +242,14 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         return h
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
+        # The integrator asks twice per step for the same state (event, then record).
+        if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
+            return self._last_gap[1]
+        gap = self._min_gap(y)
+        self._last_gap = (np.array(y, copy=True), gap)
+        return gap
+
+    def _min_gap(self, y: np.ndarray) -> tuple[float, float]:
         xm, xp = float(y[self.n]), float(y[self.n + 1])
         x = np.concatenate(
             [
@@ -200,6 +261,94 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         h = self.profile(y, x)
         i = int(np.argmin(h))
         return float(h[i]), float(x[i])
+
+    # -- effects and pinning (issue 7) ---------------------------------------------------
+
+    def _drop_state(self, t: float, y: np.ndarray) -> DropState:
+        """What the effects see: one-sided meniscus gaps as in the kinematic conditions."""
+        n = self.n
+        U, xm, xp = y[:n], y[n], y[n + 1]
+        length = xp - xm
+        return self.effects.state(
+            t, xm, xp, (1.5 * U[0] - 0.5 * U[1]) / length, (1.5 * U[-1] - 0.5 * U[-2]) / length,
+            self.dz * np.sum(U),
+        )
+
+    def _pinned_d5(self, side: Side, t: float, y: np.ndarray):
+        """The mapped D_zzzzz at a pinned meniscus that makes its dx/dt vanish."""
+        n = self.n
+        U, length = y[:n], y[n + 1] - y[n]
+        d5 = 0.0 * length
+        if self.effects is None:
+            return d5
+        state = self._drop_state(t, y)
+        if self.effects.body:
+            xs = y[n : n + 1] if side is Side.MINUS else y[n + 1 : n + 2]
+            d5 = d5 + length**6 * np.broadcast_to(self.effects.body_force(state, xs), xs.shape)[0]
+        if self.effects.loss:
+            e_minus, e_plus = self.effects.losses(state)
+            if side is Side.MINUS:
+                grad = e_minus * length / (1.5 * U[0] - 0.5 * U[1]) ** 3
+            else:
+                grad = -e_plus * length / (1.5 * U[-1] - 0.5 * U[-2]) ** 3
+            d5 = d5 + length**8 * grad / self.mobility
+        return d5
+
+    def _start_pinning(self) -> None:
+        """Each meniscus starts pinned if the pressure that holds it still is in its window."""
+        if self.mobility == 0.0:
+            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
+        self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
+        held = {side: self.pinned_pressure(side, 0.0, self.y0) for side in Side}
+        for side in Side:
+            state = self.meniscus_state(side, 0.0, self.y0)
+            self.modes[side] = initial_mode(self.model.wetting, state, held[side])
+        self.initial_modes = dict(self.modes)
+
+    def meniscus_state(self, side: Side, t: float, y: np.ndarray) -> MeniscusState:
+        """The wetting law's view of one meniscus (real), in its present mode."""
+        n = self.n
+        _, _, c_minus, c_plus = self.boundary(t, y)
+        x = float(y[n].real) if side is Side.MINUS else float(y[n + 1].real)
+        c = np.real(c_minus if side is Side.MINUS else c_plus)
+        xs = np.array([x])
+        geometry = self.model.geometry
+        return MeniscusState(
+            side=side, x=x, h=float(geometry.h0(xs)[0] + c[0]), h_x=float(geometry.h0(xs, 1)[0] + c[1]),
+            t=t, bendability=self.model.bendability, mode=None if self.modes is None else self.modes[side],
+        )
+
+    def pinned_pressure(self, side: Side, t: float, y: np.ndarray) -> float:
+        """w_xxxx at the meniscus from the ghosts: the pressure that holds a pinned one still."""
+        n = self.n
+        D, _, _, _ = self.boundary(t, y)
+        length = y[n + 1] - y[n]
+        stencil = D[0:6] if side is Side.MINUS else D[n : n + 6]
+        return float(np.real(self.w4 @ stencil / length**5))
+
+    def outward_velocity(self, side: Side, t: float, y: np.ndarray) -> float:
+        """The meniscus speed out of the drop: -dx_-/dt at x_-, dx_+/dt at x_+."""
+        f = self.rhs(t, y)
+        return float(np.real(-f[self.n] if side is Side.MINUS else f[self.n + 1]))
+
+    def switches(self) -> list:
+        return [] if self.modes is None else pinning_switches(self)
+
+    def extra_events(self) -> list[Event]:
+        events = []
+        if self.effects is not None:
+            for ev in self.effects.events:
+                g = lambda y, t, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))  # noqa: E731
+                events.append(Event(ev.status, g, uses_time=True))
+        if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
+            tol = self.model.wetting.rest_tolerance * abs(self.model.bendability)
+
+            def at_rest(y, t):
+                gap = self.pinned_pressure(Side.PLUS, t, y) - self.pinned_pressure(Side.MINUS, t, y)
+                return gap * gap - tol * tol
+
+            events.append(Event(Status.PINNED, at_rest, uses_time=True))
+        return events
 
 
 def _zb(a: float, b: float) -> float:

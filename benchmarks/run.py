@@ -1,0 +1,165 @@
+"""Time the paper's reference run and measure the digits of t_0.7 it gets right.
+
+    python benchmarks/run.py                 # the full table (a few minutes on 2 cores)
+    python benchmarks/run.py --quick         # 50 and 100 cells only
+    python benchmarks/run.py --json out.json # also write the measurements
+    python benchmarks/run.py --iteration-cost  # CPU time of J, LU, rhs, solve by cell count
+
+The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and 5), with the
+default discretiser (``finite-volume``, conservative boundary fluxes) and BDF. For each
+(cells, rtol) it reports the median wall time and CPU time of ``--repeats`` runs (model
+assembly and integration; plugin discovery is done once, outside the timing), the steps,
+the CPU time per step, t_0.7 and its significant digits against a reference.
+
+The reference is the continuum limit: t_0.7 at ``REFERENCE_CELLS`` with a tight rtol,
+Richardson-extrapolated for second order in 1/n (the scheme's order, which the table's
+finest pair confirms; see docs/performance.md). Settings that fail are listed with the
+reason, not dropped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+import bendoframe as bf
+from bendoframe.convergence.richardson import significant_digits
+from bendoframe.plugin_manager import default_plugins
+
+CELLS = (50, 100, 200, 400, 800)
+RTOLS = (1e-4, 1e-5, 1e-6, 1e-7)
+#: The reference pair: time-converged (rtol = REFERENCE_RTOL) t_0.7 at n and 2n cells.
+#: Not finer: from 200 cells on, round-off in the meniscus speeds moves t_0.7 by more than
+#: the discretisation error (docs/performance.md).
+REFERENCE_CELLS = (50, 100)
+REFERENCE_RTOL = 1e-7
+ORDER = 2.0  # the scheme's spatial order (centred stencils, supplement "Numerical solution")
+
+
+def scene(cells: int, rtol: float):
+    """The reference scene at this resolution and tolerance (atol = 1e-3 rtol: U ~ 0.3)."""
+    return bf.validate({
+        "drop": {"volume": 0.3, "x_plus": 0.7},
+        "physics": {"bendability": 5.0},
+        "numerics": {"cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "run": {"t_end": 100.0},
+    })
+
+
+def measure(cells: int, rtol: float, repeats: int, plugins) -> dict:
+    """Median wall and CPU time of ``repeats`` runs, with the solver's statistics."""
+    walls, cpus, result = [], [], None
+    for _ in range(repeats):
+        s = scene(cells, rtol)
+        w0, c0 = time.perf_counter(), time.process_time()
+        result = bf.run_scene(s, plugins)
+        cpus.append(time.process_time() - c0)
+        walls.append(time.perf_counter() - w0)
+    out = {"cells": cells, "rtol": rtol, "status": result.status.value, "t07": result.t_X(0.7),
+           "wall_s": statistics.median(walls), "cpu_s": statistics.median(cpus), **result.stats,
+           "volume_drift": float(result.volume[-1] / result.volume[0] - 1.0)}
+    out["cpu_per_step_ms"] = 1e3 * out["cpu_s"] / max(out["steps"], 1)
+    return out
+
+
+def iteration_cost(cells: int, plugins, repeats: int = 20) -> dict:
+    """CPU time of one full-Newton iteration's pieces at the initial state, by cell count:
+    the analytic Jacobian, the LU of I - c J, one right-hand side and one solve."""
+    s = scene(cells, 1e-6)
+    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s, plugins), cells)
+    y = system.y0
+    J = system.jacobian(0.0, y)
+    M = sp.identity(J.shape[0], format="csc") - 1e-3 * J
+    lu = splu(M)
+    pieces = {"jacobian": lambda: system.jacobian(0.0, y), "lu": lambda: splu(M),
+              "rhs": lambda: system.rhs(0.0, y), "solve": lambda: lu.solve(y)}
+    out = {"cells": cells}
+    for name, call in pieces.items():
+        times = []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            call()
+            times.append(time.process_time() - c0)
+        out[name + "_ms"] = 1e3 * statistics.median(times)
+    return out
+
+
+def reference(plugins) -> dict:
+    """Richardson extrapolation of the time-converged t_0.7 at n and 2n cells."""
+    coarse, fine = (measure(n, REFERENCE_RTOL, 1, plugins)["t07"] for n in REFERENCE_CELLS)
+    ratio = (REFERENCE_CELLS[1] / REFERENCE_CELLS[0]) ** ORDER
+    return {"t07": fine + (fine - coarse) / (ratio - 1.0), "coarse": coarse, "fine": fine,
+            "cells": REFERENCE_CELLS, "rtol": REFERENCE_RTOL}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="50 and 100 cells only")
+    parser.add_argument("--cells", type=int, nargs="+", help=f"cell counts (default {CELLS})")
+    parser.add_argument("--rtols", type=float, nargs="+", help=f"tolerances (default {RTOLS})")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per setting (median)")
+    parser.add_argument("--json", type=Path, help="write the measurements here")
+    parser.add_argument("--iteration-cost", action="store_true",
+                        help="only time the pieces of one Newton iteration at each cell count")
+    args = parser.parse_args(argv)
+    plugins = default_plugins()
+    if args.iteration_cost:
+        print(f"{'cells':>5} {'J ms':>7} {'LU ms':>7} {'rhs ms':>7} {'solve ms':>8}")
+        for n in args.cells or CELLS:
+            c = iteration_cost(n, plugins)
+            print(f"{n:5d} {c['jacobian_ms']:7.3f} {c['lu_ms']:7.3f} {c['rhs_ms']:7.3f} {c['solve_ms']:8.3f}", flush=True)
+        return 0
+    cells = args.cells or (CELLS[:2] if args.quick else CELLS)
+    rtols = tuple(args.rtols or RTOLS)
+    ref = reference(plugins)
+    print(f"reference t_0.7 = {ref['t07']:.8f} (Richardson from {ref['coarse']:.8f} at {REFERENCE_CELLS[0]} "
+          f"and {ref['fine']:.8f} at {REFERENCE_CELLS[1]} cells, rtol {REFERENCE_RTOL:g})", flush=True)
+    rows, failed = [], []
+    print(f"{'cells':>5} {'rtol':>6} {'wall ms':>8} {'cpu ms':>8} {'steps':>5} {'J':>4} {'ms/step':>7} "
+          f"{'t_0.7':>11} {'digits':>6} {'drift':>8}")
+    for n in cells:
+        for rtol in rtols:
+            repeats = args.repeats if n <= 200 else max(1, args.repeats // 3)
+            try:
+                row = measure(n, rtol, repeats, plugins)
+            except Exception as exc:  # noqa: BLE001 - recorded, not hidden
+                failed.append({"cells": n, "rtol": rtol, "reason": f"{type(exc).__name__}: {exc}"})
+                continue
+            if row["t07"] is None:
+                failed.append({"cells": n, "rtol": rtol, "reason": f"ended {row['status']}"})
+                continue
+            row["digits"] = significant_digits(abs(row["t07"] - ref["t07"]), ref["t07"])
+            rows.append(row)
+            print(f"{n:5d} {rtol:6.0e} {1e3 * row['wall_s']:8.1f} {1e3 * row['cpu_s']:8.1f} {row['steps']:5d} "
+                  f"{row['jacobian_evaluations']:4d} {row['cpu_per_step_ms']:7.2f} {row['t07']:11.8f} "
+                  f"{row['digits']:6.2f} {row['volume_drift']:8.1e}", flush=True)
+            if args.json:  # after every setting: an interrupted study keeps what it measured
+                _write(args.json, ref, rows, failed)
+    for f in failed:
+        print(f"failed: cells={f['cells']} rtol={f['rtol']:g}: {f['reason']}")
+    if args.json:
+        _write(args.json, ref, rows, failed)
+    return 0
+
+
+def _write(path: Path, ref: dict, rows: list[dict], failed: list[dict]) -> None:
+    path.write_text(json.dumps({"reference": ref, "runs": rows, "failed": failed, "load_average": _load()}, indent=2))
+
+
+def _load() -> list[float] | None:
+    """The machine's load average while measuring (timings on a shared machine vary)."""
+    try:
+        return [float(v) for v in Path("/proc/loadavg").read_text().split()[:3]]
+    except OSError:
+        return None
+
+
+if __name__ == "__main__":
+    sys.exit(main())

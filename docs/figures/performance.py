@@ -1,0 +1,56 @@
+"""Work-precision and cost-per-step plots of the reference run, from benchmarks/run.py's JSON.
+
+    python benchmarks/run.py --json benchmarks/results/reference.json
+    python docs/figures/performance.py benchmarks/results/reference.json [more.json ...]
+
+writes ``docs/figures/performance.png``: significant digits of t_0.7 against CPU time
+(one line per cell count, one point per rtol), and CPU time per step against cells.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+HERE = Path(__file__).parent
+
+
+def plot(measurements: dict, out: Path) -> None:
+    runs = measurements["runs"]
+    cells = sorted({r["cells"] for r in runs})
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
+    for n in cells:
+        rows = sorted((r for r in runs if r["cells"] == n), key=lambda r: -r["rtol"])
+        left.plot([r["cpu_s"] for r in rows], [r["digits"] for r in rows], "o-", label=f"{n} cells")
+        for r in rows:
+            left.annotate(f"{r['rtol']:.0e}", (r["cpu_s"], r["digits"]), fontsize=6, alpha=0.7)
+    left.set_xscale("log")
+    left.set_xlabel("CPU time per run [s]")
+    left.set_ylabel("significant digits of $t_{0.7}$")
+    left.set_title("work-precision (labels: rtol)")
+    left.legend(fontsize=8)
+    for rtol in sorted({r["rtol"] for r in runs}):
+        rows = sorted((r for r in runs if r["rtol"] == rtol), key=lambda r: r["cells"])
+        right.plot([r["cells"] for r in rows], [r["cpu_per_step_ms"] for r in rows], "o-", label=f"rtol {rtol:.0e}")
+    base = min(r["cpu_per_step_ms"] for r in runs if r["cells"] == cells[0])
+    right.plot(cells, [base * n / cells[0] for n in cells], "k--", lw=0.8, label="linear in cells")
+    right.set_xscale("log")
+    right.set_yscale("log")
+    right.set_xlabel("cells")
+    right.set_ylabel("CPU time per step [ms]")
+    right.set_title("cost per step")
+    right.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+if __name__ == "__main__":
+    sources = [Path(a) for a in sys.argv[1:]] or [HERE.parents[1] / "benchmarks/results/reference.json"]
+    runs = [run for source in sources for run in json.loads(source.read_text())["runs"]]
+    plot({"runs": runs}, HERE / "performance.png")

@@ -1,0 +1,57 @@
+"""The point-force beam: the strip deflected by a concentrated load, for any support.
+
+Away from the load the unloaded strip obeys w'''' = 0 (eqs. S12, S14, S38), so on each side
+of the load point ``a`` the deflection is a cubic. Write both through the values
+``c = (w, w', w'', w''')`` just left of ``a``: continuity of w, w', w'' and the jump
+``[w''']_(a-)^(a+) = F`` (eq. S39) give ``c + F e_3`` just right of it. The support's
+conditions at x = 0, transported to ``a`` by :func:`bendoframe.matching.transported`, act
+on ``c``; those at x = 1 act on ``c + F e_3``:
+
+    R_0 c = r_0,        R_1 (c + F e_3) = r_1,
+
+four equations for the four unknowns. For a clamped/free strip this is the supplement's
+printed solution (eq. S42, ``E:solutionf``), which the tests check rather than assume.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bendoframe.interfaces import SupportConditions
+from bendoframe.matching import dry_cubic, transported
+
+_SHEAR = np.array([0.0, 0.0, 0.0, 1.0])
+
+
+def point_load(
+    support: SupportConditions, a: complex, force: complex
+) -> tuple[np.ndarray, np.ndarray]:
+    """The deflection's (w, w', w'', w''') just left and just right of a load ``force`` at ``a``.
+
+    Parameters
+    ----------
+    support
+        The end conditions on w = h - h0 at x = 0 and x = 1.
+    a
+        Where the load acts, 0 < a < 1 (may be complex: the solve is holomorphic in it).
+    force
+        The jump in w''' across ``a`` (eqs. S35, S39: -nu V_hat for the drop).
+
+    Returns
+    -------
+    left, right
+        ``c`` and ``c + force * e_3``.
+    """
+    R0, r0 = transported(support.at_0, 0.0, a)
+    R1, r1 = transported(support.at_1, 1.0, a)
+    matrix = np.vstack([R0, R1])
+    rhs = np.concatenate([r0, r1 - force * (R1 @ _SHEAR)])
+    left = np.linalg.solve(matrix, rhs)
+    return left, left + force * _SHEAR
+
+
+def deflection(support: SupportConditions, a: float, force: float, x: np.ndarray) -> np.ndarray:
+    """w(x) on the whole strip for a load ``force`` at ``a``."""
+    left, right = point_load(support, a, force)
+    x = np.asarray(x, dtype=float)
+    return np.where(x < a, dry_cubic(left, a, x), dry_cubic(right, a, x))

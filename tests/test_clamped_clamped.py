@@ -1,0 +1,182 @@
+"""The doubly clamped strip (supplement, "The doubly clamped state") in the full model.
+
+Independent checks: the small-drop limit (the point-force beam and the decay time
+t_0 = 48 / (|nu| V_hat), eq. S48 with the sign fixed as in the issue), the mirror symmetry
+x -> 1 - x of a strip clamped at both ends, and the drop volume.
+
+The finite-volume runs use 16 cells: the dry strip carries the load, the drop region
+holds a nearly uniform pressure, and 16 vs 32 cells change t_0.7 by 1e-3 at V_hat = 0.1;
+finer grids make the V_hat = 0.05 runs much slower without changing these checks.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+import bendoframe as bf
+from bendoframe.events import MeanSpeedWatch, equilibrium_event
+from bendoframe.integrate import integrate
+from bendoframe.plugin_manager import default_plugins
+from plugins.clamped_clamped import ClampedClamped
+
+CELLS = 16
+
+
+def _scene(nu, volume, x_plus, t_end=3000.0, speed=1e-5, discretiser="finite-volume"):
+    return bf.validate(
+        {
+            "channel": {"support": "clamped-clamped"},
+            "drop": {"volume": volume, "x_plus": x_plus},
+            "physics": {"bendability": nu},
+            "numerics": {"discretiser": discretiser, "cells": CELLS, "rtol": 1e-6, "atol": 1e-9},
+            "run": {"t_end": t_end, "equilibrium_speed": speed},
+        }
+    )
+
+
+def _centre(r):
+    return 0.5 * (r.x_minus + r.x_plus)
+
+
+def _decay_time(r):
+    """-1 / slope of log|x_centre - 1/2| where the law is linear (offset 1e-3 .. 3e-2)."""
+    e = np.abs(_centre(r) - 0.5)
+    window = (e < 3e-2) & (e > 1e-3)  # f_c linear to 4 (s - 1/2)^2 < 4e-3; well above the noise
+    assert window.sum() >= 5, "too few steps in the linear window"
+    return -1.0 / np.polyfit(r.t[window], np.log(e[window]), 1)[0]
+
+
+@pytest.fixture(scope="module")
+def runs_01():
+    """V_hat = 0.1: nu = 5 from x_centre = 0.35 and its mirror image 0.65, nu = -5 from 0.65."""
+    return {
+        (5.0, "left"): bf.run_scene(_scene(5.0, 0.1, 0.4)),
+        (5.0, "right"): bf.run_scene(_scene(5.0, 0.1, 0.7)),
+        (-5.0, "right"): bf.run_scene(_scene(-5.0, 0.1, 0.7)),
+    }
+
+
+def test_support_holds_both_ends():
+    support = ClampedClamped()
+    assert support.free_end is False
+    c = support.conditions()
+    assert np.array_equal(c.at_0.matrix, c.at_1.matrix)  # the same clamp at both ends
+
+
+@pytest.mark.parametrize("key", [(5.0, "left"), (5.0, "right"), (-5.0, "right")])
+def test_drop_settles_at_the_centre(runs_01, key):
+    r = runs_01[key]
+    assert r.status is bf.Status.EQUILIBRIUM
+    assert abs(_centre(r)[-1] - 0.5) < 1e-3
+    assert (
+        r.volume_drift < 1e-8
+    )  # conservative fluxes: the volume is kept to the solver's tolerance
+
+
+@pytest.mark.parametrize("key", [(5.0, "left"), (5.0, "right"), (-5.0, "right")])
+def test_decay_time_is_48_over_nu_V(runs_01, key):
+    # measured 1.009 (nu = 5) and 1.019 (nu = -5) at V_hat = 0.1: the O(V_hat) finite-drop
+    # correction; 5 % is the issue's bound
+    assert _decay_time(runs_01[key]) == pytest.approx(48 / (5.0 * 0.1), rel=0.05)
+
+
+def test_mirror_image_starts_give_mirror_image_paths(runs_01):
+    a, b = runs_01[(5.0, "left")], runs_01[(5.0, "right")]
+    t = np.linspace(0.0, min(a.t[-1], b.t[-1]), 300)
+    ca = CubicSpline(a.t, _centre(a))(t)
+    cb = CubicSpline(b.t, _centre(b))(t)
+    la = CubicSpline(a.t, a.x_plus - a.x_minus)(t)
+    lb = CubicSpline(b.t, b.x_plus - b.x_minus)(t)
+    # x -> 1 - x maps one run onto the other; the two runs take different steps, so they
+    # agree to the integration error (rtol 1e-6 over ~8 decay times; measured 3.6e-6 in the
+    # centre, 1.4e-8 in the length, both ~5x inside these bounds; 7.6e-7 in the centre at
+    # rtol 1e-8), not to round-off
+    assert np.max(np.abs((ca - 0.5) + (cb - 0.5))) < 2e-5
+    assert np.max(np.abs(la - lb)) < 1e-7
+
+
+@pytest.mark.parametrize("nu", [5.0, -5.0])
+def test_equilibrium_deflection_converges_to_the_point_load(nu):
+    """A centred drop is at rest at once; its largest deflection is at x = 1/2 and tends to the
+    point-load value nu V_hat / 192 as V_hat -> 0 (measured errors 2.7e-2, 4.4e-3, 1.7e-4 for
+    nu = 5 and 4.4e-2, 1.4e-2, 5.0e-3 for nu = -5 at V_hat = 0.2, 0.1, 0.05)."""
+    errors = []
+    for volume in (0.2, 0.1, 0.05):
+        scene = _scene(nu, volume, 0.5 + volume / 2)
+        system = (
+            default_plugins()["discretiser"]
+            .create("finite-volume")
+            .build(bf.build_model(scene), CELLS)
+        )
+        traj = integrate(
+            system, t_end=10.0, rtol=1e-6, atol=1e-9, extra_events=[equilibrium_event(system, 1e-7)]
+        )
+        assert traj.status is bf.Status.EQUILIBRIUM
+        assert abs(traj.x_minus[-1] + traj.x_plus[-1] - 1.0) < 1e-9  # symmetry keeps it centred
+        x = np.linspace(0.0, 1.0, 2001)
+        w = system.profile(traj.y_final, x) - 1.0
+        i = int(np.argmax(np.abs(w)))
+        assert abs(x[i] - 0.5) <= volume / CELLS  # the profile is piecewise linear between cells
+        errors.append(abs(w[i] / (-nu * volume / 192) - 1.0))
+    assert errors[0] < 0.05
+    assert errors[1] < errors[0] / 2 and errors[2] < errors[1] / 2
+
+
+class _Path:
+    """A stand-in system whose state is the menisci themselves."""
+
+    y0 = np.array([0.3, 0.4])
+
+    def menisci(self, y):
+        return float(y[0]), float(y[1])
+
+
+def test_equilibrium_watch_is_the_secant_over_the_latest_half():
+    """On x(t) = x0 + 0.1 (1 - e^-t) the watch returns (x(t) - x(t/2)) / (t/2) - speed exactly
+    (where the history holds x(t/2) itself, so the interpolation is exact)."""
+    watch = MeanSpeedWatch(_Path(), speed=1e-3)
+    x = lambda t: _Path.y0 + 0.1 * (1 - np.exp(-t))
+    for t in np.arange(0.5, 40.0, 0.5):  # steps of 0.5: x(t/2) is a step end when t is whole
+        value = watch(x(t), t)
+        if t == int(t):
+            exact = 0.1 * (np.exp(-t / 2) - np.exp(-t)) / (t / 2) - 1e-3
+            assert value == pytest.approx(exact, rel=1e-12, abs=1e-15)
+    # it fires (value <= 0) once the secant is below 1e-3, but the present speed 0.1 e^-t was
+    # below it long before: the test is conservative
+    fired = next(t for t in np.arange(0.5, 40.0, 0.5) if watch(x(t), t) <= 0.0)
+    assert 0.1 * np.exp(-fired) < 1e-3 * 0.1
+
+
+def test_speed_tolerance_is_validated():
+    with pytest.raises(bf.SceneError, match="run.equilibrium_speed"):
+        _scene(5.0, 0.1, 0.4, speed=-1.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("nu", [5.0, -5.0])
+def test_issue_case_V005(nu):
+    """The issue's case: V_hat = 0.05, both sides, nu = +-5 (about 15-20 s a run).
+
+    Measured: t_0 / (48 / (|nu| V_hat)) = 1.0044 (nu = 5) and 1.0046 (nu = -5) from the left,
+    0.9994 (nu = 5) from the right; runs end with equilibrium at |x_c - 1/2| ~ 2e-4.
+    """
+    left = bf.run_scene(_scene(nu, 0.05, 0.35, t_end=4000.0))
+    right = bf.run_scene(_scene(nu, 0.05, 0.70, t_end=4000.0))
+    for r in (left, right):
+        assert r.status is bf.Status.EQUILIBRIUM
+        assert abs(_centre(r)[-1] - 0.5) < 1e-3
+        assert _decay_time(r) == pytest.approx(48 / (abs(nu) * 0.05), rel=0.05)
+    t = np.linspace(0.0, min(left.t[-1], right.t[-1]), 300)
+    mirror = CubicSpline(left.t, _centre(left))(t) + CubicSpline(right.t, _centre(right))(t) - 1.0
+    assert np.max(np.abs(mirror)) < 1e-4
+
+
+def test_docs_example_runs():
+    page = Path(__file__).resolve().parent.parent / "docs" / "plugins" / "clamped-clamped.md"
+    for code in re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL):
+        exec(compile(code, page.name, "exec"), {})  # noqa: S102 -- our own docs pages

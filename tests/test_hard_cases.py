@@ -1,0 +1,297 @@
+"""Numerically hard corners of parameter space: each runs to a clean named status.
+
+Every case ends with a named status (no exception), keeps every recorded number finite
+and its volume drift under 1e-6, and is checked against something independent: an
+asymptotic law of the supplement, a grid-convergence order, a boundary condition or a
+symmetry. Where the scheme cannot be made stable in double precision (tiny drops, very
+fine grids), the test pins down *how* it ends: ``failed`` with the solver's message,
+quickly and, where the round-off allows (V = 0.01), on the physical path up to then.
+``docs/stability.md`` explains each limit and lists the measured steps, wall times and
+drifts. The near-rigid case (|nu| = 1e-4) can be made stable, and was; its test fails
+while the regression described there is open.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import bendoframe as bf
+from bendoframe.integrate import integrate
+from bendoframe.plugin_manager import default_plugins
+
+DRIFT = 1e-6  # the issue's bound on the relative volume drift
+
+
+def scene(nu: float = 5.0, volume: float = 0.3, x_plus: float = 0.7, cells: int = 30,
+          rtol: float = 1e-5, t_end: float = 1e7, support: str = "clamped-free", **run) -> dict:
+    return {
+        "channel": {"support": support},
+        "drop": {"volume": volume, "x_plus": x_plus},
+        "physics": {"bendability": nu},
+        "numerics": {"cells": cells, "rtol": rtol, "atol": 1e-9},
+        "run": {"t_end": t_end, **run},
+    }
+
+
+def run(data: dict) -> bf.Result:
+    result = bf.run_scene(bf.validate(data))
+    for name in ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x"):
+        assert np.all(np.isfinite(getattr(result, name))), f"{name} is not finite: {json.dumps(data)}"
+    assert result.volume_drift < DRIFT, f"drift {result.volume_drift:.3g}: {json.dumps(data)}"
+    return result
+
+
+def small_drop_x_plus(t: np.ndarray, nu: float, volume: float, x0: float) -> np.ndarray:
+    """x_+(t) = 6 X / (6 - |nu| V X t): the supplement's small-drop law."""
+    return 6 * x0 / (6 - abs(nu) * volume * x0 * t)
+
+
+# -- tiny drops: beyond double precision with this scheme -------------------------------------
+
+
+@pytest.mark.parametrize("volume", [0.005, 0.01])
+def test_tiny_drops_fail_cleanly(volume):
+    """V = 0.005, 0.01 at the coarsest grid (8 cells). The drop is ~1/100 of the strip:
+    the fastest mode relaxes on ~(l/n)^6 |nu| ~ 1e-18 while the drop moves on ~50, a
+    stiffness ratio past 1/eps, and BDF's Newton matrix becomes singular in floating
+    point ("Factor is exactly singular"). The run must say so, not crash or hang."""
+    data = scene(volume=volume, cells=8)
+    result = run(data)
+    if result.status == bf.Status.REACHED_END:  # the scheme got better: check the physics
+        t_asym = 6 * (1 - 0.7) / (5.0 * volume * 0.7)
+        assert result.t_X(0.7) == pytest.approx(t_asym, rel=3 * 5.0 * volume)
+        return
+    assert result.status == bf.Status.FAILED, json.dumps(data)
+    assert result.message, "a failed run must say why"
+
+
+def test_a_tiny_drop_moves_at_the_small_drop_speed_until_it_fails():
+    """V = 0.01: after the start-up (the walls bend within t ~ 1e-6, x_+ jumps by ~3e-5)
+    x_+ advances at dx_+/dt = |nu| V x_+^2 / 6 (supplement) until the run fails.
+
+    Not for V = 0.005: there one ulp of U moves dx_+/dt by ~400 times the drop's speed
+    (``docs/stability.md``), and the path before the failure is ~25 % off the law."""
+    result = run(scene(volume=0.01, cells=8))
+    started = np.searchsorted(result.t, 1e-4)
+    assert result.t[-1] > 10 * result.t[started], "failed before the start-up was over"
+    moved = result.x_plus[-1] - result.x_plus[started]
+    predicted = (small_drop_x_plus(result.t[-1] - result.t[started], 5.0, 0.01, result.x_plus[started])
+                 - result.x_plus[started])
+    # the asymptotic law's relative error is O(|nu| V) = 5 % here: 10 % is a real check
+    assert moved == pytest.approx(predicted, rel=0.1), (moved, predicted)
+
+
+@pytest.mark.slow
+def test_tiny_drop_on_a_30_cell_grid_fails_with_the_solvers_message():
+    """The same limit at 30 cells, where round-off in dx_+/dt is 5000 times the drop's
+    speed: ~3000-4000 collapsing steps (~1 min), then ``failed``. Not held to the volume
+    bound: the noisy Newton updates drift the volume by 2e-6 to 2e-5 before the failure
+    (docs/stability.md); the 8-cell case above is the regression test that is."""
+    result = bf.run_scene(bf.validate(scene(volume=0.01, cells=30)))
+    assert result.status == bf.Status.FAILED
+    assert "step size" in result.message or "singular" in result.message
+    assert np.all(np.isfinite(result.x_plus)) and np.all(np.isfinite(result.volume))
+
+
+# -- a drop against the clamp ----------------------------------------------------------------
+
+
+def test_a_drop_starting_against_the_clamp():
+    """x_-(0) = 1e-3: the dry-region conditions at x_- carry 1/x_-^2 and 1/x_-^3 (S22).
+    The clamp conditions h(0) = 1, h_x(0) = 0 must still hold, and the drop must leave."""
+    result = run(scene(x_plus=0.301, t_end=20.0, profiles=5, profile_points=401))
+    assert result.status == bf.Status.REACHED_END
+    assert result.x_minus.min() > 0.0  # never pulled into the clamp
+    assert result.x_minus[-1] > result.x_minus[0]
+    h, x = result.profile_h, result.profile_x
+    assert h.shape[0] >= 4  # profiles at t = 0, 5, 10, 15 (the drop leaves at t ~ 19.4)
+    # the clamp: h(0) = 1 exactly (a cubic matched to the meniscus values, S22)...
+    np.testing.assert_allclose(h[:, 0], 1.0, atol=1e-12)
+    # ...and zero slope: a one-sided difference over dx = 1/400 is O(dx) h_xx ~ 1e-3
+    slope = (h[:, 1] - h[:, 0]) / (x[1] - x[0])
+    assert np.all(np.abs(slope) < 5e-3), slope
+
+
+# -- strong bendability ----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def strongly_wetting():
+    """nu = 50 at 20, 40 and 80 cells: the free ends close and touch."""
+    return {n: run(scene(nu=50.0, cells=n)) for n in (20, 40, 80)}
+
+
+def test_strongly_wetting_drop_makes_the_free_ends_touch(strongly_wetting):
+    for cells, result in strongly_wetting.items():
+        assert result.status == bf.Status.WALLS_TOUCH, cells
+        summary = result.summary()
+        # reported with the time and the position: the touch is the run's last state
+        assert summary["min_gap_t"] == pytest.approx(result.t[-1])
+        assert summary["min_gap"] == pytest.approx(1e-3, abs=1e-9)  # the scene's touch_gap
+        # the strips close at their free ends, x = 1, beyond the drop (cubic dry region)
+        assert summary["min_gap_x"] == pytest.approx(1.0)
+        assert result.x_plus[-1] < 1.0
+        assert result.x_plus[-1] > result.x_plus[0]  # it was moving toward the free end
+
+
+def test_the_touch_time_converges_at_second_order(strongly_wetting):
+    """The scheme is second order in dz: successive differences of t_touch shrink ~4x."""
+    t = {n: r.t[-1] for n, r in strongly_wetting.items()}
+    ratio = (t[20] - t[40]) / (t[40] - t[80])
+    assert 3.0 < ratio < 5.5, t  # 2^2 = 4; the range allows the next term, O(dz^3)
+
+
+def test_strongly_non_wetting_drop_reaches_the_free_end():
+    """nu = -50: the walls open (h > 1), the drop shortens and still leaves by x = 1."""
+    result = run(scene(nu=-50.0))
+    assert result.status == bf.Status.REACHED_END
+    length = result.x_plus - result.x_minus
+    assert length.max() <= 0.3 + 1e-12 and length[-1] < 0.3  # volume: h > 1 means l < V
+    assert result.x_minus[-1] > result.x_minus[0]
+
+
+# -- near-rigid walls --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("nu", [1e-4, -1e-4])
+def test_near_rigid_walls(nu):
+    """|nu| = 1e-4: the deflection is ~1e-5 of the gap, and the motion ~1e5 times slower
+    than for nu ~ 1. At 8 cells and rtol = 1e-6 the run is clean; the rigid limit says
+    |nu| t_0.7 -> 12.84 for V = 0.3 (tests/test_properties.py measures the limit from
+    nu = 1e-1 .. 1e-3, converging linearly in nu, so nu = 1e-4 must sit within ~1e-3)."""
+    result = run(scene(nu=nu, cells=8, rtol=1e-6))
+    # scipy's BDF with the complex-step Jacobian reached the end here (612-904 steps);
+    # see docs/stability.md, "Near-rigid walls", for the open regression
+    assert result.status == bf.Status.REACHED_END, f"{result.status.value}: {result.message}"
+    limit = {True: 12.8413, False: 12.8436}[nu > 0]  # |nu| t_0.7 at nu = +-1e-3, 8 cells
+    # the nu -> 0 correction is ~0.1 per unit nu (12.73 at 0.1, 12.83 at 0.01) and the
+    # run's own tolerance error ~1e-4 relative: 2e-3 relative covers both with margin
+    assert abs(nu) * result.t_X(0.7) == pytest.approx(limit, rel=2e-3)
+
+
+# -- a long doubly clamped run ---------------------------------------------------------------
+
+
+def _clamped_clamped_trajectory(x_plus: float, t_end: float = 1e4):
+    data = scene(volume=0.3, x_plus=x_plus, cells=20, support="clamped-clamped")
+    system = (default_plugins()["discretiser"].create("finite-volume")
+              .build(bf.build_model(bf.validate(data)), 20))
+    # integrate directly: the run's equilibrium event would stop it long before t = 1e4
+    traj = integrate(system, t_end=t_end, rtol=1e-5, atol=1e-9)
+    t = np.array(traj.t)
+    middle = 0.5 * (np.array(traj.x_minus) + np.array(traj.x_plus))
+    volume = np.array(traj.volume)
+    assert np.all(np.isfinite(middle)) and np.all(np.isfinite(volume))
+    assert np.max(np.abs(volume / volume[0] - 1)) < DRIFT
+    return traj, t, middle
+
+
+needs_clamped_clamped = pytest.mark.skipif(
+    "clamped-clamped" not in default_plugins()["support"],
+    reason="the clamped-clamped support (plugins/clamped_clamped.py) is not registered yet",
+)
+
+
+@needs_clamped_clamped
+def test_doubly_clamped_drop_at_the_centre_stays_there_to_t_1e4():
+    """At the centre the drop is in equilibrium (f_c(1/2) = 0, supplement): to t = 1e4 it
+    must not drift and the solver must not slowly blow up (few, growing steps)."""
+    traj, t, middle = _clamped_clamped_trajectory(0.65)
+    assert traj.status == bf.Status.T_END and t[-1] == pytest.approx(1e4)
+    # rtol 1e-5 on positions ~0.5 with the symmetric start: measured 1.5e-8
+    assert np.max(np.abs(middle - 0.5)) < 1e-6
+    assert traj.stats["steps"] < 200  # measured 46: steps grow as the state settles
+
+
+@needs_clamped_clamped
+def test_doubly_clamped_drop_relaxes_to_the_centre_at_the_predicted_rate():
+    """Off centre, the drop drifts to x = 1/2 like exp(-t / t_0), t_0 = 48 / (|nu| V)
+    (supplement; 32 for nu = 5, V = 0.3), and then stays there to t = 1e4."""
+    traj, t, middle = _clamped_clamped_trajectory(0.8)
+    assert traj.status == bf.Status.T_END
+    distance = np.abs(middle - 0.5)
+    assert distance[-1] < 1e-6
+    late = (t > 100) & (t < 300)
+    rate = -np.polyfit(t[late], np.log(distance[late]), 1)[0]
+    # the small-drop rate |nu| V / 48 has an O(V) error at V = 0.3 (measured t_0 ~ 36-40)
+    assert rate == pytest.approx(5.0 * 0.3 / 48, rel=0.35), 1 / rate
+
+
+# -- grids -----------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def coarse_grids():
+    return {n: run(scene(cells=n)) for n in (8, 16, 32)}
+
+
+def test_the_coarsest_grid_runs_and_the_scheme_is_second_order(coarse_grids):
+    """8 cells (the discretiser's minimum) reaches the end, and t_0.7 from 8, 16, 32 cells
+    converges at second order (the supplement's centred differences, O(dz^2))."""
+    assert default_plugins()["discretiser"].get("finite-volume").min_cells == 8
+    t = {n: r.t_X(0.7) for n, r in coarse_grids.items()}
+    assert all(r.status == bf.Status.REACHED_END for r in coarse_grids.values())
+    order = np.log2((t[8] - t[16]) / (t[16] - t[32]))
+    assert 1.6 < order < 2.6, t  # 2 expected; 8 cells is barely asymptotic
+
+
+def test_a_1600_cell_run_ends_with_a_status_within_its_step_budget():
+    """1600 cells: one ulp of U moves dx_+/dt by ~300, 2500 times the drop's speed, and the
+    steps collapse to ~1e-8 (docs/stability.md). ``numerics.max_steps`` turns the endless
+    grind into ``failed`` with a message naming the budget."""
+    data = scene(cells=1600, rtol=1e-6)
+    data["numerics"]["max_steps"] = 40
+    result = run(data)
+    if result.status == bf.Status.FAILED and "max_steps" in result.message:
+        assert result.stats["steps"] == 40
+        assert result.t[-1] < 1e-3  # 40 collapsing steps go nowhere (measured t = 6.8e-6)
+        return
+    # anything else must be a named end with a reason (scipy's own failure, say)
+    assert result.status == bf.Status.FAILED and result.message, result.status
+
+
+@pytest.mark.slow
+def test_a_1600_cell_grid_ends_with_a_named_status():
+    """The same grid with a budget of 3000 steps (a few minutes): scipy's BDF failed by
+    itself at t ~ 7e-6; the current BDF grinds on at steps of ~1e-8 until the budget."""
+    data = scene(cells=1600, rtol=1e-6)
+    data["numerics"]["max_steps"] = 3000
+    result = run(data)
+    if result.status == bf.Status.REACHED_END:  # round-off no longer dominates: check it
+        assert result.t_X(0.7) == pytest.approx(0.9722, rel=1e-3)  # 100 cells, rtol 1e-6
+        return
+    assert result.status == bf.Status.FAILED and result.message
+
+
+# -- what to use instead for tiny drops ------------------------------------------------------
+
+needs_point_force = pytest.mark.skipif(
+    "point-force" not in default_plugins()["discretiser"],
+    reason="the point-force discretiser (plugins/point_force) is not registered",
+)
+
+
+@needs_point_force
+@pytest.mark.parametrize("volume", [0.005, 0.01])
+def test_tiny_drops_run_with_the_point_force_model(volume):
+    """Below the finite-volume envelope the supplement's small-drop model is the tool:
+    it must give t_X = 6 (1 - X) / (|nu| V X) (eq. S-asy) to the integrator's tolerance."""
+    data = scene(volume=volume, cells=8, rtol=1e-8)
+    data["numerics"]["discretiser"] = "point-force"
+    result = run(data)
+    assert result.status == bf.Status.REACHED_END
+    assert result.t_X(0.7) == pytest.approx(6 * 0.3 / (5.0 * volume * 0.7), rel=1e-5)
+
+
+@needs_point_force
+def test_the_two_models_meet_where_both_are_resolved():
+    """At V = 0.03 the finite-volume scheme is still resolved (8 cells): it and the
+    point-force model differ by the asymptotics' own O(|nu| V) = 15 % at most."""
+    finite_volume = run(scene(volume=0.03, cells=8)).t_X(0.7)
+    data = scene(volume=0.03, cells=8, rtol=1e-8)
+    data["numerics"]["discretiser"] = "point-force"
+    point_force = run(data).t_X(0.7)
+    assert finite_volume == pytest.approx(point_force, rel=5.0 * 0.03)  # measured 2.6 %

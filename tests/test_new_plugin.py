@@ -1,0 +1,88 @@
+"""``bendoframe new-plugin KIND NAME``: the skeleton registers, fails clearly, and is real."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from bendoframe import testing
+from bendoframe.cli import main
+from bendoframe.commands.new_plugin import STUBS, names
+from bendoframe.plugin_manager import KINDS, collect, new_manager
+
+
+def make(kind: str, name: str, where: Path) -> Path:
+    assert main(["new-plugin", kind, name, "--dir", str(where)]) == 0
+    return where / names(name)[0]
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_skeleton_registers_and_says_what_is_missing(
+    kind: str, tmp_path: Path, monkeypatch
+) -> None:
+    name = f"trial-{kind}"
+    root = make(kind, name, tmp_path)
+    dist, module_name, _ = names(name)
+    project = tomllib.loads((root / "pyproject.toml").read_text())
+    assert project["project"]["name"] == dist
+    assert project["project"]["entry-points"]["bendoframe"] == {name: module_name}
+    monkeypatch.syspath_prepend(str(root))
+    module = importlib.import_module(module_name)
+    registry = collect(new_manager([module], entry_points=False))[kind]
+    cls = registry.get(name)
+    cls()  # every abstract method of the base has a stub, so the class can be built
+    testing.check_params(kind, cls)  # the skeleton's parameters already conform
+    with pytest.raises(NotImplementedError, match="not implemented yet"):
+        testing.check_plugin(kind, cls)
+
+
+def test_every_kind_has_a_stub() -> None:
+    assert set(STUBS) == set(KINDS)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["new-plugin", "support", "Bad_Name"], "NAME 'Bad_Name'"),
+        (["new-plugin", "support", "9lives"], "NAME '9lives'"),
+    ],
+)
+def test_bad_names_are_refused(args: list[str], message: str, tmp_path: Path, capsys) -> None:
+    assert main([*args, "--dir", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+
+def test_an_existing_directory_is_not_overwritten(tmp_path: Path, capsys) -> None:
+    root = make("geometry", "twice", tmp_path)
+    marker = root / "README.md"
+    marker.write_text("mine")
+    assert main(["new-plugin", "geometry", "twice", "--dir", str(tmp_path)]) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert marker.read_text() == "mine"
+
+
+def test_filled_in_skeleton_passes_its_own_test(tmp_path: Path, monkeypatch) -> None:
+    """Replace the stub with the paper's conditions: the generated test then passes."""
+    root = make("support", "filled", tmp_path)
+    code = root / "bendoframe_filled" / "__init__.py"
+    text = code.read_text()
+    start = text.index("        raise NotImplementedError(")
+    end = text.index("\n\n\n@hookimpl")
+    code.write_text(
+        text[:start] + "        return SupportConditions(\n"
+        "            at_0=EndConditions(np.array([DEFLECTION, SLOPE])),\n"
+        "            at_1=EndConditions(np.array([MOMENT, SHEAR])),\n"
+        "        )" + text[end:]
+    )
+    monkeypatch.syspath_prepend(str(root))
+    spec = importlib.util.spec_from_file_location(
+        "generated_test", root / "tests" / "test_filled.py"
+    )
+    generated = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(generated)
+    generated.test_conforms_to_the_standard_checks()  # raised NotImplementedError before
