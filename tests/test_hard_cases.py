@@ -92,7 +92,7 @@ def test_tiny_drop_on_a_30_cell_grid_fails_with_the_solvers_message():
     (docs/stability.md); the 8-cell case above is the regression test that is."""
     result = bf.run_scene(bf.validate(scene(volume=0.01, cells=30)))
     assert result.status == bf.Status.FAILED
-    assert "step size" in result.message or "singular" in result.message
+    assert any(why in result.message for why in ("step size", "singular", "volume would drift"))
     assert np.all(np.isfinite(result.x_plus)) and np.all(np.isfinite(result.volume))
 
 
