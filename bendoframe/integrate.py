@@ -154,18 +154,18 @@ def integrate(
                 solver = METHODS[method](system.rhs, t_from, y, t_end, rtol=rtol, atol=atol, **options)
                 events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
                 continue
-        while wanted and wanted[0] <= t_stop:
-            t_p = wanted.pop(0)
-            traj.profile_t.append(t_p)
-            traj.profile_h.append(system.profile(dense(t_p), profile_x))
         y_new = dense(t_stop) if hit else solver.y
         if max_volume_drift is not None and system.conserves_volume:
             drift = abs(system.volume(y_new) / traj.volume[0] - 1.0)
-            if drift > max_volume_drift:  # the path kept is the trusted one, up to here
+            if drift > max_volume_drift:  # the path kept (profiles too) is the trusted one
                 traj.status = Status.FAILED
                 traj.message = (f"volume would drift by {drift:.2g} at t={t_stop:.6g}, beyond "
                                 f"numerics.max_volume_drift = {max_volume_drift:g}: round-off in the solves")
                 break
+        while wanted and wanted[0] <= t_stop:
+            t_p = wanted.pop(0)
+            traj.profile_t.append(t_p)
+            traj.profile_h.append(system.profile(dense(t_p), profile_x))
         y = y_new
         _record(traj, system, t_stop, y)
         if on_step is not None:

@@ -45,7 +45,10 @@ def run_scene(
     model = build_model(scene, plugins)
     num, ctl = scene.numerics, scene.run
     discretiser = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params)
-    system = discretiser.build(model, num.cells)
+    try:
+        system = discretiser.build(model, num.cells)
+    except ValueError as exc:  # a discretiser refusing this model is a scene error
+        raise SceneError(f"numerics.discretiser: {exc}") from None
     profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
     profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
     traj = integrate(

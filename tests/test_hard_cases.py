@@ -295,3 +295,12 @@ def test_the_two_models_meet_where_both_are_resolved():
     data["numerics"]["discretiser"] = "point-force"
     point_force = run(data).t_X(0.7)
     assert finite_volume == pytest.approx(point_force, rel=5.0 * 0.03)  # measured 2.6 %
+
+
+def test_the_volume_guard_keeps_only_the_trusted_path():
+    """V = 0.005 at 8 cells trips numerics.max_volume_drift: every state kept, the profiles
+    included, is within the bound, and the message names the setting to change."""
+    result = run(scene(volume=0.005, cells=8, profiles=200, profile_points=5, t_end=50.0))
+    assert result.status == bf.Status.FAILED
+    assert "numerics.max_volume_drift" in result.message
+    assert result.profile_t.size == 0 or result.profile_t[-1] <= result.t[-1]

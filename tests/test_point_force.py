@@ -344,3 +344,15 @@ def test_docs_example_runs():
     page = Path(__file__).resolve().parent.parent / "docs" / "plugins" / "point-force.md"
     for code in re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL):
         exec(compile(code, page.name, "exec"), {})  # noqa: S102 -- our own docs pages
+
+
+
+def test_a_scene_with_effects_is_refused_by_name():
+    """The point-force model has no terms for extra effects: a tilted scene is a SceneError."""
+    scene = bf.validate({
+        "drop": {"volume": 0.05, "x_plus": 0.7},
+        "physics": {"bendability": 5.0, "effects": [{"name": "inclination", "bond": 0.1, "angle": 30.0}]},
+        "numerics": {"discretiser": "point-force"},
+    })
+    with pytest.raises(bf.SceneError, match="numerics.discretiser.*inclination"):
+        bf.run_scene(scene)

@@ -15,8 +15,8 @@ class PointForce(Discretiser):
     -----
     Two unknowns, (x_-, x_+), whatever ``numerics.cells`` says: the wall shape is the
     point-load beam solution of the scene's support (eqs. S38-S41) and the speed comes from
-    the wall slope at the drop (eq. S33). Derived for equal contact angles (eq. S17); a
-    scene with another wetting law is refused.
+    the wall slope at the drop (eq. S33). Derived for equal contact angles (eq. S17) and
+    no extra effects; a scene with another wetting law or any effect is refused.
     """
 
     name = "point-force"
@@ -27,6 +27,12 @@ class PointForce(Discretiser):
             raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
                 f"the point-force model is derived for equal contact angles (p = -nu / h); "
                 f"physics.wetting = {model.wetting.name!r} is not supported by it"
+            )
+        if model.effects:
+            names = ", ".join(effect.name for effect in model.effects)
+            raise ValueError(
+                f"the point-force model has no terms for physics.effects ({names}); "
+                "use the finite-volume discretiser"
             )
         return PointForceSystem(model)
 
