@@ -5,25 +5,18 @@ Run from the repository root: ``python docs/figures/effects_evaporation.py``.
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 import bendoframe as bf
+from effects_common import V, save
+from effects_common import run as run_with
 
-NU, V, X = 5.0, 0.3, 0.7
 RATES = (0.0, 0.05, 0.1, 0.2)
 
 
 def run(rate: float) -> bf.Result:
     effect = {"name": "evaporation", "rate": rate, "end_fraction": 0.3}
-    scene = {
-        "drop": {"volume": V, "x_plus": X},
-        "numerics": {"cells": 25, "rtol": 1e-5, "atol": 1e-9},
-        "physics": {"bendability": NU, "effects": [effect]},
-    }
-    return bf.run_scene(bf.validate(scene))
+    return run_with({"effects": [effect]})
 
 
 def main() -> Path:
@@ -39,10 +32,7 @@ def main() -> Path:
         xlabel=r"$t$ / $\tau_c$", ylabel=r"$\hat V$", title=r"volume (dotted: $\hat V_0 - E t$)"
     )
     left.legend(fontsize=8)
-    fig.tight_layout()
-    out = Path(__file__).with_name("effects_evaporation.png")
-    fig.savefig(out, dpi=120)
-    return out
+    return save(fig, __file__)
 
 
 if __name__ == "__main__":

@@ -7,15 +7,14 @@ Run from the repository root: ``python docs/figures/effects_hysteresis.py``.
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
 import bendoframe as bf
+from effects_common import run as run_with
+from effects_common import save
 
-NU, V, X, REF = 5.0, 0.3, 0.7, 30.0
+REF = 30.0
 
 
 def run(window: float) -> bf.Result:
@@ -25,13 +24,7 @@ def run(window: float) -> bf.Result:
         "theta_receding": REF - window / 2,
         "theta_ref": REF,
     }
-    scene = {
-        "drop": {"volume": V, "x_plus": X},
-        "numerics": {"cells": 25, "rtol": 1e-5, "atol": 1e-9},
-        "physics": {"bendability": NU, "wetting": law},
-        "run": {"t_end": 50.0},
-    }
-    return bf.run_scene(bf.validate(scene))
+    return run_with({"wetting": law}, t_end=50.0)
 
 
 def main() -> Path:
@@ -54,10 +47,7 @@ def main() -> Path:
         ylabel=r"final $x_+$",
         title=r"trapped (red) or at the end, $\nu$ = 5, $\hat V$ = 0.3",
     )
-    fig.tight_layout()
-    out = Path(__file__).with_name("effects_hysteresis.png")
-    fig.savefig(out, dpi=120)
-    return out
+    return save(fig, __file__)
 
 
 if __name__ == "__main__":

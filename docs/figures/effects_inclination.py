@@ -5,17 +5,11 @@ Run from the repository root: ``python docs/figures/effects_inclination.py``.
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from scipy.integrate import quad
 
-import bendoframe as bf
-
-NU, V, X = 5.0, 0.3, 0.7
-NUMERICS = {"cells": 25, "rtol": 1e-5, "atol": 1e-9}
+from effects_common import NU, NUMERICS, V, X, run, save
 
 
 def t07(gravity: float) -> float | None:
@@ -25,13 +19,7 @@ def t07(gravity: float) -> float | None:
         "bond": abs(gravity) / 0.5,
         "angle": 30.0 if gravity >= 0 else -30.0,
     }
-    scene = {
-        "drop": {"volume": V, "x_plus": X},
-        "numerics": NUMERICS,
-        "run": {"t_end": 50.0},
-        "physics": {"bendability": NU, "effects": [effect]},
-    }
-    return bf.run_scene(bf.validate(scene)).t_X(X)
+    return run({"effects": [effect]}, t_end=50.0).t_X(X)
 
 
 def small_drop(gravity: float) -> float:
@@ -56,10 +44,7 @@ def main() -> Path:
         title=rf"Inclination, $\nu$ = {NU:g}, $\hat V$ = {V:g}",
     )
     ax.legend()
-    fig.tight_layout()
-    out = Path(__file__).with_name("effects_inclination.png")
-    fig.savefig(out, dpi=120)
-    return out
+    return save(fig, __file__)
 
 
 if __name__ == "__main__":

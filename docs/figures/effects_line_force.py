@@ -5,25 +5,18 @@ Run from the repository root: ``python docs/figures/effects_line_force.py``.
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-import bendoframe as bf
+from effects_common import X, run, save
 
-X = 0.7
 CASES = ((5.0, 0.3, 25), (1.0, 0.1, 10))  # (nu, V, cells)
 
 
 def t07(nu: float, volume: float, cells: int, ratio: float) -> float:
-    scene = {
-        "drop": {"volume": volume, "x_plus": X},
-        "numerics": {"cells": cells, "rtol": 1e-6, "atol": 1e-9},
-        "physics": {"bendability": nu, "effects": [{"name": "line-force", "ratio": ratio}]},
-    }
-    return bf.run_scene(bf.validate(scene)).t_X(X)
+    numerics = {"cells": cells, "rtol": 1e-6, "atol": 1e-9}
+    effects = [{"name": "line-force", "ratio": ratio}]
+    return run({"effects": effects}, nu=nu, volume=volume, numerics=numerics).t_X(X)
 
 
 def main() -> Path:
@@ -39,10 +32,7 @@ def main() -> Path:
         title=r"Line force (dashed: $\hat V / (\hat V + 2\lambda)$, small drops)",
     )
     ax.legend()
-    fig.tight_layout()
-    out = Path(__file__).with_name("effects_line_force.png")
-    fig.savefig(out, dpi=120)
-    return out
+    return save(fig, __file__)
 
 
 if __name__ == "__main__":

@@ -5,15 +5,14 @@ Run from the repository root: ``python docs/figures/effects_unequal_angles.py``.
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
 import bendoframe as bf
+from effects_common import NU, X, save
+from effects_common import run as run_with
 
-NU, V, X, REF = 5.0, 0.3, 0.7, 30.0
+REF = 30.0
 
 
 def run(delta: float) -> bf.Result:
@@ -24,13 +23,7 @@ def run(delta: float) -> bf.Result:
         "theta_plus": REF - delta / 2,
         "theta_ref": REF,
     }
-    scene = {
-        "drop": {"volume": V, "x_plus": X},
-        "numerics": {"cells": 25, "rtol": 1e-5, "atol": 1e-9},
-        "physics": {"bendability": NU, "wetting": law},
-        "run": {"t_end": 20.0},
-    }
-    return bf.run_scene(bf.validate(scene))
+    return run_with({"wetting": law}, t_end=20.0)
 
 
 def main() -> Path:
@@ -47,10 +40,7 @@ def main() -> Path:
         ylabel=r"$t_{0.7}$ / $\tau_c$",
         title=rf"Unequal angles about $\theta_{{ref}}$ = {REF:g}°, $\nu$ = {NU:g}",
     )
-    fig.tight_layout()
-    out = Path(__file__).with_name("effects_unequal_angles.png")
-    fig.savefig(out, dpi=120)
-    return out
+    return save(fig, __file__)
 
 
 if __name__ == "__main__":
