@@ -245,20 +245,16 @@ def test_profile_geometry_gives_the_linear_taper_speed():
 
 
 def test_refuses_other_wetting_laws():
+    from bendoframe.interfaces import WettingLaw
+
+    def model(wetting):
+        return Model(bendability=5.0, volume=0.05, x_plus0=0.7, support=ClampedFree(),
+                     geometry=Parallel(), wetting=wetting)
+
     class Other(EqualAngles):
         name = "other"
 
-    model = Model(
-        bendability=5.0,
-        volume=0.05,
-        x_plus0=0.7,
-        support=ClampedFree(),
-        geometry=Parallel(),
-        wetting=Other(),
-    )
-    PointForce().build(model, 1)  # a subclass of equal angles is still equal angles
-
-    from bendoframe.interfaces import WettingLaw
+    PointForce().build(model(Other()), 1)  # a subclass of equal angles is still equal angles
 
     class Constant(WettingLaw):
         name = "constant"
@@ -266,16 +262,8 @@ def test_refuses_other_wetting_laws():
         def pressure(self, state):
             return -1.0
 
-    model = Model(
-        bendability=5.0,
-        volume=0.05,
-        x_plus0=0.7,
-        support=ClampedFree(),
-        geometry=Parallel(),
-        wetting=Constant(),
-    )
     with pytest.raises(ValueError, match="equal contact angles"):
-        PointForce().build(model, 1)
+        PointForce().build(model(Constant()), 1)
 
 
 def test_profile_and_min_gap_are_the_point_load_beam():
