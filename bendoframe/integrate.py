@@ -15,8 +15,10 @@ import numpy as np
 from scipy.integrate import LSODA, Radau
 
 from .events import Event, first_crossing, standard_events
+from .dae_bdf import BalanceBDF
 from .fresh_bdf import NEWTON_MAXITER, FreshJacobianBDF
 from .interfaces import SemiDiscreteSystem
+from .interfaces.conservative import ConservativeSystem
 from .jacobian import GroupedJacobian
 from .status import Status
 from .switching import ChatteringError, Switching
@@ -51,7 +53,7 @@ def _record(traj: Trajectory, system: SemiDiscreteSystem, t: float, y: np.ndarra
     traj.t.append(float(t))
     traj.x_minus.append(xm)
     traj.x_plus.append(xp)
-    traj.dx_plus.append(float(np.real(system.rhs(t, y)[system.menisci_index[1]])))
+    traj.dx_plus.append(float(np.real(system.meniscus_speeds(t, y)[1])))
     traj.volume.append(system.volume(y))
     traj.min_gap.append(gap)
     traj.min_gap_x.append(where)
@@ -101,13 +103,19 @@ def integrate(
     switching = Switching(system) if system.switches() else None
     retired = []  # solvers replaced at a state change, for the statistics
     wanted = sorted(t for t in profile_times if 0.0 <= t <= t_end)
-    jac = None if system.has_jacobian else GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
-    options = {"jac": system.jacobian if system.has_jacobian else jac}
-    if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
-        options["refreshes"] = NEWTON_MAXITER if system.has_jacobian else 0
-    if method == "LSODA":
-        options = {}
-    solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
+    if isinstance(system, ConservativeSystem):  # a DAE in balance form: its own BDF
+        if method != "BDF":
+            raise ValueError(f"numerics.method: a system in balance form is advanced by BDF only, not {method!r}")
+        jac = None
+        solver = BalanceBDF(system, 0.0, system.y0, t_end, rtol=rtol, atol=atol)
+    else:
+        jac = None if system.has_jacobian else GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
+        options = {"jac": system.jacobian if system.has_jacobian else jac}
+        if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
+            options["refreshes"] = NEWTON_MAXITER if system.has_jacobian else 0
+        if method == "LSODA":
+            options = {}
+        solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
     _record(traj, system, 0.0, system.y0)
     while wanted and wanted[0] <= 0.0:
         traj.profile_t.append(wanted.pop(0))
@@ -155,6 +163,8 @@ def integrate(
                 events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
                 continue
         y_new = dense(t_stop) if hit else solver.y
+        if hit and isinstance(system, ConservativeSystem):  # the interpolant keeps volume only to its error
+            y_new = system.keep_volume(y_new, traj.volume[0])
         if max_volume_drift is not None and system.conserves_volume:
             drift = abs(system.volume(y_new) / traj.volume[0] - 1.0)
             if drift > max_volume_drift:  # the path kept (profiles too) is the trusted one

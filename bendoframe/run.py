@@ -9,6 +9,7 @@ import numpy as np
 
 from .events import equilibrium_event
 from .integrate import integrate
+from .interfaces.conservative import ConservativeSystem
 from .model import Model
 from .plugin_manager import Plugins, default_plugins
 from .provenance import provenance
@@ -49,6 +50,8 @@ def run_scene(
         system = discretiser.build(model, num.cells)
     except ValueError as exc:  # a discretiser refusing this model is a scene error
         raise SceneError(f"numerics.discretiser: {exc}") from None
+    if isinstance(system, ConservativeSystem) and num.method != "BDF":
+        raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by BDF only, not {num.method!r}")
     profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
     profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
     traj = integrate(

@@ -42,6 +42,11 @@ class SemiDiscreteSystem(ABC):
         """The Jacobian df/dy, or ``None`` to let the integrator difference ``rhs``."""
         return None
 
+    def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
+        """(dx_-/dt, dx_+/dt) in the state ``y``."""
+        f = self.rhs(t, y)
+        return f[self.menisci_index[0]], f[self.menisci_index[1]]
+
     @property
     def has_jacobian(self) -> bool:
         """True when :meth:`jacobian` is analytic."""

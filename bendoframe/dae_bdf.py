@@ -1,0 +1,248 @@
+"""Variable-order BDF for systems in balance form, d Phi(y)/dt = F(y), some rows algebraic.
+
+The formulas are the NDF/BDF family of Shampine & Reichelt (SIAM J. Sci. Comput. 18, 1997;
+MATLAB's ode15s, scipy's ``BDF``) in backward-difference form, applied to the balanced
+quantities Phi rather than to y: at each step
+
+    (Phi(y_new) - Phi_pred) + psi = c F(y_new),     c = h / alpha_k,
+
+on the differential rows and F(y_new) = 0 on the algebraic ones, solved by Newton with the
+matrix dPhi/dy - c dF/dy. Because the formulas are linear in the Phi history, any linear
+combination of Phi rows whose F rows sum to zero (a drop's volume) is kept exactly, to the
+Newton tolerance, however nonlinear Phi is in y. A mass matrix that is singular or badly
+scaled (pressures whose masses are four-fold integrals) is harmless here, where an explicit
+ODE dy/dt = Phi'^-1 F would be hopelessly stiff and ill-conditioned.
+
+The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.integrate.integrate`:
+``step()``, ``t``, ``y``, ``status``, ``dense_output()``, ``nfev``, ``njev``, ``nlu``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+
+from .interfaces.conservative import ConservativeSystem
+
+MAX_ORDER = 5
+NEWTON_MAXITER = 4
+MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
+_NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
+_KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coefficients
+_GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
+_ALPHA = (1.0 - _KAPPA) * _GAMMA
+_ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
+
+
+def _rescale_matrix(order: int, factor: float) -> np.ndarray:
+    """Maps backward differences at step h to those at step factor * h (Shampine & Reichelt)."""
+    i = np.arange(1, order + 1)[:, None]
+    j = np.arange(1, order + 1)[None, :]
+    m = np.zeros((order + 1, order + 1))
+    m[1:, 1:] = (i - 1 - factor * j) / i
+    m[0] = 1.0
+    return np.cumprod(m, axis=0)
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x * x)))
+
+
+class BalanceDenseOutput:
+    """The interpolating polynomial of the last step, from its backward differences."""
+
+    def __init__(self, t: float, h: float, order: int, differences: np.ndarray) -> None:
+        self.t, self.h, self.order = t, h, order
+        self.differences = differences
+
+    def __call__(self, t: float) -> np.ndarray:
+        k = self.order
+        shifts = self.t - self.h * np.arange(k)
+        factors = np.cumprod((t - shifts) / (self.h * (1.0 + np.arange(k))))
+        return self.differences[0] + factors @ self.differences[1 : k + 1]
+
+
+class BalanceBDF:
+    """Integrates a :class:`~bendoframe.interfaces.conservative.ConservativeSystem` from ``t0`` to ``t_bound``."""
+
+    def __init__(self, system: ConservativeSystem, t0: float, y0: np.ndarray, t_bound: float,
+                 rtol: float = 1e-6, atol: float = 1e-9, first_step: float | None = None) -> None:
+        self.system = system
+        self.t, self.y = float(t0), np.array(y0, dtype=float)
+        self.t_bound = float(t_bound)
+        self.rtol, self.atol = rtol, atol
+        self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self.measured = np.asarray(system.measured, dtype=int)
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
+        n = self.y.size
+        self.order = 1
+        self.n_equal_steps = 0
+        self.h = first_step if first_step is not None else self._first_step()
+        self.D = np.zeros((MAX_ORDER + 3, n))  # backward differences of y
+        self.E = np.zeros((MAX_ORDER + 3, n))  # ... and of Phi(y)
+        phi, _, _ = self._balance(self.t, self.y)
+        self.D[0], self.E[0] = self.y, phi
+        self._jacobian, self._lu, self._fresh = None, None, False
+        self._volume = system.volume(self.y)
+        # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
+        # an initial state off the slow manifold (flat walls, pressures set at the menisci)
+        # needs no consistent initial slope.
+        self._last = None
+
+    def _balance(self, t: float, y: np.ndarray):
+        self.nfev += 1
+        return self.system.balance(t, y)
+
+    def _scale(self, y: np.ndarray) -> np.ndarray:
+        return self.atol + self.rtol * np.abs(y)
+
+    def _mass_scale(self, phi: np.ndarray) -> float:
+        """One scale for all balanced rows, relative to their mean size: the masses near a
+        meniscus are small (short quadrature weights) but not less important."""
+        return self.atol + self.rtol * float(np.mean(np.abs(phi[~self.algebraic])))
+
+    def _first_step(self) -> float:
+        """The step over which the initial balance would change Phi by a hundredth of its tolerance."""
+        phi, _, force = self._balance(self.t, self.y)
+        rate = _rms(force[~self.algebraic] / self._mass_scale(phi))
+        span = abs(self.t_bound - self.t)
+        return span if rate == 0.0 else min(span, 1e-2 / rate)
+
+    def _change_step(self, factor: float) -> None:
+        k = self.order
+        ru = (_rescale_matrix(k, factor) @ _rescale_matrix(k, 1.0)).T
+        self.D[: k + 1] = ru @ self.D[: k + 1]
+        self.E[: k + 1] = ru @ self.E[: k + 1]
+        self.h *= factor
+        self.n_equal_steps = 0
+
+    def step(self) -> str | None:
+        """One accepted step, or status ``failed`` with the reason."""
+        t = self.t
+        spacing = 10.0 * np.abs(np.nextafter(t, np.inf) - t)
+        if self.h > self.t_bound - t:
+            self._change_step((self.t_bound - t) / self.h)
+        while True:
+            if self.h < spacing:
+                self.status = "failed"
+                return "Required step size is less than spacing between numbers."
+            k, h = self.order, self.h
+            t_new = t + h
+            if self.t_bound - t_new < spacing:
+                t_new = self.t_bound
+            y_pred = self.D[: k + 1].sum(axis=0)
+            phi_pred = self.E[: k + 1].sum(axis=0)
+            psi = (_GAMMA[1 : k + 1] @ self.E[1 : k + 1]) / _ALPHA[k]
+            psi_y = (_GAMMA[1 : k + 1] @ self.D[1 : k + 1]) / _ALPHA[k]
+            c = h / _ALPHA[k]
+            scale = (self._mass_scale(phi_pred), self._scale(y_pred)[self.measured])
+            converged, y_new, phi_new = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+            if not converged and not self._fresh:  # a stale matrix: refresh it, same step
+                self._jacobian = None
+                converged, y_new, phi_new = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+            if not converged:
+                self._change_step(0.5)
+                continue
+            # The volume is kept by the formulas only to the Newton tolerance; put it back.
+            y_new = self.system.keep_volume(y_new, self._volume)
+            phi_new, _, _ = self._balance(t_new, y_new)
+            error_norm = self._error_norm(phi_new - phi_pred, y_new - y_pred, phi_new, y_new, k)
+            if error_norm > 1.0:
+                self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
+                continue
+            break
+        self._accept(t_new, y_new - y_pred, phi_new - phi_pred, error_norm)
+        return None
+
+    def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
+        """The local error, measured on the balanced quantities and on ``system.measured`` of y.
+
+        Pressures are slaved to the masses once their fast modes have decayed, so they are
+        not measured; positions are (a translating drop changes no mapped mass).
+        """
+        phi_scale = self._mass_scale(phi_new)
+        y_scale = self._scale(np.maximum(np.abs(self.D[0]), np.abs(y_new)))[self.measured]
+        error = np.concatenate([d_phi[~self.algebraic] / phi_scale, d_y[self.measured] / y_scale])
+        return _ERROR_CONST[k] * _rms(error)
+
+    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scale):
+        """Solve the step's equations from the predictor.
+
+        On differential rows the BDF formula replaces d Phi/dt by the Phi differences and
+        the frame's dy/dt by the y differences: (Phi - Phi_pred + psi) + G (y - y_pred + psi_y)
+        = c F, solved with the matrix Phi' + G - c F'. As in scipy's BDF the Jacobian is
+        kept from step to step and refreshed only when the iteration fails; the LU is
+        redone whenever c changes. Convergence is judged on the change of the balanced
+        quantities, Phi' dy, and of the measured entries of y: pressure modes that carry
+        almost no mass are ill-determined while they relax, and harmless.
+        """
+        alg = self.algebraic
+        phi, frame, force = self._balance(t_new, y_pred)
+        if self._jacobian is None:
+            self._jacobian = self.system.balance_jacobian(t_new, y_pred)
+            self.njev += 1
+            self._fresh, self._lu = True, None
+        phi_y, force_y = self._jacobian
+        if self._lu is None or self._lu[0] != c:
+            matrix = np.where(alg[:, None], force_y, phi_y + frame - c * force_y)
+            self._lu = (c, la.lu_factor(matrix, check_finite=False))
+            self.nlu += 1
+        lu = self._lu[1]
+        y = y_pred.copy()
+        dy_norm_old = None
+        for _ in range(NEWTON_MAXITER):
+            if not np.all(np.isfinite(force)):
+                return False, y, phi
+            residual = np.where(alg, -force, c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y))
+            dy = la.lu_solve(lu, residual, check_finite=False)
+            dy_norm = _rms(np.concatenate([((phi_y + frame) @ dy)[~alg] / scale[0], dy[self.measured] / scale[1]]))
+            rate = None if dy_norm_old is None else dy_norm / dy_norm_old
+            y = y + dy
+            if rate is None:
+                converged = dy_norm < _NOISE_FLOOR * self.newton_tol
+            elif rate >= 1.0:
+                # Corrections that stop shrinking below the tolerance are round-off: at tiny
+                # steps the matrix is nearly singular in pressure modes that carry no mass.
+                if dy_norm >= self.newton_tol:
+                    return False, y, phi
+                converged = True
+            else:
+                converged = rate / (1.0 - rate) * dy_norm < self.newton_tol
+            if converged:  # Phi(y) is evaluated once the volume has been put back
+                return True, y, None
+            phi, frame, force = self._balance(t_new, y)
+            dy_norm_old = dy_norm
+        return False, y, phi
+
+    def _accept(self, t_new, d, d_phi, error_norm) -> None:
+        k = self.order
+        self.n_equal_steps += 1
+        self._fresh = False
+        self.t, self.y = t_new, self.D[: k + 1].sum(axis=0) + d
+        for table, delta in ((self.D, d), (self.E, d_phi)):
+            table[k + 2] = delta - table[k + 1]
+            table[k + 1] = delta
+            for i in reversed(range(k + 1)):
+                table[i] += table[i + 1]
+        self._last = BalanceDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
+        if self.t >= self.t_bound:
+            self.status = "finished"
+            return
+        if self.n_equal_steps < k + 1:
+            return
+        phi, y = self.E[0], self.y
+        norms = [np.inf, error_norm, np.inf]
+        if k > 1:
+            norms[0] = self._error_norm(self.E[k], self.D[k], phi, y, k - 1)
+        if k < MAX_ORDER:
+            norms[2] = self._error_norm(self.E[k + 2], self.D[k + 2], phi, y, k + 1)
+        with np.errstate(divide="ignore"):
+            factors = np.array(norms) ** (-1.0 / np.arange(k, k + 3))
+        change = int(np.argmax(factors)) - 1
+        self.order = k + change
+        self._change_step(min(MAX_FACTOR, SAFETY * float(np.max(factors))))
+
+    def dense_output(self) -> BalanceDenseOutput:
+        return self._last

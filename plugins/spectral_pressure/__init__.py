@@ -1,0 +1,43 @@
+"""The pressure-unknown Chebyshev scheme (built-in plugin ``spectral-pressure``)."""
+
+from bendoframe.hookspecs import hookimpl
+from bendoframe.interfaces import Discretiser, PinningLaw
+from bendoframe.model import Model
+
+from .system import SpectralPressureSystem
+
+
+class SpectralPressure(Discretiser):
+    """Pressure at Chebyshev points of the drop, deflection by exact integration, Galerkin mass balances.
+
+    Notes
+    -----
+    ``numerics.cells`` is the degree N of the pressure polynomial (N + 1 unknowns plus the
+    two menisci). The flux is a first derivative of the unknowns rather than a fifth
+    difference of the state, so drops of any length run in double precision and the error
+    falls spectrally with N (8 to 12 give six digits of t_0.7 for the reference scene).
+    The system is an index-1 DAE advanced by :class:`bendoframe.dae_bdf.BalanceBDF`
+    (``numerics.method = "BDF"``). Effects and pinning laws are not supported yet.
+    """
+
+    name = "spectral-pressure"
+    min_cells = 4
+
+    def build(self, model: Model, cells: int) -> SpectralPressureSystem:
+        if model.effects:
+            names = ", ".join(effect.name for effect in model.effects)
+            raise ValueError(
+                f"the spectral-pressure scheme has no terms for physics.effects ({names}); "
+                "use the finite-volume discretiser"
+            )
+        if isinstance(model.wetting, PinningLaw):
+            raise ValueError(
+                f"the spectral-pressure scheme has no pinned menisci; physics.wetting = "
+                f"{model.wetting.name!r} needs the finite-volume discretiser"
+            )
+        return SpectralPressureSystem(model, cells)
+
+
+@hookimpl
+def bendoframe_register_discretisers(registry):
+    registry.add(SpectralPressure)

@@ -1,0 +1,315 @@
+"""The drop written in its pressure: a conservative Chebyshev-Galerkin scheme.
+
+The unknowns are the pressure p = w_xxxx at the N + 1 Gauss-Lobatto points of the mapped
+drop z = (x - x_-) / l, l = x_+ - x_-, and the menisci x_-, x_+. The deflection is then an
+exact integral of the unknowns,
+
+    w = l^4 I4[p](z) + c0 + c1 z + c2 z^2 + c3 z^3,
+
+its four constants fixed by the support's conditions transported to the menisci
+(:mod:`bendoframe.matching`, eq. S16), and the flux q = -h^3 p_x / (3 |nu|) (eq. S13) is a
+first derivative of the unknowns. (In the finite-volume scheme the same flux is a fifth
+difference of the state, which limits that scheme for short drops: docs/model.md.)
+
+Each Lagrange polynomial L_j of the nodes tests the mass balance; the kinematic conditions
+(eq. S18) are its natural boundary conditions, the flux relative to a meniscus vanishing:
+
+    d/dt (l int L_j h dz) + int L_j' v h dz = -int L_j' h^3 p_z / (3 |nu| l) dz,
+
+with v = (1 - z) dx_-/dt + z dx_+/dt the speed of the mapped frame. The L_j sum to one and
+their derivatives to zero, so the drop volume, the sum of the tested masses, is an invariant
+of the semi-discrete system and of the BDF formulas that advance it
+(:mod:`bendoframe.dae_bdf`). The pressure at each meniscus is the wetting law's (eq. S17),
+an algebraic equation: the system is an index-1 DAE. Gauss-Legendre quadrature with
+(5N + 12) / 2 points integrates every term exactly in a parallel channel.
+
+Initially the walls are flat while the end pressures are not zero; no polynomial pressure
+makes exactly that state, so the scheme starts from the pressure whose tested masses are
+nearest (least squares) to the flat drop's, with the volume and both end pressures exact.
+The misfit is the mass of the pressure's boundary layers at t = 0+.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+
+from bendoframe.interfaces import MeniscusState, Side
+from bendoframe.interfaces.conservative import ConservativeSystem
+from bendoframe.matching import dry_cubic
+from bendoframe.model import Model
+from plugins.finite_volume.transport import TransportedConditions, _scalar
+
+from .chebyshev import ChebyshevMaps
+
+_STEP = 1e-30  # complex step: exact to round-off whatever its size
+_TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
+
+
+@dataclass
+class Shape:
+    """The strip for given menisci, affine in the pressures: h = h_p @ p + h_a at the
+    quadrature points; the same for h and h_x at each meniscus (``minus``, ``plus``)."""
+
+    length: complex | float
+    h_p: np.ndarray
+    h_a: np.ndarray
+    ends_p: np.ndarray  # (4, N + 1): h(x_-), h_x(x_-), h(x_+), h_x(x_+)
+    ends_a: np.ndarray  # (4,)
+    c_p: np.ndarray  # (4, N + 1) and (4,): the support's cubic in z
+    c_a: np.ndarray
+
+
+class SpectralPressureSystem(ConservativeSystem):
+    """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
+    the pressures at x_- and x_+."""
+
+    def __init__(self, model: Model, degree: int) -> None:
+        self.model = model
+        self.N = N = degree
+        self.cheb = cheb = ChebyshevMaps(N)
+        nodes, weights = np.polynomial.legendre.leggauss((5 * N + 12) // 2)
+        self.zq, self.wq = (nodes + 1.0) / 2.0, weights / 2.0
+        self.Lq, self.Dq, self.I4q = cheb.at(self.zq)
+        self.powers_q = np.vstack([self.zq**k for k in range(4)]).T  # (Q, 4)
+        self.test = self.wq[:, None] * self.Lq  # the L_j, weighted for quadrature
+        self.test_z = self.wq[:, None] * self.Dq
+        self.frame_test = np.hstack([(1.0 - self.zq)[:, None] * self.test_z, self.zq[:, None] * self.test_z])
+        nu = model.bendability
+        self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
+        self.parallel = model.geometry.is_parallel()
+        self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
+        self._transport = TransportedConditions(model.conditions)
+        self.menisci_index = self.measured = (N + 1, N + 2)
+        self.algebraic = np.zeros(N + 3, dtype=bool)
+        self.algebraic[N + 1 :] = True
+        self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
+        self.y0 = self._initial_state()
+
+    # -- the strip for given menisci -----------------------------------------------------
+
+    def _h0(self, x, derivative: int = 0):
+        return self.model.geometry.h0(np.asarray(x), derivative)
+
+    def _support(self, xm, xp):
+        """The support's conditions on the cubic c0 + c1 z + c2 z^2 + c3 z^3 that it adds to
+        l^4 I4[p]: ``system @ c = rhs_a - rhs_p @ p`` (eq. S16 at both menisci)."""
+        xm, xp = _scalar(xm), _scalar(xp)  # Python scalars: several times faster than numpy's
+        length = xp - xm
+        inv = 1.0 / length
+        (Rm, rm), (Rp, rp) = self._transport(xm, xp)
+        system = np.empty((4, 4), dtype=complex if isinstance(length, complex) else float)
+        # (w, w_x, w_xx, w_xxx) at x_- from c, and at x_+ from the z-derivatives there.
+        inv2 = inv * inv
+        system[:2] = Rm * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
+        rp_scaled = Rp * np.array([1.0, inv, inv2, inv2 * inv])
+        system[2:] = rp_scaled @ _TAYLOR_AT_1
+        rhs_p = (length * length) ** 2 * (rp_scaled @ self.cheb.int4_end)
+        return length, system, np.concatenate([rm, rp]), rhs_p
+
+    def gaps(self, y: np.ndarray):
+        """The drop length, h at the quadrature points, and (h, h_x) at x_- and x_+."""
+        N = self.N
+        p, xm, xp = y[: N + 1], y[N + 1], y[N + 2]
+        length, system, rhs_a, rhs_p = self._support(xm, xp)
+        rhs = rhs_a.astype(system.dtype)
+        rhs[2:] -= rhs_p @ p
+        c = np.linalg.solve(system, rhs)
+        l4 = length**4
+        h = l4 * (self.I4q @ p) + self.powers_q @ c
+        plus0, plus1 = _TAYLOR_AT_1[:2] @ c + l4 * (self.cheb.int4_end[:2] @ p)
+        ends = np.array([c[0], c[1] / length, plus0, plus1 / length])
+        if self.parallel:
+            h = h + self._h0_value
+            ends[[0, 2]] += self._h0_value
+        else:
+            h = h + self._h0(xm + length * self.zq)
+            at = np.array([xm, xp])
+            ends[[0, 2]] += self._h0(at)
+            ends[[1, 3]] += self._h0(at, 1)
+        return length, h, ends, c
+
+    def shape(self, xm, xp) -> Shape:
+        """The affine map from pressures to gaps (for the Jacobian)."""
+        N = self.N
+        length, system, rhs_a, rhs_p = self._support(xm, xp)
+        rhs = np.zeros((4, N + 2), dtype=system.dtype)
+        rhs[2:, : N + 1] = -rhs_p
+        rhs[:, N + 1] = rhs_a
+        c = np.linalg.solve(system, rhs)  # the cubic's coefficients: columns p, then affine
+        l4 = length**4
+        h = self.powers_q @ c
+        h[:, : N + 1] += l4 * self.I4q
+        plus = _TAYLOR_AT_1[:2] @ c
+        plus[:, : N + 1] += l4 * self.cheb.int4_end[:2]
+        ends = np.vstack([c[:2], plus])
+        ends[[1, 3]] /= length
+        if self.parallel:
+            h[:, N + 1] += self._h0_value
+            ends[[0, 2], N + 1] += self._h0_value
+        else:
+            h[:, N + 1] += self._h0(xm + length * self.zq)
+            at = np.array([xm, xp])
+            ends[[0, 2], N + 1] += self._h0(at)
+            ends[[1, 3], N + 1] += self._h0(at, 1)
+        return Shape(length, h[:, : N + 1], h[:, N + 1], ends[:, : N + 1], ends[:, N + 1], c[:, : N + 1], c[:, N + 1])
+
+    def _pressure(self, side: Side, t: float, x, h, h_x):
+        state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability)
+        return self.model.wetting.pressure(state)
+
+    # -- the DAE ---------------------------------------------------------------------------
+
+    def _rows(self, t: float, y: np.ndarray):
+        N = self.N
+        p = y[: N + 1]
+        length, h, ends, _ = self.gaps(y)
+        p_z = self.Dq @ p
+        phi = np.zeros(N + 3, dtype=h.dtype)
+        force = np.zeros_like(phi)
+        phi[: N + 1] = length * (h @ self.test)
+        force[: N + 1] = -((self.mobility / length) * h**3 * p_z) @ self.test_z
+        force[N + 1] = p[0] - self._pressure(Side.MINUS, t, y[N + 1], ends[0], ends[1])
+        force[N + 2] = p[N] - self._pressure(Side.PLUS, t, y[N + 2], ends[2], ends[3])
+        return phi, force, h, p_z, ends
+
+    def balance(self, t: float, y: np.ndarray):
+        """``(Phi, G, F)``: tested masses, the frame terms (columns x_-, x_+) and the fluxes."""
+        N = self.N
+        phi, force, h, _, _ = self._rows(t, y)
+        frame = np.zeros((N + 3, N + 3), dtype=phi.dtype)
+        frame[: N + 1, N + 1 :] = (h @ self.frame_test).reshape(2, N + 1).T
+        return phi, frame, force
+
+    def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """d Phi/dy and dF/dy: pressure columns from the affine map, menisci by complex step."""
+        N = self.N
+        xm, xp = float(y[N + 1]), float(y[N + 2])
+        s = self.shape(xm, xp)
+        _, _, h, p_z, ends = self._rows(t, y)
+        phi_y = np.zeros((N + 3, N + 3))
+        force_y = np.zeros((N + 3, N + 3))
+        phi_y[: N + 1, : N + 1] = s.length * (self.test.T @ s.h_p)
+        flux_p = (3.0 * h**2 * p_z)[:, None] * s.h_p + (h**3)[:, None] * self.Dq
+        force_y[: N + 1, : N + 1] = -(self.mobility / s.length) * (self.test_z.T @ flux_p)
+        for row, side, k, x in ((N + 1, Side.MINUS, 0, xm), (N + 2, Side.PLUS, 2, xp)):
+            dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
+                       for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
+            force_y[row, : N + 1] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
+            force_y[row, 0 if side is Side.MINUS else N] += 1.0
+        for col in (N + 1, N + 2):
+            yc = y.astype(complex)
+            yc[col] += 1j * _STEP
+            phi_c, force_c, _, _, _ = self._rows(t, yc)
+            phi_y[:, col] = phi_c.imag / _STEP
+            force_y[:, col] = force_c.imag / _STEP
+        return phi_y, force_y
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        """dy/dt on the constraint manifold: (Phi' + G) dy/dt = F, the pressure rows differentiated."""
+        phi_y, force_y = self.balance_jacobian(t, y)
+        _, frame, force = self.balance(t, y)
+        matrix = np.where(self.algebraic[:, None], force_y, phi_y + frame)
+        return np.linalg.solve(matrix, np.where(self.algebraic, 0.0, force))
+
+    def _initial_state(self) -> np.ndarray:
+        """Pressures whose tested masses are nearest the flat drop's; volume and end pressures exact."""
+        N, model = self.N, self.model
+        xm, xp = model.x_minus0, model.x_plus0
+        y = np.concatenate([np.zeros(N + 1), [xm, xp]])
+        s = self.shape(xm, xp)
+        flat = s.length * (self._h0(xm + s.length * self.zq) @ self.test)
+        masses = s.length * (self.test.T @ s.h_p)  # d(tested masses)/dp
+        for _ in range(50):
+            phi, force, _, _, _ = self._rows(0.0, y)
+            _, force_y = self.balance_jacobian(0.0, y)
+            hard = np.vstack([force_y[N + 1 :, : N + 1], masses.sum(axis=0)])
+            target = -np.array([force[N + 1], force[N + 2], phi[: N + 1].sum() - flat.sum()])
+            step = _constrained_lstsq(masses, flat - phi[: N + 1], hard, target)
+            y[: N + 1] += step
+            if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(y[: N + 1]))):
+                break
+        return y
+
+    # -- what a researcher asks for -----------------------------------------------------
+
+    def menisci(self, y: np.ndarray) -> tuple[float, float]:
+        return float(y[self.N + 1]), float(y[self.N + 2])
+
+    def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
+        """dx/dt = q / h = -h^2 p_x / (3 |nu|) at each meniscus (eq. S18)."""
+        length, _, ends, _ = self.gaps(y)
+        p_z = self.cheb.diff_end @ y[: self.N + 1]
+        speed = -self.mobility * p_z / length
+        return float(speed[0] * ends[0] ** 2), float(speed[1] * ends[2] ** 2)
+
+    def volume(self, y: np.ndarray) -> float:
+        length, h, _, _ = self.gaps(y)
+        return float(length * (h @ self.wq))
+
+    def keep_volume(self, y: np.ndarray, volume: float) -> np.ndarray:
+        """Move x_- by the volume defect over dV/dx_- (the defect is at the Newton tolerance).
+
+        The rear meniscus takes the correction so that an event at x_+ = 1 stays there.
+        """
+        yc = y.astype(complex)
+        yc[self.N + 1] += 1j * _STEP
+        length, h, _, _ = self.gaps(yc)
+        v = length * (h @ self.wq)
+        y = y.copy()
+        y[self.N + 1] += (volume - v.real) / (v.imag / _STEP)
+        return y
+
+    def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        N = self.N
+        x = np.asarray(x, dtype=float)
+        p, (xm, xp) = y[: N + 1], self.menisci(y)
+        length, _, _, c = self.gaps(y)
+        inv = 1.0 / length
+        c_minus = c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])  # (w, w_x, w_xx, w_xxx)
+        c_plus = (_TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)) * np.array([1.0, inv, inv**2, inv**3])
+        h = np.empty_like(x)
+        left, right = x < xm, x > xp
+        inside = ~(left | right)
+        h0 = self.model.geometry.h0
+        h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
+        h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
+        z = (x[inside] - xm) * inv
+        _, _, i4 = self.cheb.at(z)
+        h[inside] = h0(x[inside]) + length**4 * (i4 @ p) + np.vstack([z**k for k in range(4)]).T @ c
+        return h
+
+    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
+        """The narrowest gap: the drop at its quadrature points and menisci, each dry cubic
+        at its ends and turning points (exact there). Cached: the integrator asks twice per step."""
+        if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
+            return self._last_gap[1]
+        N = self.N
+        p, (xm, xp) = y[: N + 1], self.menisci(y)
+        length, h, ends, c = self.gaps(y)
+        inv = 1.0 / length
+        c_minus = c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
+        c_plus = (_TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)) * np.array([1.0, inv, inv**2, inv**3])
+        candidates = [(float(v), float(x)) for v, x in zip(h, xm + length * self.zq)]
+        candidates += [(float(ends[0]), xm), (float(ends[2]), xp)]
+        for cm, x0, a, b in ((c_minus, xm, 0.0, xm), (c_plus, xp, xp, 1.0)):
+            # w' = c1 + c2 d + c3 d^2 / 2 with d = x - x0: its real roots inside (a, b).
+            xs = [a, b] + [x0 + r.real for r in np.roots([cm[3] / 2.0, cm[2], cm[1]]) if abs(r.imag) < 1e-12]
+            xs = np.array([x for x in xs if a <= x <= b])
+            hs = self._h0(xs) + dry_cubic(cm, x0, xs) if not self.parallel else self._h0_value + dry_cubic(cm, x0, xs)
+            candidates += list(zip(map(float, hs), map(float, xs)))
+        gap = min(candidates)
+        self._last_gap = (np.array(y, copy=True), gap)
+        return gap
+
+
+def _constrained_lstsq(A: np.ndarray, b: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """argmin |A x - b| subject to G x = g (G of full row rank), through G's null space."""
+    q, r = np.linalg.qr(G.T, mode="complete")
+    k = G.shape[0]
+    x_particular = q[:, :k] @ la.solve_triangular(r[:k, :k].T, g, lower=True)
+    null = q[:, k:]
+    coeffs, *_ = np.linalg.lstsq(A @ null, b - A @ x_particular, rcond=None)
+    return x_particular + null @ coeffs

@@ -1,0 +1,126 @@
+"""The spectral-pressure discretiser against limits that do not come from its own code.
+
+The reference value of t_0.7 for the paper's scene is independent of this scheme: the
+finite-volume scheme's t_0.7 at 20, 25, 30, 40 and 50 cells (rtol 1e-9 .. 1e-10) fitted
+by a + b/n^2 + c/n^3 (+ d/n^4) extrapolates to 0.972072 .. 0.972077 (docs/accuracy.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import bendoframe as bf
+from bendoframe.integrate import integrate
+from bendoframe.plugin_manager import default_plugins
+from bendoframe.scene_io import SceneError
+
+FV_CONTINUUM = 0.972075  # the finite-volume extrapolations above: 0.972072 .. 0.972077
+SMALL_DROP_LIMIT = 18.0 / 7.0  # |nu| V t_0.7 -> 6 (1 - X) / X at X = 0.7 (eq. S45)
+
+
+def scene(volume=0.3, nu=5.0, cells=8, rtol=1e-8, **extra):
+    data = {
+        "drop": {"volume": volume, "x_plus": 0.7},
+        "physics": {"bendability": nu},
+        "numerics": {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "run": {"t_end": 1e5},
+    }
+    for key, value in extra.items():
+        data.setdefault(key, {}).update(value)
+    return bf.validate(data)
+
+
+def t07(**kwargs) -> float:
+    result = bf.run_scene(scene(**kwargs))
+    assert result.status is bf.Status.REACHED_END, result.message
+    return result.t_X(0.7)
+
+
+@pytest.mark.parametrize("nu", [2.0, 5.0, -2.0])
+def test_small_drops_extrapolate_to_the_point_force_limit(nu):
+    """Issue 2: |nu| V t_0.7 at V = 0.005, 0.01, 0.02 extrapolates to 6 (1 - X) / X = 2.5714.
+
+    A quadratic in V through the three points; its value at V = 0 amplifies each point's
+    error by the sum of |Lagrange weights|, 5. Measured: 2.571432, 2.571401, 2.571435, so
+    5e-4 (the half unit of the fourth digit) leaves a margin of more than ten.
+    """
+    volumes = np.array([0.005, 0.01, 0.02])
+    scaled = [abs(nu) * v * t07(volume=v, nu=nu) for v in volumes]
+    limit = np.polyfit(volumes, scaled, 2)[-1]
+    assert limit == pytest.approx(SMALL_DROP_LIMIT, abs=5e-4)
+    # The finite-V correction is real, first order, and of either sign: the points differ.
+    assert abs(scaled[2] - scaled[0]) > 2e-3
+
+
+def test_reference_scene_matches_the_finite_volume_continuum_limit():
+    """Eight Chebyshev points give t_0.7 to within the finite-volume reference's own spread (5e-6)."""
+    assert t07(cells=8, rtol=1e-9) == pytest.approx(FV_CONTINUUM, abs=5e-6)
+
+
+def test_error_falls_spectrally_with_the_degree():
+    """Each step in N cuts the error by far more than a power law would (rtol 1e-10, so
+    the integrator's error, ~3e-8 here, does not hide it)."""
+    values = {n: t07(cells=n, rtol=1e-10) for n in (4, 6, 8, 16)}
+    e4, e6, e8 = (abs(values[n] - values[16]) for n in (4, 6, 8))
+    assert e6 < e4 / 10.0 and e8 < e6 / 10.0  # second order would give 0.44 and 0.56
+    assert e8 < 2e-6
+
+
+def test_volume_is_kept_to_round_off():
+    for volume in (0.3, 0.005):
+        result = bf.run_scene(scene(volume=volume, rtol=1e-6))
+        drift = np.max(np.abs(result.volume / result.volume[0] - 1.0))
+        assert drift < 1e-12, f"V = {volume}: drift {drift:.2e}"  # round-off, not the tolerance
+
+
+def test_both_signs_reach_the_free_end_and_rigid_walls_stay_put():
+    for nu in (5.0, -5.0):
+        assert bf.run_scene(scene(nu=nu, rtol=1e-6)).status is bf.Status.REACHED_END
+    rigid = bf.run_scene(scene(nu=0.0, rtol=1e-6, run={"t_end": 10.0}))
+    assert rigid.status is bf.Status.T_END
+    assert rigid.x_plus[-1] == 0.7 and rigid.x_minus[-1] == pytest.approx(0.4, abs=1e-15)
+
+
+def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
+    """A taper and unequal angles: both schemes agree to the finite-volume error at 30 cells
+    (1.4/n^2 = 1.5e-3 relative, docs/accuracy.md)."""
+    cases = [
+        {"channel": {"geometry": {"name": "linear-taper", "alpha": 0.1}}},
+        {"physics": {"wetting": {"name": "unequal-angles", "theta_minus": 30.0, "theta_plus": 40.0,
+                                 "theta_ref": 35.0}}},
+    ]
+    for extra in cases:
+        spectral = bf.run_scene(scene(rtol=1e-8, **extra))
+        fv = bf.run_scene(scene(rtol=1e-8, numerics={"discretiser": "finite-volume", "cells": 30}, **extra))
+        assert spectral.status is fv.status
+        assert spectral.t[-1] == pytest.approx(fv.t[-1], rel=2.5e-3)
+
+
+def test_refuses_what_it_does_not_model():
+    with pytest.raises(SceneError, match="physics.effects"):
+        bf.run_scene(scene(physics={"effects": [{"name": "inclination", "bond": 0.5, "angle": 10.0}]}))
+    with pytest.raises(SceneError, match="physics.wetting"):
+        bf.run_scene(scene(physics={"wetting": {"name": "hysteresis", "theta_advancing": 40.0,
+                                                "theta_receding": 30.0, "theta_ref": 35.0}}))
+    with pytest.raises(SceneError, match="numerics.method"):
+        bf.run_scene(scene(numerics={"method": "Radau"}))
+
+
+def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
+    """h and h_x from the drop's polynomial and from the dry cubics agree at each meniscus
+    (eq. S16), and the clamp holds h = 1 (eq. S15), in a bent state mid-run."""
+    model = bf.build_model(scene())
+    system = default_plugins()["discretiser"].create("spectral-pressure").build(model, 8)
+    y = integrate(system, t_end=0.3, rtol=1e-8, atol=1e-11).y_final
+    xm, xp = system.menisci(y)
+    eps = 1e-6
+    for x in (xm, xp):
+        inside, outside = (x + eps, x - eps) if x == xm else (x - eps, x + eps)
+        h_in, h_out = system.profile(y, np.array([inside, outside]))
+        assert h_in == pytest.approx(h_out, abs=2.0 * eps)  # h continuous: |h_in - h_out| <= 2 eps |h_x|, |h_x| < 1
+        slope = system.profile(y, np.array([x - 2 * eps, x - eps, x + eps, x + 2 * eps]))
+        left, right = (slope[1] - slope[0]) / eps, (slope[3] - slope[2]) / eps
+        assert left == pytest.approx(right, abs=1e-4)  # h_x continuous (difference error O(eps))
+    assert system.profile(y, np.array([0.0]))[0] == pytest.approx(1.0, abs=1e-14)
+    assert system.min_gap(y)[0] == pytest.approx(np.min(system.profile(y, np.linspace(0, 1, 4001))), abs=1e-6)
