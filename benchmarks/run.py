@@ -5,16 +5,19 @@
     python benchmarks/run.py --json out.json # also write the measurements
     python benchmarks/run.py --iteration-cost  # CPU time of J, LU, rhs, solve by cell count
 
+    python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 3e-6 1e-6 1e-8
+
 The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and 5), with the
-default discretiser (``finite-volume``, conservative boundary fluxes) and BDF. For each
+default discretiser (``finite-volume``, conservative boundary fluxes) or ``--discretiser``, and BDF. For each
 (cells, rtol) it reports the median wall time and CPU time of ``--repeats`` runs (model
 assembly and integration; plugin discovery is done once, outside the timing), the steps,
 the CPU time per step, t_0.7 and its significant digits against a reference.
 
-The reference is the continuum limit: t_0.7 at ``REFERENCE_CELLS`` with a tight rtol,
-Richardson-extrapolated for second order in 1/n (the scheme's order, which the table's
-finest pair confirms; see docs/performance.md). Settings that fail are listed with the
-reason, not dropped.
+The reference is the continuum limit ``REFERENCE_T07``: spectral-pressure at N = 12 and 16
+with rtol 1e-10 (they agree to 1e-9), confirmed independently by the finite-volume values at
+20..50 cells extrapolated with their n^-3, n^-4 terms (0.972072 .. 0.972077; a two-level
+Richardson pair of 50 and 100 cells, used here before, gives 0.9720885, 1.5e-5 high).
+``--fv-reference`` recomputes that pair. Settings that fail are listed with the reason.
 """
 
 from __future__ import annotations
@@ -39,25 +42,26 @@ RTOLS = (1e-4, 1e-5, 1e-6, 1e-7)
 #: Not finer: from 200 cells on, round-off in the meniscus speeds moves t_0.7 by more than
 #: the discretisation error (docs/performance.md).
 REFERENCE_CELLS = (50, 100)
+REFERENCE_T07 = 0.9720733
 REFERENCE_RTOL = 1e-7
 ORDER = 2.0  # the scheme's spatial order (centred stencils, supplement "Numerical solution")
 
 
-def scene(cells: int, rtol: float):
+def scene(cells: int, rtol: float, discretiser: str = "finite-volume"):
     """The reference scene at this resolution and tolerance (atol = 1e-3 rtol: U ~ 0.3)."""
     return bf.validate({
         "drop": {"volume": 0.3, "x_plus": 0.7},
         "physics": {"bendability": 5.0},
-        "numerics": {"cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "numerics": {"discretiser": discretiser, "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 100.0},
     })
 
 
-def measure(cells: int, rtol: float, repeats: int, plugins) -> dict:
+def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "finite-volume") -> dict:
     """Median wall and CPU time of ``repeats`` runs, with the solver's statistics."""
     walls, cpus, result = [], [], None
     for _ in range(repeats):
-        s = scene(cells, rtol)
+        s = scene(cells, rtol, discretiser)
         w0, c0 = time.perf_counter(), time.process_time()
         result = bf.run_scene(s, plugins)
         cpus.append(time.process_time() - c0)
@@ -106,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rtols", type=float, nargs="+", help=f"tolerances (default {RTOLS})")
     parser.add_argument("--repeats", type=int, default=3, help="runs per setting (median)")
     parser.add_argument("--json", type=Path, help="write the measurements here")
+    parser.add_argument("--discretiser", default="finite-volume", help="finite-volume or spectral-pressure")
+    parser.add_argument("--fv-reference", action="store_true",
+                        help="recompute the finite-volume Richardson pair as the reference")
     parser.add_argument("--iteration-cost", action="store_true",
                         help="only time the pieces of one Newton iteration at each cell count")
     args = parser.parse_args(argv)
@@ -118,9 +125,13 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     cells = args.cells or (CELLS[:2] if args.quick else CELLS)
     rtols = tuple(args.rtols or RTOLS)
-    ref = reference(plugins)
-    print(f"reference t_0.7 = {ref['t07']:.8f} (Richardson from {ref['coarse']:.8f} at {REFERENCE_CELLS[0]} "
-          f"and {ref['fine']:.8f} at {REFERENCE_CELLS[1]} cells, rtol {REFERENCE_RTOL:g})", flush=True)
+    if args.fv_reference:
+        ref = reference(plugins)
+        print(f"reference t_0.7 = {ref['t07']:.8f} (Richardson from {ref['coarse']:.8f} at {REFERENCE_CELLS[0]} "
+              f"and {ref['fine']:.8f} at {REFERENCE_CELLS[1]} cells, rtol {REFERENCE_RTOL:g})", flush=True)
+    else:
+        ref = {"t07": REFERENCE_T07, "source": "spectral-pressure N = 12, 16 at rtol 1e-10"}
+        print(f"reference t_0.7 = {REFERENCE_T07:.7f} ({ref['source']})", flush=True)
     rows, failed = [], []
     print(f"{'cells':>5} {'rtol':>6} {'wall ms':>8} {'cpu ms':>8} {'steps':>5} {'J':>4} {'ms/step':>7} "
           f"{'t_0.7':>11} {'digits':>6} {'drift':>8}")
@@ -128,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
         for rtol in rtols:
             repeats = args.repeats if n <= 200 else max(1, args.repeats // 3)
             try:
-                row = measure(n, rtol, repeats, plugins)
+                row = measure(n, rtol, repeats, plugins, args.discretiser)
             except Exception as exc:  # noqa: BLE001 - recorded, not hidden
                 failed.append({"cells": n, "rtol": rtol, "reason": f"{type(exc).__name__}: {exc}"})
                 continue

@@ -27,6 +27,7 @@ from .interfaces.conservative import ConservativeSystem
 MAX_ORDER = 5
 NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
+_COMPLEX_STEP = 1e-30
 _NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
 _KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coefficients
 _GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
@@ -85,7 +86,7 @@ class BalanceBDF:
         phi, _, _ = self._balance(self.t, self.y)
         self.D[0], self.E[0] = self.y, phi
         self._jacobian, self._lu, self._fresh = None, None, False
-        self._volume = system.volume(self.y)
+        self._volume = float(phi[~self.algebraic].sum())
         # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
         # an initial state off the slow manifold (flat walls, pressures set at the menisci)
         # needs no consistent initial slope.
@@ -145,9 +146,7 @@ class BalanceBDF:
             if not converged:
                 self._change_step(0.5)
                 continue
-            # The volume is kept by the formulas only to the Newton tolerance; put it back.
-            y_new = self.system.keep_volume(y_new, self._volume)
-            phi_new, _, _ = self._balance(t_new, y_new)
+            y_new, phi_new = self._restore_volume(t_new, y_new)
             error_norm = self._error_norm(phi_new - phi_pred, y_new - y_pred, phi_new, y_new, k)
             if error_norm > 1.0:
                 self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
@@ -155,6 +154,38 @@ class BalanceBDF:
             break
         self._accept(t_new, y_new - y_pred, phi_new - phi_pred, error_norm)
         return None
+
+    def _restore_volume(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The formulas keep the volume only to the Newton tolerance: put it back by moving
+        ``system.volume_coordinate``. The slope d Phi/dy_k comes by complex step where the
+        system allows it (one Newton step is then exact to round-off, the defect being
+        ~1e-10), else from the latest Jacobian (repeated while the defect shrinks)."""
+        system, rows = self.system, ~self.algebraic
+        k = system.volume_coordinate
+        phi = system.masses(t, y)
+        if k is None:
+            return y, phi
+        if system.complex_step:
+            yc = y.astype(complex)
+            yc[k] += 1j * _COMPLEX_STEP
+            column = system.masses(t, yc).imag / _COMPLEX_STEP
+        else:
+            column = self._jacobian[0][:, k]
+        y = y.copy()
+        for _ in range(1 if system.complex_step else 4):
+            delta = (self._volume - phi[rows].sum()) / column[rows].sum()
+            y[k] += delta
+            phi = phi + column * delta if system.complex_step else system.masses(t, y)
+        return y, phi
+
+    def project(self, y: np.ndarray) -> np.ndarray:
+        """``y`` (an interpolated state, whose volume is off by the interpolation error,
+        ~1e-6) moved onto the initial volume."""
+        if self.system.volume_coordinate is None:
+            return y
+        for _ in range(3):
+            y, _ = self._restore_volume(self.t, y)
+        return y
 
     def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
         """The local error, measured on the balanced quantities and on ``system.measured`` of y.

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import LSODA, Radau
 
-from .events import Event, first_crossing, standard_events
 from .dae_bdf import BalanceBDF
+from .events import Event, first_crossing, standard_events
 from .fresh_bdf import NEWTON_MAXITER, FreshJacobianBDF
 from .interfaces import SemiDiscreteSystem
 from .interfaces.conservative import ConservativeSystem
@@ -163,8 +163,8 @@ def integrate(
                 events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
                 continue
         y_new = dense(t_stop) if hit else solver.y
-        if hit and isinstance(system, ConservativeSystem):  # the interpolant keeps volume only to its error
-            y_new = system.keep_volume(y_new, traj.volume[0])
+        if hit and isinstance(solver, BalanceBDF):  # the interpolant keeps volume only to its error
+            y_new = solver.project(y_new)
         if max_volume_drift is not None and system.conserves_volume:
             drift = abs(system.volume(y_new) / traj.volume[0] - 1.0)
             if drift > max_volume_drift:  # the path kept (profiles too) is the trusted one

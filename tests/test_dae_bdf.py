@@ -82,10 +82,7 @@ def test_an_inconsistent_algebraic_start_is_corrected_by_the_first_step():
 
 
 class ProjectedTwoTanks(TwoTanks):
-    def keep_volume(self, y, volume):
-        y = y.copy()
-        y[1] = np.log(volume - np.exp(y[0]))
-        return y
+    volume_coordinate = 1  # the integrator moves b to put S back
 
 
 def test_the_sum_of_the_balances_is_kept_to_the_newton_tolerance_or_to_round_off():

@@ -23,20 +23,21 @@ class ConservativeSystem(SemiDiscreteSystem):
     algebraic: np.ndarray
     #: Entries of y whose local error the integrator measures besides the balanced rows.
     measured: tuple[int, ...] = ()
+    #: The entry of y the integrator moves to keep the volume (the sum of the differential
+    #: rows of Phi) at its initial value to round-off; ``None``: the formulas alone keep
+    #: it, to the Newton tolerance.
+    volume_coordinate: int | None = None
     conserves_volume = True
 
     @abstractmethod
     def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(Phi(y), F(y))``, each with one entry per row."""
+        """``(Phi(y), G(y), F(y))``: one entry of Phi and F per row, and the frame matrix G
+        of the terms linear in dy/dt that are not d Phi/dt (``G @ dy/dt``; zeros if none)."""
 
     @abstractmethod
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(dPhi/dy, dF/dy)`` as dense arrays."""
 
-    def keep_volume(self, y: np.ndarray, volume: float) -> np.ndarray:
-        """``y`` moved (within the integrator's tolerance) so that its drop volume is ``volume``.
-
-        The BDF formulas keep the volume only to the Newton tolerance; the integrator calls
-        this after every step so that it stays at its initial value to round-off.
-        """
-        return y
+    def masses(self, t: float, y: np.ndarray) -> np.ndarray:
+        """``Phi(y)`` alone (override when it is cheaper than the whole balance)."""
+        return self.balance(t, y)[0]

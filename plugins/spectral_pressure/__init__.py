@@ -31,7 +31,7 @@ class SpectralPressure(Discretiser):
                 "use the finite-volume discretiser"
             )
         if isinstance(model.wetting, PinningLaw):
-            raise ValueError(
+            raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
                 f"the spectral-pressure scheme has no pinned menisci; physics.wetting = "
                 f"{model.wetting.name!r} needs the finite-volume discretiser"
             )

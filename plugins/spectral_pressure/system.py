@@ -45,6 +45,7 @@ from plugins.finite_volume.transport import TransportedConditions, _scalar
 from .chebyshev import ChebyshevMaps
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
+_IC_ITERATIONS = 20
 _TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
 
 
@@ -66,6 +67,8 @@ class SpectralPressureSystem(ConservativeSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 
+    complex_step = True  # every map is holomorphic in y
+
     def __init__(self, model: Model, degree: int) -> None:
         self.model = model
         self.N = N = degree
@@ -83,9 +86,11 @@ class SpectralPressureSystem(ConservativeSystem):
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
         self._transport = TransportedConditions(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
+        self.volume_coordinate = N + 1  # x_-: an event at x_+ = 1 stays there
         self.algebraic = np.zeros(N + 3, dtype=bool)
         self.algebraic[N + 1 :] = True
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
+        self._last_gaps: tuple[np.ndarray, tuple] | None = None
         self.y0 = self._initial_state()
 
     # -- the strip for given menisci -----------------------------------------------------
@@ -110,7 +115,19 @@ class SpectralPressureSystem(ConservativeSystem):
         return length, system, np.concatenate([rm, rp]), rhs_p
 
     def gaps(self, y: np.ndarray):
-        """The drop length, h at the quadrature points, and (h, h_x) at x_- and x_+."""
+        """The drop length, h at the quadrature points, and (h, h_x) at x_- and x_+.
+
+        The last real state's gaps are kept: after a step the integrator, the events and the
+        record all ask for the same state."""
+        if y.dtype == float:
+            if self._last_gaps is not None and np.array_equal(self._last_gaps[0], y):
+                return self._last_gaps[1]
+            out = self._gaps(y)
+            self._last_gaps = (y.copy(), out)
+            return out
+        return self._gaps(y)
+
+    def _gaps(self, y: np.ndarray):
         N = self.N
         p, xm, xp = y[: N + 1], y[N + 1], y[N + 2]
         length, system, rhs_a, rhs_p = self._support(xm, xp)
@@ -175,6 +192,12 @@ class SpectralPressureSystem(ConservativeSystem):
         force[N + 2] = p[N] - self._pressure(Side.PLUS, t, y[N + 2], ends[2], ends[3])
         return phi, force, h, p_z, ends
 
+    def masses(self, t: float, y: np.ndarray) -> np.ndarray:
+        length, h, _, _ = self.gaps(y)
+        phi = np.zeros(self.N + 3, dtype=h.dtype)
+        phi[: self.N + 1] = length * (h @ self.test)
+        return phi
+
     def balance(self, t: float, y: np.ndarray):
         """``(Phi, G, F)``: tested masses, the frame terms (columns x_-, x_+) and the fluxes."""
         N = self.N
@@ -222,15 +245,18 @@ class SpectralPressureSystem(ConservativeSystem):
         s = self.shape(xm, xp)
         flat = s.length * (self._h0(xm + s.length * self.zq) @ self.test)
         masses = s.length * (self.test.T @ s.h_p)  # d(tested masses)/dp
-        for _ in range(50):
+        previous = np.inf
+        for _ in range(_IC_ITERATIONS):  # Newton on the end pressures' dependence on p
             phi, force, _, _, _ = self._rows(0.0, y)
             _, force_y = self.balance_jacobian(0.0, y)
             hard = np.vstack([force_y[N + 1 :, : N + 1], masses.sum(axis=0)])
             target = -np.array([force[N + 1], force[N + 2], phi[: N + 1].sum() - flat.sum()])
             step = _constrained_lstsq(masses, flat - phi[: N + 1], hard, target)
             y[: N + 1] += step
-            if np.max(np.abs(step)) <= 1e-14 * (1.0 + np.max(np.abs(y[: N + 1]))):
+            size = np.max(np.abs(step))
+            if size <= 1e-13 * (1.0 + np.max(np.abs(y[: N + 1]))) or size >= previous:  # converged, or round-off
                 break
+            previous = size
         return y
 
     # -- what a researcher asks for -----------------------------------------------------
@@ -249,27 +275,21 @@ class SpectralPressureSystem(ConservativeSystem):
         length, h, _, _ = self.gaps(y)
         return float(length * (h @ self.wq))
 
-    def keep_volume(self, y: np.ndarray, volume: float) -> np.ndarray:
-        """Move x_- by the volume defect over dV/dx_- (the defect is at the Newton tolerance).
-
-        The rear meniscus takes the correction so that an event at x_+ = 1 stays there.
-        """
-        yc = y.astype(complex)
-        yc[self.N + 1] += 1j * _STEP
-        length, h, _, _ = self.gaps(yc)
-        v = length * (h @ self.wq)
-        y = y.copy()
-        y[self.N + 1] += (volume - v.real) / (v.imag / _STEP)
-        return y
+    def _dry_values(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(w, w_x, w_xx, w_xxx) at x_- and at x_+: where the dry cubics start (eq. S16)."""
+        p = y[: self.N + 1]
+        length, _, _, c = self.gaps(y)
+        inv = 1.0 / length
+        plus = _TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)
+        return c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3]), plus * np.array([1.0, inv, inv**2, inv**3])
 
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
         N = self.N
         x = np.asarray(x, dtype=float)
         p, (xm, xp) = y[: N + 1], self.menisci(y)
         length, _, _, c = self.gaps(y)
+        c_minus, c_plus = self._dry_values(y)
         inv = 1.0 / length
-        c_minus = c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])  # (w, w_x, w_xx, w_xxx)
-        c_plus = (_TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)) * np.array([1.0, inv, inv**2, inv**3])
         h = np.empty_like(x)
         left, right = x < xm, x > xp
         inside = ~(left | right)
@@ -286,23 +306,31 @@ class SpectralPressureSystem(ConservativeSystem):
         at its ends and turning points (exact there). Cached: the integrator asks twice per step."""
         if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
             return self._last_gap[1]
-        N = self.N
-        p, (xm, xp) = y[: N + 1], self.menisci(y)
-        length, h, ends, c = self.gaps(y)
-        inv = 1.0 / length
-        c_minus = c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
-        c_plus = (_TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)) * np.array([1.0, inv, inv**2, inv**3])
+        xm, xp = self.menisci(y)
+        length, h, ends, _ = self.gaps(y)
+        c_minus, c_plus = self._dry_values(y)
         candidates = [(float(v), float(x)) for v, x in zip(h, xm + length * self.zq)]
         candidates += [(float(ends[0]), xm), (float(ends[2]), xp)]
         for cm, x0, a, b in ((c_minus, xm, 0.0, xm), (c_plus, xp, xp, 1.0)):
             # w' = c1 + c2 d + c3 d^2 / 2 with d = x - x0: its real roots inside (a, b).
-            xs = [a, b] + [x0 + r.real for r in np.roots([cm[3] / 2.0, cm[2], cm[1]]) if abs(r.imag) < 1e-12]
-            xs = np.array([x for x in xs if a <= x <= b])
+            turning = [x0 + d for d in _quadratic_roots(cm[3] / 2.0, cm[2], cm[1])]
+            xs = np.array([x for x in [a, b, *turning] if a <= x <= b])
             hs = self._h0(xs) + dry_cubic(cm, x0, xs) if not self.parallel else self._h0_value + dry_cubic(cm, x0, xs)
             candidates += list(zip(map(float, hs), map(float, xs)))
         gap = min(candidates)
         self._last_gap = (np.array(y, copy=True), gap)
         return gap
+
+
+def _quadratic_roots(a: float, b: float, c: float) -> list[float]:
+    """The real roots of a d^2 + b d + c (a may vanish)."""
+    if a == 0.0:
+        return [] if b == 0.0 else [-c / b]
+    disc = b * b - 4.0 * a * c
+    if disc < 0.0:
+        return []
+    q = -0.5 * (b + np.copysign(np.sqrt(disc), b))  # no cancellation
+    return [q / a] + ([c / q] if q != 0.0 else [])
 
 
 def _constrained_lstsq(A: np.ndarray, b: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:
