@@ -51,16 +51,12 @@ _TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 
 
 @dataclass
 class Shape:
-    """The strip for given menisci, affine in the pressures: h = h_p @ p + h_a at the
-    quadrature points; the same for h and h_x at each meniscus (``minus``, ``plus``)."""
+    """How the strip responds to the pressures for given menisci (the Jacobian's linear part):
+    h = h_p @ p + ... at the quadrature points, and h, h_x at x_- and x_+ = ends_p @ p + ..."""
 
-    length: complex | float
+    length: float
     h_p: np.ndarray
-    h_a: np.ndarray
     ends_p: np.ndarray  # (4, N + 1): h(x_-), h_x(x_-), h(x_+), h_x(x_+)
-    ends_a: np.ndarray  # (4,)
-    c_p: np.ndarray  # (4, N + 1) and (4,): the support's cubic in z
-    c_a: np.ndarray
 
 
 class SpectralPressureSystem(ConservativeSystem):
@@ -149,29 +145,14 @@ class SpectralPressureSystem(ConservativeSystem):
         return length, h, ends, c
 
     def shape(self, xm, xp) -> Shape:
-        """The affine map from pressures to gaps (for the Jacobian)."""
-        N = self.N
-        length, system, rhs_a, rhs_p = self._support(xm, xp)
-        rhs = np.zeros((4, N + 2), dtype=system.dtype)
-        rhs[2:, : N + 1] = -rhs_p
-        rhs[:, N + 1] = rhs_a
-        c = np.linalg.solve(system, rhs)  # the cubic's coefficients: columns p, then affine
+        """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
+        length, system, _, rhs_p = self._support(xm, xp)
+        c_p = np.linalg.solve(system, np.vstack([np.zeros((2, self.N + 1)), -rhs_p]))
         l4 = length**4
-        h = self.powers_q @ c
-        h[:, : N + 1] += l4 * self.I4q
-        plus = _TAYLOR_AT_1[:2] @ c
-        plus[:, : N + 1] += l4 * self.cheb.int4_end[:2]
-        ends = np.vstack([c[:2], plus])
-        ends[[1, 3]] /= length
-        if self.parallel:
-            h[:, N + 1] += self._h0_value
-            ends[[0, 2], N + 1] += self._h0_value
-        else:
-            h[:, N + 1] += self._h0(xm + length * self.zq)
-            at = np.array([xm, xp])
-            ends[[0, 2], N + 1] += self._h0(at)
-            ends[[1, 3], N + 1] += self._h0(at, 1)
-        return Shape(length, h[:, : N + 1], h[:, N + 1], ends[:, : N + 1], ends[:, N + 1], c[:, : N + 1], c[:, N + 1])
+        h_p = l4 * self.I4q + self.powers_q @ c_p
+        plus_p = _TAYLOR_AT_1[:2] @ c_p + l4 * self.cheb.int4_end[:2]
+        ends_p = np.vstack([c_p[0], c_p[1] / length, plus_p[0], plus_p[1] / length])
+        return Shape(length, h_p, ends_p)
 
     def _pressure(self, side: Side, t: float, x, h, h_x):
         state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability)
