@@ -124,3 +124,54 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
         assert left == pytest.approx(right, abs=1e-4)  # h_x continuous (difference error O(eps))
     assert system.profile(y, np.array([0.0]))[0] == pytest.approx(1.0, abs=1e-14)
     assert system.min_gap(y)[0] == pytest.approx(np.min(system.profile(y, np.linspace(0, 1, 4001))), abs=1e-6)
+
+
+# -- properties over many runs (hypothesis), where finite volume cannot go --------------------
+
+from hypothesis import assume, given, note  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from test_properties import SIMULATIONS, parameter_free, signed_nu  # noqa: E402
+
+
+@SIMULATIONS
+@given(
+    support=st.sampled_from(parameter_free("support")),
+    geometry=st.one_of(st.just("parallel"),
+                       st.floats(-0.2, 0.2).map(lambda a: {"name": "linear-taper", "alpha": a})),
+    nu=signed_nu,
+    volume=st.floats(0.002, 0.5),
+    x_plus=st.floats(0.3, 0.95),
+    cells=st.integers(6, 12),
+)
+def test_volume_is_kept_to_round_off_for_any_drop(support, geometry, nu, volume, x_plus, cells):
+    """Short drops included (V down to 0.002, far below the finite-volume floor of ~0.03):
+    the run ends with a physical status, finite, and the volume is kept to round-off
+    (measured <= 5e-14; 1e-12 leaves the accumulation of a few hundred steps' rounding)."""
+    assume(x_plus > volume + 0.01)
+    data = {"channel": {"support": support, "geometry": geometry}, "physics": {"bendability": nu}}
+    result = bf.run_scene(scene(volume=volume, nu=nu, cells=cells, rtol=1e-6, run={"t_end": 20.0},
+                                drop={"x_plus": x_plus}, **data))
+    note(f"{result.status.value} {result.message} at t = {result.t[-1]:.6g}")
+    assert result.status is not bf.Status.FAILED, result.message
+    assert np.all(np.isfinite(result.x_plus)) and np.all(np.isfinite(result.min_gap))
+    assert np.max(np.abs(result.volume / result.volume[0] - 1.0)) < 1e-12
+
+
+@SIMULATIONS
+@given(nu=signed_nu, load=st.floats(0.005, 0.1), x_plus=st.floats(0.3, 0.9))
+def test_short_drops_move_at_the_point_force_speed(nu, load, x_plus):
+    """For |nu| V << 1 the front follows x_+(t) = 6 X / (6 - |nu| V X t) (eqs. S43-S44),
+    with a first-order correction in |nu| V. Over the time the law needs to move x_+ by 5 %,
+    the relative deviation of the distance moved was measured on a grid (nu = +-1, +-5, +-20;
+    |nu| V = 0.02, 0.05, 0.1; x_+ = 0.3, 0.6, 0.9) at most 3.61 |nu| V (nu = -1, x_+ = 0.3),
+    linear in |nu| V at every point; the bound 4 |nu| V + 2e-3 is that, with room for the
+    integrator's error at the smallest loads."""
+    volume = load / abs(nu)
+    assume(x_plus > volume + 0.01)
+    horizon = 0.05 * 6.0 / (abs(nu) * volume * x_plus**2)
+    result = bf.run_scene(scene(volume=volume, nu=nu, rtol=1e-8, run={"t_end": horizon}, drop={"x_plus": x_plus}))
+    assert result.status is bf.Status.T_END, result.message
+    predicted = 6.0 * x_plus / (6.0 - abs(nu) * volume * x_plus * result.t[-1])
+    moved, expected = result.x_plus[-1] - x_plus, predicted - x_plus
+    assert moved > 0.0
+    assert moved == pytest.approx(expected, rel=4.0 * load + 2e-3)

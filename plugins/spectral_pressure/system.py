@@ -75,7 +75,10 @@ class SpectralPressureSystem(ConservativeSystem):
         self.powers_q = np.vstack([self.zq**k for k in range(4)]).T  # (Q, 4)
         self.test = self.wq[:, None] * self.Lq  # the L_j, weighted for quadrature
         self.test_z = self.wq[:, None] * self.Dq
-        self.frame_test = np.hstack([(1.0 - self.zq)[:, None] * self.test_z, self.zq[:, None] * self.test_z])
+        frame_test = np.hstack([(1.0 - self.zq)[:, None] * self.test_z, self.zq[:, None] * self.test_z])
+        self.h_tests = np.hstack([self.test, frame_test])
+        self.p_maps = np.vstack([self.I4q, self.Dq, cheb.int4_end])
+        self.c_maps = np.vstack([self.powers_q, _TAYLOR_AT_1[:2]])
         nu = model.bendability
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.parallel = model.geometry.is_parallel()
@@ -96,7 +99,8 @@ class SpectralPressureSystem(ConservativeSystem):
 
     def _support(self, xm, xp):
         """The support's conditions on the cubic c0 + c1 z + c2 z^2 + c3 z^3 that it adds to
-        l^4 I4[p]: ``system @ c = rhs_a - rhs_p @ p`` (eq. S16 at both menisci)."""
+        l^4 I4[p], written ``system @ c = rhs - l^4 rp_scaled @ I4^(0..3)(z = 1)`` (eq. S16 at
+        both menisci; the last term is the drop's own deflection at x_+)."""
         xm, xp = _scalar(xm), _scalar(xp)  # Python scalars: several times faster than numpy's
         length = xp - xm
         inv = 1.0 / length
@@ -107,8 +111,7 @@ class SpectralPressureSystem(ConservativeSystem):
         system[:2] = Rm * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
         rp_scaled = Rp * np.array([1.0, inv, inv2, inv2 * inv])
         system[2:] = rp_scaled @ _TAYLOR_AT_1
-        rhs_p = (length * length) ** 2 * (rp_scaled @ self.cheb.int4_end)
-        return length, system, np.concatenate([rm, rp]), rhs_p
+        return length, system, np.concatenate([rm, rp]), rp_scaled
 
     def gaps(self, y: np.ndarray):
         """The drop length, h at the quadrature points, and (h, h_x) at x_- and x_+.
@@ -124,31 +127,33 @@ class SpectralPressureSystem(ConservativeSystem):
         return self._gaps(y)
 
     def _gaps(self, y: np.ndarray):
-        N = self.N
+        N, Q = self.N, self.zq.size
         p, xm, xp = y[: N + 1], y[N + 1], y[N + 2]
-        length, system, rhs_a, rhs_p = self._support(xm, xp)
-        rhs = rhs_a.astype(system.dtype)
-        rhs[2:] -= rhs_p @ p
-        c = np.linalg.solve(system, rhs)
+        length, system, rhs, rp_scaled = self._support(xm, xp)
         l4 = length**4
-        h = l4 * (self.I4q @ p) + self.powers_q @ c
-        plus0, plus1 = _TAYLOR_AT_1[:2] @ c + l4 * (self.cheb.int4_end[:2] @ p)
-        ends = np.array([c[0], c[1] / length, plus0, plus1 / length])
+        mapped = self.p_maps @ p  # I4 and p_z at the quadrature points, I4^(0..3) at z = 1
+        rhs = rhs.astype(system.dtype)
+        rhs[2:] -= l4 * (rp_scaled @ mapped[2 * Q :])
+        c = np.linalg.solve(system, rhs)
+        cubic = self.c_maps @ c  # the cubic at the quadrature points, and its value and slope at z = 1
+        h = l4 * mapped[:Q] + cubic[:Q]
+        plus = cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 2]
+        ends = np.array([c[0], c[1] / length, plus[0], plus[1] / length])
         if self.parallel:
-            h = h + self._h0_value
+            h += self._h0_value
             ends[[0, 2]] += self._h0_value
         else:
-            h = h + self._h0(xm + length * self.zq)
+            h += self._h0(xm + length * self.zq)
             at = np.array([xm, xp])
             ends[[0, 2]] += self._h0(at)
             ends[[1, 3]] += self._h0(at, 1)
-        return length, h, ends, c
+        return length, h, ends, c, mapped[Q : 2 * Q]
 
     def shape(self, xm, xp) -> Shape:
         """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
-        length, system, _, rhs_p = self._support(xm, xp)
-        c_p = np.linalg.solve(system, np.vstack([np.zeros((2, self.N + 1)), -rhs_p]))
+        length, system, _, rp_scaled = self._support(xm, xp)
         l4 = length**4
+        c_p = np.linalg.solve(system, np.vstack([np.zeros((2, self.N + 1)), -l4 * (rp_scaled @ self.cheb.int4_end)]))
         h_p = l4 * self.I4q + self.powers_q @ c_p
         plus_p = _TAYLOR_AT_1[:2] @ c_p + l4 * self.cheb.int4_end[:2]
         ends_p = np.vstack([c_p[0], c_p[1] / length, plus_p[0], plus_p[1] / length])
@@ -163,18 +168,18 @@ class SpectralPressureSystem(ConservativeSystem):
     def _rows(self, t: float, y: np.ndarray):
         N = self.N
         p = y[: N + 1]
-        length, h, ends, _ = self.gaps(y)
-        p_z = self.Dq @ p
+        length, h, ends, _, p_z = self.gaps(y)
         phi = np.zeros(N + 3, dtype=h.dtype)
         force = np.zeros_like(phi)
-        phi[: N + 1] = length * (h @ self.test)
+        tested = h @ self.h_tests  # the L_j and the frame weights (1 - z) L_j', z L_j'
+        phi[: N + 1] = length * tested[: N + 1]
         force[: N + 1] = -((self.mobility / length) * h**3 * p_z) @ self.test_z
         force[N + 1] = p[0] - self._pressure(Side.MINUS, t, y[N + 1], ends[0], ends[1])
         force[N + 2] = p[N] - self._pressure(Side.PLUS, t, y[N + 2], ends[2], ends[3])
-        return phi, force, h, p_z, ends
+        return phi, force, h, p_z, ends, tested[N + 1 :]
 
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
-        length, h, _, _ = self.gaps(y)
+        length, h, _, _, _ = self.gaps(y)
         phi = np.zeros(self.N + 3, dtype=h.dtype)
         phi[: self.N + 1] = length * (h @ self.test)
         return phi
@@ -182,9 +187,9 @@ class SpectralPressureSystem(ConservativeSystem):
     def balance(self, t: float, y: np.ndarray):
         """``(Phi, G, F)``: tested masses, the frame terms (columns x_-, x_+) and the fluxes."""
         N = self.N
-        phi, force, h, _, _ = self._rows(t, y)
+        phi, force, _, _, _, frame_tested = self._rows(t, y)
         frame = np.zeros((N + 3, N + 3), dtype=phi.dtype)
-        frame[: N + 1, N + 1 :] = (h @ self.frame_test).reshape(2, N + 1).T
+        frame[: N + 1, N + 1 :] = frame_tested.reshape(2, N + 1).T
         return phi, frame, force
 
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -192,7 +197,7 @@ class SpectralPressureSystem(ConservativeSystem):
         N = self.N
         xm, xp = float(y[N + 1]), float(y[N + 2])
         s = self.shape(xm, xp)
-        _, _, h, p_z, ends = self._rows(t, y)
+        _, _, h, p_z, ends, _ = self._rows(t, y)
         phi_y = np.zeros((N + 3, N + 3))
         force_y = np.zeros((N + 3, N + 3))
         phi_y[: N + 1, : N + 1] = s.length * (self.test.T @ s.h_p)
@@ -206,7 +211,7 @@ class SpectralPressureSystem(ConservativeSystem):
         for col in (N + 1, N + 2):
             yc = y.astype(complex)
             yc[col] += 1j * _STEP
-            phi_c, force_c, _, _, _ = self._rows(t, yc)
+            phi_c, force_c, _, _, _, _ = self._rows(t, yc)
             phi_y[:, col] = phi_c.imag / _STEP
             force_y[:, col] = force_c.imag / _STEP
         return phi_y, force_y
@@ -228,7 +233,7 @@ class SpectralPressureSystem(ConservativeSystem):
         masses = s.length * (self.test.T @ s.h_p)  # d(tested masses)/dp
         previous = np.inf
         for _ in range(_IC_ITERATIONS):  # Newton on the end pressures' dependence on p
-            phi, force, _, _, _ = self._rows(0.0, y)
+            phi, force, _, _, _, _ = self._rows(0.0, y)
             _, force_y = self.balance_jacobian(0.0, y)
             hard = np.vstack([force_y[N + 1 :, : N + 1], masses.sum(axis=0)])
             target = -np.array([force[N + 1], force[N + 2], phi[: N + 1].sum() - flat.sum()])
@@ -247,19 +252,19 @@ class SpectralPressureSystem(ConservativeSystem):
 
     def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
         """dx/dt = q / h = -h^2 p_x / (3 |nu|) at each meniscus (eq. S18)."""
-        length, _, ends, _ = self.gaps(y)
+        length, _, ends, _, _ = self.gaps(y)
         p_z = self.cheb.diff_end @ y[: self.N + 1]
         speed = -self.mobility * p_z / length
         return float(speed[0] * ends[0] ** 2), float(speed[1] * ends[2] ** 2)
 
     def volume(self, y: np.ndarray) -> float:
-        length, h, _, _ = self.gaps(y)
+        length, h, _, _, _ = self.gaps(y)
         return float(length * (h @ self.wq))
 
     def _dry_values(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(w, w_x, w_xx, w_xxx) at x_- and at x_+: where the dry cubics start (eq. S16)."""
         p = y[: self.N + 1]
-        length, _, _, c = self.gaps(y)
+        length, _, _, c, _ = self.gaps(y)
         inv = 1.0 / length
         plus = _TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)
         return c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3]), plus * np.array([1.0, inv, inv**2, inv**3])
@@ -268,7 +273,7 @@ class SpectralPressureSystem(ConservativeSystem):
         N = self.N
         x = np.asarray(x, dtype=float)
         p, (xm, xp) = y[: N + 1], self.menisci(y)
-        length, _, _, c = self.gaps(y)
+        length, _, _, c, _ = self.gaps(y)
         c_minus, c_plus = self._dry_values(y)
         inv = 1.0 / length
         h = np.empty_like(x)
@@ -288,7 +293,7 @@ class SpectralPressureSystem(ConservativeSystem):
         if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
             return self._last_gap[1]
         xm, xp = self.menisci(y)
-        length, h, ends, _ = self.gaps(y)
+        length, h, ends, _, _ = self.gaps(y)
         c_minus, c_plus = self._dry_values(y)
         candidates = [(float(v), float(x)) for v, x in zip(h, xm + length * self.zq)]
         candidates += [(float(ends[0]), xm), (float(ends[2]), xp)]
