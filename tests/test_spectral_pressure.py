@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, note
+from hypothesis import strategies as st
+from test_properties import SIMULATIONS, parameter_free, signed_nu
 
 import bendoframe as bf
 from bendoframe.integrate import integrate
@@ -128,9 +131,6 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
 
 # -- properties over many runs (hypothesis), where finite volume cannot go --------------------
 
-from hypothesis import assume, given, note  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-from test_properties import SIMULATIONS, parameter_free, signed_nu  # noqa: E402
 
 
 @SIMULATIONS
