@@ -101,13 +101,48 @@ def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
 
 
 def test_refuses_what_it_does_not_model():
-    with pytest.raises(SceneError, match="physics.effects"):
-        bf.run_scene(scene(physics={"effects": [{"name": "inclination", "bond": 0.5, "angle": 10.0}]}))
     with pytest.raises(SceneError, match="physics.wetting"):
         bf.run_scene(scene(physics={"wetting": {"name": "hysteresis", "theta_advancing": 40.0,
                                                 "theta_receding": 30.0, "theta_ref": 35.0}}))
     with pytest.raises(SceneError, match="numerics.method"):
         bf.run_scene(scene(numerics={"method": "Radau"}))
+
+
+def test_inclination_in_a_near_rigid_channel_moves_the_drop_at_bond_sin_beta_over_3():
+    """q = -h^3 (p_x - G) / (3 |nu|) with G = |nu| Bo sin(beta) and p_x -> 0 as nu -> 0: the
+    speed is Bo sin(beta) / 3 = 1/12 here, up to the O(nu) elastic correction (measured 2.2e-4
+    relative at nu = 1e-3)."""
+    result = bf.run_scene(scene(nu=1e-3, physics={"effects": [{"name": "inclination", "bond": 0.5, "angle": 30.0}]},
+                                run={"t_end": 1.0}))
+    assert (result.x_plus[-1] - 0.7) / result.t[-1] == pytest.approx(0.5 * 0.5 / 3.0, rel=1e-3)
+
+
+def test_evaporation_removes_exactly_its_budget():
+    """Losses e_- + e_+ = rate leave through the menisci: V(t) = V0 - rate t. The BDF formulas
+    integrate a constant rate exactly, so what is left is the Newton tolerance (measured 3.5e-12
+    at rtol 1e-8)."""
+    result = bf.run_scene(scene(physics={"effects": [{"name": "evaporation", "rate": 0.05}]}, run={"t_end": 1.0}))
+    assert result.volume[-1] == pytest.approx(0.3 - 0.05 * result.t[-1], abs=1e-10)
+
+
+def test_line_force_adds_twice_lambda_to_the_volume_of_a_small_drop():
+    """[w_xxx] = -nu lambda at each meniscus: dx_+/dt = |nu| (V + 2 lambda) x_+^2 / 6, so t_0.7
+    shrinks by V / (V + 2 lambda) = 1/2 here; measured 0.49972 at V = 0.01 (first order in V:
+    0.49993 at V = 0.005), so 2e-3 is the half-unit of the third digit with a margin of seven."""
+    plain = t07(volume=0.01, cells=10)
+    pulled = bf.run_scene(scene(volume=0.01, cells=10, physics={"effects": [{"name": "line-force", "ratio": 0.005}]}))
+    assert pulled.t_X(0.7) / plain == pytest.approx(0.5, abs=2e-3)
+
+
+def test_effects_agree_with_finite_volume():
+    """Inclination and evaporation at the reference drop: both schemes agree to the
+    finite-volume error at 30 cells (1.5e-3 relative; measured 1.7e-3 and 1.0e-3)."""
+    for effect in ({"name": "inclination", "bond": 0.5, "angle": 30.0}, {"name": "evaporation", "rate": 0.05}):
+        physics = {"effects": [effect]}
+        spectral = bf.run_scene(scene(cells=10, physics=physics))
+        fv = bf.run_scene(scene(physics=physics, numerics={"discretiser": "finite-volume", "cells": 30}))
+        assert spectral.status is fv.status is bf.Status.REACHED_END
+        assert spectral.t_X(0.7) == pytest.approx(fv.t_X(0.7), rel=2.5e-3)
 
 
 def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():

@@ -17,19 +17,15 @@ class SpectralPressure(Discretiser):
     difference of the state, so drops of any length run in double precision and the error
     falls spectrally with N (8 to 12 give six digits of t_0.7 for the reference scene).
     The system is an index-1 DAE advanced by :class:`bendoframe.dae_bdf.BalanceBDF`
-    (``numerics.method = "BDF"``). Effects and pinning laws are not supported yet.
+    (``numerics.method = "BDF"``). Effects enter as in the finite-volume scheme (body force
+    in the flux, losses through the menisci, shear jumps in the dry cubics); pinning laws
+    are not supported yet.
     """
 
     name = "spectral-pressure"
     min_cells = 4
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
-        if model.effects:
-            names = ", ".join(effect.name for effect in model.effects)
-            raise ValueError(
-                f"the spectral-pressure scheme has no terms for physics.effects ({names}); "
-                "use the finite-volume discretiser"
-            )
         if isinstance(model.wetting, PinningLaw):
             raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
                 f"the spectral-pressure scheme has no pinned menisci; physics.wetting = "

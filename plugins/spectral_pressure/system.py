@@ -32,10 +32,13 @@ The misfit is the mass of the pressure's boundary layers at t = 0+.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg as la
 
+from bendoframe.effect_terms import EffectTerms, dry_side
+from bendoframe.events import Event
 from bendoframe.interfaces import MeniscusState, Side
 from bendoframe.interfaces.conservative import ConservativeSystem
 from bendoframe.matching import dry_cubic
@@ -47,6 +50,18 @@ from .chebyshev import ChebyshevMaps
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 _IC_ITERATIONS = 20
 _TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
+
+
+class Gaps(NamedTuple):
+    """The strip in one state: drop length, h at the quadrature points, (h, h_x) at x_- and
+    x_+, the support's cubic c, p_z at the quadrature points, the shear jumps (w_xxx)."""
+
+    length: float
+    h: np.ndarray
+    ends: np.ndarray
+    c: np.ndarray
+    p_z: np.ndarray
+    jumps: tuple = (0.0, 0.0)
 
 
 @dataclass
@@ -85,7 +100,11 @@ class SpectralPressureSystem(ConservativeSystem):
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
         self._transport = TransportedConditions(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
-        self.volume_coordinate = N + 1  # x_-: an event at x_+ = 1 stays there
+        # Effects (issue 7): None for the paper's model, which then runs none of their code.
+        self.effects = EffectTerms.of(model)
+        self.conserves_volume = not (self.effects is not None and self.effects.loss)
+        # x_- takes the volume's round-off correction, so that an event at x_+ = 1 stays there.
+        self.volume_coordinate = N + 1 if self.conserves_volume else None
         self.algebraic = np.zeros(N + 3, dtype=bool)
         self.algebraic[N + 1 :] = True
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
@@ -111,29 +130,45 @@ class SpectralPressureSystem(ConservativeSystem):
         system[:2] = Rm * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
         rp_scaled = Rp * np.array([1.0, inv, inv2, inv2 * inv])
         system[2:] = rp_scaled @ _TAYLOR_AT_1
-        return length, system, np.concatenate([rm, rp]), rp_scaled
+        return length, system, np.concatenate([rm, rp]), rp_scaled, (Rm[:, 3], Rp[:, 3])
 
-    def gaps(self, y: np.ndarray):
-        """The drop length, h at the quadrature points, and (h, h_x) at x_- and x_+.
+    def gaps(self, y: np.ndarray, t: float = 0.0) -> Gaps:
+        """The strip in the state ``y`` (effects see the time ``t``).
 
         The last real state's gaps are kept: after a step the integrator, the events and the
         record all ask for the same state."""
         if y.dtype == float:
-            if self._last_gaps is not None and np.array_equal(self._last_gaps[0], y):
-                return self._last_gaps[1]
-            out = self._gaps(y)
-            self._last_gaps = (y.copy(), out)
+            last = self._last_gaps
+            if last is not None and last[1] == t and np.array_equal(last[0], y):
+                return last[2]
+            out = self._gaps(y, t)
+            self._last_gaps = (y.copy(), t, out)
             return out
-        return self._gaps(y)
+        return self._gaps(y, t)
 
-    def _gaps(self, y: np.ndarray):
+    def _gaps(self, y: np.ndarray, t: float) -> Gaps:
         N, Q = self.N, self.zq.size
         p, xm, xp = y[: N + 1], y[N + 1], y[N + 2]
-        length, system, rhs, rp_scaled = self._support(xm, xp)
+        length, system, rhs, rp_scaled, shear_rows = self._support(xm, xp)
         l4 = length**4
         mapped = self.p_maps @ p  # I4 and p_z at the quadrature points, I4^(0..3) at z = 1
         rhs = rhs.astype(system.dtype)
         rhs[2:] -= l4 * (rp_scaled @ mapped[2 * Q :])
+        h, ends, c = self._strip(xm, length, system, rhs, mapped)
+        jumps = (0.0, 0.0)
+        if self.effects is not None and self.effects.shear:
+            # The dry cubics start past the jumps in w_xxx (eq. S16 with a line force); the
+            # jumps see the drop as it is without them.
+            jumps = self.effects.jumps(self.effects.state(t, xm, xp, ends[0], ends[2], length * (h @ self.wq)))
+            rhs[:2] += shear_rows[0] * jumps[0]
+            rhs[2:] -= shear_rows[1] * jumps[1]
+            h, ends, c = self._strip(xm, length, system, rhs, mapped)
+        return Gaps(length, h, ends, c, mapped[Q : 2 * Q], jumps)
+
+    def _strip(self, xm, length, system, rhs, mapped):
+        """h at the quadrature points, (h, h_x) at both menisci and the cubic, given the support's rhs."""
+        Q = self.zq.size
+        l4 = length**4
         c = np.linalg.solve(system, rhs)
         cubic = self.c_maps @ c  # the cubic at the quadrature points, and its value and slope at z = 1
         h = l4 * mapped[:Q] + cubic[:Q]
@@ -144,14 +179,14 @@ class SpectralPressureSystem(ConservativeSystem):
             ends[[0, 2]] += self._h0_value
         else:
             h += self._h0(xm + length * self.zq)
-            at = np.array([xm, xp])
+            at = np.array([xm, xm + length])
             ends[[0, 2]] += self._h0(at)
             ends[[1, 3]] += self._h0(at, 1)
-        return length, h, ends, c, mapped[Q : 2 * Q]
+        return h, ends, c
 
     def shape(self, xm, xp) -> Shape:
         """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
-        length, system, _, rp_scaled = self._support(xm, xp)
+        length, system, _, rp_scaled, _ = self._support(xm, xp)
         l4 = length**4
         c_p = np.linalg.solve(system, np.vstack([np.zeros((2, self.N + 1)), -l4 * (rp_scaled @ self.cheb.int4_end)]))
         h_p = l4 * self.I4q + self.powers_q @ c_p
@@ -168,20 +203,41 @@ class SpectralPressureSystem(ConservativeSystem):
     def _rows(self, t: float, y: np.ndarray):
         N = self.N
         p = y[: N + 1]
-        length, h, ends, _, p_z = self.gaps(y)
+        g = self.gaps(y, t)
+        h, ends = g.h, g.ends
         phi = np.zeros(N + 3, dtype=h.dtype)
         force = np.zeros_like(phi)
         tested = h @ self.h_tests  # the L_j and the frame weights (1 - z) L_j', z L_j'
-        phi[: N + 1] = length * tested[: N + 1]
-        force[: N + 1] = -((self.mobility / length) * h**3 * p_z) @ self.test_z
+        phi[: N + 1] = g.length * tested[: N + 1]
+        minus_flux = self.mobility * h**3 * (g.p_z / g.length)  # -q, at the quadrature points
+        if self.effects is not None:
+            minus_flux, losses = self._effect_terms(t, y, g, minus_flux)
+            force[0], force[N] = -losses[0], -losses[1]  # volume leaving through each meniscus
+        force[: N + 1] -= minus_flux @ self.test_z
         force[N + 1] = p[0] - self._pressure(Side.MINUS, t, y[N + 1], ends[0], ends[1])
         force[N + 2] = p[N] - self._pressure(Side.PLUS, t, y[N + 2], ends[2], ends[3])
-        return phi, force, h, p_z, ends, tested[N + 1 :]
+        return phi, force, h, g.p_z, ends, tested[N + 1 :]
+
+    def _effect_terms(self, t: float, y: np.ndarray, g: Gaps, minus_flux: np.ndarray):
+        """-q with the body force, q = -h^3 (p_x - G) / (3 |nu|), and the meniscus losses (e_-, e_+)."""
+        effects = self.effects
+        state = self.effect_state(t, y, g)
+        if effects.body:
+            xq = y[self.N + 1] + g.length * self.zq
+            minus_flux = minus_flux - self.mobility * g.h**3 * effects.body_force(state, xq)
+        losses = effects.losses(state) if effects.loss else (0.0, 0.0)
+        return minus_flux, losses
+
+    def effect_state(self, t: float, y: np.ndarray, g: Gaps | None = None):
+        """What the effects see (:class:`~bendoframe.interfaces.DropState`)."""
+        g = g if g is not None else self.gaps(y, t)
+        volume = g.length * (g.h @ self.wq)
+        return self.effects.state(t, y[self.N + 1], y[self.N + 2], g.ends[0], g.ends[2], volume)
 
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
-        length, h, _, _, _ = self.gaps(y)
-        phi = np.zeros(self.N + 3, dtype=h.dtype)
-        phi[: self.N + 1] = length * (h @ self.test)
+        g = self.gaps(y, t)
+        phi = np.zeros(self.N + 3, dtype=g.h.dtype)
+        phi[: self.N + 1] = g.length * (g.h @ self.test)
         return phi
 
     def balance(self, t: float, y: np.ndarray):
@@ -251,29 +307,43 @@ class SpectralPressureSystem(ConservativeSystem):
         return float(y[self.N + 1]), float(y[self.N + 2])
 
     def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
-        """dx/dt = q / h = -h^2 p_x / (3 |nu|) at each meniscus (eq. S18)."""
-        length, _, ends, _, _ = self.gaps(y)
-        p_z = self.cheb.diff_end @ y[: self.N + 1]
-        speed = -self.mobility * p_z / length
-        return float(speed[0] * ends[0] ** 2), float(speed[1] * ends[2] ** 2)
+        """dx/dt = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18), less the
+        volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+)."""
+        g = self.gaps(y, t)
+        h_minus, h_plus = g.ends[0], g.ends[2]
+        p_x = self.cheb.diff_end @ y[: self.N + 1] / g.length
+        q = -self.mobility * np.array([h_minus, h_plus]) ** 3 * p_x
+        losses = (0.0, 0.0)
+        if self.effects is not None:
+            state = self.effect_state(t, y, g)
+            if self.effects.body:
+                q = q + self.mobility * np.array([h_minus, h_plus]) ** 3 * self.effects.body_force(state, y[self.N + 1 :])
+            if self.effects.loss:
+                losses = self.effects.losses(state)
+        return float((q[0] + losses[0]) / h_minus), float((q[1] - losses[1]) / h_plus)
 
     def volume(self, y: np.ndarray) -> float:
-        length, h, _, _, _ = self.gaps(y)
-        return float(length * (h @ self.wq))
+        g = self.gaps(y)
+        return float(g.length * (g.h @ self.wq))
 
     def _dry_values(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(w, w_x, w_xx, w_xxx) at x_- and at x_+: where the dry cubics start (eq. S16)."""
+        """(w, w_x, w_xx, w_xxx) at x_- and at x_+ where the dry cubics start (eq. S16; past
+        a shear jump if an effect has one)."""
         p = y[: self.N + 1]
-        length, _, _, c, _ = self.gaps(y)
-        inv = 1.0 / length
-        plus = _TAYLOR_AT_1 @ c + length**4 * (self.cheb.int4_end @ p)
-        return c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3]), plus * np.array([1.0, inv, inv**2, inv**3])
+        g = self.gaps(y)
+        inv = 1.0 / g.length
+        plus = _TAYLOR_AT_1 @ g.c + g.length**4 * (self.cheb.int4_end @ p)
+        c_minus = g.c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
+        c_plus = plus * np.array([1.0, inv, inv**2, inv**3])
+        if g.jumps != (0.0, 0.0):
+            c_minus, c_plus = dry_side(c_minus, c_plus, *g.jumps)
+        return c_minus, c_plus
 
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
         N = self.N
         x = np.asarray(x, dtype=float)
         p, (xm, xp) = y[: N + 1], self.menisci(y)
-        length, _, _, c, _ = self.gaps(y)
+        length, _, _, c, _, _ = self.gaps(y)
         c_minus, c_plus = self._dry_values(y)
         inv = 1.0 / length
         h = np.empty_like(x)
@@ -287,13 +357,20 @@ class SpectralPressureSystem(ConservativeSystem):
         h[inside] = h0(x[inside]) + length**4 * (i4 @ p) + np.vstack([z**k for k in range(4)]).T @ c
         return h
 
+    def extra_events(self) -> list[Event]:
+        """The effects' terminal events (evaporated, ...), on the state they see."""
+        if self.effects is None:
+            return []
+        return [Event(ev.status, lambda y, t, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))), uses_time=True)
+                for ev in self.effects.events]
+
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The narrowest gap: the drop at its quadrature points and menisci, each dry cubic
         at its ends and turning points (exact there). Cached: the integrator asks twice per step."""
         if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
             return self._last_gap[1]
         xm, xp = self.menisci(y)
-        length, h, ends, _, _ = self.gaps(y)
+        length, h, ends, _, _, _ = self.gaps(y)
         c_minus, c_plus = self._dry_values(y)
         candidates = [(float(v), float(x)) for v, x in zip(h, xm + length * self.zq)]
         candidates += [(float(ends[0]), xm), (float(ends[2]), xp)]
