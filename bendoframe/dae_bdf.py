@@ -19,8 +19,11 @@ The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
-import scipy.linalg as la
+from scipy.linalg import lapack
 
 from .interfaces.conservative import ConservativeSystem
 
@@ -33,6 +36,12 @@ _KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coef
 _GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
 _ALPHA = (1.0 - _KAPPA) * _GAMMA
 _ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
+
+
+@functools.lru_cache(maxsize=MAX_ORDER)
+def _unit_rescale(order: int) -> np.ndarray:
+    """:func:`_rescale_matrix` at factor 1, which every step change uses."""
+    return _rescale_matrix(order, 1.0)
 
 
 def _rescale_matrix(order: int, factor: float) -> np.ndarray:
@@ -73,7 +82,10 @@ class BalanceBDF:
         self.t_bound = float(t_bound)
         self.rtol, self.atol = rtol, atol
         self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self._rows = ~self.algebraic
         self.measured = np.asarray(system.measured, dtype=int)
+        self._n_rows = int(self._rows.sum())
+        self._norm_size = self._n_rows + self.measured.size
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
         self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
@@ -81,8 +93,10 @@ class BalanceBDF:
         self.order = 1
         self.n_equal_steps = 0
         self.h = first_step if first_step is not None else self._first_step()
-        self.D = np.zeros((MAX_ORDER + 3, n))  # backward differences of y
-        self.E = np.zeros((MAX_ORDER + 3, n))  # ... and of Phi(y)
+        # Backward differences of y (columns :n, ``D``) and of Phi(y) (columns n:, ``E``),
+        # one table so that each update is one numpy operation.
+        self.table = np.zeros((MAX_ORDER + 3, 2 * n))
+        self.D, self.E = self.table[:, :n], self.table[:, n:]
         phi, _, _ = self._balance(self.t, self.y)
         self.D[0], self.E[0] = self.y, phi
         self._jacobian, self._lu, self._fresh = None, None, False
@@ -102,7 +116,7 @@ class BalanceBDF:
     def _mass_scale(self, phi: np.ndarray) -> float:
         """One scale for all balanced rows, relative to their mean size: the masses near a
         meniscus are small (short quadrature weights) but not less important."""
-        return self.atol + self.rtol * float(np.mean(np.abs(phi[~self.algebraic])))
+        return self.atol + self.rtol * float(np.abs(phi[self._rows]).sum()) / self._n_rows
 
     def _first_step(self) -> float:
         """The step over which the initial balance would change Phi by a hundredth of its tolerance."""
@@ -113,16 +127,15 @@ class BalanceBDF:
 
     def _change_step(self, factor: float) -> None:
         k = self.order
-        ru = (_rescale_matrix(k, factor) @ _rescale_matrix(k, 1.0)).T
-        self.D[: k + 1] = ru @ self.D[: k + 1]
-        self.E[: k + 1] = ru @ self.E[: k + 1]
+        ru = (_rescale_matrix(k, factor) @ _unit_rescale(k)).T
+        self.table[: k + 1] = ru @ self.table[: k + 1]
         self.h *= factor
         self.n_equal_steps = 0
 
     def step(self) -> str | None:
         """One accepted step, or status ``failed`` with the reason."""
         t = self.t
-        spacing = 10.0 * np.abs(np.nextafter(t, np.inf) - t)
+        spacing = 10.0 * math.ulp(t)
         if self.h > self.t_bound - t:
             self._change_step((self.t_bound - t) / self.h)
         while True:
@@ -133,10 +146,10 @@ class BalanceBDF:
             t_new = t + h
             if self.t_bound - t_new < spacing:
                 t_new = self.t_bound
-            y_pred = self.D[: k + 1].sum(axis=0)
-            phi_pred = self.E[: k + 1].sum(axis=0)
-            psi = (_GAMMA[1 : k + 1] @ self.E[1 : k + 1]) / _ALPHA[k]
-            psi_y = (_GAMMA[1 : k + 1] @ self.D[1 : k + 1]) / _ALPHA[k]
+            n = self.y.size
+            pred = self.table[: k + 1].sum(axis=0)
+            psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / _ALPHA[k]
+            y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
             c = h / _ALPHA[k]
             scale = (self._mass_scale(phi_pred), self._scale(y_pred)[self.measured])
             converged, y_new, phi_new = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
@@ -157,20 +170,21 @@ class BalanceBDF:
 
     def _restore_volume(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The formulas keep the volume only to the Newton tolerance: put it back by moving
-        ``system.volume_coordinate``. The slope d Phi/dy_k comes by complex step where the
-        system allows it (one Newton step is then exact to round-off, the defect being
-        ~1e-10), else from the latest Jacobian (repeated while the defect shrinks)."""
+        ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
+        at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
+        d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
+        Jacobian's slope is used, repeated while the defect shrinks."""
         system, rows = self.system, ~self.algebraic
         k = system.volume_coordinate
-        phi = system.masses(t, y)
         if k is None:
-            return y, phi
+            return y, system.masses(t, y)
         if system.complex_step:
             yc = y.astype(complex)
             yc[k] += 1j * _COMPLEX_STEP
-            column = system.masses(t, yc).imag / _COMPLEX_STEP
+            both = system.masses(t, yc)
+            phi, column = both.real, both.imag / _COMPLEX_STEP
         else:
-            column = self._jacobian[0][:, k]
+            phi, column = system.masses(t, y), self._jacobian[0][:, k]
         y = y.copy()
         for _ in range(1 if system.complex_step else 4):
             delta = (self._volume - phi[rows].sum()) / column[rows].sum()
@@ -193,10 +207,11 @@ class BalanceBDF:
         Pressures are slaved to the masses once their fast modes have decayed, so they are
         not measured; positions are (a translating drop changes no mapped mass).
         """
-        phi_scale = self._mass_scale(phi_new)
-        y_scale = self._scale(np.maximum(np.abs(self.D[0]), np.abs(y_new)))[self.measured]
-        error = np.concatenate([d_phi[~self.algebraic] / phi_scale, d_y[self.measured] / y_scale])
-        return _ERROR_CONST[k] * _rms(error)
+        m = self.measured
+        y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
+        masses = d_phi[self._rows]
+        total = np.dot(masses, masses) / self._mass_scale(phi_new) ** 2 + np.sum((d_y[m] / y_scale) ** 2)
+        return _ERROR_CONST[k] * math.sqrt(total / self._norm_size)
 
     def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scale):
         """Solve the step's equations from the predictor.
@@ -209,26 +224,33 @@ class BalanceBDF:
         quantities, Phi' dy, and of the measured entries of y: pressure modes that carry
         almost no mass are ill-determined while they relax, and harmless.
         """
-        alg = self.algebraic
+        alg, rows, measured = self.algebraic, self._rows, self.measured
         phi, frame, force = self._balance(t_new, y_pred)
         if self._jacobian is None:
             self._jacobian = self.system.balance_jacobian(t_new, y_pred)
             self.njev += 1
             self._fresh, self._lu = True, None
         phi_y, force_y = self._jacobian
+        mass = phi_y + frame  # how a change dy moves the balanced quantities
         if self._lu is None or self._lu[0] != c:
-            matrix = np.where(alg[:, None], force_y, phi_y + frame - c * force_y)
-            self._lu = (c, la.lu_factor(matrix, check_finite=False))
+            matrix = np.where(alg[:, None], force_y, mass - c * force_y)
+            lu, piv, info = lapack.dgetrf(matrix)
+            if info < 0:
+                raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
+            self._lu = (c, lu, piv)
             self.nlu += 1
-        lu = self._lu[1]
+        _, lu, piv = self._lu
         y = y_pred.copy()
         dy_norm_old = None
         for _ in range(NEWTON_MAXITER):
             if not np.all(np.isfinite(force)):
                 return False, y, phi
-            residual = np.where(alg, -force, c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y))
-            dy = la.lu_solve(lu, residual, check_finite=False)
-            dy_norm = _rms(np.concatenate([((phi_y + frame) @ dy)[~alg] / scale[0], dy[self.measured] / scale[1]]))
+            residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
+            residual[alg] = -force[alg]
+            dy, _ = lapack.dgetrs(lu, piv, residual)
+            moved = mass @ dy
+            dy_norm = float(np.sqrt((np.dot(moved[rows], moved[rows]) / scale[0] ** 2
+                                     + np.sum((dy[measured] / scale[1]) ** 2)) / self._norm_size))
             rate = None if dy_norm_old is None else dy_norm / dy_norm_old
             y = y + dy
             if rate is None:
@@ -252,11 +274,12 @@ class BalanceBDF:
         self.n_equal_steps += 1
         self._fresh = False
         self.t, self.y = t_new, self.D[: k + 1].sum(axis=0) + d
-        for table, delta in ((self.D, d), (self.E, d_phi)):
-            table[k + 2] = delta - table[k + 1]
-            table[k + 1] = delta
-            for i in reversed(range(k + 1)):
-                table[i] += table[i + 1]
+        delta = np.concatenate([d, d_phi])
+        table = self.table
+        table[k + 2] = delta - table[k + 1]
+        table[k + 1] = delta
+        for i in reversed(range(k + 1)):
+            table[i] += table[i + 1]
         self._last = BalanceDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
         if self.t >= self.t_bound:
             self.status = "finished"

@@ -17,6 +17,8 @@ problem. For a clamped/free strip this reproduces eqs. S20, S22 and S23 (tested,
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .interfaces import EndConditions, SupportConditions
@@ -44,6 +46,19 @@ def transported(end: EndConditions, end_x: float, meniscus_x: float) -> tuple[np
     rows = end.matrix @ taylor_matrix(end_x - meniscus_x)
     scale = np.sqrt(np.sum(rows * rows, axis=1))  # no conjugate: complex-step safe
     return rows / scale[:, None], end.rhs / scale
+
+
+def transport_polynomial(support: SupportConditions) -> tuple[np.ndarray, np.ndarray]:
+    """The four end conditions as polynomials in the dry lengths: ``(P, r)`` with
+
+        A T(d) = P[0] + d P[1] + d^2 P[2] + d^3 P[3]
+
+    for rows 0-1 (the end x = 0, d = 0 - x_-) and rows 2-3 (the end x = 1, d = 1 - x_+),
+    and ``r`` their right-hand sides; rows are not scaled (for a scheme that evaluates them
+    many times, by Horner's rule, holomorphically in d)."""
+    taylor = np.array([np.eye(4, k=k) / math.factorial(k) for k in range(4)])  # T(d) = sum d^k taylor[k]
+    matrix = np.vstack([support.at_0.matrix, support.at_1.matrix])
+    return np.einsum("ij,kjl->kil", matrix, taylor), np.concatenate([support.at_0.rhs, support.at_1.rhs])
 
 
 def meniscus_conditions(

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import functools
 import importlib.metadata
 import platform
 
@@ -11,17 +12,24 @@ from .plugin_manager import Plugins
 _LIBRARIES = ("bendoframe", "numpy", "scipy", "pluggy", "pydantic")
 
 
-def provenance(plugins: Plugins) -> dict:
-    """Versions of Python, the libraries and every loaded plugin, and the time of the run."""
+@functools.cache
+def _library_versions() -> dict[str, str | None]:
+    """Installed versions of the libraries, read once per process (reading package metadata
+    costs ~1 ms a library, more than a short run)."""
     versions = {}
     for name in _LIBRARIES:
         try:
             versions[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
+    return versions
+
+
+def provenance(plugins: Plugins) -> dict:
+    """Versions of Python, the libraries and every loaded plugin, and the time of the run."""
     return {
         "python": platform.python_version(),
-        "versions": versions,
+        "versions": dict(_library_versions()),
         "plugins": plugins.versions(),
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
     }

@@ -8,6 +8,8 @@ and no differencing of the state.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.polynomial import chebyshev as C
 
@@ -39,3 +41,9 @@ class ChebyshevMaps:
     def at(self, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The maps from nodal values to p, p_z and I4 at the points ``z``."""
         return self._values(self._coeffs, z), self._values(self._d1, z), self._values(self._i4, z)
+
+
+@functools.lru_cache(maxsize=32)
+def maps_of_degree(n: int) -> ChebyshevMaps:
+    """The maps for degree ``n``, built once per process (they depend on ``n`` alone)."""
+    return ChebyshevMaps(n)

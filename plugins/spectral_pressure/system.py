@@ -36,16 +36,17 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg as la
+from scipy.linalg import lapack
 
 from bendoframe.effect_terms import EffectTerms, dry_side
 from bendoframe.events import Event
 from bendoframe.interfaces import MeniscusState, Side
 from bendoframe.interfaces.conservative import ConservativeSystem
-from bendoframe.matching import dry_cubic
+from bendoframe.matching import dry_cubic, transport_polynomial
 from bendoframe.model import Model
-from plugins.finite_volume.transport import TransportedConditions, _scalar
+from plugins.finite_volume.transport import _scalar
 
-from .chebyshev import ChebyshevMaps
+from .chebyshev import maps_of_degree
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 _IC_ITERATIONS = 20
@@ -83,7 +84,7 @@ class SpectralPressureSystem(ConservativeSystem):
     def __init__(self, model: Model, degree: int) -> None:
         self.model = model
         self.N = N = degree
-        self.cheb = cheb = ChebyshevMaps(N)
+        self.cheb = cheb = maps_of_degree(N)
         nodes, weights = np.polynomial.legendre.leggauss((5 * N + 12) // 2)
         self.zq, self.wq = (nodes + 1.0) / 2.0, weights / 2.0
         self.Lq, self.Dq, self.I4q = cheb.at(self.zq)
@@ -98,7 +99,7 @@ class SpectralPressureSystem(ConservativeSystem):
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.parallel = model.geometry.is_parallel()
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
-        self._transport = TransportedConditions(model.conditions)
+        self._conditions, self._conditions_rhs = transport_polynomial(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
         # Effects (issue 7): None for the paper's model, which then runs none of their code.
         self.effects = EffectTerms.of(model)
@@ -123,14 +124,16 @@ class SpectralPressureSystem(ConservativeSystem):
         xm, xp = _scalar(xm), _scalar(xp)  # Python scalars: several times faster than numpy's
         length = xp - xm
         inv = 1.0 / length
-        (Rm, rm), (Rp, rp) = self._transport(xm, xp)
-        system = np.empty((4, 4), dtype=complex if isinstance(length, complex) else float)
-        # (w, w_x, w_xx, w_xxx) at x_- from c, and at x_+ from the z-derivatives there.
         inv2 = inv * inv
-        system[:2] = Rm * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
-        rp_scaled = Rp * np.array([1.0, inv, inv2, inv2 * inv])
+        P = self._conditions
+        d = np.array([-xm, -xm, 1.0 - xp, 1.0 - xp])[:, None]  # from each end to its meniscus
+        rows = P[0] + d * (P[1] + d * (P[2] + d * P[3]))  # on (w, w_x, w_xx, w_xxx) at the menisci
+        system = np.empty((4, 4), dtype=rows.dtype)
+        # (w, w_x, w_xx, w_xxx) at x_- from c, and at x_+ from the z-derivatives there.
+        system[:2] = rows[:2] * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
+        rp_scaled = rows[2:] * np.array([1.0, inv, inv2, inv2 * inv])
         system[2:] = rp_scaled @ _TAYLOR_AT_1
-        return length, system, np.concatenate([rm, rp]), rp_scaled, (Rm[:, 3], Rp[:, 3])
+        return length, system, self._conditions_rhs, rp_scaled, (rows[:2, 3], rows[2:, 3])
 
     def gaps(self, y: np.ndarray, t: float = 0.0) -> Gaps:
         """The strip in the state ``y`` (effects see the time ``t``).
@@ -138,11 +141,12 @@ class SpectralPressureSystem(ConservativeSystem):
         The last real state's gaps are kept: after a step the integrator, the events and the
         record all ask for the same state."""
         if y.dtype == float:
+            t_key = t if self.effects is not None else 0.0  # without effects nothing depends on t
             last = self._last_gaps
-            if last is not None and last[1] == t and np.array_equal(last[0], y):
+            if last is not None and last[1] == t_key and np.array_equal(last[0], y):
                 return last[2]
             out = self._gaps(y, t)
-            self._last_gaps = (y.copy(), t, out)
+            self._last_gaps = (y.copy(), t_key, out)
             return out
         return self._gaps(y, t)
 
@@ -169,7 +173,7 @@ class SpectralPressureSystem(ConservativeSystem):
         """h at the quadrature points, (h, h_x) at both menisci and the cubic, given the support's rhs."""
         Q = self.zq.size
         l4 = length**4
-        c = np.linalg.solve(system, rhs)
+        c = _solve(system, rhs)
         cubic = self.c_maps @ c  # the cubic at the quadrature points, and its value and slope at z = 1
         h = l4 * mapped[:Q] + cubic[:Q]
         plus = cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 2]
@@ -372,17 +376,29 @@ class SpectralPressureSystem(ConservativeSystem):
         xm, xp = self.menisci(y)
         length, h, ends, _, _, _ = self.gaps(y)
         c_minus, c_plus = self._dry_values(y)
-        candidates = [(float(v), float(x)) for v, x in zip(h, xm + length * self.zq)]
-        candidates += [(float(ends[0]), xm), (float(ends[2]), xp)]
+        i = int(np.argmin(h))
+        candidates = [(float(h[i]), float(xm + length * self.zq[i])), (float(ends[0]), xm), (float(ends[2]), xp)]
         for cm, x0, a, b in ((c_minus, xm, 0.0, xm), (c_plus, xp, xp, 1.0)):
+            c0, c1, c2, c3 = (float(v) for v in cm)
             # w' = c1 + c2 d + c3 d^2 / 2 with d = x - x0: its real roots inside (a, b).
-            turning = [x0 + d for d in _quadratic_roots(cm[3] / 2.0, cm[2], cm[1])]
-            xs = np.array([x for x in [a, b, *turning] if a <= x <= b])
-            hs = self._h0(xs) + dry_cubic(cm, x0, xs) if not self.parallel else self._h0_value + dry_cubic(cm, x0, xs)
-            candidates += list(zip(map(float, hs), map(float, xs)))
+            xs = [x for x in (a, b, *(x0 + d for d in _quadratic_roots(c3 / 2.0, c2, c1))) if a <= x <= b]
+            if not xs:  # once a meniscus has passed an end
+                continue
+            h0 = [self._h0_value] * len(xs) if self.parallel else self._h0(np.array(xs)).tolist()
+            candidates += [(h0k + c0 + (x - x0) * (c1 + (x - x0) * (c2 / 2.0 + (x - x0) * c3 / 6.0)), x)
+                           for h0k, x in zip(h0, xs)]
         gap = min(candidates)
         self._last_gap = (np.array(y, copy=True), gap)
         return gap
+
+
+def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """matrix^-1 rhs by LAPACK's gesv directly (numpy's solve costs five times more for 4 x 4)."""
+    gesv = lapack.zgesv if np.iscomplexobj(matrix) or np.iscomplexobj(rhs) else lapack.dgesv
+    _, _, x, info = gesv(matrix, rhs)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"the support's 4 x 4 system is singular (gesv info {info})")
+    return x
 
 
 def _quadratic_roots(a: float, b: float, c: float) -> list[float]:
