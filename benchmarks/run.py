@@ -66,7 +66,8 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
         result = bf.run_scene(s, plugins)
         cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - w0)
-    out = {"cells": cells, "rtol": rtol, "status": result.status.value, "t07": result.t_X(0.7),
+    out = {"discretiser": discretiser, "cells": cells, "rtol": rtol, "status": result.status.value,
+           "t07": result.t_X(0.7),
            "wall_s": statistics.median(walls), "cpu_s": statistics.median(cpus), **result.stats,
            "volume_drift": float(result.volume[-1] / result.volume[0] - 1.0)}
     out["cpu_per_step_ms"] = 1e3 * out["cpu_s"] / max(out["steps"], 1)

@@ -33,17 +33,17 @@ def reference_scene(discretiser: str, cells: int, rtol: float, max_steps: int | 
                         "numerics": numerics, "run": {"t_end": 100.0}})
 
 
-def record(benchmark, result) -> None:
+def record(benchmark, result, reference: float) -> None:
     t07 = result.t_X(0.7)
     benchmark.extra_info.update({
         "status": result.status.value, "message": result.message, "steps": result.stats["steps"],
-        "t07": t07, "digits": None if t07 is None else significant_digits(abs(t07 - REFERENCE_T07), REFERENCE_T07),
+        "t07": t07, "digits": None if t07 is None else significant_digits(abs(t07 - reference), reference),
     })
 
 
-def run(benchmark, scene, rounds: int = 3):
+def run(benchmark, scene, rounds: int = 3, reference: float = REFERENCE_T07):
     result = benchmark.pedantic(bf.run_scene, args=(scene, PLUGINS), rounds=rounds, iterations=1)
-    record(benchmark, result)
+    record(benchmark, result, reference)
     return result
 
 
@@ -63,5 +63,6 @@ def test_finite_volume(benchmark, cells):
 
 def test_point_force(benchmark):
     """The V -> 0 model: two unknowns (t_0.7 is its own limit, 6 (1 - X) / (|nu| V X) = 1.714)."""
-    result = run(benchmark, reference_scene("point-force", 1, 1e-8), rounds=5)
-    assert result.t_X(0.7) == pytest.approx(6 * 0.3 / (5.0 * 0.3 * 0.7), rel=1e-6)
+    limit = 6 * 0.3 / (5.0 * 0.3 * 0.7)  # its digits are against this, its own exact value
+    result = run(benchmark, reference_scene("point-force", 1, 1e-8), rounds=5, reference=limit)
+    assert result.t_X(0.7) == pytest.approx(limit, rel=1e-6)

@@ -4,7 +4,9 @@
     python docs/figures/performance.py benchmarks/results/reference.json [more.json ...]
 
 writes ``docs/figures/performance.png``: significant digits of t_0.7 against CPU time
-(one line per cell count, one point per rtol), and CPU time per step against cells.
+(one line per discretiser and resolution, one point per rtol; digits against
+``benchmarks/run.py``'s REFERENCE_T07, whatever reference a file was measured with), and
+CPU time per step against the finite-volume cell count.
 """
 
 from __future__ import annotations
@@ -19,22 +21,33 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+from run import REFERENCE_T07
+
+from bendoframe.convergence.richardson import significant_digits
 
 
 def plot(measurements: dict, out: Path) -> None:
-    runs = measurements["runs"]
-    cells = sorted({r["cells"] for r in runs})
+    runs = [dict(r, digits=significant_digits(abs(r["t07"] - REFERENCE_T07), REFERENCE_T07))
+            for r in measurements["runs"] if r.get("t07") is not None]
+    for r in runs:
+        r.setdefault("discretiser", "finite-volume")  # files written before the option existed
+    series = sorted({(r["discretiser"], r["cells"]) for r in runs})
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-    for n in cells:
-        rows = sorted((r for r in runs if r["cells"] == n), key=lambda r: -r["rtol"])
-        left.plot([r["cpu_s"] for r in rows], [r["digits"] for r in rows], "o-", label=f"{n} cells")
+    for name, n in series:
+        rows = sorted((r for r in runs if (r["discretiser"], r["cells"]) == (name, n)), key=lambda r: -r["rtol"])
+        label = f"spectral-pressure, N = {n}" if name == "spectral-pressure" else f"{name}, {n} cells"
+        left.plot([r["cpu_s"] for r in rows], [r["digits"] for r in rows], "o-" if name != "finite-volume" else "s--",
+                  label=label)
         for r in rows:
             left.annotate(f"{r['rtol']:.0e}", (r["cpu_s"], r["digits"]), fontsize=6, alpha=0.7)
     left.set_xscale("log")
     left.set_xlabel("CPU time per run [s]")
     left.set_ylabel("significant digits of $t_{0.7}$")
     left.set_title("work-precision (labels: rtol)")
-    left.legend(fontsize=8)
+    left.legend(fontsize=7)
+    runs = [r for r in runs if r["discretiser"] == "finite-volume"]
+    cells = sorted({r["cells"] for r in runs})
     for rtol in sorted({r["rtol"] for r in runs}):
         rows = sorted((r for r in runs if r["rtol"] == rtol), key=lambda r: r["cells"])
         right.plot([r["cells"] for r in rows], [r["cpu_per_step_ms"] for r in rows], "o-", label=f"rtol {rtol:.0e}")
