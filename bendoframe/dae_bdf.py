@@ -100,7 +100,7 @@ class BalanceBDF:
         phi, _, _ = self._balance(self.t, self.y)
         self.D[0], self.E[0] = self.y, phi
         self._jacobian, self._lu, self._fresh = None, None, False
-        self._volume = float(phi[~self.algebraic].sum())
+        self._volume = self._volume_of(phi)
         # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
         # an initial state off the slow manifold (flat walls, pressures set at the menisci)
         # needs no consistent initial slope.
@@ -168,13 +168,17 @@ class BalanceBDF:
         self._accept(t_new, y_new - y_pred, phi_new - phi_pred, error_norm)
         return None
 
+    def _volume_of(self, phi: np.ndarray) -> float:
+        rows = self.system.volume_rows
+        return float(phi[~self.algebraic].sum() if rows is None else phi[rows].sum())
+
     def _restore_volume(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The formulas keep the volume only to the Newton tolerance: put it back by moving
         ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
         at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
         d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
         Jacobian's slope is used, repeated while the defect shrinks."""
-        system, rows = self.system, ~self.algebraic
+        system = self.system
         k = system.volume_coordinate
         if k is None:
             return y, system.masses(t, y)
@@ -187,7 +191,7 @@ class BalanceBDF:
             phi, column = system.masses(t, y), self._jacobian[0][:, k]
         y = y.copy()
         for _ in range(1 if system.complex_step else 4):
-            delta = (self._volume - phi[rows].sum()) / column[rows].sum()
+            delta = (self._volume - self._volume_of(phi)) / self._volume_of(column)
             y[k] += delta
             phi = phi + column * delta if system.complex_step else system.masses(t, y)
         return y, phi

@@ -157,9 +157,14 @@ def integrate(
                     traj.profile_t.append(t_p)
                     traj.profile_h.append(system.profile(dense(t_p), profile_x))
                 y = dense(t_from)
+                if isinstance(solver, BalanceBDF):  # the interpolant keeps volume only to its error
+                    y = solver.project(y)
                 _record(traj, system, t_from, y)
                 retired.append(solver)
-                solver = METHODS[method](system.rhs, t_from, y, t_end, rtol=rtol, atol=atol, **options)
+                if isinstance(system, ConservativeSystem):  # the modes change which rows are algebraic
+                    solver = BalanceBDF(system, t_from, y, t_end, rtol=rtol, atol=atol)
+                else:
+                    solver = METHODS[method](system.rhs, t_from, y, t_end, rtol=rtol, atol=atol, **options)
                 events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
                 continue
         y_new = dense(t_stop) if hit else solver.y

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 from functools import partial
 
+from .events import Event
 from .interfaces import MeniscusMode, PinningLaw, Side
+from .status import Status
 from .switching import Switch
 
 ADVANCING, RECEDING, PINNED = MeniscusMode.ADVANCING, MeniscusMode.RECEDING, MeniscusMode.PINNED
@@ -87,3 +89,15 @@ def pinning_switches(system) -> list[Switch]:
                 )
             )
     return out
+
+
+def at_rest_event(system) -> Event:
+    """``pinned``: both menisci pinned and the pressures that hold them equal to
+    ``rest_tolerance * |nu|`` (a pinned drop relaxes to a uniform pressure: trapped)."""
+    tol = system.model.wetting.rest_tolerance * abs(system.model.bendability)
+
+    def at_rest(y, t):
+        gap = system.pinned_pressure(Side.PLUS, t, y) - system.pinned_pressure(Side.MINUS, t, y)
+        return gap * gap - tol * tol
+
+    return Event(Status.PINNED, at_rest, uses_time=True)

@@ -100,12 +100,41 @@ def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
         assert spectral.t[-1] == pytest.approx(fv.t[-1], rel=2.5e-3)
 
 
-def test_refuses_what_it_does_not_model():
-    with pytest.raises(SceneError, match="physics.wetting"):
-        bf.run_scene(scene(physics={"wetting": {"name": "hysteresis", "theta_advancing": 40.0,
-                                                "theta_receding": 30.0, "theta_ref": 35.0}}))
+def test_refuses_another_integrator():
     with pytest.raises(SceneError, match="numerics.method"):
         bf.run_scene(scene(numerics={"method": "Radau"}))
+
+
+def hysteresis(advancing: float, receding: float) -> dict:
+    return {"wetting": {"name": "hysteresis", "theta_advancing": advancing, "theta_receding": receding,
+                        "theta_ref": 30.0}}
+
+
+def test_a_wide_hysteresis_window_traps_the_drop_where_finite_volume_does():
+    """40/20 degrees: the rear pins at once, the front where its pressure reaches p_a; the
+    finite-volume scheme (24 cells) traps it at x_+ = 0.720749, here 0.720753 (N = 10; the
+    schemes differ by their discretisation, 1e-5 is ten times that). A pinned meniscus holds
+    still exactly (its position is a balanced row with zero rate), and the volume is kept."""
+    result = bf.run_scene(scene(cells=10, rtol=1e-7, physics=hysteresis(40.0, 20.0), run={"t_end": 100.0}))
+    assert result.status is bf.Status.PINNED
+    assert result.x_plus[-1] == pytest.approx(0.720749, abs=1e-5)
+    t_pin = max(c["t"] for c in result.state_changes if c["side"] == "minus")
+    assert np.ptp(result.x_minus[result.t >= t_pin]) == 0.0
+    assert abs(result.volume[-1] / result.volume[0] - 1.0) < 1e-12
+
+
+def test_a_zero_window_is_equal_angles_and_a_narrow_one_arrives_late():
+    """30/30 degrees is equal angles (to the integrator's tolerance, 1e-6 at rtol 1e-7); a
+    2-degree window pins and unpins the rear and arrives later, as the finite-volume scheme
+    says (1.09914 at 24 cells, whose error there is 2.4e-3 relative; 4e-3 allows it)."""
+    equal = t07(cells=10, rtol=1e-7)
+    zero = bf.run_scene(scene(cells=10, rtol=1e-7, physics=hysteresis(30.0, 30.0)))
+    assert zero.t_X(0.7) == pytest.approx(equal, abs=1e-6)
+    narrow = bf.run_scene(scene(cells=10, rtol=1e-7, physics=hysteresis(31.0, 29.0)))
+    assert narrow.status is bf.Status.REACHED_END
+    assert any(c["before"] == "pinned" and c["side"] == "minus" for c in narrow.state_changes)
+    assert narrow.t_X(0.7) == pytest.approx(1.09914, rel=4e-3)
+    assert narrow.t_X(0.7) > equal
 
 
 def test_inclination_in_a_near_rigid_channel_moves_the_drop_at_bond_sin_beta_over_3():

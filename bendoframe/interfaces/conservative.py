@@ -23,9 +23,10 @@ class ConservativeSystem(SemiDiscreteSystem):
     algebraic: np.ndarray
     #: Entries of y whose local error the integrator measures besides the balanced rows.
     measured: tuple[int, ...] = ()
-    #: The entry of y the integrator moves to keep the volume (the sum of the differential
-    #: rows of Phi) at its initial value to round-off; ``None``: the formulas alone keep
-    #: it, to the Newton tolerance.
+    #: The rows of Phi whose sum is the drop volume (``None``: every differential row).
+    volume_rows: np.ndarray | None = None
+    #: The entry of y the integrator moves to keep that volume at its initial value to
+    #: round-off; ``None``: the formulas alone keep it, to the Newton tolerance.
     volume_coordinate: int | None = None
     conserves_volume = True
 

@@ -32,12 +32,18 @@ import scipy.sparse as sp
 from bendoframe.effect_terms import EffectTerms, dry_side, jumped_conditions
 from bendoframe.events import Event
 from bendoframe.fd_weights import fd_weights
+from bendoframe.interfaces import (
+    DropState,
+    MeniscusMode,
+    MeniscusState,
+    PinningLaw,
+    SemiDiscreteSystem,
+    Side,
+)
 from bendoframe.jacobian import GroupedJacobian
-from bendoframe.interfaces import DropState, MeniscusMode, MeniscusState, PinningLaw, SemiDiscreteSystem, Side
-from bendoframe.pinning import initial_mode, pinning_switches
-from bendoframe.status import Status
 from bendoframe.matching import dry_cubic
 from bendoframe.model import Model
+from bendoframe.pinning import at_rest_event, initial_mode, pinning_switches
 
 from .jacobian import AnalyticJacobian
 from .small_linalg import solve_2x2
@@ -338,16 +344,10 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         events = []
         if self.effects is not None:
             for ev in self.effects.events:
-                g = lambda y, t, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))  # noqa: E731
+                g = lambda y, t, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))
                 events.append(Event(ev.status, g, uses_time=True))
         if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
-            tol = self.model.wetting.rest_tolerance * abs(self.model.bendability)
-
-            def at_rest(y, t):
-                gap = self.pinned_pressure(Side.PLUS, t, y) - self.pinned_pressure(Side.MINUS, t, y)
-                return gap * gap - tol * tol
-
-            events.append(Event(Status.PINNED, at_rest, uses_time=True))
+            events.append(at_rest_event(self))
         return events
 
 

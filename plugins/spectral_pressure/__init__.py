@@ -1,7 +1,7 @@
 """The pressure-unknown Chebyshev scheme (built-in plugin ``spectral-pressure``)."""
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import Discretiser, PinningLaw
+from bendoframe.interfaces import Discretiser
 from bendoframe.model import Model
 
 from .system import SpectralPressureSystem
@@ -18,19 +18,14 @@ class SpectralPressure(Discretiser):
     falls spectrally with N (8 to 12 give six digits of t_0.7 for the reference scene).
     The system is an index-1 DAE advanced by :class:`bendoframe.dae_bdf.BalanceBDF`
     (``numerics.method = "BDF"``). Effects enter as in the finite-volume scheme (body force
-    in the flux, losses through the menisci, shear jumps in the dry cubics); pinning laws
-    are not supported yet.
+    in the flux, losses through the menisci, shear jumps in the dry cubics); a pinned
+    meniscus (contact-angle hysteresis) holds its position while its pressure is free.
     """
 
     name = "spectral-pressure"
     min_cells = 4
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
-        if isinstance(model.wetting, PinningLaw):
-            raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
-                f"the spectral-pressure scheme has no pinned menisci; physics.wetting = "
-                f"{model.wetting.name!r} needs the finite-volume discretiser"
-            )
         return SpectralPressureSystem(model, cells)
 
 

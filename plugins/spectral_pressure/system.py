@@ -40,10 +40,11 @@ from scipy.linalg import lapack
 
 from bendoframe.effect_terms import EffectTerms, dry_side
 from bendoframe.events import Event
-from bendoframe.interfaces import MeniscusState, Side
+from bendoframe.interfaces import MeniscusMode, MeniscusState, PinningLaw, Side
 from bendoframe.interfaces.conservative import ConservativeSystem
 from bendoframe.matching import dry_cubic, transport_polynomial
 from bendoframe.model import Model
+from bendoframe.pinning import at_rest_event, initial_mode, pinning_switches
 from plugins.finite_volume.transport import _scalar
 
 from .chebyshev import maps_of_degree
@@ -104,13 +105,15 @@ class SpectralPressureSystem(ConservativeSystem):
         # Effects (issue 7): None for the paper's model, which then runs none of their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = not (self.effects is not None and self.effects.loss)
-        # x_- takes the volume's round-off correction, so that an event at x_+ = 1 stays there.
-        self.volume_coordinate = N + 1 if self.conserves_volume else None
-        self.algebraic = np.zeros(N + 3, dtype=bool)
-        self.algebraic[N + 1 :] = True
+        self.volume_rows = np.arange(N + 1)  # the tested masses: the L_j sum to one
+        # Contact-angle hysteresis (issue 7): None unless the wetting law pins.
+        self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
         self._last_gaps: tuple[np.ndarray, tuple] | None = None
-        self.y0 = self._initial_state()
+        if isinstance(model.wetting, PinningLaw):
+            self.y0 = self._start_pinning()
+        else:
+            self.y0 = self._initial_state()
 
     # -- the strip for given menisci -----------------------------------------------------
 
@@ -199,8 +202,29 @@ class SpectralPressureSystem(ConservativeSystem):
         return Shape(length, h_p, ends_p)
 
     def _pressure(self, side: Side, t: float, x, h, h_x):
-        state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability)
+        mode = None if self.modes is None else self.modes[side]
+        state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability, mode=mode)
         return self.model.wetting.pressure(state)
+
+    def _pinned(self, side: Side) -> bool:
+        return self.modes is not None and self.modes[side] is MeniscusMode.PINNED
+
+    @property
+    def algebraic(self) -> np.ndarray:
+        """The end rows are algebraic (the wetting law's pressure) unless their meniscus is pinned."""
+        mask = np.zeros(self.N + 3, dtype=bool)
+        mask[self.N + 1] = not self._pinned(Side.MINUS)
+        mask[self.N + 2] = not self._pinned(Side.PLUS)
+        return mask
+
+    @property
+    def volume_coordinate(self) -> int | None:
+        """x_- takes the volume's round-off correction (an event at x_+ = 1 then stays there),
+        x_+ if x_- is pinned; none if volume leaves or both are pinned."""
+        if not self.conserves_volume:
+            return None
+        free = [i for i, side in ((self.N + 1, Side.MINUS), (self.N + 2, Side.PLUS)) if not self._pinned(side)]
+        return free[0] if free else None
 
     # -- the DAE ---------------------------------------------------------------------------
 
@@ -218,8 +242,14 @@ class SpectralPressureSystem(ConservativeSystem):
             minus_flux, losses = self._effect_terms(t, y, g, minus_flux)
             force[0], force[N] = -losses[0], -losses[1]  # volume leaving through each meniscus
         force[: N + 1] -= minus_flux @ self.test_z
-        force[N + 1] = p[0] - self._pressure(Side.MINUS, t, y[N + 1], ends[0], ends[1])
-        force[N + 2] = p[N] - self._pressure(Side.PLUS, t, y[N + 2], ends[2], ends[3])
+        # The end rows: the wetting law's pressure (algebraic), or for a pinned meniscus
+        # (bendoframe.pinning) its position, held by d x/dt = 0 while its pressure is free;
+        # the tested balances then make the flux there vanish (their natural condition).
+        for row, side, j, k in ((N + 1, Side.MINUS, 0, 0), (N + 2, Side.PLUS, N, 2)):
+            if self._pinned(side):
+                phi[row] = y[row]
+            else:
+                force[row] = p[j] - self._pressure(side, t, y[row], ends[k], ends[k + 1])
         return phi, force, h, g.p_z, ends, tested[N + 1 :]
 
     def _effect_terms(self, t: float, y: np.ndarray, g: Gaps, minus_flux: np.ndarray):
@@ -239,9 +269,14 @@ class SpectralPressureSystem(ConservativeSystem):
         return self.effects.state(t, y[self.N + 1], y[self.N + 2], g.ends[0], g.ends[2], volume)
 
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Phi alone: the tested masses, and the position of a pinned meniscus (as in :meth:`balance`)."""
+        N = self.N
         g = self.gaps(y, t)
-        phi = np.zeros(self.N + 3, dtype=g.h.dtype)
-        phi[: self.N + 1] = g.length * (g.h @ self.test)
+        phi = np.zeros(N + 3, dtype=g.h.dtype)
+        phi[: N + 1] = g.length * (g.h @ self.test)
+        for row, side in ((N + 1, Side.MINUS), (N + 2, Side.PLUS)):
+            if self._pinned(side):
+                phi[row] = y[row]
         return phi
 
     def balance(self, t: float, y: np.ndarray):
@@ -264,6 +299,8 @@ class SpectralPressureSystem(ConservativeSystem):
         flux_p = (3.0 * h**2 * p_z)[:, None] * s.h_p + (h**3)[:, None] * self.Dq
         force_y[: N + 1, : N + 1] = -(self.mobility / s.length) * (self.test_z.T @ flux_p)
         for row, side, k, x in ((N + 1, Side.MINUS, 0, xm), (N + 2, Side.PLUS, 2, xp)):
+            if self._pinned(side):  # Phi = x, F = 0
+                continue
             dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
                        for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
             force_y[row, : N + 1] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
@@ -295,8 +332,9 @@ class SpectralPressureSystem(ConservativeSystem):
         for _ in range(_IC_ITERATIONS):  # Newton on the end pressures' dependence on p
             phi, force, _, _, _, _ = self._rows(0.0, y)
             _, force_y = self.balance_jacobian(0.0, y)
-            hard = np.vstack([force_y[N + 1 :, : N + 1], masses.sum(axis=0)])
-            target = -np.array([force[N + 1], force[N + 2], phi[: N + 1].sum() - flat.sum()])
+            ends = [row for row in (N + 1, N + 2) if self.algebraic[row]]  # a pinned end's pressure is free
+            hard = np.vstack([force_y[ends, : N + 1], masses.sum(axis=0)])
+            target = -np.concatenate([force[ends], [phi[: N + 1].sum() - flat.sum()]])
             step = _constrained_lstsq(masses, flat - phi[: N + 1], hard, target)
             y[: N + 1] += step
             size = np.max(np.abs(step))
@@ -324,7 +362,8 @@ class SpectralPressureSystem(ConservativeSystem):
                 q = q + self.mobility * np.array([h_minus, h_plus]) ** 3 * self.effects.body_force(state, y[self.N + 1 :])
             if self.effects.loss:
                 losses = self.effects.losses(state)
-        return float((q[0] + losses[0]) / h_minus), float((q[1] - losses[1]) / h_plus)
+        speeds = (float((q[0] + losses[0]) / h_minus), float((q[1] - losses[1]) / h_plus))
+        return tuple(0.0 if self._pinned(side) else v for side, v in zip(Side, speeds))
 
     def volume(self, y: np.ndarray) -> float:
         g = self.gaps(y)
@@ -362,11 +401,47 @@ class SpectralPressureSystem(ConservativeSystem):
         return h
 
     def extra_events(self) -> list[Event]:
-        """The effects' terminal events (evaporated, ...), on the state they see."""
-        if self.effects is None:
-            return []
-        return [Event(ev.status, lambda y, t, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))), uses_time=True)
-                for ev in self.effects.events]
+        """The effects' terminal events (evaporated, ...), and ``pinned`` for a trapped drop."""
+        events = []
+        if self.effects is not None:
+            events += [Event(ev.status, lambda y, t, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))), uses_time=True)
+                       for ev in self.effects.events]
+        if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
+            events.append(at_rest_event(self))
+        return events
+
+    # -- contact-angle hysteresis (bendoframe.pinning) -------------------------------------
+
+    def _start_pinning(self) -> np.ndarray:
+        """Each meniscus starts pinned if the pressure that holds it still is in its window."""
+        if self.mobility == 0.0:
+            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
+        self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
+        held = self._initial_state()
+        for side in Side:
+            self.modes[side] = initial_mode(self.model.wetting, self.meniscus_state(side, 0.0, held),
+                                            self.pinned_pressure(side, 0.0, held))
+        self.initial_modes = dict(self.modes)
+        return self._initial_state()
+
+    def meniscus_state(self, side: Side, t: float, y: np.ndarray) -> MeniscusState:
+        """The wetting law's view of one meniscus (real), in its present mode."""
+        g = self.gaps(y, t)
+        k = 0 if side is Side.MINUS else 2
+        return MeniscusState(side=side, x=float(y[self.N + 1 + k // 2]), h=float(g.ends[k]), h_x=float(g.ends[k + 1]),
+                             t=t, bendability=self.model.bendability, mode=self.modes[side])
+
+    def pinned_pressure(self, side: Side, t: float, y: np.ndarray) -> float:
+        """w_xxxx at the meniscus: the unknown end pressure (while pinned, what holds it still)."""
+        return float(np.real(y[0] if side is Side.MINUS else y[self.N]))
+
+    def outward_velocity(self, side: Side, t: float, y: np.ndarray) -> float:
+        """The meniscus speed out of the drop: -dx_-/dt at x_-, dx_+/dt at x_+."""
+        minus, plus = self.meniscus_speeds(t, y)
+        return -minus if side is Side.MINUS else plus
+
+    def switches(self) -> list:
+        return [] if self.modes is None else pinning_switches(self)
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The narrowest gap: the drop at its quadrature points and menisci, each dry cubic
