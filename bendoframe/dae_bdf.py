@@ -1,15 +1,17 @@
-"""Variable-order BDF for systems in balance form, d Phi(y)/dt = F(y), some rows algebraic.
+"""Variable-order BDF for systems in balance form, d Phi(y)/dt + G(y) dy/dt = F(y), some
+rows algebraic (0 = F(y)).
 
 The formulas are the NDF/BDF family of Shampine & Reichelt (SIAM J. Sci. Comput. 18, 1997;
 MATLAB's ode15s, scipy's ``BDF``) in backward-difference form, applied to the balanced
 quantities Phi rather than to y: at each step
 
-    (Phi(y_new) - Phi_pred) + psi = c F(y_new),     c = h / alpha_k,
+    (Phi(y_new) - Phi_pred + psi) + G (y_new - y_pred + psi_y) = c F(y_new),   c = h / alpha_k,
 
 on the differential rows and F(y_new) = 0 on the algebraic ones, solved by Newton with the
-matrix dPhi/dy - c dF/dy. Because the formulas are linear in the Phi history, any linear
-combination of Phi rows whose F rows sum to zero (a drop's volume) is kept exactly, to the
-Newton tolerance, however nonlinear Phi is in y. A mass matrix that is singular or badly
+matrix dPhi/dy + G - c dF/dy. Because the formulas are linear in the Phi history, a linear
+combination of Phi rows whose G and F rows sum to zero (a drop's volume) is kept by the
+formulas to the Newton tolerance, however nonlinear Phi is in y; after each step the
+integrator puts it back to round-off along ``system.volume_coordinate``. A mass matrix that is singular or badly
 scaled (pressures whose masses are four-fold integrals) is harmless here, where an explicit
 ODE dy/dt = Phi'^-1 F would be hopelessly stiff and ill-conditioned.
 

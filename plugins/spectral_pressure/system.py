@@ -23,10 +23,10 @@ of the semi-discrete system and of the BDF formulas that advance it
 an algebraic equation: the system is an index-1 DAE. Gauss-Legendre quadrature with
 (5N + 12) / 2 points integrates every term exactly in a parallel channel.
 
-Initially the walls are flat while the end pressures are not zero; no polynomial pressure
-makes exactly that state, so the scheme starts from the pressure whose tested masses are
-nearest (least squares) to the flat drop's, with the volume and both end pressures exact.
-The misfit is the mass of the pressure's boundary layers at t = 0+.
+The initial state is the flattest one a polynomial pressure allows (:mod:`.initial_state`);
+effects add their terms where the finite-volume scheme adds them (body force in the flux,
+losses as boundary terms, shear jumps in the dry cubics' conditions); a pinned meniscus
+holds its position while its pressure is free (:mod:`.hysteresis`).
 """
 
 from __future__ import annotations
@@ -35,7 +35,6 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg as la
 from scipy.linalg import lapack
 
 from bendoframe.effect_terms import EffectTerms, dry_side
@@ -44,13 +43,14 @@ from bendoframe.interfaces import MeniscusMode, MeniscusState, PinningLaw, Side
 from bendoframe.interfaces.conservative import ConservativeSystem
 from bendoframe.matching import dry_cubic, transport_polynomial
 from bendoframe.model import Model
-from bendoframe.pinning import at_rest_event, initial_mode, pinning_switches
-from plugins.finite_volume.transport import _scalar
+from bendoframe.pinning import at_rest_event
 
 from .chebyshev import maps_of_degree
+from .hysteresis import PinnedMenisci
+from .initial_state import flattest_state
+from .narrowest_gap import narrowest_gap
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
-_IC_ITERATIONS = 20
 _TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
 
 
@@ -76,7 +76,7 @@ class Shape:
     ends_p: np.ndarray  # (4, N + 1): h(x_-), h_x(x_-), h(x_+), h_x(x_+)
 
 
-class SpectralPressureSystem(ConservativeSystem):
+class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 
@@ -206,9 +206,6 @@ class SpectralPressureSystem(ConservativeSystem):
         state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability, mode=mode)
         return self.model.wetting.pressure(state)
 
-    def _pinned(self, side: Side) -> bool:
-        return self.modes is not None and self.modes[side] is MeniscusMode.PINNED
-
     @property
     def algebraic(self) -> np.ndarray:
         """The end rows are algebraic (the wetting law's pressure) unless their meniscus is pinned."""
@@ -321,27 +318,7 @@ class SpectralPressureSystem(ConservativeSystem):
         return np.linalg.solve(matrix, np.where(self.algebraic, 0.0, force))
 
     def _initial_state(self) -> np.ndarray:
-        """Pressures whose tested masses are nearest the flat drop's; volume and end pressures exact."""
-        N, model = self.N, self.model
-        xm, xp = model.x_minus0, model.x_plus0
-        y = np.concatenate([np.zeros(N + 1), [xm, xp]])
-        s = self.shape(xm, xp)
-        flat = s.length * (self._h0(xm + s.length * self.zq) @ self.test)
-        masses = s.length * (self.test.T @ s.h_p)  # d(tested masses)/dp
-        previous = np.inf
-        for _ in range(_IC_ITERATIONS):  # Newton on the end pressures' dependence on p
-            phi, force, _, _, _, _ = self._rows(0.0, y)
-            _, force_y = self.balance_jacobian(0.0, y)
-            ends = [row for row in (N + 1, N + 2) if self.algebraic[row]]  # a pinned end's pressure is free
-            hard = np.vstack([force_y[ends, : N + 1], masses.sum(axis=0)])
-            target = -np.concatenate([force[ends], [phi[: N + 1].sum() - flat.sum()]])
-            step = _constrained_lstsq(masses, flat - phi[: N + 1], hard, target)
-            y[: N + 1] += step
-            size = np.max(np.abs(step))
-            if size <= 1e-13 * (1.0 + np.max(np.abs(y[: N + 1]))) or size >= previous:  # converged, or round-off
-                break
-            previous = size
-        return y
+        return flattest_state(self)
 
     # -- what a researcher asks for -----------------------------------------------------
 
@@ -400,6 +377,12 @@ class SpectralPressureSystem(ConservativeSystem):
         h[inside] = h0(x[inside]) + length**4 * (i4 @ p) + np.vstack([z**k for k in range(4)]).T @ c
         return h
 
+    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
+        """The narrowest gap (:mod:`.narrowest_gap`). Cached: the integrator asks twice per step."""
+        if self._last_gap is None or not np.array_equal(self._last_gap[0], y):
+            self._last_gap = (np.array(y, copy=True), narrowest_gap(self, y))
+        return self._last_gap[1]
+
     def extra_events(self) -> list[Event]:
         """The effects' terminal events (evaporated, ...), and ``pinned`` for a trapped drop."""
         events = []
@@ -410,61 +393,9 @@ class SpectralPressureSystem(ConservativeSystem):
             events.append(at_rest_event(self))
         return events
 
-    # -- contact-angle hysteresis (bendoframe.pinning) -------------------------------------
-
-    def _start_pinning(self) -> np.ndarray:
-        """Each meniscus starts pinned if the pressure that holds it still is in its window."""
-        if self.mobility == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
-        self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
-        held = self._initial_state()
-        for side in Side:
-            self.modes[side] = initial_mode(self.model.wetting, self.meniscus_state(side, 0.0, held),
-                                            self.pinned_pressure(side, 0.0, held))
-        self.initial_modes = dict(self.modes)
-        return self._initial_state()
-
-    def meniscus_state(self, side: Side, t: float, y: np.ndarray) -> MeniscusState:
-        """The wetting law's view of one meniscus (real), in its present mode."""
-        g = self.gaps(y, t)
-        k = 0 if side is Side.MINUS else 2
-        return MeniscusState(side=side, x=float(y[self.N + 1 + k // 2]), h=float(g.ends[k]), h_x=float(g.ends[k + 1]),
-                             t=t, bendability=self.model.bendability, mode=self.modes[side])
-
-    def pinned_pressure(self, side: Side, t: float, y: np.ndarray) -> float:
-        """w_xxxx at the meniscus: the unknown end pressure (while pinned, what holds it still)."""
-        return float(np.real(y[0] if side is Side.MINUS else y[self.N]))
-
-    def outward_velocity(self, side: Side, t: float, y: np.ndarray) -> float:
-        """The meniscus speed out of the drop: -dx_-/dt at x_-, dx_+/dt at x_+."""
-        minus, plus = self.meniscus_speeds(t, y)
-        return -minus if side is Side.MINUS else plus
-
-    def switches(self) -> list:
-        return [] if self.modes is None else pinning_switches(self)
-
-    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
-        """The narrowest gap: the drop at its quadrature points and menisci, each dry cubic
-        at its ends and turning points (exact there). Cached: the integrator asks twice per step."""
-        if self._last_gap is not None and np.array_equal(self._last_gap[0], y):
-            return self._last_gap[1]
-        xm, xp = self.menisci(y)
-        length, h, ends, _, _, _ = self.gaps(y)
-        c_minus, c_plus = self._dry_values(y)
-        i = int(np.argmin(h))
-        candidates = [(float(h[i]), float(xm + length * self.zq[i])), (float(ends[0]), xm), (float(ends[2]), xp)]
-        for cm, x0, a, b in ((c_minus, xm, 0.0, xm), (c_plus, xp, xp, 1.0)):
-            c0, c1, c2, c3 = (float(v) for v in cm)
-            # w' = c1 + c2 d + c3 d^2 / 2 with d = x - x0: its real roots inside (a, b).
-            xs = [x for x in (a, b, *(x0 + d for d in _quadratic_roots(c3 / 2.0, c2, c1))) if a <= x <= b]
-            if not xs:  # once a meniscus has passed an end
-                continue
-            h0 = [self._h0_value] * len(xs) if self.parallel else self._h0(np.array(xs)).tolist()
-            candidates += [(h0k + c0 + (x - x0) * (c1 + (x - x0) * (c2 / 2.0 + (x - x0) * c3 / 6.0)), x)
-                           for h0k, x in zip(h0, xs)]
-        gap = min(candidates)
-        self._last_gap = (np.array(y, copy=True), gap)
-        return gap
+def _scalar(x):
+    """A Python float or complex (numpy scalars make the scalar arithmetic several times slower)."""
+    return x.item() if isinstance(x, np.generic) else x
 
 
 def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
@@ -474,24 +405,3 @@ def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     if info != 0:
         raise np.linalg.LinAlgError(f"the support's 4 x 4 system is singular (gesv info {info})")
     return x
-
-
-def _quadratic_roots(a: float, b: float, c: float) -> list[float]:
-    """The real roots of a d^2 + b d + c (a may vanish)."""
-    if a == 0.0:
-        return [] if b == 0.0 else [-c / b]
-    disc = b * b - 4.0 * a * c
-    if disc < 0.0:
-        return []
-    q = -0.5 * (b + np.copysign(np.sqrt(disc), b))  # no cancellation
-    return [q / a] + ([c / q] if q != 0.0 else [])
-
-
-def _constrained_lstsq(A: np.ndarray, b: np.ndarray, G: np.ndarray, g: np.ndarray) -> np.ndarray:
-    """argmin |A x - b| subject to G x = g (G of full row rank), through G's null space."""
-    q, r = np.linalg.qr(G.T, mode="complete")
-    k = G.shape[0]
-    x_particular = q[:, :k] @ la.solve_triangular(r[:k, :k].T, g, lower=True)
-    null = q[:, k:]
-    coeffs, *_ = np.linalg.lstsq(A @ null, b - A @ x_particular, rcond=None)
-    return x_particular + null @ coeffs
