@@ -6,7 +6,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from bendoframe.interfaces import DEFLECTION, MOMENT, EndConditions, SupportConditions
-from bendoframe.matching import check_well_posed, dry_cubic, meniscus_conditions, taylor_matrix
+from bendoframe.matching import check_well_posed, dry_cubic, meniscus_conditions, taylor_matrix, transport_polynomial
+from bendoframe.plugin_manager import default_plugins
 from plugins.clamped_free import ClampedFree
 
 positions = st.floats(0.01, 0.99)
@@ -65,3 +66,20 @@ def test_rigid_body_motion_is_rejected():
 def test_dependent_end_conditions_are_rejected():
     with pytest.raises(ValueError, match="independent"):
         EndConditions(np.array([DEFLECTION, 2 * DEFLECTION]))
+
+
+@given(x_minus=st.floats(0.0, 0.9), x_plus=st.floats(0.1, 1.0))
+def test_transport_polynomial_equals_the_taylor_transport_for_every_support(x_minus, x_plus):
+    """The Horner form the pressure scheme evaluates is A T(e - m) exactly (round-off)."""
+    registry = default_plugins()["support"]
+    for name in registry.names():
+        cls = registry.get(name)
+        if any(f.is_required() for f in cls.Params.model_fields.values()):
+            continue
+        support = cls().conditions()
+        P, r = transport_polynomial(support)
+        d = np.array([-x_minus, -x_minus, 1.0 - x_plus, 1.0 - x_plus])[:, None]
+        rows = P[0] + d * (P[1] + d * (P[2] + d * P[3]))
+        expected = np.vstack([support.at_0.matrix @ taylor_matrix(-x_minus), support.at_1.matrix @ taylor_matrix(1.0 - x_plus)])
+        assert np.allclose(rows, expected, rtol=0.0, atol=1e-14), name
+        assert np.array_equal(r, np.concatenate([support.at_0.rhs, support.at_1.rhs]))
