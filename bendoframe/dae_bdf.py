@@ -78,7 +78,7 @@ class BalanceBDF:
     """Integrates a :class:`~bendoframe.interfaces.conservative.ConservativeSystem` from ``t0`` to ``t_bound``."""
 
     def __init__(self, system: ConservativeSystem, t0: float, y0: np.ndarray, t_bound: float,
-                 rtol: float = 1e-6, atol: float = 1e-9, first_step: float | None = None) -> None:
+                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
         self.system = system
         self.t, self.y = float(t0), np.array(y0, dtype=float)
         self.t_bound = float(t_bound)
@@ -94,7 +94,7 @@ class BalanceBDF:
         n = self.y.size
         self.order = 1
         self.n_equal_steps = 0
-        self.h = first_step if first_step is not None else self._first_step()
+        self.h = self._first_step()
         # Backward differences of y (columns :n, ``D``) and of Phi(y) (columns n:, ``E``),
         # one table so that each update is one numpy operation.
         self.table = np.zeros((MAX_ORDER + 3, 2 * n))

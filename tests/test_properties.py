@@ -73,6 +73,10 @@ def assert_finite(result: bf.Result) -> None:
 
 
 signed_nu = st.floats(1.0, 20.0).flatmap(lambda m: st.sampled_from([m, -m]))
+#: Every parameter-free support, and parallel or tapered channels.
+supports = st.sampled_from(parameter_free("support"))
+geometries = st.one_of(st.just("parallel"),
+                       st.floats(-0.2, 0.2).map(lambda a: {"name": "linear-taper", "alpha": a}))
 
 #: Each example is a simulation: a quarter of the profile's count (6 in ci, 100 in thorough).
 SIMULATIONS = settings(max_examples=max(3, settings.default.max_examples // 4))
@@ -82,9 +86,8 @@ SIMULATIONS = settings(max_examples=max(3, settings.default.max_examples // 4))
 
 @SIMULATIONS
 @given(
-    support=st.sampled_from(parameter_free("support")),
-    geometry=st.one_of(st.just("parallel"),
-                       st.floats(-0.2, 0.2).map(lambda a: {"name": "linear-taper", "alpha": a})),
+    support=supports,
+    geometry=geometries,
     nu=signed_nu,
     volume=st.floats(0.15, 0.5),
     x_plus=st.floats(0.3, 0.95),

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, note
 from hypothesis import strategies as st
-from test_properties import SIMULATIONS, parameter_free, signed_nu
+from test_properties import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
 from bendoframe.integrate import integrate
@@ -196,12 +196,10 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
 # -- properties over many runs (hypothesis), where finite volume cannot go --------------------
 
 
-
 @SIMULATIONS
 @given(
-    support=st.sampled_from(parameter_free("support")),
-    geometry=st.one_of(st.just("parallel"),
-                       st.floats(-0.2, 0.2).map(lambda a: {"name": "linear-taper", "alpha": a})),
+    support=supports,
+    geometry=geometries,
     nu=signed_nu,
     volume=st.floats(0.002, 0.5),
     x_plus=st.floats(0.3, 0.95),

@@ -25,7 +25,6 @@ class ChebyshevMaps:
     def __init__(self, n: int) -> None:
         self.n = n
         s = -np.cos(np.pi * np.arange(n + 1) / n)  # on -1 <= s <= 1, z = (s + 1) / 2
-        self.z = (s + 1.0) / 2.0
         # d/dz = 2 d/ds and dz = ds / 2: integration and differentiation in z scale by 1/2, 2.
         self._coeffs = np.linalg.inv(C.chebvander(s, n))  # nodal values -> coefficients
         self._d1 = C.chebder(self._coeffs, m=1, scl=2.0)
