@@ -34,6 +34,8 @@ NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
 _COMPLEX_STEP = 1e-30
 _NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
+_RESTORE_MAXITER = 10  # volume corrections along a stale slope, while the defect shrinks
+_FIRST_TOL = 0.1  # stricter when only the last rate vouches for one iteration (ode15s)
 _KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coefficients
 _GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
 _ALPHA = (1.0 - _KAPPA) * _GAMMA
@@ -90,7 +92,10 @@ class BalanceBDF:
         self._norm_size = self._n_rows + self.measured.size
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
-        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
+        # Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),
+        # less at tight tolerances, where its errors over hundreds of steps would add up to
+        # the truncation error (at 3 %, t_0.7 at rtol 1e-8 lost 0.3 of its 6.7 digits).
+        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.25))
         n = self.y.size
         self.order = 1
         self.n_equal_steps = 0
@@ -102,6 +107,7 @@ class BalanceBDF:
         phi, _, _ = self._balance(self.t, self.y)
         self.D[0], self.E[0] = self.y, phi
         self._jacobian, self._lu, self._fresh = None, None, False
+        self._rate = None  # the Newton contraction rate seen with the current LU
         self._volume = self._volume_of(phi)
         # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
         # an initial state off the slow manifold (flat walls, pressures set at the menisci)
@@ -154,14 +160,18 @@ class BalanceBDF:
             y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
             c = h / _ALPHA[k]
             scale = (self._mass_scale(phi_pred), self._scale(y_pred)[self.measured])
-            converged, y_new, phi_new = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
             if not converged and not self._fresh:  # a stale matrix: refresh it, same step
                 self._jacobian = None
-                converged, y_new, phi_new = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
             if not converged:
                 self._change_step(0.5)
                 continue
-            y_new, phi_new = self._restore_volume(t_new, y_new)
+            # The volume row of the formulas, V - V_pred + psi_V = c (sum of F), is linear in
+            # V: solved exactly, with the fluxes' sum at the last iterate (zero, or the losses).
+            volume = (self._volume if self.system.conserves_volume
+                      else self._volume_of(phi_pred - psi) + c * self._volume_of(force))
+            y_new, phi_new = self._restore_volume(t_new, y_new, volume)
             error_norm = self._error_norm(phi_new - phi_pred, y_new - y_pred, phi_new, y_new, k)
             if error_norm > 1.0:
                 self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
@@ -174,9 +184,9 @@ class BalanceBDF:
         rows = self.system.volume_rows
         return float(phi[~self.algebraic].sum() if rows is None else phi[rows].sum())
 
-    def _restore_volume(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The formulas keep the volume only to the Newton tolerance: put it back by moving
-        ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
+    def _restore_volume(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray]:
+        """The formulas keep the volume only to the Newton tolerance: put it at ``volume`` by
+        moving ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
         at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
         d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
         Jacobian's slope is used, repeated while the defect shrinks."""
@@ -184,27 +194,35 @@ class BalanceBDF:
         k = system.volume_coordinate
         if k is None:
             return y, system.masses(t, y)
+        y = y.copy()
         if system.complex_step:
             yc = y.astype(complex)
             yc[k] += 1j * _COMPLEX_STEP
             both = system.masses(t, yc)
             phi, column = both.real, both.imag / _COMPLEX_STEP
-        else:
-            phi, column = system.masses(t, y), self._jacobian[0][:, k]
-        y = y.copy()
-        for _ in range(1 if system.complex_step else 4):
-            delta = (self._volume - self._volume_of(phi)) / self._volume_of(column)
+            delta = (volume - self._volume_of(phi)) / self._volume_of(column)
             y[k] += delta
-            phi = phi + column * delta if system.complex_step else system.masses(t, y)
+            return y, phi + column * delta
+        slope = self._volume_of(self._jacobian[0][:, k])
+        phi = system.masses(t, y)
+        defect = volume - self._volume_of(phi)
+        for _ in range(_RESTORE_MAXITER):
+            trial = y.copy()
+            trial[k] += defect / slope
+            phi_trial = system.masses(t, trial)
+            defect_trial = volume - self._volume_of(phi_trial)
+            if abs(defect_trial) >= abs(defect):
+                break
+            y, phi, defect = trial, phi_trial, defect_trial
         return y, phi
 
     def project(self, y: np.ndarray) -> np.ndarray:
         """``y`` (an interpolated state, whose volume is off by the interpolation error,
-        ~1e-6) moved onto the initial volume."""
-        if self.system.volume_coordinate is None:
+        ~1e-6) moved onto the initial volume, if nothing leaves."""
+        if self.system.volume_coordinate is None or not self.system.conserves_volume:
             return y
         for _ in range(3):
-            y, _ = self._restore_volume(self.t, y)
+            y, _ = self._restore_volume(self.t, y, self._volume)
         return y
 
     def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
@@ -220,7 +238,7 @@ class BalanceBDF:
         return _ERROR_CONST[k] * math.sqrt(total / self._norm_size)
 
     def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scale):
-        """Solve the step's equations from the predictor.
+        """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.
 
         On differential rows the BDF formula replaces d Phi/dt by the Phi differences and
         the frame's dy/dt by the y differences: (Phi - Phi_pred + psi) + G (y - y_pred + psi_y)
@@ -228,7 +246,10 @@ class BalanceBDF:
         kept from step to step and refreshed only when the iteration fails; the LU is
         redone whenever c changes. Convergence is judged on the change of the balanced
         quantities, Phi' dy, and of the measured entries of y: pressure modes that carry
-        almost no mass are ill-determined while they relax, and harmless.
+        almost no mass are ill-determined while they relax, and harmless. As in ode15s
+        (Shampine & Reichelt 1997), the contraction rate seen with this matrix is kept, so
+        that one iteration may do, and an iteration that cannot converge within
+        ``NEWTON_MAXITER`` is abandoned early.
         """
         alg, rows, measured = self.algebraic, self._rows, self.measured
         phi, frame, force = self._balance(t_new, y_pred)
@@ -243,37 +264,41 @@ class BalanceBDF:
             lu, piv, info = lapack.dgetrf(matrix)
             if info < 0:
                 raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
-            self._lu = (c, lu, piv)
+            self._lu, self._rate = (c, lu, piv), None
             self.nlu += 1
         _, lu, piv = self._lu
         y = y_pred.copy()
         dy_norm_old = None
-        for _ in range(NEWTON_MAXITER):
-            if not np.all(np.isfinite(force)):
-                return False, y, phi
+        for iteration in range(NEWTON_MAXITER):
             residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
             residual[alg] = -force[alg]
             dy, _ = lapack.dgetrs(lu, piv, residual)
             moved = mass @ dy
-            dy_norm = float(np.sqrt((np.dot(moved[rows], moved[rows]) / scale[0] ** 2
-                                     + np.sum((dy[measured] / scale[1]) ** 2)) / self._norm_size))
-            rate = None if dy_norm_old is None else dy_norm / dy_norm_old
+            dy_norm = math.sqrt((np.dot(moved[rows], moved[rows]) / scale[0] ** 2
+                                 + np.sum((dy[measured] / scale[1]) ** 2)) / self._norm_size)
+            if not math.isfinite(dy_norm):  # F was not finite
+                return False, y, force
             y = y + dy
-            if rate is None:
-                converged = dy_norm < _NOISE_FLOOR * self.newton_tol
-            elif rate >= 1.0:
-                # Corrections that stop shrinking below the tolerance are round-off: at tiny
-                # steps the matrix is nearly singular in pressure modes that carry no mass.
-                if dy_norm >= self.newton_tol:
-                    return False, y, phi
-                converged = True
+            if dy_norm < _NOISE_FLOOR * self.newton_tol:
+                return True, y, force
+            if dy_norm_old is None:  # the rate last seen with this matrix may vouch for one iteration
+                if self._rate is not None and self._rate / (1.0 - self._rate) * dy_norm < _FIRST_TOL * self.newton_tol:
+                    return True, y, force
             else:
-                converged = rate / (1.0 - rate) * dy_norm < self.newton_tol
-            if converged:  # Phi(y) is evaluated once the volume has been put back
-                return True, y, None
+                rate = dy_norm / dy_norm_old
+                if rate >= 1.0:
+                    # Corrections that stop shrinking below the tolerance are round-off: at tiny
+                    # steps the matrix is nearly singular in pressure modes that carry no mass.
+                    return dy_norm < self.newton_tol, y, force
+                self._rate = rate if self._rate is None else max(0.9 * self._rate, rate)
+                error = rate / (1.0 - rate) * dy_norm
+                if error < self.newton_tol:
+                    return True, y, force
+                if error * rate ** (NEWTON_MAXITER - 1 - iteration) > self.newton_tol:
+                    return False, y, force  # too slow to converge in the iterations left
             phi, frame, force = self._balance(t_new, y)
             dy_norm_old = dy_norm
-        return False, y, phi
+        return False, y, force
 
     def _accept(self, t_new, d, d_phi, error_norm) -> None:
         k = self.order

@@ -86,11 +86,13 @@ class ProjectedTwoTanks(TwoTanks):
 
 
 def test_the_sum_of_the_balances_is_kept_to_the_newton_tolerance_or_to_round_off():
-    """The formulas are linear in the masses, so S changes only through Newton's residual
-    (its tolerance is ~1e-3 of the error scale, rtol 1e-6 here: drift <= 1e-7 over the run);
-    a system that puts the volume back after each step keeps it to round-off."""
-    system, solver, _ = solve(1e-6)
-    assert solver.E[0][:2].sum() == pytest.approx(system.volume(system.y0), rel=1e-7)
+    """The formulas are linear in the masses, so S changes only through Newton's residual,
+    below ``newton_tol`` (3 % here) of the error scale (~rtol S) in each step: drift at most
+    steps x newton_tol x rtol (measured 2.2e-7 over 52 steps, the bound 1.6e-6); a system
+    that puts the volume back after each step keeps it to round-off."""
+    system, solver, steps = solve(1e-6)
+    drift_bound = steps * solver.newton_tol * 1e-6
+    assert solver.E[0][:2].sum() == pytest.approx(system.volume(system.y0), rel=drift_bound)
     projected = ProjectedTwoTanks((1.0, 0.0, 0.0))
     solver = BalanceBDF(projected, 0.0, projected.y0, 3.0, rtol=1e-6, atol=1e-6)
     while solver.status == "running":

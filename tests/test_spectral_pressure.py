@@ -148,10 +148,10 @@ def test_inclination_in_a_near_rigid_channel_moves_the_drop_at_bond_sin_beta_ove
 
 def test_evaporation_removes_exactly_its_budget():
     """Losses e_- + e_+ = rate leave through the menisci: V(t) = V0 - rate t. The BDF formulas
-    integrate a constant rate exactly, so what is left is the Newton tolerance (measured 3.5e-12
-    at rtol 1e-8)."""
+    integrate a constant rate exactly, and their volume row, linear in V, is solved exactly
+    after each step (dae_bdf), so what is left is round-off: measured 9e-16 at every step."""
     result = bf.run_scene(scene(physics={"effects": [{"name": "evaporation", "rate": 0.05}]}, run={"t_end": 1.0}))
-    assert result.volume[-1] == pytest.approx(0.3 - 0.05 * result.t[-1], abs=1e-10)
+    assert result.volume == pytest.approx(0.3 - 0.05 * result.t, abs=1e-14)
 
 
 def test_line_force_adds_twice_lambda_to_the_volume_of_a_small_drop():

@@ -25,8 +25,10 @@ class ConservativeSystem(SemiDiscreteSystem):
     measured: tuple[int, ...] = ()
     #: The rows of Phi whose sum is the drop volume (``None``: every differential row).
     volume_rows: np.ndarray | None = None
-    #: The entry of y the integrator moves to keep that volume at its initial value to
-    #: round-off; ``None``: the formulas alone keep it, to the Newton tolerance.
+    #: The entry of y the integrator moves to put that volume, to round-off, where the
+    #: formulas' volume row puts it (linear in the volume, so solved exactly): the initial
+    #: volume if ``conserves_volume``, else the budget of the losses. ``None``: the Newton
+    #: tolerance.
     volume_coordinate: int | None = None
     conserves_volume = True
 
