@@ -14,9 +14,10 @@ def narrowest_gap(system, y: np.ndarray) -> tuple[float, float]:
     g = system.gaps(y)
     c_minus, c_plus = system._dry_values(y)
     i = int(np.argmin(g.h))
-    candidates = [(float(g.h[i]), float(xm + g.length * system.zq[i])), (float(g.ends[0]), xm), (float(g.ends[2]), xp)]
-    for cm, x0, a, b in ((c_minus, xm, 0.0, xm), (c_plus, xp, xp, 1.0)):
-        c0, c1, c2, c3 = (float(v) for v in cm)
+    ends = g.ends.tolist()  # Python floats: the rest is scalar arithmetic
+    candidates = [(g.h[i].item(), xm + g.length * system.zq[i].item()), (ends[0], xm), (ends[2], xp)]
+    for cm, x0, a, b in ((c_minus.tolist(), xm, 0.0, xm), (c_plus.tolist(), xp, xp, 1.0)):
+        c0, c1, c2, c3 = cm
         # w' = c1 + c2 d + c3 d^2 / 2 with d = x - x0: its real roots inside (a, b).
         xs = [x for x in (a, b, *(x0 + d for d in quadratic_roots(c3 / 2.0, c2, c1))) if a <= x <= b]
         if not xs:  # once a meniscus has passed an end

@@ -41,17 +41,17 @@ from bendoframe.effect_terms import EffectTerms, dry_side
 from bendoframe.events import Event
 from bendoframe.interfaces import MeniscusMode, MeniscusState, PinningLaw, Side
 from bendoframe.interfaces.conservative import ConservativeSystem
-from bendoframe.matching import dry_cubic, transport_polynomial
+from bendoframe.matching import dry_cubic
 from bendoframe.model import Model
 from bendoframe.pinning import at_rest_event
 
-from .chebyshev import maps_of_degree
+from .galerkin import galerkin_maps
 from .hysteresis import PinnedMenisci
 from .initial_state import flattest_state
 from .narrowest_gap import narrowest_gap
+from .support_rows import TAYLOR_AT_1, SupportRows
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
-_TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
 
 
 class Gaps(NamedTuple):
@@ -85,22 +85,17 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
     def __init__(self, model: Model, degree: int) -> None:
         self.model = model
         self.N = N = degree
-        self.cheb = cheb = maps_of_degree(N)
-        nodes, weights = np.polynomial.legendre.leggauss((5 * N + 12) // 2)
-        self.zq, self.wq = (nodes + 1.0) / 2.0, weights / 2.0
-        self.Lq, self.Dq, self.I4q = cheb.at(self.zq)
-        self.powers_q = np.vstack([self.zq**k for k in range(4)]).T  # (Q, 4)
-        self.test = self.wq[:, None] * self.Lq  # the L_j, weighted for quadrature
-        self.test_z = self.wq[:, None] * self.Dq
-        frame_test = np.hstack([(1.0 - self.zq)[:, None] * self.test_z, self.zq[:, None] * self.test_z])
-        self.h_tests = np.hstack([self.test, frame_test])
-        self.p_maps = np.vstack([self.I4q, self.Dq, cheb.int4_end])
-        self.c_maps = np.vstack([self.powers_q, _TAYLOR_AT_1[:2]])
+        maps = galerkin_maps(N)
+        self.cheb, self.zq, self.wq = maps.cheb, maps.z, maps.w
+        self.Lq, self.Dq, self.I4q, self.powers_q = maps.L, maps.D, maps.I4, maps.powers
+        self.test, self.test_z, self.h_tests = maps.test, maps.test_z, maps.h_tests
+        self.p_maps, self.c_maps = maps.p_maps, maps.c_maps
         nu = model.bendability
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.parallel = model.geometry.is_parallel()
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
-        self._conditions, self._conditions_rhs = transport_polynomial(model.conditions)
+        self._h0_ends = np.array([self._h0_value, 0.0, self._h0_value, 0.0])
+        self.support = SupportRows(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
         # Effects (issue 7): None for the paper's model, which then runs none of their code.
         self.effects = EffectTerms.of(model)
@@ -120,24 +115,6 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
     def _h0(self, x, derivative: int = 0):
         return self.model.geometry.h0(np.asarray(x), derivative)
 
-    def _support(self, xm, xp):
-        """The support's conditions on the cubic c0 + c1 z + c2 z^2 + c3 z^3 that it adds to
-        l^4 I4[p], written ``system @ c = rhs - l^4 rp_scaled @ I4^(0..3)(z = 1)`` (eq. S16 at
-        both menisci; the last term is the drop's own deflection at x_+)."""
-        xm, xp = _scalar(xm), _scalar(xp)  # Python scalars: several times faster than numpy's
-        length = xp - xm
-        inv = 1.0 / length
-        inv2 = inv * inv
-        P = self._conditions
-        d = np.array([-xm, -xm, 1.0 - xp, 1.0 - xp])[:, None]  # from each end to its meniscus
-        rows = P[0] + d * (P[1] + d * (P[2] + d * P[3]))  # on (w, w_x, w_xx, w_xxx) at the menisci
-        system = np.empty((4, 4), dtype=rows.dtype)
-        # (w, w_x, w_xx, w_xxx) at x_- from c, and at x_+ from the z-derivatives there.
-        system[:2] = rows[:2] * np.array([1.0, inv, 2.0 * inv2, 6.0 * inv2 * inv])
-        rp_scaled = rows[2:] * np.array([1.0, inv, inv2, inv2 * inv])
-        system[2:] = rp_scaled @ _TAYLOR_AT_1
-        return length, system, self._conditions_rhs, rp_scaled, (rows[:2, 3], rows[2:, 3])
-
     def gaps(self, y: np.ndarray, t: float = 0.0) -> Gaps:
         """The strip in the state ``y`` (effects see the time ``t``).
 
@@ -146,29 +123,29 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         if y.dtype == float:
             t_key = t if self.effects is not None else 0.0  # without effects nothing depends on t
             last = self._last_gaps
-            if last is not None and last[1] == t_key and np.array_equal(last[0], y):
+            key = y.tobytes()  # cheaper than comparing arrays
+            if last is not None and last[1] == t_key and last[0] == key:
                 return last[2]
             out = self._gaps(y, t)
-            self._last_gaps = (y.copy(), t_key, out)
+            self._last_gaps = (key, t_key, out)
             return out
         return self._gaps(y, t)
 
     def _gaps(self, y: np.ndarray, t: float) -> Gaps:
         N, Q = self.N, self.zq.size
-        p, xm, xp = y[: N + 1], y[N + 1], y[N + 2]
-        length, system, rhs, rp_scaled, shear_rows = self._support(xm, xp)
-        l4 = length**4
-        mapped = self.p_maps @ p  # I4 and p_z at the quadrature points, I4^(0..3) at z = 1
-        rhs = rhs.astype(system.dtype)
-        rhs[2:] -= l4 * (rp_scaled @ mapped[2 * Q :])
+        p = y[: N + 1]
+        xm, xp = y[N + 1 :].tolist()  # Python scalars: several times faster arithmetic than numpy's
+        length, system, drop = self.support(xm, xp)
+        mapped = self.p_maps @ p
+        rhs = self.support.rhs - length**4 * (drop @ mapped[2 * Q + 2 :])
         h, ends, c = self._strip(xm, length, system, rhs, mapped)
         jumps = (0.0, 0.0)
         if self.effects is not None and self.effects.shear:
             # The dry cubics start past the jumps in w_xxx (eq. S16 with a line force); the
             # jumps see the drop as it is without them.
             jumps = self.effects.jumps(self.effects.state(t, xm, xp, ends[0], ends[2], length * (h @ self.wq)))
-            rhs[:2] += shear_rows[0] * jumps[0]
-            rhs[2:] -= shear_rows[1] * jumps[1]
+            minus_rows, plus_rows = self.support.shear_columns(xm, xp)
+            rhs = rhs + np.concatenate([minus_rows * jumps[0], -plus_rows * jumps[1]])
             h, ends, c = self._strip(xm, length, system, rhs, mapped)
         return Gaps(length, h, ends, c, mapped[Q : 2 * Q], jumps)
 
@@ -177,27 +154,23 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         Q = self.zq.size
         l4 = length**4
         c = _solve(system, rhs)
-        cubic = self.c_maps @ c  # the cubic at the quadrature points, and its value and slope at z = 1
+        cubic = self.c_maps @ c
         h = l4 * mapped[:Q] + cubic[:Q]
-        plus = cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 2]
-        ends = np.array([c[0], c[1] / length, plus[0], plus[1] / length])
+        ends = (cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 4]) * np.array([1.0, 1.0 / length, 1.0, 1.0 / length])
         if self.parallel:
-            h += self._h0_value
-            ends[[0, 2]] += self._h0_value
-        else:
-            h += self._h0(xm + length * self.zq)
-            at = np.array([xm, xm + length])
-            ends[[0, 2]] += self._h0(at)
-            ends[[1, 3]] += self._h0(at, 1)
+            return h + self._h0_value, ends + self._h0_ends, c
+        at = np.array([xm, xm + length])
+        h = h + self._h0(xm + length * self.zq)
+        ends = ends + np.stack([self._h0(at), self._h0(at, 1)], axis=1).ravel()
         return h, ends, c
 
     def shape(self, xm, xp) -> Shape:
         """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
-        length, system, _, rp_scaled, _ = self._support(xm, xp)
+        length, system, drop = self.support(xm, xp)
         l4 = length**4
-        c_p = np.linalg.solve(system, np.vstack([np.zeros((2, self.N + 1)), -l4 * (rp_scaled @ self.cheb.int4_end)]))
+        c_p = np.linalg.solve(system, -l4 * (drop @ self.cheb.int4_end))
         h_p = l4 * self.I4q + self.powers_q @ c_p
-        plus_p = _TAYLOR_AT_1[:2] @ c_p + l4 * self.cheb.int4_end[:2]
+        plus_p = TAYLOR_AT_1[:2] @ c_p + l4 * self.cheb.int4_end[:2]
         ends_p = np.vstack([c_p[0], c_p[1] / length, plus_p[0], plus_p[1] / length])
         return Shape(length, h_p, ends_p)
 
@@ -217,9 +190,9 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
     @property
     def volume_coordinate(self) -> int | None:
         """x_- takes the volume's round-off correction (an event at x_+ = 1 then stays there),
-        x_+ if x_- is pinned; none if volume leaves or both are pinned."""
-        if not self.conserves_volume:
-            return None
+        x_+ if x_- is pinned; none if both are pinned."""
+        if self.modes is None:
+            return self.N + 1
         free = [i for i, side in ((self.N + 1, Side.MINUS), (self.N + 2, Side.PLUS)) if not self._pinned(side)]
         return free[0] if free else None
 
@@ -231,10 +204,10 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         g = self.gaps(y, t)
         h, ends = g.h, g.ends
         phi = np.zeros(N + 3, dtype=h.dtype)
-        force = np.zeros_like(phi)
+        force = np.zeros(N + 3, dtype=h.dtype)
         tested = h @ self.h_tests  # the L_j and the frame weights (1 - z) L_j', z L_j'
         phi[: N + 1] = g.length * tested[: N + 1]
-        minus_flux = self.mobility * h**3 * (g.p_z / g.length)  # -q, at the quadrature points
+        minus_flux = (self.mobility / g.length) * (h * h * h * g.p_z)  # -q, at the quadrature points
         if self.effects is not None:
             minus_flux, losses = self._effect_terms(t, y, g, minus_flux)
             force[0], force[N] = -losses[0], -losses[1]  # volume leaving through each meniscus
@@ -352,7 +325,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         p = y[: self.N + 1]
         g = self.gaps(y)
         inv = 1.0 / g.length
-        plus = _TAYLOR_AT_1 @ g.c + g.length**4 * (self.cheb.int4_end @ p)
+        plus = TAYLOR_AT_1 @ g.c + g.length**4 * (self.cheb.int4_end @ p)
         c_minus = g.c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
         c_plus = plus * np.array([1.0, inv, inv**2, inv**3])
         if g.jumps != (0.0, 0.0):
@@ -393,14 +366,10 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
             events.append(at_rest_event(self))
         return events
 
-def _scalar(x):
-    """A Python float or complex (numpy scalars make the scalar arithmetic several times slower)."""
-    return x.item() if isinstance(x, np.generic) else x
-
 
 def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """matrix^-1 rhs by LAPACK's gesv directly (numpy's solve costs five times more for 4 x 4)."""
-    gesv = lapack.zgesv if np.iscomplexobj(matrix) or np.iscomplexobj(rhs) else lapack.dgesv
+    gesv = lapack.dgesv if matrix.dtype == float and rhs.dtype == float else lapack.zgesv
     _, _, x, info = gesv(matrix, rhs)
     if info != 0:
         raise np.linalg.LinAlgError(f"the support's 4 x 4 system is singular (gesv info {info})")

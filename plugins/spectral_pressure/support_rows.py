@@ -1,0 +1,63 @@
+"""The support's four conditions (eq. S16) as equations on the drop's cubic.
+
+The deflection is w = l^4 I4[p](z) + c0 + c1 z + c2 z^2 + c3 z^3 on the drop. Transported to
+its meniscus, each end condition is a polynomial in the dry length d (d = -x_- from x = 0,
+d = 1 - x_+ from x = 1; :func:`bendoframe.matching.transport_polynomial`) acting on
+(w, w_x, w_xx, w_xxx) there, and the cubic's x-derivatives carry powers of 1/l. So every
+coefficient of the 4 x 4 system on c is a sum of the sixteen monomials d^k l^-j (j, k <= 3):
+their coefficients are tabulated once, and each evaluation is two products of those
+monomials with fixed matrices (holomorphic in x_-, x_+, so complex steps pass through).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bendoframe.interfaces import SupportConditions
+from bendoframe.matching import transport_polynomial
+
+#: Values and z-derivatives of (1, z, z^2, z^3) at z = 1: (w, w_z, w_zz, w_zzz) of the cubic there.
+TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
+_DERIVATIVES_AT_0 = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j at z = 0
+
+
+class SupportRows:
+    """``rows(x_-, x_+) -> (l, system, drop)``: the support's conditions written as
+
+        system @ c = rhs - l^4 drop @ (I4, I4_z, I4_zz, I4_zzz)(z = 1),
+
+    rows 0-1 from the end x = 0, rows 2-3 from x = 1; ``drop`` (4 x 4) is what the conditions
+    make of the drop's own deflection l^4 I4, which vanishes with its derivatives at x_-: its
+    rows 0-1 are zero."""
+
+    def __init__(self, conditions: SupportConditions) -> None:
+        self._polynomial, self.rhs = transport_polynomial(conditions)
+        P = self._polynomial  # P[k, i, j]: coefficient of d^k, row i, on the j-th x-derivative
+        one_power = np.eye(4)  # the monomial d^k l^-m feeds the x-derivative j = m only
+        minus = np.einsum("mj,kij->kmij", one_power, P[:, :2] * _DERIVATIVES_AT_0)
+        plus = np.einsum("mj,kij->kmij", one_power, P[:, 2:])
+        # One product for both ends: monomials at x_- then at x_+ -> (system, plus).
+        self._table = np.zeros((32, 32))
+        self._table[:16, :8] = minus.reshape(16, 8)
+        self._table[16:, 8:16] = (plus @ TAYLOR_AT_1).reshape(16, 8)
+        self._table[16:, 24:] = plus.reshape(16, 8)
+
+    def __call__(self, x_minus, x_plus):
+        length = x_plus - x_minus
+        inv = 1.0 / length
+        d_minus, d_plus = -x_minus, 1.0 - x_plus
+        dry = np.array([[1.0, d_minus, d_minus * d_minus, d_minus * d_minus * d_minus],
+                        [1.0, d_plus, d_plus * d_plus, d_plus * d_plus * d_plus]])
+        monomials = dry[:, :, None] * np.array([1.0, inv, inv * inv, inv * inv * inv])
+        out = monomials.reshape(32) @ self._table
+        return length, out[:16].reshape(4, 4), out[16:].reshape(4, 4)
+
+    def shear_columns(self, x_minus, x_plus) -> tuple[np.ndarray, np.ndarray]:
+        """The rows' coefficients on w_xxx at each meniscus, (rows 0-1, rows 2-3): how a jump
+        in the shear force there (a line force) enters the conditions."""
+        P = self._polynomial[:, :, 3]
+        return _powers(-x_minus) @ P[:, :2], _powers(1.0 - x_plus) @ P[:, 2:]
+
+
+def _powers(d) -> np.ndarray:
+    return np.array([1.0, d, d * d, d * d * d])
