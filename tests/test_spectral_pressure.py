@@ -15,8 +15,10 @@ from test_properties import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
 from bendoframe.integrate import integrate
+from bendoframe.matching import taylor_matrix
 from bendoframe.plugin_manager import default_plugins
 from bendoframe.scene_io import SceneError
+from plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
 
 FV_CONTINUUM = 0.972075  # the finite-volume extrapolations above: 0.972072 .. 0.972077
 SMALL_DROP_LIMIT = 18.0 / 7.0  # |nu| V t_0.7 -> 6 (1 - X) / X at X = 0.7 (eq. S45)
@@ -191,6 +193,30 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
         assert left == pytest.approx(right, abs=1e-4)  # h_x continuous (difference error O(eps))
     assert system.profile(y, np.array([0.0]))[0] == pytest.approx(1.0, abs=1e-14)
     assert system.min_gap(y)[0] == pytest.approx(np.min(system.profile(y, np.linspace(0, 1, 4001))), abs=1e-6)
+
+
+@given(support=supports, x_minus=st.floats(0.0, 0.9), length=st.floats(0.01, 1.0))
+def test_support_rows_are_the_taylor_transported_conditions_on_the_cubic(support, x_minus, length):
+    """SupportRows tabulates the conditions as monomials d^k l^-j; built independently, they
+    are A T(e - m) acting on the x-derivatives of the cubic c0 + c1 z + c2 z^2 + c3 z^3 at each
+    meniscus, and of l^4 I4 at x_+ (z-derivatives times l^-j). Round-off relative to the
+    largest entry, which grows like l^-3."""
+    x_plus = min(1.0, x_minus + length)
+    length = x_plus - x_minus
+    conditions = default_plugins()["support"].create(support, {}).conditions()
+    l, system, drop = SupportRows(conditions)(x_minus, x_plus)
+    inv = 1.0 / length
+    at_minus = np.diag([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])  # x-derivatives of z^k at z = 0
+    z_to_x = np.diag([1.0, inv, inv**2, inv**3])
+    at_plus = z_to_x @ TAYLOR_AT_1  # x-derivatives of z^k at z = 1
+    rows_minus = conditions.at_0.matrix @ taylor_matrix(-x_minus)
+    rows_plus = conditions.at_1.matrix @ taylor_matrix(1.0 - x_plus)
+    expected = np.vstack([rows_minus @ at_minus, rows_plus @ at_plus])
+    scale = np.max(np.abs(expected))
+    assert l == length
+    assert np.allclose(system, expected, rtol=0.0, atol=1e-13 * scale)
+    assert np.allclose(drop[2:], rows_plus @ z_to_x, rtol=0.0, atol=1e-13 * scale)
+    assert np.all(drop[:2] == 0.0)  # l^4 I4 and its derivatives vanish at x_-
 
 
 # -- properties over many runs (hypothesis), where finite volume cannot go --------------------
