@@ -86,9 +86,9 @@ class BalanceBDF:
         self.t_bound = float(t_bound)
         self.rtol, self.atol = rtol, atol
         self.algebraic = np.asarray(system.algebraic, dtype=bool)
-        self._rows = ~self.algebraic
+        self._rows = np.flatnonzero(~self.algebraic)
         self.measured = np.asarray(system.measured, dtype=int)
-        self._n_rows = int(self._rows.sum())
+        self._n_rows = self._rows.size
         self._norm_size = self._n_rows + self.measured.size
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
@@ -111,7 +111,9 @@ class BalanceBDF:
         self._volume = self._volume_of(phi)
         # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
         # an initial state off the slow manifold (flat walls, pressures set at the menisci)
-        # needs no consistent initial slope.
+        # needs no consistent initial slope. Backward Euler, not NDF1: against a predictor
+        # that is no extrapolation, NDF1's kappa term would shrink the step by 1 - kappa_1.
+        self._started = False
         self._last = None
 
     def _balance(self, t: float, y: np.ndarray):
@@ -127,11 +129,14 @@ class BalanceBDF:
         return self.atol + self.rtol * float(np.abs(phi[self._rows]).sum()) / self._n_rows
 
     def _first_step(self) -> float:
-        """The step over which the initial balance would change Phi by a hundredth of its tolerance."""
+        """The step over which the initial balance would change Phi by one unit of its
+        tolerance. The first step is backward Euler with y0 as the predictor, so its error
+        estimate is ERROR_CONST[1] (0.3) times that change: within the tolerance, and the
+        steps grow from there."""
         phi, _, force = self._balance(self.t, self.y)
         rate = _rms(force[~self.algebraic] / self._mass_scale(phi))
         span = abs(self.t_bound - self.t)
-        return span if rate == 0.0 else min(span, 1e-2 / rate)
+        return span if rate == 0.0 else min(span, 1.0 / rate)
 
     def _change_step(self, factor: float) -> None:
         k = self.order
@@ -156,14 +161,15 @@ class BalanceBDF:
                 t_new = self.t_bound
             n = self.y.size
             pred = self.table[: k + 1].sum(axis=0)
-            psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / _ALPHA[k]
+            alpha = _ALPHA[k] if self._started else 1.0
+            psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / alpha
             y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
-            c = h / _ALPHA[k]
-            scale = (self._mass_scale(phi_pred), self._scale(y_pred)[self.measured])
-            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+            c = h / alpha
+            weights = self._weights(self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
+            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, weights)
             if not converged and not self._fresh:  # a stale matrix: refresh it, same step
                 self._jacobian = None
-                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scale)
+                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, weights)
             if not converged:
                 self._change_step(0.5)
                 continue
@@ -177,7 +183,7 @@ class BalanceBDF:
                 self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
                 continue
             break
-        self._accept(t_new, y_new - y_pred, phi_new - phi_pred, error_norm)
+        self._accept(t_new, y_new, y_new - y_pred, phi_new - phi_pred, error_norm)
         return None
 
     def _volume_of(self, phi: np.ndarray) -> float:
@@ -233,11 +239,18 @@ class BalanceBDF:
         """
         m = self.measured
         y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
-        masses = d_phi[self._rows]
-        total = np.dot(masses, masses) / self._mass_scale(phi_new) ** 2 + np.sum((d_y[m] / y_scale) ** 2)
-        return _ERROR_CONST[k] * math.sqrt(total / self._norm_size)
+        return _ERROR_CONST[k] * self._norm(d_phi, d_y, self._weights(self._mass_scale(phi_new), y_scale))
 
-    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scale):
+    def _weights(self, mass_scale: float, y_scale: np.ndarray) -> np.ndarray:
+        """1 / scale for the entries of a norm: the balanced rows, then the measured entries of y."""
+        return 1.0 / np.concatenate((np.full(self._n_rows, mass_scale), y_scale))
+
+    def _norm(self, masses: np.ndarray, y: np.ndarray, weights: np.ndarray) -> float:
+        """RMS of the balanced rows of ``masses`` and the measured entries of ``y``, weighted."""
+        e = np.concatenate((masses[self._rows], y[self.measured])) * weights
+        return math.sqrt(e @ e / self._norm_size)
+
+    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, weights):
         """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.
 
         On differential rows the BDF formula replaces d Phi/dt by the Phi differences and
@@ -251,7 +264,7 @@ class BalanceBDF:
         that one iteration may do, and an iteration that cannot converge within
         ``NEWTON_MAXITER`` is abandoned early.
         """
-        alg, rows, measured = self.algebraic, self._rows, self.measured
+        alg = self.algebraic
         phi, frame, force = self._balance(t_new, y_pred)
         if self._jacobian is None:
             self._jacobian = self.system.balance_jacobian(t_new, y_pred)
@@ -273,9 +286,7 @@ class BalanceBDF:
             residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
             residual[alg] = -force[alg]
             dy, _ = lapack.dgetrs(lu, piv, residual)
-            moved = mass @ dy
-            dy_norm = math.sqrt((np.dot(moved[rows], moved[rows]) / scale[0] ** 2
-                                 + np.sum((dy[measured] / scale[1]) ** 2)) / self._norm_size)
+            dy_norm = self._norm(mass @ dy, dy, weights)
             if not math.isfinite(dy_norm):  # F was not finite
                 return False, y, force
             y = y + dy
@@ -300,11 +311,11 @@ class BalanceBDF:
             dy_norm_old = dy_norm
         return False, y, force
 
-    def _accept(self, t_new, d, d_phi, error_norm) -> None:
+    def _accept(self, t_new, y_new, d, d_phi, error_norm) -> None:
         k = self.order
         self.n_equal_steps += 1
-        self._fresh = False
-        self.t, self.y = t_new, self.D[: k + 1].sum(axis=0) + d
+        self._fresh, self._started = False, True
+        self.t, self.y = t_new, y_new
         delta = np.concatenate([d, d_phi])
         table = self.table
         table[k + 2] = delta - table[k + 1]

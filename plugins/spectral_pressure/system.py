@@ -104,7 +104,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         # Contact-angle hysteresis (issue 7): None unless the wetting law pins.
         self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
-        self._last_gaps: tuple[np.ndarray, tuple] | None = None
+        self._last_gaps: tuple[bytes, float, Gaps] | None = None
         if isinstance(model.wetting, PinningLaw):
             self.y0 = self._start_pinning()
         else:
@@ -120,16 +120,16 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
 
         The last real state's gaps are kept: after a step the integrator, the events and the
         record all ask for the same state."""
-        if y.dtype == float:
-            t_key = t if self.effects is not None else 0.0  # without effects nothing depends on t
-            last = self._last_gaps
-            key = y.tobytes()  # cheaper than comparing arrays
-            if last is not None and last[1] == t_key and last[0] == key:
-                return last[2]
-            out = self._gaps(y, t)
-            self._last_gaps = (key, t_key, out)
-            return out
-        return self._gaps(y, t)
+        if y.dtype != float:
+            return self._gaps(y, t)
+        t_key = t if self.effects is not None else 0.0  # without effects nothing depends on t
+        last = self._last_gaps
+        key = y.tobytes()  # cheaper than comparing arrays
+        if last is not None and last[1] == t_key and last[0] == key:
+            return last[2]
+        out = self._gaps(y, t)
+        self._last_gaps = (key, t_key, out)
+        return out
 
     def _gaps(self, y: np.ndarray, t: float) -> Gaps:
         N, Q = self.N, self.zq.size
@@ -168,10 +168,11 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
         length, system, drop = self.support(xm, xp)
         l4 = length**4
-        c_p = np.linalg.solve(system, -l4 * (drop @ self.cheb.int4_end))
-        h_p = l4 * self.I4q + self.powers_q @ c_p
-        plus_p = TAYLOR_AT_1[:2] @ c_p + l4 * self.cheb.int4_end[:2]
-        ends_p = np.vstack([c_p[0], c_p[1] / length, plus_p[0], plus_p[1] / length])
+        c_p = _solve(system, -l4 * (drop @ self.cheb.int4_end))
+        Q = self.zq.size
+        cubic_p = self.c_maps @ c_p
+        h_p = l4 * self.I4q + cubic_p[:Q]
+        ends_p = (cubic_p[Q:] + l4 * self.p_maps[2 * Q : 2 * Q + 4]) * np.array([[1.0], [1.0 / length], [1.0], [1.0 / length]])
         return Shape(length, h_p, ends_p)
 
     def _pressure(self, side: Side, t: float, x, h, h_x):
