@@ -5,13 +5,16 @@
     python benchmarks/run.py --json out.json # also write the measurements
     python benchmarks/run.py --iteration-cost  # CPU time of J, LU, rhs, solve by cell count
 
-    python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 3e-6 1e-6 1e-8
+    python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 2e-6 1e-6 1e-8 --rounds 5
 
 The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and 5), with the
 default discretiser (``finite-volume``, conservative boundary fluxes) or ``--discretiser``, and BDF. For each
-(cells, rtol) it reports the median wall time and CPU time of ``--repeats`` runs (model
-assembly and integration; plugin discovery is done once, outside the timing), the steps,
-the CPU time per step, t_0.7 and its significant digits against a reference.
+(cells, rtol) it reports the median wall time of ``--repeats`` runs and its interquartile
+range (model assembly and integration; plugin discovery is done once, outside the timing),
+the steps, the CPU time per step, t_0.7 and its significant digits against a reference.
+With ``--rounds R`` the whole table is measured R times, settings interleaved, and the
+medians are over all R x repeats runs: on a shared machine whose speed drifts, every
+setting then sees the same slow spells.
 
 The reference is the continuum limit ``REFERENCE_T07``: spectral-pressure at N = 12 and 16
 with rtol 1e-10 (they agree to 1e-9), confirmed independently by the finite-volume values at
@@ -57,8 +60,10 @@ def scene(cells: int, rtol: float, discretiser: str = "finite-volume"):
     })
 
 
-def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "finite-volume") -> dict:
-    """Median wall and CPU time of ``repeats`` runs, with the solver's statistics."""
+def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "finite-volume",
+            earlier: dict | None = None) -> dict:
+    """Median wall and CPU time of ``repeats`` runs (and of the ``earlier`` measurement's
+    runs), with the solver's statistics and the quartiles of the wall time."""
     walls, cpus, result = [], [], None
     for _ in range(repeats):
         s = scene(cells, rtol, discretiser)
@@ -66,9 +71,13 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
         result = bf.run_scene(s, plugins)
         cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - w0)
+    if earlier is not None:
+        walls, cpus = earlier["walls_s"] + walls, earlier["cpus_s"] + cpus
+    quartiles = statistics.quantiles(walls, n=4) if len(walls) > 1 else [walls[0]] * 3
     out = {"discretiser": discretiser, "cells": cells, "rtol": rtol, "status": result.status.value,
            "t07": result.t_X(0.7),
            "wall_s": statistics.median(walls), "cpu_s": statistics.median(cpus), **result.stats,
+           "wall_quartiles_s": [quartiles[0], quartiles[2]], "walls_s": walls, "cpus_s": cpus,
            "volume_drift": float(result.volume[-1] / result.volume[0] - 1.0)}
     out["cpu_per_step_ms"] = 1e3 * out["cpu_s"] / max(out["steps"], 1)
     return out
@@ -109,7 +118,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="50 and 100 cells only")
     parser.add_argument("--cells", type=int, nargs="+", help=f"cell counts (default {CELLS})")
     parser.add_argument("--rtols", type=float, nargs="+", help=f"tolerances (default {RTOLS})")
-    parser.add_argument("--repeats", type=int, default=3, help="runs per setting (median)")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per setting and round (median)")
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="measure the whole table this many times, settings interleaved, so that "
+                             "a slow spell of a shared machine affects every setting alike")
     parser.add_argument("--json", type=Path, help="write the measurements here")
     parser.add_argument("--discretiser", default="finite-volume", help="finite-volume or spectral-pressure")
     parser.add_argument("--fv-reference", action="store_true",
@@ -133,14 +145,17 @@ def main(argv: list[str] | None = None) -> int:
     else:
         ref = {"t07": REFERENCE_T07, "source": "spectral-pressure N = 12, 16 at rtol 1e-10"}
         print(f"reference t_0.7 = {REFERENCE_T07:.7f} ({ref['source']})", flush=True)
-    rows, failed = [], []
-    print(f"{'cells':>5} {'rtol':>6} {'wall ms':>8} {'cpu ms':>8} {'steps':>5} {'J':>4} {'ms/step':>7} "
+    print(f"{'cells':>5} {'rtol':>6} {'wall ms':>8} {'IQR ms':>11} {'steps':>5} {'J':>4} {'ms/step':>7} "
           f"{'t_0.7':>11} {'digits':>6} {'drift':>8}")
-    for n in cells:
-        for rtol in rtols:
+    measured, failed = {}, []
+    settings = [(n, rtol) for n in cells for rtol in rtols]
+    for round_ in range(1, args.rounds + 1):
+        for n, rtol in settings:
+            if any(f["cells"] == n and f["rtol"] == rtol for f in failed):
+                continue
             repeats = args.repeats if n <= 200 else max(1, args.repeats // 3)
             try:
-                row = measure(n, rtol, repeats, plugins, args.discretiser)
+                row = measure(n, rtol, repeats, plugins, args.discretiser, measured.get((n, rtol)))
             except Exception as exc:  # noqa: BLE001 - recorded, not hidden
                 failed.append({"cells": n, "rtol": rtol, "reason": f"{type(exc).__name__}: {exc}"})
                 continue
@@ -148,16 +163,21 @@ def main(argv: list[str] | None = None) -> int:
                 failed.append({"cells": n, "rtol": rtol, "reason": f"ended {row['status']}"})
                 continue
             row["digits"] = significant_digits(abs(row["t07"] - ref["t07"]), ref["t07"])
-            rows.append(row)
-            print(f"{n:5d} {rtol:6.0e} {1e3 * row['wall_s']:8.1f} {1e3 * row['cpu_s']:8.1f} {row['steps']:5d} "
-                  f"{row['jacobian_evaluations']:4d} {row['cpu_per_step_ms']:7.2f} {row['t07']:11.8f} "
-                  f"{row['digits']:6.2f} {row['volume_drift']:8.1e}", flush=True)
+            row["rounds"] = round_
+            measured[(n, rtol)] = row
+            if round_ == args.rounds:
+                low, high = (1e3 * q for q in row["wall_quartiles_s"])
+                print(f"{n:5d} {rtol:6.0e} {1e3 * row['wall_s']:8.1f} {low:5.1f}-{high:5.1f} {row['steps']:5d} "
+                      f"{row['jacobian_evaluations']:4d} {row['cpu_per_step_ms']:7.2f} {row['t07']:11.8f} "
+                      f"{row['digits']:6.2f} {row['volume_drift']:8.1e}", flush=True)
             if args.json:  # after every setting: an interrupted study keeps what it measured
-                _write(args.json, ref, rows, failed)
+                _write(args.json, ref, list(measured.values()), failed)
+        if round_ < args.rounds:
+            print(f"round {round_} of {args.rounds} measured", flush=True)
     for f in failed:
         print(f"failed: cells={f['cells']} rtol={f['rtol']:g}: {f['reason']}")
     if args.json:
-        _write(args.json, ref, rows, failed)
+        _write(args.json, ref, list(measured.values()), failed)
     return 0
 
 
