@@ -9,11 +9,13 @@ quantities Phi rather than to y: at each step
 
 on the differential rows and F(y_new) = 0 on the algebraic ones, solved by Newton with the
 matrix dPhi/dy + G - c dF/dy. Because the formulas are linear in the Phi history, a linear
-combination of Phi rows whose G and F rows sum to zero (a drop's volume) is kept by the
-formulas to the Newton tolerance, however nonlinear Phi is in y; after each step the
-integrator puts it back to round-off along ``system.volume_coordinate``. A mass matrix that is singular or badly
-scaled (pressures whose masses are four-fold integrals) is harmless here, where an explicit
-ODE dy/dt = Phi'^-1 F would be hopelessly stiff and ill-conditioned.
+combination of Phi rows whose G rows sum to zero (a drop's volume) obeys a formula linear
+in itself, however nonlinear Phi is in y: with F rows summing to zero (or to the losses)
+it is kept (or follows the losses' budget) to the Newton tolerance, and after each step
+the integrator solves that row exactly, to round-off, by moving ``system.volume_coordinate``.
+A mass matrix that is singular or badly scaled (pressures whose masses are four-fold
+integrals) is harmless here, where an explicit ODE dy/dt = Phi'^-1 F would be hopelessly
+stiff and ill-conditioned.
 
 The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.integrate.integrate`:
 ``step()``, ``t``, ``y``, ``status``, ``dense_output()``, ``nfev``, ``njev``, ``nlu``.
