@@ -43,7 +43,8 @@ def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new
     for event in events:
         if event.value(y_new, t_new) > 0.0:
             continue
-        g = lambda t: event.value(dense(t), t)  # noqa: E731
+        def g(t: float, event: Event = event) -> float:
+            return event.value(dense(t), t)
         t = t_old if g(t_old) <= 0.0 else brentq(g, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps)
         if found is None or t < found[1]:
             found = (event, t)

@@ -21,7 +21,7 @@ _CENTRAL_STEP = 6e-6  # ~ eps^(1/3), the optimum for central differences
 def column_groups(pattern: sp.spmatrix) -> list[np.ndarray]:
     """Greedy colouring: groups of columns no two of which have a non-zero in the same row."""
     csc = sp.csc_matrix(pattern)
-    n_rows, n_cols = csc.shape
+    n_rows = csc.shape[0]
     groups: list[list[int]] = []
     used: list[np.ndarray] = []
     order = np.argsort(-np.diff(csc.indptr), kind="stable")  # densest columns first

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from types import ModuleType
 
@@ -83,7 +83,7 @@ def import_plugin_module(spec: str) -> ModuleType:
     return importlib.import_module(spec)
 
 
-@lru_cache(maxsize=None)
+@cache
 def default_plugins() -> Plugins:
     """The registries from the installed entry points (cached)."""
     return collect(new_manager())

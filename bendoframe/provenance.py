@@ -31,5 +31,5 @@ def provenance(plugins: Plugins) -> dict:
         "python": platform.python_version(),
         "versions": dict(_library_versions()),
         "plugins": plugins.versions(),
-        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "created": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
     }

@@ -3,7 +3,15 @@
 import numpy as np
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
+from bendoframe.interfaces import (
+    DEFLECTION,
+    MOMENT,
+    SHEAR,
+    SLOPE,
+    BeamSupport,
+    EndConditions,
+    SupportConditions,
+)
 
 
 class ClampedFree(BeamSupport):

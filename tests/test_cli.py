@@ -13,7 +13,8 @@ QUICK = ["--set", "numerics.cells=24", "--set", "numerics.rtol=1e-5", "--set", "
 
 def bendoframe(*args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "bendoframe.cli", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "bendoframe.cli", *args], cwd=cwd, capture_output=True, text=True, timeout=300,
+        check=False,  # the tests read the exit status themselves
     )
 
 

@@ -13,14 +13,13 @@ import math
 
 import numpy as np
 import pytest
+from effect_runs import run, scene, speed, trajectory_with_grouped_jacobian
 
 import bendoframe as bf
 from bendoframe import switching
 from bendoframe.effect_terms import EffectTerms
 from bendoframe.interfaces.effect import TERMS
 from bendoframe.plugin_manager import default_plugins
-
-from effect_runs import run, scene, speed, trajectory_with_grouped_jacobian
 
 Status = bf.Status
 

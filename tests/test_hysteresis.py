@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from effect_runs import run, scene, trajectory_with_grouped_jacobian
 
 import bendoframe as bf
 from bendoframe.interfaces import MeniscusMode, Side
-
-from effect_runs import run, scene, trajectory_with_grouped_jacobian
 
 Status = bf.Status
 

@@ -6,7 +6,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from bendoframe.interfaces import DEFLECTION, MOMENT, EndConditions, SupportConditions
-from bendoframe.matching import check_well_posed, dry_cubic, meniscus_conditions, taylor_matrix, transport_polynomial
+from bendoframe.matching import (
+    check_well_posed,
+    dry_cubic,
+    meniscus_conditions,
+    taylor_matrix,
+    transport_polynomial,
+)
 from bendoframe.plugin_manager import default_plugins
 from plugins.clamped_free import ClampedFree
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import bendoframe as bf
-from bendoframe.interfaces import BeamSupport, DEFLECTION, SLOPE, EndConditions, SupportConditions
+from bendoframe.interfaces import DEFLECTION, SLOPE, BeamSupport, EndConditions, SupportConditions
 from bendoframe.plugin_manager import collect, default_plugins, load_plugins, new_manager
 from bendoframe.registry import DuplicatePluginError, Registry, UnknownPluginError
 

@@ -4,13 +4,29 @@ from .discretiser import Discretiser, SemiDiscreteSystem
 from .effect import DropState, Effect, EffectEvent
 from .geometry import Geometry
 from .params import Plugin, PluginParams
-from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
 from .pinning import PinningLaw
+from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
 from .wetting import MeniscusMode, MeniscusState, Side, WettingLaw
 
 __all__ = [
-    "DEFLECTION", "MOMENT", "SHEAR", "SLOPE",
-    "BeamSupport", "Discretiser", "Effect", "EndConditions", "Geometry", "MeniscusState",
-    "Plugin", "PluginParams", "SemiDiscreteSystem", "Side", "SupportConditions", "WettingLaw",
-    "DropState", "EffectEvent", "MeniscusMode", "PinningLaw",
+    "DEFLECTION",
+    "MOMENT",
+    "SHEAR",
+    "SLOPE",
+    "BeamSupport",
+    "Discretiser",
+    "DropState",
+    "Effect",
+    "EffectEvent",
+    "EndConditions",
+    "Geometry",
+    "MeniscusMode",
+    "MeniscusState",
+    "PinningLaw",
+    "Plugin",
+    "PluginParams",
+    "SemiDiscreteSystem",
+    "Side",
+    "SupportConditions",
+    "WettingLaw",
 ]

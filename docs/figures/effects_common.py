@@ -10,7 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import bendoframe as bf  # noqa: E402
+import bendoframe as bf
 
 NU, V, X = 5.0, 0.3, 0.7
 NUMERICS = {"cells": 25, "rtol": 1e-5, "atol": 1e-9}

@@ -6,10 +6,10 @@ Run from the repository root: ``python docs/figures/effects_evaporation.py``.
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-
-import bendoframe as bf
 from effects_common import V, save
 from effects_common import run as run_with
+
+import bendoframe as bf
 
 RATES = (0.0, 0.05, 0.1, 0.2)
 

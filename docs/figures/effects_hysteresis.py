@@ -9,10 +9,10 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-
-import bendoframe as bf
 from effects_common import run as run_with
 from effects_common import save
+
+import bendoframe as bf
 
 REF = 30.0
 

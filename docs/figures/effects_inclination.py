@@ -7,9 +7,8 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy.integrate import quad
-
 from effects_common import NU, NUMERICS, V, X, run, save
+from scipy.integrate import quad
 
 
 def t07(gravity: float) -> float | None:

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-
 from effects_common import X, run, save
 
 CASES = ((5.0, 0.3, 25), (1.0, 0.1, 10))  # (nu, V, cells)

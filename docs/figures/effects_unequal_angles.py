@@ -7,10 +7,10 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-
-import bendoframe as bf
 from effects_common import NU, X, save
 from effects_common import run as run_with
+
+import bendoframe as bf
 
 REF = 30.0
 

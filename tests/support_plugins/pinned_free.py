@@ -9,7 +9,14 @@ is well posed and runs.
 import numpy as np
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import DEFLECTION, MOMENT, SLOPE, BeamSupport, EndConditions, SupportConditions
+from bendoframe.interfaces import (
+    DEFLECTION,
+    MOMENT,
+    SLOPE,
+    BeamSupport,
+    EndConditions,
+    SupportConditions,
+)
 
 
 class PinnedClamped(BeamSupport):
