@@ -20,20 +20,18 @@ class GalerkinMaps:
     """At the (5N + 12) / 2 Gauss-Legendre points z_q (weights w_q) of 0 <= z <= 1, which
     integrate every term of a parallel channel's balances exactly:
 
-    ``L, D, I4``: the Lagrange polynomials of the nodes, their z-derivatives and four-fold
-    integrals; ``test``, ``test_z``: w_q L_j(z_q), w_q L_j'(z_q); ``h_tests``: the tests and
+    ``D, I4``: the z-derivatives and four-fold integrals of the Lagrange polynomials L_j of
+    the nodes; ``test``, ``test_z``: w_q L_j(z_q), w_q L_j'(z_q); ``h_tests``: the tests and
     the frame weights (1 - z) L_j', z L_j' side by side (one product with h gives both);
     ``p_maps``: p -> I4, p_z at z_q, then (0, 0, I4, I4_z, I4_zz, I4_zzz) at z = 1;
     ``c_maps``: the cubic's coefficients -> its values at z_q, then value and slope at
-    z = 0 and at z = 1; ``powers``: (1, z, z^2, z^3) at z_q."""
+    z = 0 and at z = 1."""
 
     cheb: ChebyshevMaps
     z: np.ndarray
     w: np.ndarray
-    L: np.ndarray
     D: np.ndarray
     I4: np.ndarray
-    powers: np.ndarray
     test: np.ndarray
     test_z: np.ndarray
     h_tests: np.ndarray
@@ -53,7 +51,7 @@ def galerkin_maps(n: int) -> GalerkinMaps:
     h_tests = np.hstack([test, (1.0 - z)[:, None] * test_z, z[:, None] * test_z])
     p_maps = np.vstack([I4, D, np.zeros((2, n + 1)), cheb.int4_end])
     c_maps = np.vstack([powers, np.eye(4)[:2], TAYLOR_AT_1[:2]])
-    arrays = (z, w, L, D, I4, powers, test, test_z, h_tests, p_maps, c_maps)
+    arrays = (z, w, D, I4, test, test_z, h_tests, p_maps, c_maps)
     for array in arrays:
         array.flags.writeable = False
     return GalerkinMaps(cheb, *arrays)

@@ -87,7 +87,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         self.N = N = degree
         maps = galerkin_maps(N)
         self.cheb, self.zq, self.wq = maps.cheb, maps.z, maps.w
-        self.Lq, self.Dq, self.I4q, self.powers_q = maps.L, maps.D, maps.I4, maps.powers
+        self.Dq, self.I4q = maps.D, maps.I4
         self.test, self.test_z, self.h_tests = maps.test, maps.test_z, maps.h_tests
         self.p_maps, self.c_maps = maps.p_maps, maps.c_maps
         nu = model.bendability
@@ -132,6 +132,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         return out
 
     def _gaps(self, y: np.ndarray, t: float) -> Gaps:
+        """w = l^4 I4[p] + the cubic the support's conditions (eq. S16) fix, and h = h0 + w."""
         N, Q = self.N, self.zq.size
         p = y[: N + 1]
         xm, xp = y[N + 1 :].tolist()  # Python scalars: several times faster arithmetic than numpy's
@@ -172,7 +173,8 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         Q = self.zq.size
         cubic_p = self.c_maps @ c_p
         h_p = l4 * self.I4q + cubic_p[:Q]
-        ends_p = (cubic_p[Q:] + l4 * self.p_maps[2 * Q : 2 * Q + 4]) * np.array([[1.0], [1.0 / length], [1.0], [1.0 / length]])
+        to_x = np.array([[1.0], [1.0 / length], [1.0], [1.0 / length]])  # z-slopes to x-slopes
+        ends_p = (cubic_p[Q:] + l4 * self.p_maps[2 * Q : 2 * Q + 4]) * to_x
         return Shape(length, h_p, ends_p)
 
     def _pressure(self, side: Side, t: float, x, h, h_x):
