@@ -167,11 +167,11 @@ class BalanceBDF:
             psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / alpha
             y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
             c = h / alpha
-            weights = self._weights(self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
-            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, weights)
+            scales = (self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
+            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged and not self._fresh:  # a stale matrix: refresh it, same step
                 self._jacobian = None
-                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, weights)
+                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged:
                 self._change_step(0.5)
                 continue
@@ -241,18 +241,15 @@ class BalanceBDF:
         """
         m = self.measured
         y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
-        return _ERROR_CONST[k] * self._norm(d_phi, d_y, self._weights(self._mass_scale(phi_new), y_scale))
+        return _ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
 
-    def _weights(self, mass_scale: float, y_scale: np.ndarray) -> np.ndarray:
-        """1 / scale for the entries of a norm: the balanced rows, then the measured entries of y."""
-        return 1.0 / np.concatenate((np.full(self._n_rows, mass_scale), y_scale))
+    def _norm(self, masses: np.ndarray, y: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
+        """RMS of the balanced rows of ``masses`` over the mass scale and of the measured
+        entries of ``y`` over theirs (``scales``)."""
+        m, v = masses[self._rows], y[self.measured] / scales[1]
+        return math.sqrt((m @ m / scales[0] ** 2 + v @ v) / self._norm_size)
 
-    def _norm(self, masses: np.ndarray, y: np.ndarray, weights: np.ndarray) -> float:
-        """RMS of the balanced rows of ``masses`` and the measured entries of ``y``, weighted."""
-        e = np.concatenate((masses[self._rows], y[self.measured])) * weights
-        return math.sqrt(e @ e / self._norm_size)
-
-    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, weights):
+    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):
         """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.
 
         On differential rows the BDF formula replaces d Phi/dt by the Phi differences and
@@ -288,7 +285,7 @@ class BalanceBDF:
             residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
             residual[alg] = -force[alg]
             dy, _ = lapack.dgetrs(lu, piv, residual)
-            dy_norm = self._norm(mass @ dy, dy, weights)
+            dy_norm = self._norm(mass @ dy, dy, scales)
             if not math.isfinite(dy_norm):  # F was not finite
                 return False, y, force
             y = y + dy
@@ -322,8 +319,7 @@ class BalanceBDF:
         table = self.table
         table[k + 2] = delta - table[k + 1]
         table[k + 1] = delta
-        for i in reversed(range(k + 1)):
-            table[i] += table[i + 1]
+        table[: k + 2] = np.cumsum(table[k + 1 :: -1], axis=0)[::-1]  # table[i] += table[i + 1], i = k .. 0
         self._last = BalanceDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
         if self.t >= self.t_bound:
             self.status = "finished"
