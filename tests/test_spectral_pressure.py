@@ -7,6 +7,8 @@ by a + b/n^2 + c/n^3 (+ d/n^4) extrapolates to 0.972072 .. 0.972077 (docs/accura
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import assume, given, note
@@ -14,6 +16,7 @@ from hypothesis import strategies as st
 from test_properties import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
+from bendoframe.convergence.richardson import significant_digits
 from bendoframe.integrate import integrate
 from bendoframe.matching import taylor_matrix
 from bendoframe.plugin_manager import default_plugins
@@ -61,6 +64,16 @@ def test_small_drops_extrapolate_to_the_point_force_limit(nu):
 def test_reference_scene_matches_the_finite_volume_continuum_limit():
     """Eight Chebyshev points give t_0.7 to within the finite-volume reference's own spread (5e-6)."""
     assert t07(cells=8, rtol=1e-9) == pytest.approx(FV_CONTINUUM, abs=5e-6)
+
+
+def test_the_four_digit_example_scene_has_four_digits():
+    """examples/reference_4_digits.toml, the setting docs/performance.md times (~40 ms): its
+    t_0.7 is within half a unit of the fourth digit (5e-5) of every value of the
+    finite-volume continuum interval 0.972072 .. 0.972077, measured 2.0e-5 .. 2.5e-5 off."""
+    result = bf.run_file(Path(__file__).parents[1] / "examples" / "reference_4_digits.toml")
+    assert result.status is bf.Status.REACHED_END
+    for continuum in (0.972072, 0.972077):
+        assert significant_digits(result.t_X(0.7) - continuum, continuum) >= 4.0
 
 
 def test_error_falls_spectrally_with_the_degree():
