@@ -5,8 +5,9 @@ its meniscus, each end condition is a polynomial in the dry length d (d = -x_- f
 d = 1 - x_+ from x = 1; :func:`bendoframe.matching.transport_polynomial`) acting on
 (w, w_x, w_xx, w_xxx) there, and the cubic's x-derivatives carry powers of 1/l. So every
 coefficient of the 4 x 4 system on c is a sum of the sixteen monomials d^k l^-j (j, k <= 3):
-their coefficients are tabulated once, and each evaluation is two products of those
-monomials with fixed matrices (holomorphic in x_-, x_+, so complex steps pass through).
+their coefficients are tabulated once, and each evaluation is one product of the 32
+monomials (16 per end) with a fixed matrix (holomorphic in x_-, x_+, so complex steps pass
+through).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from bendoframe.matching import transport_polynomial
 
 #: Values and z-derivatives of (1, z, z^2, z^3) at z = 1: (w, w_z, w_zz, w_zzz) of the cubic there.
 TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
-_DERIVATIVES_AT_0 = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j at z = 0
+_DERIVATIVES_AT_0 = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j = j! at z = 0
 
 
 class SupportRows:
@@ -36,7 +37,7 @@ class SupportRows:
         one_power = np.eye(4)  # the monomial d^k l^-m feeds the x-derivative j = m only
         minus = np.einsum("mj,kij->kmij", one_power, P[:, :2] * _DERIVATIVES_AT_0)
         plus = np.einsum("mj,kij->kmij", one_power, P[:, 2:])
-        # One product for both ends: monomials at x_- then at x_+ -> (system, plus).
+        # One product for both ends: the monomials at x_-, then at x_+ -> (system, drop) rows.
         self._table = np.zeros((32, 32))
         self._table[:16, :8] = minus.reshape(16, 8)
         self._table[16:, 8:16] = (plus @ TAYLOR_AT_1).reshape(16, 8)
