@@ -157,7 +157,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         c = _solve(system, rhs)
         cubic = self.c_maps @ c
         h = l4 * mapped[:Q] + cubic[:Q]
-        ends = (cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 4]) * np.array([1.0, 1.0 / length, 1.0, 1.0 / length])
+        ends = (cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 4]) * _z_to_x(length)
         if self.parallel:
             return h + self._h0_value, ends + self._h0_ends, c
         at = np.array([xm, xm + length])
@@ -173,8 +173,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         Q = self.zq.size
         cubic_p = self.c_maps @ c_p
         h_p = l4 * self.I4q + cubic_p[:Q]
-        to_x = np.array([[1.0], [1.0 / length], [1.0], [1.0 / length]])  # z-slopes to x-slopes
-        ends_p = (cubic_p[Q:] + l4 * self.p_maps[2 * Q : 2 * Q + 4]) * to_x
+        ends_p = (cubic_p[Q:] + l4 * self.p_maps[2 * Q : 2 * Q + 4]) * _z_to_x(length)[:, None]
         return Shape(length, h_p, ends_p)
 
     def _pressure(self, side: Side, t: float, x, h, h_x):
@@ -368,6 +367,11 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
             events.append(at_rest_event(self))
         return events
+
+
+def _z_to_x(length):
+    """(h, h_z) at x_- and at x_+ -> (h, h_x): the slopes divided by the drop length."""
+    return np.array([1.0, 1.0 / length, 1.0, 1.0 / length])
 
 
 def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
