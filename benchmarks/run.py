@@ -36,8 +36,8 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 import bendoframe as bf
-from bendoframe.convergence.richardson import significant_digits
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
+from bendoframe.studies.convergence.richardson import significant_digits
 
 CELLS = (50, 100, 200, 400, 800)
 RTOLS = (1e-4, 1e-5, 1e-6, 1e-7)

@@ -15,8 +15,8 @@ from __future__ import annotations
 import pytest
 
 import bendoframe as bf
-from bendoframe.convergence.richardson import significant_digits
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
+from bendoframe.studies.convergence.richardson import significant_digits
 
 #: t_0.7 of the continuum model: spectral-pressure at N = 12 and 16, rtol 1e-10, agree to
 #: 1e-9; finite-volume extrapolations from 20..50 cells give 0.972072 .. 0.972077.

@@ -6,11 +6,11 @@ Phys. Rev. Lett. 123, 074503 (2019), and its supplement.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .result import Result
-from .run import build_model, run_file, run_scene
-from .scene import Scene
-from .scene_io import SceneError, load_scene, validate
-from .status import Status
+from bendoframe.interfaces.status import Status
+from bendoframe.scenes.result import Result
+from bendoframe.scenes.runner import build_model, run_file, run_scene
+from bendoframe.scenes.scene import Scene
+from bendoframe.scenes.scene_io import SceneError, load_scene, validate
 
 try:
     __version__ = version("bendoframe")

@@ -7,8 +7,8 @@ so a run of this support ends with ``equilibrium`` (or ``t_end``), never ``reach
 
 import numpy as np
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import DEFLECTION, SLOPE, BeamSupport, EndConditions, SupportConditions
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class ClampedClamped(BeamSupport):
@@ -19,7 +19,7 @@ class ClampedClamped(BeamSupport):
     The supplement replaces the free-end conditions (eq. S15) by h(1) = 1, h_x(1) = 0. Its
     small-drop analysis gives the drift toward x = 1/2 (eqs. S46-S48) with the decay time
     t_0 = 48 / (|nu| V_hat); the meniscus conditions follow from
-    :mod:`bendoframe.matching` as for any support.
+    :mod:`bendoframe.toolkit.matching` as for any support.
     """
 
     name = "clamped-clamped"

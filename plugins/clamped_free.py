@@ -2,7 +2,6 @@
 
 import numpy as np
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import (
     DEFLECTION,
     MOMENT,
@@ -12,6 +11,7 @@ from bendoframe.interfaces import (
     EndConditions,
     SupportConditions,
 )
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class ClampedFree(BeamSupport):

@@ -1,7 +1,7 @@
 """The paper's wetting law: the same, constant contact angle at both menisci."""
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import MeniscusState, WettingLaw
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class EqualAngles(WettingLaw):

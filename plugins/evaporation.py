@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import DropState, Effect, EffectEvent, PluginParams, Side
-from bendoframe.status import Status
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.interfaces.status import Status
 
 
 class EvaporationParams(PluginParams):

@@ -5,7 +5,7 @@ pinned: it holds still while the pressure the drop needs there stays in the wind
 
     p_r = -nu (cos theta_r / cos theta_ref) / h  <=  p  <=  p_a = -nu (cos theta_a / cos theta_ref) / h.
 
-The modes switch at integrator events (:mod:`bendoframe.pinning`); with both menisci pinned
+The modes switch at integrator events (:mod:`bendoframe.toolkit.pinning`); with both menisci pinned
 and the drop at rest the run ends with status ``pinned``: the drop is trapped (Bradley,
 Hewitt & Vella, Phys. Rev. Fluids 6, 114003, 2021). With theta_a = theta_r = theta_ref it
 is ``equal-angles``.
@@ -15,10 +15,9 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import MeniscusState, PinningLaw, PluginParams
-
-from .unequal_angles import check_reference, cos_ratio
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.toolkit.contact_angles import check_reference, cos_ratio
 
 
 class HysteresisParams(PluginParams):

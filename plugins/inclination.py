@@ -19,8 +19,8 @@ import math
 import numpy as np
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import DropState, Effect, PluginParams
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class InclinationParams(PluginParams):

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import DropState, Effect, PluginParams, Side
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class LineForceParams(PluginParams):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import Geometry, PluginParams
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class LinearTaperParams(PluginParams):

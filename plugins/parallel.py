@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import Geometry
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class Parallel(Geometry):

@@ -6,8 +6,8 @@ import numpy as np
 from pydantic import Field, field_validator
 from scipy.interpolate import CubicSpline
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import Geometry, PluginParams
+from bendoframe.interfaces.hookspecs import hookimpl
 
 _CHECK_POINTS = 2049  # samples of 0 <= x <= 1 on which the interpolant must stay positive
 

@@ -11,29 +11,11 @@ must have the same sign (nu is defined with it).
 
 from __future__ import annotations
 
-import math
-
 from pydantic import Field, model_validator
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import MeniscusState, PluginParams, Side, WettingLaw
-
-
-def cos_ratio(theta: float, theta_ref: float) -> float:
-    """cos(theta) / cos(theta_ref), exactly 1 when the angles are equal."""
-    return (
-        1.0
-        if theta == theta_ref
-        else math.cos(math.radians(theta)) / math.cos(math.radians(theta_ref))
-    )
-
-
-def check_reference(theta_ref: float, field: str = "theta_ref") -> None:
-    """Reject a reference angle of 90 degrees, at which nu vanishes for every strip."""
-    if abs(math.cos(math.radians(theta_ref))) < 1e-12:
-        raise ValueError(
-            f"{field} = 90 degrees gives nu = 0 whatever the strip: choose another reference"
-        )
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.toolkit.contact_angles import check_reference, cos_ratio
 
 
 class UnequalAnglesParams(PluginParams):

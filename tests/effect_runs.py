@@ -7,9 +7,9 @@ import copy
 import numpy as np
 
 import bendoframe as bf
-from bendoframe.integrate import integrate
-from bendoframe.jacobian import GroupedJacobian
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
+from bendoframe.solver.controller import integrate
+from bendoframe.toolkit.jacobian import GroupedJacobian
 
 #: The paper's reference drop (nu = 5, V = 0.3, x_+(0) = 0.7), coarse and quick.
 REFERENCE = {

@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bendoframe_plugins.clamped_clamped import ClampedClamped
 from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
-from bendoframe.events import MeanSpeedWatch, equilibrium_event
-from bendoframe.integrate import integrate
-from bendoframe.plugin_manager import default_plugins
-from plugins.clamped_clamped import ClampedClamped
+from bendoframe.host.manager import default_plugins
+from bendoframe.solver.controller import integrate
+from bendoframe.solver.events import MeanSpeedWatch, equilibrium_event
 
 CELLS = 16
 
@@ -142,13 +142,13 @@ def test_equilibrium_watch_is_the_secant_over_the_latest_half():
     watch = MeanSpeedWatch(_Path(), speed=1e-3)
     x = lambda t: _Path.y0 + 0.1 * (1 - np.exp(-t))
     for t in np.arange(0.5, 40.0, 0.5):  # steps of 0.5: x(t/2) is a step end when t is whole
-        value = watch(x(t), t)
+        value = watch(t, x(t))
         if t == int(t):
             exact = 0.1 * (np.exp(-t / 2) - np.exp(-t)) / (t / 2) - 1e-3
             assert value == pytest.approx(exact, rel=1e-12, abs=1e-15)
     # it fires (value <= 0) once the secant is below 1e-3, but the present speed 0.1 e^-t was
     # below it long before: the test is conservative
-    fired = next(t for t in np.arange(0.5, 40.0, 0.5) if watch(x(t), t) <= 0.0)
+    fired = next(t for t in np.arange(0.5, 40.0, 0.5) if watch(t, x(t)) <= 0.0)
     assert 0.1 * np.exp(-fired) < 1e-3 * 0.1
 
 

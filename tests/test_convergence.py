@@ -11,24 +11,24 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bendoframe_plugins.finite_volume import FiniteVolume
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import bendoframe as bf
 from bendoframe import cli
-from bendoframe.convergence import (
+from bendoframe.host.manager import collect, new_manager
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.studies.convergence import (
     observed_order,
     parse_quantity,
     richardson,
     significant_digits,
     study,
 )
-from bendoframe.convergence.settings import Setting, discretiser_label, parse_discretiser
-from bendoframe.convergence.studies import _reference
-from bendoframe.convergence.table import Row
-from bendoframe.hookspecs import hookimpl
-from bendoframe.plugin_manager import collect, new_manager
-from plugins.finite_volume import FiniteVolume
+from bendoframe.studies.convergence.settings import Setting, discretiser_label, parse_discretiser
+from bendoframe.studies.convergence.studies import _reference
+from bendoframe.studies.convergence.table import Row
 
 REFERENCE = Path(__file__).parents[1] / "examples" / "reference.toml"
 DOCS_FIGURES = Path(__file__).parents[1] / "docs" / "figures"

@@ -1,4 +1,4 @@
-"""The balance-form BDF (bendoframe.dae_bdf) on a DAE with a closed-form solution.
+"""The balance-form BDF (bendoframe.solver.balance_bdf) on a DAE with a closed-form solution.
 
 Two tanks exchange mass, d(e^a)/dt = -(e^a - e^b), d(e^b)/dt = e^a - e^b, and an algebraic
 unknown follows them, 0 = z - (a + b). The masses are nonlinear in the unknowns, their sum
@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bendoframe.dae_bdf import BalanceBDF
-from bendoframe.interfaces.conservative import ConservativeSystem
+from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.solver.balance_bdf import BalanceBDF
 
 
-class TwoTanks(ConservativeSystem):
+class TwoTanks(BalanceSystem):
     algebraic = np.array([False, False, True])
     measured = ()
 

@@ -1,6 +1,6 @@
 """The docs are part of the product: the hook reference is complete and the examples run.
 
-* Every hook in :mod:`bendoframe.hookspecs`, and every one of its arguments, is on
+* Every hook in :mod:`bendoframe.interfaces.hookspecs`, and every one of its arguments, is on
   ``docs/plugin_hooks.md`` under a heading of its own (as datasette checks its hooks).
 * Every ``python`` code block of every page runs, page by page in one namespace (later
   blocks use what earlier ones defined), in a temporary directory. A MyST comment on the
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from bendoframe import hookspecs
+from bendoframe.interfaces import hookspecs
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 HOOKS_PAGE = DOCS / "plugin_hooks.md"

@@ -16,10 +16,10 @@ import pytest
 from effect_runs import run, scene, speed, trajectory_with_grouped_jacobian
 
 import bendoframe as bf
-from bendoframe import switching
-from bendoframe.effect_terms import EffectTerms
+from bendoframe.host.manager import default_plugins
 from bendoframe.interfaces.effect import TERMS
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.solver import switching
+from bendoframe.toolkit.effect_terms import EffectTerms
 
 Status = bf.Status
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
 
 PAGES = Path(__file__).resolve().parent.parent / "docs" / "effects"
 _BLOCK = re.compile(r"```python\n(.*?)```", re.DOTALL)

@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from bendoframe.cli import main
-from bendoframe.figures import Settings, fig4, small_volume
-from bendoframe.figures.asymptotics import small_volume_prefactor, small_volume_t_X
-from bendoframe.figures.fig3 import read_laboratory_points
+from bendoframe.studies.figures import Settings, fig4, small_volume
+from bendoframe.studies.figures.asymptotics import small_volume_prefactor, small_volume_t_X
+from bendoframe.studies.figures.fig3 import read_laboratory_points
 
 QUICK = Settings(quick=True, jobs=1, progress=False)
 

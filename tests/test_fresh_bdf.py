@@ -9,11 +9,11 @@ from scipy.integrate import BDF
 from scipy.optimize import brentq
 
 import bendoframe as bf
-from bendoframe.fresh_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
-from bendoframe.integrate import integrate
-from bendoframe.jacobian import GroupedJacobian
-from bendoframe.plugin_manager import default_plugins
-from bendoframe.run import build_model
+from bendoframe.host.manager import default_plugins
+from bendoframe.scenes.runner import build_model
+from bendoframe.solver.controller import integrate
+from bendoframe.solver.ode_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
+from bendoframe.toolkit.jacobian import GroupedJacobian
 
 LAMBDA = np.array([-1.0, -1e3, -1e8])  # one slow and two stiff components
 

@@ -1,7 +1,7 @@
 """The finite-volume scheme's analytic Jacobian and its fast closure pieces.
 
 The reference for the analytic Jacobian is the complex-step Jacobian of the same
-right-hand side over column groups (:class:`bendoframe.jacobian.GroupedJacobian`), exact to
+right-hand side over column groups (:class:`bendoframe.toolkit.jacobian.GroupedJacobian`), exact to
 round-off column by column and independent of the hand derivation. Every registered
 support, geometry and (non-pinning) wetting law goes through it, with both boundary fluxes,
 on random smooth states with random meniscus positions.
@@ -11,17 +11,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
+from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
+from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
+from bendoframe_plugins.finite_volume.transport import TransportedConditions
 
 from bendoframe import testing
+from bendoframe.host.manager import default_plugins
+from bendoframe.interfaces.model import Model
 from bendoframe.interfaces.pinning import PinningLaw
-from bendoframe.jacobian import GroupedJacobian
-from bendoframe.matching import meniscus_conditions
-from bendoframe.model import Model
-from bendoframe.plugin_manager import default_plugins
-from plugins.finite_volume.jacobian import AnalyticJacobian
-from plugins.finite_volume.small_linalg import solve_2x2
-from plugins.finite_volume.system import FiniteVolumeSystem
-from plugins.finite_volume.transport import TransportedConditions
+from bendoframe.toolkit.jacobian import GroupedJacobian
+from bendoframe.toolkit.matching import meniscus_conditions
 
 PLUGINS = default_plugins()
 CELLS = 24  # the smallest grid the tests use elsewhere; the structure is the same at any n

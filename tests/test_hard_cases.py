@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 import bendoframe as bf
-from bendoframe.integrate import integrate
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
+from bendoframe.solver.controller import integrate
 
 DRIFT = 1e-6  # the bound on the relative volume drift
 

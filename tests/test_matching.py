@@ -2,19 +2,19 @@
 
 import numpy as np
 import pytest
+from bendoframe_plugins.clamped_free import ClampedFree
 from hypothesis import given
 from hypothesis import strategies as st
 
+from bendoframe.host.manager import default_plugins
 from bendoframe.interfaces import DEFLECTION, MOMENT, EndConditions, SupportConditions
-from bendoframe.matching import (
-    check_well_posed,
+from bendoframe.interfaces.support import check_well_posed
+from bendoframe.toolkit.matching import (
     dry_cubic,
     meniscus_conditions,
     taylor_matrix,
     transport_polynomial,
 )
-from bendoframe.plugin_manager import default_plugins
-from plugins.clamped_free import ClampedFree
 
 positions = st.floats(0.01, 0.99)
 values = st.floats(-1.0, 1.0)

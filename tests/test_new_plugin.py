@@ -11,8 +11,8 @@ import pytest
 
 from bendoframe import testing
 from bendoframe.cli import main
-from bendoframe.commands.new_plugin import STUBS, names
-from bendoframe.plugin_manager import KINDS, collect, new_manager
+from bendoframe.cli.new_plugin import STUBS, names
+from bendoframe.host.manager import KINDS, collect, new_manager
 
 
 def make(kind: str, name: str, where: Path) -> Path:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 
 from bendoframe import testing
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
 
 #: Examples for required parameters of built-ins without ``Field(examples=...)``.
 FALLBACK_PARAMS = {
@@ -166,10 +166,10 @@ def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
 
 
 def test_rejects_undocumented_and_lax_parameters() -> None:
+    from bendoframe_plugins.clamped_free import ClampedFree
     from pydantic import BaseModel
 
     from bendoframe.interfaces import PluginParams
-    from plugins.clamped_free import ClampedFree
 
     class NoHelp(PluginParams):
         stiffness: float = 1.0
@@ -186,8 +186,7 @@ def test_rejects_undocumented_and_lax_parameters() -> None:
 def test_point_load_matches_the_supplement_cantilever() -> None:
     """Clamped-free: w = (3 s x^2 - x^3) / 6 for x < s (eq. E:solutionf with -nu -> 1)."""
     import numpy as np
-
-    from plugins.clamped_free import ClampedFree
+    from bendoframe_plugins.clamped_free import ClampedFree
 
     x = np.linspace(0.0, 1.0, 21)
     s = 0.6

@@ -8,7 +8,7 @@ import pytest
 
 from bendoframe import validate
 from bendoframe.cli import main
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
 
 REGISTERED = [
     (kind, name) for kind, reg in default_plugins().registries.items() for name in reg.names()

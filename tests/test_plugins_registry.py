@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import bendoframe as bf
+from bendoframe.host.manager import collect, default_plugins, load_plugins, new_manager
+from bendoframe.host.registry import DuplicatePluginError, Registry, UnknownPluginError
 from bendoframe.interfaces import DEFLECTION, SLOPE, BeamSupport, EndConditions, SupportConditions
-from bendoframe.plugin_manager import collect, default_plugins, load_plugins, new_manager
-from bendoframe.registry import DuplicatePluginError, Registry, UnknownPluginError
 
 HERE = Path(__file__).parent
 TEST_PLUGIN = str(HERE / "support_plugins" / "pinned_free.py")
@@ -18,7 +18,7 @@ def test_builtins_come_through_entry_points():
     versions = default_plugins().versions()
     for key in ("support:clamped-free", "geometry:parallel", "wetting:equal-angles", "discretiser:finite-volume"):
         assert versions[key]["distribution"] == "bendoframe"
-        assert versions[key]["module"].startswith("plugins.")
+        assert versions[key]["module"].startswith("bendoframe_plugins.")
 
 
 def test_duplicate_names_report_both_providers():
@@ -36,7 +36,7 @@ def test_duplicate_names_report_both_providers():
     with pytest.raises(DuplicatePluginError) as err:
         registry.add(Impostor)
     message = str(err.value)
-    assert "plugins.clamped_free (bendoframe" in message and "test_plugins_registry" in message
+    assert "bendoframe_plugins.clamped_free (bendoframe" in message and "test_plugins_registry" in message
 
 
 def test_unknown_plugin_lists_the_registered_ones():
@@ -78,7 +78,7 @@ def test_ill_posed_support_is_a_scene_error():
 
 
 def test_extra_plugin_object_registers_without_entry_points():
-    from bendoframe.plugin_manager import import_plugin_module
+    from bendoframe.host.manager import import_plugin_module
 
     pinned_free = import_plugin_module(TEST_PLUGIN)
     plugins = collect(new_manager([pinned_free], entry_points=False))

@@ -13,20 +13,20 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bendoframe_plugins.clamped_clamped import ClampedClamped
+from bendoframe_plugins.clamped_free import ClampedFree
+from bendoframe_plugins.equal_angles import EqualAngles
+from bendoframe_plugins.linear_taper import LinearTaper, LinearTaperParams
+from bendoframe_plugins.parallel import Parallel
+from bendoframe_plugins.point_force import PointForce
+from bendoframe_plugins.point_force.beam import deflection, point_load
+from bendoframe_plugins.profile_geometry import Profile, ProfileParams
 from hypothesis import given
 from hypothesis import strategies as st
 
 import bendoframe as bf
-from bendoframe.integrate import integrate
-from bendoframe.model import Model
-from plugins.clamped_clamped import ClampedClamped
-from plugins.clamped_free import ClampedFree
-from plugins.equal_angles import EqualAngles
-from plugins.linear_taper import LinearTaper, LinearTaperParams
-from plugins.parallel import Parallel
-from plugins.point_force import PointForce
-from plugins.point_force.beam import deflection, point_load
-from plugins.profile_geometry import Profile, ProfileParams
+from bendoframe.interfaces.model import Model
+from bendoframe.solver.controller import integrate
 
 positions = st.floats(0.02, 0.98)
 bendabilities = st.floats(0.1, 10.0).flatmap(lambda a: st.sampled_from([a, -a]))
@@ -147,7 +147,7 @@ def test_clamped_clamped_speed_moves_drops_to_the_centre(x, nu, volume):
 
 def test_complex_step_jacobian_is_the_derivative_of_S43():
     """The point-force rhs is holomorphic: its complex-step Jacobian is exact."""
-    from bendoframe.jacobian import GroupedJacobian
+    from bendoframe.toolkit.jacobian import GroupedJacobian
 
     system = _system(ClampedFree(), nu=4.0, volume=0.1, x_plus=0.6)
     jac = GroupedJacobian(system.rhs, system.jac_sparsity, True)(0.0, system.y0).toarray()
@@ -245,16 +245,14 @@ def test_profile_geometry_gives_the_linear_taper_speed():
 
 
 def test_refuses_other_wetting_laws():
+    """The model is derived for p = -nu / h: its capabilities name that law and refuse others."""
     from bendoframe.interfaces import WettingLaw
 
     def model(wetting):
         return Model(bendability=5.0, volume=0.05, x_plus0=0.7, support=ClampedFree(),
                      geometry=Parallel(), wetting=wetting)
 
-    class Other(EqualAngles):
-        name = "other"
-
-    PointForce().build(model(Other()), 1)  # a subclass of equal angles is still equal angles
+    assert PointForce.capabilities.refusal(model(EqualAngles()), "point-force") is None
 
     class Constant(WettingLaw):
         name = "constant"
@@ -262,8 +260,8 @@ def test_refuses_other_wetting_laws():
         def pressure(self, state):
             return -1.0
 
-    with pytest.raises(ValueError, match="equal contact angles"):
-        PointForce().build(model(Constant()), 1)
+    refusal = PointForce.capabilities.refusal(model(Constant()), "point-force")
+    assert "'point-force'" in refusal and "equal-angles" in refusal and "'constant'" in refusal
 
 
 def test_profile_and_min_gap_are_the_point_load_beam():

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline
 
 import bendoframe as bf
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
 
 RTOL = 1e-5
 ENDS = {bf.Status.REACHED_END, bf.Status.WALLS_TOUCH, bf.Status.REACHED_CLAMP,

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import bendoframe as bf
-from bendoframe.plugin_manager import load_plugins
-from bendoframe.result import Result
+from bendoframe.host.manager import load_plugins
+from bendoframe.scenes.result import Result
 
 QUICK = {"cells": 24, "rtol": 1e-6, "atol": 1e-9}
 

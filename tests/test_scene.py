@@ -6,7 +6,7 @@ import math
 import pytest
 
 import bendoframe as bf
-from bendoframe.scene_io import apply_overrides, load_scene, parse_value
+from bendoframe.scenes.scene_io import apply_overrides, load_scene, parse_value
 
 GOOD = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
 

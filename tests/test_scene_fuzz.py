@@ -20,8 +20,8 @@ from hypothesis import given, note, settings
 from hypothesis import strategies as st
 
 import bendoframe as bf
-import bendoframe.run as run_module
-from bendoframe.plugin_manager import default_plugins
+import bendoframe.scenes.runner as run_module
+from bendoframe.host.manager import default_plugins
 
 # -- valid scenes -----------------------------------------------------------------------
 

@@ -11,17 +11,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
 from hypothesis import assume, given, note
 from hypothesis import strategies as st
 from test_properties import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
-from bendoframe.convergence.richardson import significant_digits
-from bendoframe.integrate import integrate
-from bendoframe.matching import taylor_matrix
-from bendoframe.plugin_manager import default_plugins
-from bendoframe.scene_io import SceneError
-from plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
+from bendoframe.host.manager import default_plugins
+from bendoframe.scenes.scene_io import SceneError
+from bendoframe.solver.controller import integrate
+from bendoframe.studies.convergence.richardson import significant_digits
+from bendoframe.toolkit.matching import taylor_matrix
 
 FV_CONTINUUM = 0.972075  # the finite-volume extrapolations above: 0.972072 .. 0.972077
 SMALL_DROP_LIMIT = 18.0 / 7.0  # |nu| V t_0.7 -> 6 (1 - X) / X at X = 0.7 (eq. S45)

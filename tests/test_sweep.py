@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 import bendoframe as bf
 from bendoframe.cli import main
-from bendoframe.sweep import (
+from bendoframe.studies.sweep import (
     SweepError,
     SweepSpec,
     expand,
@@ -27,7 +27,7 @@ from bendoframe.sweep import (
     run_sweep,
     sweep_from_mapping,
 )
-from bendoframe.sweep.store import SweepStore, atomic_write_bytes
+from bendoframe.studies.sweep.store import SweepStore, atomic_write_bytes
 
 ROOT = Path(__file__).resolve().parents[1]
 # A coarse but converged-enough reference drop: 20 cells, rtol 1e-5 (each case ~1 s).

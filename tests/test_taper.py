@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bendoframe_plugins.linear_taper import LinearTaper, LinearTaperParams
+from bendoframe_plugins.profile_geometry import Profile, ProfileParams
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
-from plugins.linear_taper import LinearTaper, LinearTaperParams
-from plugins.profile_geometry import Profile, ProfileParams
 
 CELLS = 16  # 16 vs 32 cells move t_0.7 by 1e-3 at V_hat = 0.1 (parallel channel)
 

@@ -1,32 +1,56 @@
-"""The abstract interfaces a plugin implements, one per kind."""
+"""The bottom layer: the abstract interfaces a plugin implements, one per kind, and the pure
+data they exchange (the model, meniscus and drop states, events, statuses).
 
-from .discretiser import Discretiser, SemiDiscreteSystem
-from .effect import DropState, Effect, EffectEvent
-from .geometry import Geometry
-from .params import Plugin, PluginParams
-from .pinning import PinningLaw
-from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
-from .wetting import MeniscusMode, MeniscusState, Side, WettingLaw
+Nothing here imports another layer of bendoframe; every other layer, and every plugin,
+builds on it.
+"""
+
+from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.interfaces.discretiser import Discretiser, SemiDiscreteSystem
+from bendoframe.interfaces.effect import DropState, Effect, EffectEvent
+from bendoframe.interfaces.events import Event, Switch
+from bendoframe.interfaces.geometry import Geometry
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.interfaces.model import Model
+from bendoframe.interfaces.params import Plugin, PluginParams
+from bendoframe.interfaces.pinning import PinningLaw
+from bendoframe.interfaces.status import Status
+from bendoframe.interfaces.support import (
+    DEFLECTION,
+    MOMENT,
+    SHEAR,
+    SLOPE,
+    BeamSupport,
+    EndConditions,
+    SupportConditions,
+)
+from bendoframe.interfaces.wetting import MeniscusMode, MeniscusState, Side, WettingLaw
 
 __all__ = [
     "DEFLECTION",
     "MOMENT",
     "SHEAR",
     "SLOPE",
+    "BalanceSystem",
     "BeamSupport",
     "Discretiser",
     "DropState",
     "Effect",
     "EffectEvent",
     "EndConditions",
+    "Event",
     "Geometry",
     "MeniscusMode",
     "MeniscusState",
+    "Model",
     "PinningLaw",
     "Plugin",
     "PluginParams",
     "SemiDiscreteSystem",
     "Side",
+    "Status",
     "SupportConditions",
+    "Switch",
     "WettingLaw",
+    "hookimpl",
 ]

@@ -8,10 +8,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from .params import Plugin
+from bendoframe.interfaces.capabilities import Capabilities
+from bendoframe.interfaces.params import Plugin
 
 if TYPE_CHECKING:
-    from ..model import Model
+    from bendoframe.interfaces.model import Model
 
 
 class SemiDiscreteSystem(ABC):
@@ -53,11 +54,11 @@ class SemiDiscreteSystem(ABC):
         return type(self).jacobian is not SemiDiscreteSystem.jacobian
 
     def switches(self) -> list:
-        """Non-terminal events out of the present discrete state (:mod:`bendoframe.switching`)."""
+        """Non-terminal events out of the present discrete state (:class:`~bendoframe.interfaces.events.Switch`)."""
         return []
 
     def extra_events(self) -> list:
-        """Terminal events the model's effects or wetting law add (:class:`bendoframe.events.Event`)."""
+        """Terminal events the model's effects or wetting law add (:class:`~bendoframe.interfaces.events.Event`)."""
         return []
 
     @abstractmethod
@@ -82,6 +83,8 @@ class Discretiser(Plugin):
 
     #: The fewest cells (or modes) the scheme accepts.
     min_cells: int = 1
+    #: The physics the scheme carries besides the paper's model (default: none of it).
+    capabilities: Capabilities = Capabilities()
 
     @abstractmethod
     def build(self, model: Model, cells: int) -> SemiDiscreteSystem:

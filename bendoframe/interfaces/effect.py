@@ -27,9 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..status import Status
-from .params import Plugin
-from .wetting import Side
+from bendoframe.interfaces.params import Plugin
+from bendoframe.interfaces.status import Status
+from bendoframe.interfaces.wetting import Side
 
 #: The kinds of term an effect may contribute, by the name of the method that gives it.
 TERMS = ("body_force", "meniscus_loss", "shear_jump", "events")

@@ -6,7 +6,7 @@ from abc import abstractmethod
 
 import numpy as np
 
-from .params import Plugin
+from bendoframe.interfaces.params import Plugin
 
 
 class Geometry(Plugin):

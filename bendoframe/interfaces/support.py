@@ -3,7 +3,7 @@
 A support is linear conditions on the deflection ``w = h - h0`` and its first three
 derivatives at ``x = 0`` and at ``x = 1``: ``A @ (w, w', w'', w''') = r`` with ``A`` of
 shape (2, 4) at each end. The core transports them to the menisci (see
-:mod:`bendoframe.matching`); a support never writes the dry-region cubics itself.
+:mod:`bendoframe.toolkit.matching`); a support never writes the dry-region cubics itself.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .params import Plugin
+from bendoframe.interfaces.params import Plugin
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,25 @@ class SupportConditions:
 
     at_0: EndConditions
     at_1: EndConditions
+
+
+#: Carries a cubic's (w, w', w'', w''') at x = 0 to their values at x = 1 (the Taylor matrix).
+_TAYLOR_0_TO_1 = np.array(
+    [[1.0, 1.0, 0.5, 1.0 / 6.0], [0.0, 1.0, 1.0, 0.5], [0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 0.0, 1.0]]
+)
+
+
+def check_well_posed(support: SupportConditions) -> None:
+    """Raise ``ValueError`` if the unloaded strip is not pinned down (a rigid-body motion is free).
+
+    The cubic ``w`` on 0 <= x <= 1 with the four end conditions and no load must be unique.
+    """
+    system = np.vstack([support.at_0.matrix, support.at_1.matrix @ _TAYLOR_0_TO_1])
+    if np.linalg.matrix_rank(system) < 4:
+        raise ValueError(
+            "the end conditions leave the unloaded strip free to move as a rigid body "
+            "(the four conditions on the cubic w(x) are not independent)"
+        )
 
 
 class BeamSupport(Plugin):

@@ -6,7 +6,7 @@ from abc import abstractmethod
 from dataclasses import dataclass
 from enum import Enum
 
-from .params import Plugin
+from bendoframe.interfaces.params import Plugin
 
 
 class MeniscusMode(str, Enum):

@@ -25,11 +25,11 @@ from typing import Any
 
 import numpy as np
 
-from ..interfaces import Plugin
-from ..plugin_manager import Plugins, default_plugins
-from .geometries import check_geometry
-from .params import check_params, example_params, instance
-from .runs import (
+from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.interfaces import Plugin
+from bendoframe.testing.geometries import check_geometry
+from bendoframe.testing.params import check_params, example_params, instance
+from bendoframe.testing.runs import (
     REFERENCE,
     SHORT_T,
     check_discretiser,
@@ -38,8 +38,8 @@ from .runs import (
     reference_model,
     short_run,
 )
-from .supports import check_support, point_load_deflection, same_end
-from .wetting import check_wetting_law, pressures
+from bendoframe.testing.supports import check_support, point_load_deflection, same_end
+from bendoframe.testing.wetting import check_wetting_law, pressures
 
 __all__ = [
     "CHECKS",

@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from ..interfaces import Geometry
-from .params import instance
+from bendoframe.interfaces import Geometry
+from bendoframe.testing.params import instance
 
 
 def check_geometry(cls: type[Geometry], params: dict[str, Any] | None = None) -> None:

@@ -7,8 +7,8 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from ..interfaces import Plugin, PluginParams
-from ..plugin_manager import KINDS
+from bendoframe.host.manager import KINDS
+from bendoframe.interfaces import Plugin, PluginParams
 
 _NAME = re.compile(r"^[a-z0-9]+(-[a-z0-9]+)*$")
 

@@ -6,12 +6,12 @@ from typing import Any
 
 import numpy as np
 
-from ..integrate import integrate
-from ..interfaces import Discretiser, Effect
-from ..interfaces.effect import TERMS
-from ..model import Model
-from ..plugin_manager import Plugins, default_plugins
-from .params import instance
+from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.interfaces import Discretiser, Effect
+from bendoframe.interfaces.effect import TERMS
+from bendoframe.interfaces.model import Model
+from bendoframe.solver.controller import integrate
+from bendoframe.testing.params import instance
 
 #: The paper's reference case (supplement, "Numerical solution"): nu = 5, V_hat = 0.3, x_+(0) = 0.7.
 REFERENCE = {"bendability": 5.0, "volume": 0.3, "x_plus0": 0.7}

@@ -6,9 +6,10 @@ from typing import Any
 
 import numpy as np
 
-from ..interfaces import BeamSupport, EndConditions, SupportConditions
-from ..matching import check_well_posed, taylor_matrix
-from .params import instance
+from bendoframe.interfaces import BeamSupport, EndConditions, SupportConditions
+from bendoframe.interfaces.support import check_well_posed
+from bendoframe.testing.params import instance
+from bendoframe.toolkit.matching import taylor_matrix
 
 
 def point_load_deflection(conditions: SupportConditions, s: float, x: np.ndarray) -> np.ndarray:
@@ -17,7 +18,7 @@ def point_load_deflection(conditions: SupportConditions, s: float, x: np.ndarray
     Two cubics on (0, s) and (s, 1) joined with continuous w, w', w'' and a unit jump in
     w''' (the supplement's point-force problem, eqs. ``E:asy_eq1``-``E:asy_eq2``, with
     force 1), under the support's homogeneous end conditions. Solved directly here, not
-    through :mod:`bendoframe.matching`, so that it checks the core independently.
+    through :mod:`bendoframe.toolkit.matching`, so that it checks the core independently.
     """
     # Unknowns: (w, w', w'', w''') of the left cubic at 0 and of the right cubic at 1.
     a = np.zeros((8, 8))

@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from ..interfaces import MeniscusState, Side, WettingLaw
-from ..interfaces.pinning import PinningLaw
-from ..interfaces.wetting import MeniscusMode
-from .params import instance
+from bendoframe.interfaces import MeniscusState, Side, WettingLaw
+from bendoframe.interfaces.pinning import PinningLaw
+from bendoframe.interfaces.wetting import MeniscusMode
+from bendoframe.testing.params import instance
 
 
 def _meniscus_states(law: WettingLaw) -> list[MeniscusState]:

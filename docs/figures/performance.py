@@ -24,7 +24,7 @@ HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
 from run import REFERENCE_T07
 
-from bendoframe.convergence.richardson import significant_digits
+from bendoframe.studies.convergence.richardson import significant_digits
 
 
 def plot(measurements: dict, out: Path) -> None:

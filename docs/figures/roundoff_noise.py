@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 import bendoframe as bf
-from bendoframe.integrate import integrate
-from bendoframe.plugin_manager import default_plugins
-from bendoframe.run import build_model
+from bendoframe.host.manager import default_plugins
+from bendoframe.scenes.runner import build_model
+from bendoframe.solver.controller import integrate
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "examples" / "reference.toml"

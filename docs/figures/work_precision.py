@@ -19,7 +19,7 @@ import platform
 from pathlib import Path
 
 import bendoframe as bf
-from bendoframe.convergence import richardson, significant_digits, study, work_precision
+from bendoframe.studies.convergence import richardson, significant_digits, study, work_precision
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "examples" / "reference.toml"

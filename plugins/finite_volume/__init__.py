@@ -2,13 +2,13 @@
 
 from typing import Literal
 
+from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import Discretiser, PluginParams
-from bendoframe.model import Model
-
-from .system import FiniteVolumeSystem
+from bendoframe.interfaces.capabilities import Capabilities
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.interfaces.model import Model
 
 
 class FiniteVolumeParams(PluginParams):
@@ -27,6 +27,7 @@ class FiniteVolume(Discretiser):
     name = "finite-volume"
     Params = FiniteVolumeParams
     min_cells = 8
+    capabilities = Capabilities.everything()
 
     def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
         return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")

@@ -4,7 +4,7 @@ The right-hand side (eqs. S28-S29 on the mapped drop) is differentiated by hand 
 averages U and by complex step in the two meniscus positions:
 
 * **Ghost closure.** At each meniscus the two support conditions (transported as in
-  :func:`bendoframe.matching.meniscus_conditions`) and the pressure condition (eq. S17)
+  :func:`bendoframe.toolkit.matching.meniscus_conditions`) and the pressure condition (eq. S17)
   make the three ghosts linear in the three nearest cells, except through the pressure
   p(h, h_x), whose two derivatives come from a complex step of the wetting law. The
   3 x 3 blocks ``G_-`` and ``G_+`` are d(ghosts)/d(cells).
@@ -30,13 +30,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
 
 from bendoframe.interfaces import MeniscusState, Side
 
-from .small_linalg import solve_2x2
-
 if TYPE_CHECKING:
-    from .system import FiniteVolumeSystem
+    from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 
 _STEP = 1e-30  # complex step: no subtractive cancellation, so any tiny step is exact
 
@@ -101,7 +100,7 @@ class AnalyticJacobian:
         n, w4 = self.n, s.w4
         length = xp - xm
         S = s.stencil4 * (length ** -np.arange(1.0, 5.0))[:, None]
-        (Rm, _), (Rp, _) = s._transport(xm, xp)  # = bendoframe.matching.meniscus_conditions
+        (Rm, _), (Rp, _) = s._transport(xm, xp)  # = bendoframe.toolkit.matching.meniscus_conditions
         l5 = length**5
 
         C = Rm @ S

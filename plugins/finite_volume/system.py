@@ -10,7 +10,7 @@ channel). ``n`` cells of width dz = 1/n hold U_j at their centres; three ghost p
 each end carry the meniscus conditions:
 
 * two conditions from the support, transported to the meniscus by the core
-  (:func:`bendoframe.matching.meniscus_conditions`), fix the two inner ghosts;
+  (:func:`bendoframe.toolkit.matching.meniscus_conditions`), fix the two inner ghosts;
 * the pressure condition w_xxxx = p (eq. S17, p from the wetting law) fixes the outer one.
 
 Face derivatives use centred, second-order stencils (4 points up to the third derivative,
@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
+from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
+from bendoframe_plugins.finite_volume.transport import TransportedConditions
 
-from bendoframe.effect_terms import EffectTerms, dry_side, jumped_conditions
-from bendoframe.events import Event
-from bendoframe.fd_weights import fd_weights
 from bendoframe.interfaces import (
     DropState,
     MeniscusMode,
@@ -40,14 +40,13 @@ from bendoframe.interfaces import (
     SemiDiscreteSystem,
     Side,
 )
-from bendoframe.jacobian import GroupedJacobian
-from bendoframe.matching import dry_cubic
-from bendoframe.model import Model
-from bendoframe.pinning import at_rest_event, initial_mode, pinning_switches
-
-from .jacobian import AnalyticJacobian
-from .small_linalg import solve_2x2
-from .transport import TransportedConditions
+from bendoframe.interfaces.events import Event
+from bendoframe.interfaces.model import Model
+from bendoframe.toolkit.effect_terms import EffectTerms, dry_side, jumped_conditions
+from bendoframe.toolkit.fd_weights import fd_weights
+from bendoframe.toolkit.jacobian import GroupedJacobian
+from bendoframe.toolkit.matching import dry_cubic
+from bendoframe.toolkit.pinning import at_rest_event, initial_mode, pinning_switches
 
 _FACE4 = np.arange(-1.5, 2.0)  # stencil offsets about a face, 4 points
 _FACE6 = np.arange(-2.5, 3.0)  # 6 points
@@ -344,8 +343,8 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         events = []
         if self.effects is not None:
             for ev in self.effects.events:
-                g = lambda y, t, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))
-                events.append(Event(ev.status, g, uses_time=True))
+                g = lambda t, y, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))
+                events.append(Event(ev.status, g))
         if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
             events.append(at_rest_event(self))
         return events

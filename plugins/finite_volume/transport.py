@@ -1,6 +1,6 @@
 """The support's conditions transported to the menisci, computed in closed form per call.
 
-The same map as :func:`bendoframe.matching.transported` (which stays the reference; a test
+The same map as :func:`bendoframe.toolkit.matching.transported` (which stays the reference; a test
 holds the two equal for every registered support): an end condition ``A w^(0..3)(e) = r``
 becomes ``(A T(e - m)) c = r`` on the meniscus values ``c``, rows scaled to unit length.
 Here the product with the Taylor matrix ``T`` is written out column by column,

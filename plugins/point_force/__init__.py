@@ -1,11 +1,9 @@
 """The small-drop (point-force) model as a discretiser (built-in plugin ``point-force``)."""
 
-from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import Discretiser
-from bendoframe.model import Model
-from plugins.equal_angles import EqualAngles
+from bendoframe_plugins.point_force.system import PointForceSystem
 
-from .system import PointForceSystem
+from bendoframe.interfaces import Discretiser, Model, hookimpl
+from bendoframe.interfaces.capabilities import Capabilities
 
 
 class PointForce(Discretiser):
@@ -21,19 +19,9 @@ class PointForce(Discretiser):
 
     name = "point-force"
     min_cells = 1
+    capabilities = Capabilities(wetting_laws=frozenset({"equal-angles"}))
 
     def build(self, model: Model, cells: int) -> PointForceSystem:
-        if not isinstance(model.wetting, EqualAngles):
-            raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
-                f"the point-force model is derived for equal contact angles (p = -nu / h); "
-                f"physics.wetting = {model.wetting.name!r} is not supported by it"
-            )
-        if model.effects:
-            names = ", ".join(effect.name for effect in model.effects)
-            raise ValueError(
-                f"the point-force model has no terms for physics.effects ({names}); "
-                "use the finite-volume discretiser"
-            )
         return PointForceSystem(model)
 
 

@@ -4,7 +4,7 @@ Away from the load the unloaded strip obeys w'''' = 0 (eqs. S12, S14, S38), so o
 of the load point ``a`` the deflection is a cubic. Write both through the values
 ``c = (w, w', w'', w''')`` just left of ``a``: continuity of w, w', w'' and the jump
 ``[w''']_(a-)^(a+) = F`` (eq. S39) give ``c + F e_3`` just right of it. The support's
-conditions at x = 0, transported to ``a`` by :func:`bendoframe.matching.transported`, act
+conditions at x = 0, transported to ``a`` by :func:`bendoframe.toolkit.matching.transported`, act
 on ``c``; those at x = 1 act on ``c + F e_3``:
 
     R_0 c = r_0,        R_1 (c + F e_3) = r_1,
@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from bendoframe.interfaces import SupportConditions
-from bendoframe.matching import dry_cubic, transported
+from bendoframe.toolkit.matching import dry_cubic, transported
 
 _SHEAR = np.array([0.0, 0.0, 0.0, 1.0])
 

@@ -12,7 +12,7 @@ deflection w (eq. S33, ``E:asy_KBC``, written for any geometry). The drop acts o
 as a point force at x_+ (eqs. S38-S41): w''' jumps by F = -nu l / h0(x_+), the integral of the
 pressure -nu / h0 over the drop's length l = x_+ - x_-, which is -nu V_hat in the
 parallel channel. The beam solution comes from the support's own conditions
-(:mod:`plugins.point_force.beam`), so every support the core knows is covered; for a
+(:mod:`bendoframe_plugins.point_force.beam`), so every support the core knows is covered; for a
 clamped/free strip it is eq. S42 (``E:solutionf``) and the law above is eq. S43,
 dx_+/dt = |nu| V_hat x_+^2 / 6.
 
@@ -28,11 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.point_force.beam import deflection, point_load
 
 from bendoframe.interfaces import SemiDiscreteSystem
-from bendoframe.model import Model
-
-from .beam import deflection, point_load
+from bendoframe.interfaces.model import Model
 
 _GAUSS = np.polynomial.legendre.leggauss(8)  # volume quadrature on x_- < x < x_+
 _GAP_SAMPLES = 513  # points on 0 <= x <= 1 when searching for the narrowest gap

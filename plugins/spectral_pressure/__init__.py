@@ -1,10 +1,11 @@
 """The pressure-unknown Chebyshev scheme (built-in plugin ``spectral-pressure``)."""
 
-from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import Discretiser
-from bendoframe.model import Model
+from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
 
-from .system import SpectralPressureSystem
+from bendoframe.interfaces import Discretiser
+from bendoframe.interfaces.capabilities import Capabilities
+from bendoframe.interfaces.hookspecs import hookimpl
+from bendoframe.interfaces.model import Model
 
 
 class SpectralPressure(Discretiser):
@@ -16,7 +17,7 @@ class SpectralPressure(Discretiser):
     two menisci). The flux is a first derivative of the unknowns rather than a fifth
     difference of the state, so drops of any length run in double precision and the error
     falls spectrally with N (8 to 12 give six digits of t_0.7 for the reference scene).
-    The system is an index-1 DAE advanced by :class:`bendoframe.dae_bdf.BalanceBDF`
+    The system is an index-1 DAE advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`
     (``numerics.method = "BDF"``). Effects enter as in the finite-volume scheme (body force
     in the flux, losses through the menisci, shear jumps in the dry cubics); a pinned
     meniscus (contact-angle hysteresis) holds its position while its pressure is free.
@@ -24,6 +25,7 @@ class SpectralPressure(Discretiser):
 
     name = "spectral-pressure"
     min_cells = 4
+    capabilities = Capabilities.everything()
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
         return SpectralPressureSystem(model, cells)

@@ -10,9 +10,8 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-
-from .chebyshev import ChebyshevMaps, maps_of_degree
-from .support_rows import TAYLOR_AT_1
+from bendoframe_plugins.spectral_pressure.chebyshev import ChebyshevMaps, maps_of_degree
+from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Pinned menisci for the pressure scheme: what :mod:`bendoframe.pinning` asks of a system.
+"""Pinned menisci for the pressure scheme: what :mod:`bendoframe.toolkit.pinning` asks of a system.
 
 A pinned meniscus holds its position (its end row is the position, at zero rate) while its
 pressure, an unknown of the scheme, is free; the tested balances, whose natural condition
@@ -11,11 +11,11 @@ from __future__ import annotations
 import numpy as np
 
 from bendoframe.interfaces import MeniscusMode, MeniscusState, Side
-from bendoframe.pinning import initial_mode, pinning_switches
+from bendoframe.toolkit.pinning import initial_mode, pinning_switches
 
 
 class PinnedMenisci:
-    """Mixed into :class:`~plugins.spectral_pressure.system.SpectralPressureSystem`."""
+    """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`."""
 
     def _start_pinning(self) -> np.ndarray:
         """Each meniscus starts pinned if the pressure that holds it still is in its window;

@@ -16,7 +16,7 @@ _ITERATIONS = 20  # Newton on the end pressures' dependence on p: converges in ~
 
 
 def flattest_state(system) -> np.ndarray:
-    """``y0 = (p, x_-, x_+)`` for a :class:`~plugins.spectral_pressure.system.SpectralPressureSystem`."""
+    """``y0 = (p, x_-, x_+)`` for a :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`."""
     N, model = system.N, system.model
     xm, xp = model.x_minus0, model.x_plus0
     y = np.concatenate([np.zeros(N + 1), [xm, xp]])

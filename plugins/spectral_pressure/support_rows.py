@@ -2,7 +2,7 @@
 
 The deflection is w = l^4 I4[p](z) + c0 + c1 z + c2 z^2 + c3 z^3 on the drop. Transported to
 its meniscus, each end condition is a polynomial in the dry length d (d = -x_- from x = 0,
-d = 1 - x_+ from x = 1; :func:`bendoframe.matching.transport_polynomial`) acting on
+d = 1 - x_+ from x = 1; :func:`bendoframe.toolkit.matching.transport_polynomial`) acting on
 (w, w_x, w_xx, w_xxx) there, and the cubic's x-derivatives carry powers of 1/l. So every
 coefficient of the 4 x 4 system on c is a sum of the sixteen monomials d^k l^-j (j, k <= 3):
 their coefficients are tabulated once, and each evaluation is one product of the 32
@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from bendoframe.interfaces import SupportConditions
-from bendoframe.matching import transport_polynomial
+from bendoframe.toolkit.matching import transport_polynomial
 
 #: Values and z-derivatives of (1, z, z^2, z^3) at z = 1: (w, w_z, w_zz, w_zzz) of the cubic there.
 TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])

@@ -7,7 +7,7 @@ exact integral of the unknowns,
     w = l^4 I4[p](z) + c0 + c1 z + c2 z^2 + c3 z^3,
 
 its four constants fixed by the support's conditions transported to the menisci
-(:mod:`bendoframe.matching`, eq. S16), and the flux q = -h^3 p_x / (3 |nu|) (eq. S13) is a
+(:mod:`bendoframe.toolkit.matching`, eq. S16), and the flux q = -h^3 p_x / (3 |nu|) (eq. S13) is a
 first derivative of the unknowns. (In the finite-volume scheme the same flux is a fifth
 difference of the state, which limits that scheme for short drops: docs/model.md.)
 
@@ -19,7 +19,7 @@ Each Lagrange polynomial L_j of the nodes tests the mass balance; the kinematic 
 with v = (1 - z) dx_-/dt + z dx_+/dt the speed of the mapped frame. The L_j sum to one and
 their derivatives to zero, so the drop volume, the sum of the tested masses, is an invariant
 of the semi-discrete system and of the BDF formulas that advance it
-(:mod:`bendoframe.dae_bdf`). The pressure at each meniscus is the wetting law's (eq. S17),
+(:mod:`bendoframe.solver.balance_bdf`). The pressure at each meniscus is the wetting law's (eq. S17),
 an algebraic equation: the system is an index-1 DAE. Gauss-Legendre quadrature with
 (5N + 12) / 2 points integrates every term exactly in a parallel channel.
 
@@ -35,21 +35,20 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+from bendoframe_plugins.spectral_pressure.galerkin import galerkin_maps
+from bendoframe_plugins.spectral_pressure.hysteresis import PinnedMenisci
+from bendoframe_plugins.spectral_pressure.initial_state import flattest_state
+from bendoframe_plugins.spectral_pressure.narrowest_gap import narrowest_gap
+from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
 from scipy.linalg import lapack
 
-from bendoframe.effect_terms import EffectTerms, dry_side
-from bendoframe.events import Event
 from bendoframe.interfaces import MeniscusMode, MeniscusState, PinningLaw, Side
-from bendoframe.interfaces.conservative import ConservativeSystem
-from bendoframe.matching import dry_cubic
-from bendoframe.model import Model
-from bendoframe.pinning import at_rest_event
-
-from .galerkin import galerkin_maps
-from .hysteresis import PinnedMenisci
-from .initial_state import flattest_state
-from .narrowest_gap import narrowest_gap
-from .support_rows import TAYLOR_AT_1, SupportRows
+from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.interfaces.events import Event
+from bendoframe.interfaces.model import Model
+from bendoframe.toolkit.effect_terms import EffectTerms, dry_side
+from bendoframe.toolkit.matching import dry_cubic
+from bendoframe.toolkit.pinning import at_rest_event
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 
@@ -76,7 +75,7 @@ class Shape:
     ends_p: np.ndarray  # (4, N + 1): h(x_-), h_x(x_-), h(x_+), h_x(x_+)
 
 
-class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
+class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 
@@ -215,7 +214,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
             force[0], force[N] = -losses[0], -losses[1]  # volume leaving through each meniscus
         force[: N + 1] -= minus_flux @ self.test_z
         # The end rows: the wetting law's pressure (algebraic), or for a pinned meniscus
-        # (bendoframe.pinning) its position, held by d x/dt = 0 while its pressure is free;
+        # (bendoframe.toolkit.pinning) its position, held by d x/dt = 0 while its pressure is free;
         # the tested balances then make the flux there vanish (their natural condition).
         for row, side, j, k in ((N + 1, Side.MINUS, 0, 0), (N + 2, Side.PLUS, N, 2)):
             if self._pinned(side):
@@ -362,7 +361,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         """The effects' terminal events (evaporated, ...), and ``pinned`` for a trapped drop."""
         events = []
         if self.effects is not None:
-            events += [Event(ev.status, lambda y, t, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))), uses_time=True)
+            events += [Event(ev.status, lambda t, y, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))))
                        for ev in self.effects.events]
         if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
             events.append(at_rest_event(self))

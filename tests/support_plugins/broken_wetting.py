@@ -1,7 +1,7 @@
 """A wetting law that breaks down after t = 0.01 (returns NaN): for failure handling tests."""
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import MeniscusState, WettingLaw
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class BreaksDown(WettingLaw):

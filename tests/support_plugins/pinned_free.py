@@ -8,7 +8,6 @@ is well posed and runs.
 
 import numpy as np
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import (
     DEFLECTION,
     MOMENT,
@@ -17,6 +16,7 @@ from bendoframe.interfaces import (
     EndConditions,
     SupportConditions,
 )
+from bendoframe.interfaces.hookspecs import hookimpl
 
 
 class PinnedClamped(BeamSupport):

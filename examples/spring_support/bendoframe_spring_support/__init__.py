@@ -23,7 +23,6 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from bendoframe.hookspecs import hookimpl
 from bendoframe.interfaces import (
     DEFLECTION,
     MOMENT,
@@ -34,6 +33,7 @@ from bendoframe.interfaces import (
     PluginParams,
     SupportConditions,
 )
+from bendoframe.interfaces.hookspecs import hookimpl
 
 __version__ = "0.1.0"
 

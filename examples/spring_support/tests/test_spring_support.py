@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
 
-from bendoframe.plugin_manager import default_plugins
+from bendoframe.host.manager import default_plugins
 from bendoframe.testing import check_plugin, check_reduces_to, point_load_deflection
 
 stiffness = st.floats(min_value=0.0, max_value=1e4, allow_nan=False)

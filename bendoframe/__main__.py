@@ -1,0 +1,7 @@
+"""``python -m bendoframe``: the command line."""
+
+import sys
+
+from bendoframe.cli.main import main
+
+sys.exit(main())

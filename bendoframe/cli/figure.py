@@ -1,0 +1,84 @@
+"""``bendoframe figure NAME``: compute one of the paper's figures; PNG, CSV and JSON out."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from bendoframe.host.manager import Plugins
+
+NAMES = ("fig3", "fig4", "small-volume")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("figure", help="make one of the paper's figures (PNG + data)")
+    p.add_argument("name", choices=NAMES, help="fig3, fig4 or small-volume (the supplement's)")
+    p.add_argument(
+        "-o", "--output", default="figures", help="output directory (default: ./figures)"
+    )
+    p.add_argument("--quick", action="store_true", help="a few cases on a coarse mesh (seconds)")
+    p.add_argument("--cells", type=int, help="cells in the drop (default 50, or 20 with --quick)")
+    p.add_argument(
+        "--rtol", type=float, help="relative tolerance (default 1e-6, or 1e-5 with --quick)"
+    )
+    p.add_argument(
+        "--max-wall",
+        type=float,
+        default=900.0,
+        metavar="SECONDS",
+        help="give up on a case after this long (default 900)",
+    )
+    p.add_argument(
+        "--work",
+        metavar="DIR",
+        help="where the sweeps keep their records (default: OUTPUT/sweeps); reruns resume",
+    )
+    p.add_argument("--lab", metavar="CSV", help="fig3 only: overlay laboratory points from CSV")
+    p.add_argument("-j", "--jobs", type=int, help="local worker processes (default: all CPUs)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run the cases on a Dask cluster")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=main)
+
+
+def _check(args: argparse.Namespace) -> str | None:
+    if args.cells is not None and args.cells < 4:
+        return f"--cells must be >= 4 (got {args.cells})"
+    if args.rtol is not None and not 0.0 < args.rtol < 1.0:
+        return f"--rtol must lie in 0 < rtol < 1 (got {args.rtol})"
+    if args.jobs is not None and args.jobs < 1:
+        return f"--jobs must be >= 1 (got {args.jobs})"
+    if args.max_wall <= 0.0:
+        return f"--max-wall must be > 0 (got {args.max_wall})"
+    if args.lab is not None and args.name != "fig3":
+        return f"--lab overlays laboratory points on fig3 only (not {args.name})"
+    return None
+
+
+def main(args: argparse.Namespace, plugins: Plugins) -> int:
+    problem = _check(args)
+    if problem:
+        print(f"bendoframe: {problem}", file=sys.stderr)
+        return 2
+    from bendoframe.studies.figures import (  # matplotlib loads only for this command
+        FIGURES,
+        Settings,
+    )
+
+    settings = Settings(
+        quick=args.quick,
+        cells=args.cells,
+        rtol=args.rtol,
+        jobs=args.jobs,
+        scheduler=args.scheduler,
+        progress=not args.no_progress,
+        max_wall_s=args.max_wall,
+        work_dir=args.work,
+    )
+    options = {"lab": args.lab} if args.lab else {}
+    try:
+        made = FIGURES[args.name](args.output, settings, **options)
+    except ValueError as exc:  # a laboratory CSV that does not parse
+        print(f"bendoframe: {exc}", file=sys.stderr)
+        return 2
+    print(f"{made.name}: {len(made.table)} cases in {made.wall_s:.1f} s -> {made.png}, {made.data}")
+    return 0

@@ -1,0 +1,41 @@
+"""The ``bendoframe`` command line. Bad input exits with status 2 and a message, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from pydantic import ValidationError
+
+from bendoframe.cli import convergence, figure, new_plugin, plugins, run, sweep
+from bendoframe.host.manager import load_plugins
+from bendoframe.host.registry import DuplicatePluginError
+from bendoframe.scenes.scene_io import SceneError, format_errors
+
+#: Each module adds its parser with ``register(subparsers)``; its handler is ``set_defaults(func=...)``.
+MODULES = [run, plugins, sweep, figure, convergence, new_plugin]
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
+    p.add_argument("-p", "--plugin", action="append", default=[], metavar="MODULE",
+                   help="also load this plugin module (dotted name or .py file); repeatable")
+    sub = p.add_subparsers(dest="command", required=True)
+    for module in MODULES:
+        module.register(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        plugins = load_plugins(tuple(args.plugin))
+        return args.func(args, plugins)
+    except SceneError as exc:
+        print(f"bendoframe: invalid scene:\n{exc}", file=sys.stderr)
+    except ValidationError as exc:
+        print(f"bendoframe: invalid input:\n{format_errors(exc)}", file=sys.stderr)
+    except (DuplicatePluginError, ImportError, FileNotFoundError) as exc:
+        print(f"bendoframe: {exc}", file=sys.stderr)
+    return 2
+

@@ -1,0 +1,1 @@
+"""The plugin host: the pluggy manager, the registries of each kind, and provenance."""

@@ -1,0 +1,95 @@
+"""The plugin host: loads entry points, runs the registry hooks, holds the registries."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from types import ModuleType
+
+import pluggy
+
+from bendoframe.host.registry import Provider, Registry
+from bendoframe.interfaces import BeamSupport, Discretiser, Effect, Geometry, WettingLaw, hookspecs
+
+ENTRY_POINT_GROUP = "bendoframe"
+
+#: kind -> (hook that fills it, base class)
+KINDS = {
+    "support": ("bendoframe_register_supports", BeamSupport),
+    "wetting": ("bendoframe_register_wetting_laws", WettingLaw),
+    "geometry": ("bendoframe_register_geometries", Geometry),
+    "discretiser": ("bendoframe_register_discretisers", Discretiser),
+    "effect": ("bendoframe_register_effects", Effect),
+}
+
+
+@dataclass
+class Plugins:
+    """The registries of every kind, filled from one plugin manager."""
+
+    manager: pluggy.PluginManager
+    registries: dict[str, Registry] = field(default_factory=dict)
+
+    def __getitem__(self, kind: str) -> Registry:
+        return self.registries[kind]
+
+    def versions(self) -> dict[str, dict[str, str | None]]:
+        """Every registered plugin as ``{"kind:name": {"module", "distribution", "version"}}``."""
+        out: dict[str, dict[str, str | None]] = {}
+        for kind, registry in self.registries.items():
+            for name in registry.names():
+                p: Provider = registry.provider(name)
+                out[f"{kind}:{name}"] = {
+                    "module": p.module, "distribution": p.distribution, "version": p.version,
+                }
+        return out
+
+
+def new_manager(extra: list[ModuleType | object] | None = None, entry_points: bool = True) -> pluggy.PluginManager:
+    """A plugin manager with the hookspecs, the installed entry points and ``extra`` plugins."""
+    pm = pluggy.PluginManager("bendoframe")
+    pm.add_hookspecs(hookspecs)
+    if entry_points:
+        pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
+    for plugin in extra or []:
+        pm.register(plugin)
+    return pm
+
+
+def collect(pm: pluggy.PluginManager) -> Plugins:
+    """Run every registry hook of ``pm`` and return the filled registries."""
+    plugins = Plugins(pm)
+    for kind, (hook_name, base) in KINDS.items():
+        registry = Registry(kind, base)
+        getattr(pm.hook, hook_name)(registry=registry)
+        plugins.registries[kind] = registry
+    return plugins
+
+
+def import_plugin_module(spec: str) -> ModuleType:
+    """Import a plugin given as a dotted module name or a path to a ``.py`` file."""
+    path = Path(spec)
+    if path.suffix == ".py":
+        if not path.is_file():
+            raise FileNotFoundError(f"plugin file {spec!r} does not exist")
+        module_spec = importlib.util.spec_from_file_location(path.stem, path)
+        module = importlib.util.module_from_spec(module_spec)
+        module_spec.loader.exec_module(module)
+        return module
+    return importlib.import_module(spec)
+
+
+@cache
+def default_plugins() -> Plugins:
+    """The registries from the installed entry points (cached)."""
+    return collect(new_manager())
+
+
+def load_plugins(extra: tuple[str, ...] = ()) -> Plugins:
+    """The installed plugins plus modules named in ``extra`` (as for ``bendoframe -p``)."""
+    if not extra:
+        return default_plugins()
+    return collect(new_manager([import_plugin_module(s) for s in extra]))

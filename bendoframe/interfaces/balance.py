@@ -1,0 +1,46 @@
+"""Systems written as balances, d Phi(y)/dt = F(y), some rows algebraic (0 = F(y))."""
+
+from __future__ import annotations
+
+from abc import abstractmethod
+
+import numpy as np
+
+from bendoframe.interfaces.discretiser import SemiDiscreteSystem
+
+
+class BalanceSystem(SemiDiscreteSystem):
+    """A semi-discrete system in balance form, advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`.
+
+    ``Phi`` holds the conserved quantities (masses); rows flagged in ``algebraic`` are
+    constraints ``F(y) = 0`` with ``Phi = 0``. A linear combination of the ``Phi`` rows
+    whose ``F`` rows sum to zero identically is kept exactly by the BDF formulas, however
+    nonlinear ``Phi`` is in ``y``: that is how a scheme whose unknowns are not the masses
+    still conserves volume to round-off.
+    """
+
+    #: Which rows are algebraic constraints.
+    algebraic: np.ndarray
+    #: Entries of y whose local error the integrator measures besides the balanced rows.
+    measured: tuple[int, ...] = ()
+    #: The rows of Phi whose sum is the drop volume (``None``: every differential row).
+    volume_rows: np.ndarray | None = None
+    #: The entry of y the integrator moves to put that volume, to round-off, where the
+    #: formulas' volume row puts it (linear in the volume, so solved exactly): the initial
+    #: volume if ``conserves_volume``, else the budget of the losses. ``None``: the Newton
+    #: tolerance.
+    volume_coordinate: int | None = None
+    conserves_volume = True
+
+    @abstractmethod
+    def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(Phi(y), G(y), F(y))``: one entry of Phi and F per row, and the frame matrix G
+        of the terms linear in dy/dt that are not d Phi/dt (``G @ dy/dt``; zeros if none)."""
+
+    @abstractmethod
+    def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(dPhi/dy, dF/dy)`` as dense arrays."""
+
+    def masses(self, t: float, y: np.ndarray) -> np.ndarray:
+        """``Phi(y)`` alone (override when it is cheaper than the whole balance)."""
+        return self.balance(t, y)[0]

@@ -1,0 +1,160 @@
+"""Results: the meniscus paths, volume history, end status and provenance of one run.
+
+Saved as a single ``.npz`` holding the arrays and, under ``meta``, a JSON document with
+the scene, the status, the solver statistics and the package and plugin versions, so a
+file can be understood, and reloaded, without the code or the scene that made it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from bendoframe.interfaces.status import Status
+
+_ARRAYS = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x", "profile_t", "profile_x", "profile_h")
+_START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
+
+
+def _hermite(t, t0, t1, x0, x1, v0, v1) -> float:
+    """The cubic through (t0, x0) and (t1, x1) with slopes v0 and v1, at t."""
+    dt = t1 - t0
+    s = (t - t0) / dt
+    return ((2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * dt * v0
+            + (-2 * s**3 + 3 * s**2) * x1 + (s**3 - s**2) * dt * v1)
+
+
+@dataclass
+class Result:
+    """One run. Times are in units of tau_c; ``seconds`` converts where the scene was laboratory."""
+
+    status: Status
+    message: str
+    t: np.ndarray
+    x_minus: np.ndarray
+    x_plus: np.ndarray
+    dx_plus: np.ndarray
+    volume: np.ndarray
+    min_gap: np.ndarray
+    min_gap_x: np.ndarray
+    profile_t: np.ndarray
+    profile_x: np.ndarray
+    profile_h: np.ndarray
+    stats: dict[str, int]
+    wall_s: float
+    scene: dict[str, Any]
+    provenance: dict[str, Any]
+    derived: dict[str, float] = field(default_factory=dict)
+    #: Every change of a meniscus's state, in time order: ``{"t", "side", "before", "after"}``
+    #: (the modes at t = 0 with ``before = None``); empty unless the wetting law pins.
+    state_changes: list[dict[str, Any]] = field(default_factory=list)
+
+    # -- quantities ----------------------------------------------------------------------
+
+    def t_X(self, X: float) -> float | None:
+        """Time for x_+ to go from X to 1; ``None`` if the drop did not reach the end from X.
+
+        Measured from t = 0 when the run started at x_+ = X (the paper's convention: the
+        initial flat wall is out of equilibrium); otherwise from the last upward crossing
+        of X, located on a cubic Hermite interpolant of x_+(t) and dx_+/dt.
+        """
+        if self.status != Status.REACHED_END or not 0.0 < X < 1.0:
+            return None
+        t_end = float(self.t[-1])
+        xp = self.x_plus
+        if abs(xp[0] - X) <= _START_TOL:
+            return t_end
+        below = np.nonzero((xp[:-1] < X) & (xp[1:] >= X))[0]
+        if below.size == 0:
+            return None
+        k = int(below[-1])
+        t0, t1 = self.t[k], self.t[k + 1]
+        t_cross = brentq(lambda s: _hermite(s, t0, t1, xp[k], xp[k + 1], self.dx_plus[k], self.dx_plus[k + 1]) - X,
+                         t0, t1, xtol=1e-15)
+        return t_end - t_cross
+
+    @property
+    def volume_drift(self) -> float:
+        """The largest relative change of the drop volume over the run."""
+        return float(np.max(np.abs(self.volume / self.volume[0] - 1.0)))
+
+    def seconds(self, t: float | None) -> float | None:
+        """A dimensionless time in seconds (laboratory scenes only)."""
+        tau = self.derived.get("capillary_time_s")
+        return None if t is None or tau is None else t * tau
+
+    def summary(self) -> dict[str, Any]:
+        """The numbers a researcher reads first (the keys of ``bendoframe run --json``)."""
+        i = int(np.argmin(self.min_gap))
+        out = {
+            "status": self.status.value,
+            "message": self.message,
+            "t": float(self.t[-1]),
+            "x_minus": float(self.x_minus[-1]),
+            "x_plus": float(self.x_plus[-1]),
+            "t_07": self.t_X(0.7),
+            "volume_drift": self.volume_drift,
+            "min_gap": float(self.min_gap[i]),
+            "min_gap_x": float(self.min_gap_x[i]),
+            "min_gap_t": float(self.t[i]),
+            "steps": int(self.stats.get("steps", 0)),
+            "wall_s": self.wall_s,
+        }
+        if self.state_changes:
+            out["state_changes"] = self.state_changes
+        if "capillary_time_s" in self.derived:
+            out.update({"t_s": self.seconds(out["t"]), "t_07_s": self.seconds(out["t_07"]), **self.derived})
+        return out
+
+    # -- files ---------------------------------------------------------------------------
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result atomically: a reader never sees a half-written file."""
+        path = Path(path)
+        meta = {
+            "format": "bendoframe-result/1",
+            "status": self.status.value,
+            "message": self.message,
+            "stats": self.stats,
+            "wall_s": self.wall_s,
+            "scene": self.scene,
+            "provenance": self.provenance,
+            "derived": self.derived,
+            "summary": self.summary(),
+            "state_changes": self.state_changes,
+        }
+        arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a result is not
+            os.replace(tmp, path)
+        except BaseException:
+            os.unlink(tmp)
+            raise
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> Result:
+        """Read a file written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            arrays = {name: data[name] for name in _ARRAYS}
+        if meta.get("format") != "bendoframe-result/1":
+            raise ValueError(f"{path}: not a bendoframe result file")
+        return cls(
+            status=Status(meta["status"]), message=meta["message"], stats=meta["stats"],
+            wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
+            derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
+        )

@@ -1,0 +1,204 @@
+"""Scenes: the validated description of one run (TOML, JSON or YAML on disk).
+
+Every number is checked for range and finiteness, unknown keys are rejected, and every
+plugin name is resolved against the registries, so a scene that validates can run.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
+
+from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.scenes.laboratory import Laboratory
+
+
+class _Strict(BaseModel):
+    # strict: a TOML `true` is not the number 1, nor "0.3" the number 0.3
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True, strict=True)
+
+
+class PluginSpec(_Strict):
+    """A plugin by name, with its parameters: ``"name"`` or ``{ name = "...", key = value }``."""
+
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+    name: str
+
+    @model_validator(mode="before")
+    @classmethod
+    def _from_string(cls, value: Any) -> Any:
+        return {"name": value} if isinstance(value, str) else value
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The parameters other than the name."""
+        return dict(self.model_extra or {})
+
+
+def _resolve(spec: PluginSpec, kind: str, info: ValidationInfo) -> PluginSpec:
+    """Check that ``spec`` names a registered plugin and that its parameters validate."""
+    plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
+    registry = plugins[kind]
+    if spec.name not in registry:
+        raise ValueError(f"unknown {kind} {spec.name!r}; registered: {', '.join(registry.names())}")
+    registry.get(spec.name).Params.model_validate(spec.params)
+    return spec
+
+
+class Channel(_Strict):
+    """How the strips are held and the shape of the undeformed channel."""
+
+    support: PluginSpec = Field(default="clamped-free", description="beam support plugin")
+    geometry: PluginSpec = Field(default="parallel", description="undeformed half-gap h0(x)")
+
+    @field_validator("support")
+    @classmethod
+    def _support(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
+        return _resolve(v, "support", info)
+
+    @field_validator("geometry")
+    @classmethod
+    def _geometry(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
+        return _resolve(v, "geometry", info)
+
+
+class Drop(_Strict):
+    """The drop: its length V_hat = x_+(0) - x_-(0) and where its front starts."""
+
+    volume: float | None = Field(default=None, gt=0.0, le=1.0, description="V_hat = x_+(0) - x_-(0)")
+    x_plus: float = Field(gt=0.0, le=1.0, description="x_+(0), the front meniscus at t = 0")
+
+
+class Physics(_Strict):
+    """Bendability, wetting law and any extra effects."""
+
+    bendability: float | None = Field(default=None, description="nu = L^4 gamma cos(theta) / (H0^2 B)")
+    wetting: PluginSpec = Field(default="equal-angles", description="meniscus pressure law")
+    effects: list[PluginSpec] = Field(default_factory=list, description="extra physics, by name")
+
+    @field_validator("wetting")
+    @classmethod
+    def _wetting(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
+        return _resolve(v, "wetting", info)
+
+    @field_validator("effects")
+    @classmethod
+    def _effects(cls, v: list[PluginSpec], info: ValidationInfo) -> list[PluginSpec]:
+        names = [spec.name for spec in v]
+        if len(set(names)) != len(names):
+            raise ValueError(f"an effect is listed twice: {names}")
+        return [_resolve(spec, "effect", info) for spec in v]
+
+
+class Numerics(_Strict):
+    """How the model is discretised and integrated."""
+
+    discretiser: PluginSpec = Field(default="finite-volume", description="spatial scheme")
+    cells: int = Field(default=100, ge=1, le=100_000, description="cells in the drop")
+    method: Literal["BDF", "Radau", "LSODA"] = Field(default="BDF", description="stiff integrator")
+    rtol: float = Field(default=1e-6, gt=0.0, lt=1.0, description="relative tolerance")
+    atol: float = Field(default=1e-9, gt=0.0, lt=1.0, description="absolute tolerance")
+    max_steps: int = Field(
+        default=100_000, ge=1, le=10**9,
+        description="give up, with status failed, after this many accepted steps",
+    )
+    max_volume_drift: float = Field(
+        default=1e-6, gt=0.0, le=1.0,
+        description=(
+            "end with status failed when a scheme that conserves volume exactly drifts by "
+            "more than this (relative): its linear solves have lost accuracy"
+        ),
+    )
+
+    @field_validator("discretiser")
+    @classmethod
+    def _discretiser(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
+        return _resolve(v, "discretiser", info)
+
+    @field_validator("cells")
+    @classmethod
+    def _enough_cells(cls, v: int, info: ValidationInfo) -> int:
+        spec = info.data.get("discretiser")
+        if spec is None:  # the discretiser itself was invalid; that error is reported
+            return v
+        plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
+        minimum = plugins["discretiser"].get(spec.name).min_cells
+        if v < minimum:
+            raise ValueError(f"{spec.name!r} needs at least {minimum} cells")
+        return v
+
+
+class Run(_Strict):
+    """When to stop and what to keep."""
+
+    t_end: float = Field(default=1000.0, gt=0.0, description="end time (units of tau_c)")
+    touch_gap: float = Field(default=1e-3, gt=0.0, lt=1.0, description="walls_touch threshold on h")
+    profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
+    profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
+    output: str | None = Field(default=None, description="where to write the result (.npz)")
+    equilibrium_speed: float = Field(
+        default=1e-7, gt=0.0, lt=1.0,
+        description="a support without a free end: stop with status equilibrium once both menisci's "
+        "mean speed over the latest half of the run is below this",
+    )
+
+
+class Scene(_Strict):
+    """One run: channel, drop, physics, numerics and run control; optionally laboratory units."""
+
+    channel: Channel = Field(default_factory=Channel)
+    drop: Drop
+    physics: Physics = Field(default_factory=Physics)
+    numerics: Numerics = Field(default_factory=Numerics)
+    run: Run = Field(default_factory=Run)
+    laboratory: Laboratory | None = None
+
+    @model_validator(mode="after")
+    def _parameters(self) -> Scene:
+        lab = self.laboratory
+        if lab is None:
+            if self.physics.bendability is None:
+                raise ValueError("physics.bendability is required (or give [laboratory])")
+            if self.drop.volume is None:
+                raise ValueError("drop.volume is required (or give [laboratory])")
+        else:
+            if self.physics.bendability is not None or self.drop.volume is not None:
+                raise ValueError(
+                    "with [laboratory], physics.bendability and drop.volume are derived: remove them"
+                )
+        if not math.isfinite(self.bendability):
+            raise ValueError("physics.bendability must be finite")
+        if self.x_minus0 < 0.0:
+            raise ValueError(
+                f"drop.x_plus - drop.volume = x_-(0) = {self.x_minus0:.6g} must be >= 0 "
+                "(the drop must fit between the clamp and x_+(0))"
+            )
+        return self
+
+    @property
+    def bendability(self) -> float:
+        """nu, given or derived from the laboratory quantities."""
+        if self.laboratory is not None:
+            return self.laboratory.bendability
+        return float(self.physics.bendability)
+
+    @property
+    def volume(self) -> float:
+        """V_hat, given or derived."""
+        if self.laboratory is not None:
+            return self.laboratory.relative_volume
+        return float(self.drop.volume)
+
+    @property
+    def x_minus0(self) -> float:
+        """x_-(0) = x_+(0) - V_hat."""
+        return self.drop.x_plus - self.volume

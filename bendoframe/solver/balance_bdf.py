@@ -1,0 +1,342 @@
+"""Variable-order BDF for systems in balance form, d Phi(y)/dt + G(y) dy/dt = F(y), some
+rows algebraic (0 = F(y)).
+
+The formulas are the NDF/BDF family of Shampine & Reichelt (SIAM J. Sci. Comput. 18, 1997;
+MATLAB's ode15s, scipy's ``BDF``) in backward-difference form, applied to the balanced
+quantities Phi rather than to y: at each step
+
+    (Phi(y_new) - Phi_pred + psi) + G (y_new - y_pred + psi_y) = c F(y_new),   c = h / alpha_k,
+
+on the differential rows and F(y_new) = 0 on the algebraic ones, solved by Newton with the
+matrix dPhi/dy + G - c dF/dy. Because the formulas are linear in the Phi history, a linear
+combination of Phi rows whose G rows sum to zero (a drop's volume) obeys a formula linear
+in itself, however nonlinear Phi is in y: with F rows summing to zero (or to the losses)
+it is kept (or follows the losses' budget) to the Newton tolerance, and after each step
+the integrator solves that row exactly, to round-off, by moving ``system.volume_coordinate``.
+A mass matrix that is singular or badly scaled (pressures whose masses are four-fold
+integrals) is harmless here, where an explicit ODE dy/dt = Phi'^-1 F would be hopelessly
+stiff and ill-conditioned.
+
+The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.solver.controller.integrate`:
+``step()``, ``t``, ``y``, ``status``, ``dense_output()``, ``nfev``, ``njev``, ``nlu``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from scipy.linalg import lapack
+
+from bendoframe.interfaces.balance import BalanceSystem
+
+MAX_ORDER = 5
+NEWTON_MAXITER = 4
+MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
+_COMPLEX_STEP = 1e-30
+_NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
+_RESTORE_MAXITER = 10  # volume corrections along a stale slope, while the defect shrinks
+_FIRST_TOL = 0.1  # stricter when only the last rate vouches for one iteration (ode15s)
+_KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coefficients
+_GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
+_ALPHA = (1.0 - _KAPPA) * _GAMMA
+_ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
+
+
+@functools.lru_cache(maxsize=MAX_ORDER)
+def _unit_rescale(order: int) -> np.ndarray:
+    """:func:`_rescale_matrix` at factor 1, which every step change uses."""
+    return _rescale_matrix(order, 1.0)
+
+
+def _rescale_matrix(order: int, factor: float) -> np.ndarray:
+    """Maps backward differences at step h to those at step factor * h (Shampine & Reichelt)."""
+    i = np.arange(1, order + 1)[:, None]
+    j = np.arange(1, order + 1)[None, :]
+    m = np.zeros((order + 1, order + 1))
+    m[1:, 1:] = (i - 1 - factor * j) / i
+    m[0] = 1.0
+    return np.cumprod(m, axis=0)
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x * x)))
+
+
+class BalanceDenseOutput:
+    """The interpolating polynomial of the last step, from its backward differences."""
+
+    def __init__(self, t: float, h: float, order: int, differences: np.ndarray) -> None:
+        self.t, self.h, self.order = t, h, order
+        self.differences = differences
+
+    def __call__(self, t: float) -> np.ndarray:
+        k = self.order
+        shifts = self.t - self.h * np.arange(k)
+        factors = np.cumprod((t - shifts) / (self.h * (1.0 + np.arange(k))))
+        return self.differences[0] + factors @ self.differences[1 : k + 1]
+
+
+class BalanceBDF:
+    """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
+
+    def __init__(self, system: BalanceSystem, t0: float, y0: np.ndarray, t_bound: float,
+                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
+        self.system = system
+        self.t, self.y = float(t0), np.array(y0, dtype=float)
+        self.t_bound = float(t_bound)
+        self.rtol, self.atol = rtol, atol
+        self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self._rows = np.flatnonzero(~self.algebraic)
+        self.measured = np.asarray(system.measured, dtype=int)
+        self._n_rows = self._rows.size
+        self._norm_size = self._n_rows + self.measured.size
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+        # Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),
+        # less at tight tolerances, where its errors over hundreds of steps would add up to
+        # the truncation error (at 3 %, t_0.7 at rtol 1e-8 lost 0.3 of its 6.7 digits).
+        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.25))
+        n = self.y.size
+        self.order = 1
+        self.n_equal_steps = 0
+        self.h = self._first_step()
+        # Backward differences of y (columns :n, ``D``) and of Phi(y) (columns n:, ``E``),
+        # one table so that each update is one numpy operation.
+        self.table = np.zeros((MAX_ORDER + 3, 2 * n))
+        self.D, self.E = self.table[:, :n], self.table[:, n:]
+        phi, _, _ = self._balance(self.t, self.y)
+        self.D[0], self.E[0] = self.y, phi
+        self._jacobian, self._lu, self._fresh = None, None, False
+        self._rate = None  # the Newton contraction rate seen with the current LU
+        self._volume = self._volume_of(phi)
+        # D[1] = E[1] = 0: the first step is backward Euler from y0 with y0 as predictor, so
+        # an initial state off the slow manifold (flat walls, pressures set at the menisci)
+        # needs no consistent initial slope. Backward Euler, not NDF1: against a predictor
+        # that is no extrapolation, NDF1's kappa term would shrink the step by 1 - kappa_1.
+        self._started = False
+        self._last = None
+
+    def _balance(self, t: float, y: np.ndarray):
+        self.nfev += 1
+        return self.system.balance(t, y)
+
+    def _scale(self, y: np.ndarray) -> np.ndarray:
+        return self.atol + self.rtol * np.abs(y)
+
+    def _mass_scale(self, phi: np.ndarray) -> float:
+        """One scale for all balanced rows, relative to their mean size: the masses near a
+        meniscus are small (short quadrature weights) but not less important."""
+        return self.atol + self.rtol * float(np.abs(phi[self._rows]).sum()) / self._n_rows
+
+    def _first_step(self) -> float:
+        """The step over which the initial balance would change Phi by one unit of its
+        tolerance. The first step is backward Euler with y0 as the predictor, so its error
+        estimate is ERROR_CONST[1] (0.3) times that change: within the tolerance, and the
+        steps grow from there."""
+        phi, _, force = self._balance(self.t, self.y)
+        rate = _rms(force[~self.algebraic] / self._mass_scale(phi))
+        span = abs(self.t_bound - self.t)
+        return span if rate == 0.0 else min(span, 1.0 / rate)
+
+    def _change_step(self, factor: float) -> None:
+        k = self.order
+        ru = (_rescale_matrix(k, factor) @ _unit_rescale(k)).T
+        self.table[: k + 1] = ru @ self.table[: k + 1]
+        self.h *= factor
+        self.n_equal_steps = 0
+
+    def step(self) -> str | None:
+        """One accepted step, or status ``failed`` with the reason."""
+        t = self.t
+        spacing = 10.0 * math.ulp(t)
+        if self.h > self.t_bound - t:
+            self._change_step((self.t_bound - t) / self.h)
+        while True:
+            if self.h < spacing:
+                self.status = "failed"
+                return "Required step size is less than spacing between numbers."
+            k, h = self.order, self.h
+            t_new = t + h
+            if self.t_bound - t_new < spacing:
+                t_new = self.t_bound
+            n = self.y.size
+            pred = self.table[: k + 1].sum(axis=0)
+            alpha = _ALPHA[k] if self._started else 1.0
+            psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / alpha
+            y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
+            c = h / alpha
+            scales = (self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
+            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
+            if not converged and not self._fresh:  # a stale matrix: refresh it, same step
+                self._jacobian = None
+                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
+            if not converged:
+                self._change_step(0.5)
+                continue
+            # The volume row of the formulas, V - V_pred + psi_V = c (sum of F), is linear in
+            # V: solved exactly, with the fluxes' sum at the last iterate (zero, or the losses).
+            volume = (self._volume if self.system.conserves_volume
+                      else self._volume_of(phi_pred - psi) + c * self._volume_of(force))
+            y_new, phi_new = self._restore_volume(t_new, y_new, volume)
+            error_norm = self._error_norm(phi_new - phi_pred, y_new - y_pred, phi_new, y_new, k)
+            if error_norm > 1.0:
+                self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
+                continue
+            break
+        self._accept(t_new, y_new, y_new - y_pred, phi_new - phi_pred, error_norm)
+        return None
+
+    def _volume_of(self, phi: np.ndarray) -> float:
+        rows = self.system.volume_rows
+        return float(phi[~self.algebraic].sum() if rows is None else phi[rows].sum())
+
+    def _restore_volume(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray]:
+        """The formulas keep the volume only to the Newton tolerance: put it at ``volume`` by
+        moving ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
+        at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
+        d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
+        Jacobian's slope is used, repeated while the defect shrinks."""
+        system = self.system
+        k = system.volume_coordinate
+        if k is None:
+            return y, system.masses(t, y)
+        y = y.copy()
+        if system.complex_step:
+            yc = y.astype(complex)
+            yc[k] += 1j * _COMPLEX_STEP
+            both = system.masses(t, yc)
+            phi, column = both.real, both.imag / _COMPLEX_STEP
+            delta = (volume - self._volume_of(phi)) / self._volume_of(column)
+            y[k] += delta
+            return y, phi + column * delta
+        slope = self._volume_of(self._jacobian[0][:, k])
+        phi = system.masses(t, y)
+        defect = volume - self._volume_of(phi)
+        for _ in range(_RESTORE_MAXITER):
+            trial = y.copy()
+            trial[k] += defect / slope
+            phi_trial = system.masses(t, trial)
+            defect_trial = volume - self._volume_of(phi_trial)
+            if abs(defect_trial) >= abs(defect):
+                break
+            y, phi, defect = trial, phi_trial, defect_trial
+        return y, phi
+
+    def project(self, y: np.ndarray) -> np.ndarray:
+        """``y`` (an interpolated state, whose volume is off by the interpolation error,
+        ~1e-6) moved onto the initial volume, if nothing leaves."""
+        if self.system.volume_coordinate is None or not self.system.conserves_volume:
+            return y
+        for _ in range(3):
+            y, _ = self._restore_volume(self.t, y, self._volume)
+        return y
+
+    def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
+        """The local error, measured on the balanced quantities and on ``system.measured`` of y.
+
+        Pressures are slaved to the masses once their fast modes have decayed, so they are
+        not measured; positions are (a translating drop changes no mapped mass).
+        """
+        m = self.measured
+        y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
+        return _ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
+
+    def _norm(self, masses: np.ndarray, y: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
+        """RMS of the balanced rows of ``masses`` over the mass scale and of the measured
+        entries of ``y`` over theirs (``scales``)."""
+        m, v = masses[self._rows], y[self.measured] / scales[1]
+        return math.sqrt((m @ m / scales[0] ** 2 + v @ v) / self._norm_size)
+
+    def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):
+        """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.
+
+        On differential rows the BDF formula replaces d Phi/dt by the Phi differences and
+        the frame's dy/dt by the y differences: (Phi - Phi_pred + psi) + G (y - y_pred + psi_y)
+        = c F, solved with the matrix Phi' + G - c F'. As in scipy's BDF the Jacobian is
+        kept from step to step and refreshed only when the iteration fails; the LU is
+        redone whenever c changes. Convergence is judged on the change of the balanced
+        quantities, Phi' dy, and of the measured entries of y: pressure modes that carry
+        almost no mass are ill-determined while they relax, and harmless. As in ode15s
+        (Shampine & Reichelt 1997), the contraction rate seen with this matrix is kept, so
+        that one iteration may do, and an iteration that cannot converge within
+        ``NEWTON_MAXITER`` is abandoned early.
+        """
+        alg = self.algebraic
+        phi, frame, force = self._balance(t_new, y_pred)
+        if self._jacobian is None:
+            self._jacobian = self.system.balance_jacobian(t_new, y_pred)
+            self.njev += 1
+            self._fresh, self._lu = True, None
+        phi_y, force_y = self._jacobian
+        mass = phi_y + frame  # how a change dy moves the balanced quantities
+        if self._lu is None or self._lu[0] != c:
+            matrix = np.where(alg[:, None], force_y, mass - c * force_y)
+            lu, piv, info = lapack.dgetrf(matrix)
+            if info < 0:
+                raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
+            self._lu, self._rate = (c, lu, piv), None
+            self.nlu += 1
+        _, lu, piv = self._lu
+        y = y_pred.copy()
+        dy_norm_old = None
+        for iteration in range(NEWTON_MAXITER):
+            residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
+            residual[alg] = -force[alg]
+            dy, _ = lapack.dgetrs(lu, piv, residual)
+            dy_norm = self._norm(mass @ dy, dy, scales)
+            if not math.isfinite(dy_norm):  # F was not finite
+                return False, y, force
+            y = y + dy
+            if dy_norm < _NOISE_FLOOR * self.newton_tol:
+                return True, y, force
+            if dy_norm_old is None:  # the rate last seen with this matrix may vouch for one iteration
+                if self._rate is not None and self._rate / (1.0 - self._rate) * dy_norm < _FIRST_TOL * self.newton_tol:
+                    return True, y, force
+            else:
+                rate = dy_norm / dy_norm_old
+                if rate >= 1.0:
+                    # Corrections that stop shrinking below the tolerance are round-off: at tiny
+                    # steps the matrix is nearly singular in pressure modes that carry no mass.
+                    return dy_norm < self.newton_tol, y, force
+                self._rate = rate if self._rate is None else max(0.9 * self._rate, rate)
+                error = rate / (1.0 - rate) * dy_norm
+                if error < self.newton_tol:
+                    return True, y, force
+                if error * rate ** (NEWTON_MAXITER - 1 - iteration) > self.newton_tol:
+                    return False, y, force  # too slow to converge in the iterations left
+            phi, frame, force = self._balance(t_new, y)
+            dy_norm_old = dy_norm
+        return False, y, force
+
+    def _accept(self, t_new, y_new, d, d_phi, error_norm) -> None:
+        k = self.order
+        self.n_equal_steps += 1
+        self._fresh, self._started = False, True
+        self.t, self.y = t_new, y_new
+        delta = np.concatenate([d, d_phi])
+        table = self.table
+        table[k + 2] = delta - table[k + 1]
+        table[k + 1] = delta
+        table[: k + 2] = np.cumsum(table[k + 1 :: -1], axis=0)[::-1]  # table[i] += table[i + 1], i = k .. 0
+        self._last = BalanceDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
+        if self.t >= self.t_bound:
+            self.status = "finished"
+            return
+        if self.n_equal_steps < k + 1:
+            return
+        phi, y = self.E[0], self.y
+        norms = [np.inf, error_norm, np.inf]
+        if k > 1:
+            norms[0] = self._error_norm(self.E[k], self.D[k], phi, y, k - 1)
+        if k < MAX_ORDER:
+            norms[2] = self._error_norm(self.E[k + 2], self.D[k + 2], phi, y, k + 1)
+        with np.errstate(divide="ignore"):
+            factors = np.array(norms) ** (-1.0 / np.arange(k, k + 3))
+        change = int(np.argmax(factors)) - 1
+        self.order = k + change
+        self._change_step(min(MAX_FACTOR, SAFETY * float(np.max(factors))))
+
+    def dense_output(self) -> BalanceDenseOutput:
+        return self._last

@@ -1,0 +1,42 @@
+"""Convergence and work-precision studies: how much accuracy each setting buys, and its cost.
+
+- :func:`study` runs a scene over cell counts, tolerances, discretisers and integrators
+  and returns a :class:`ConvergenceTable` (``rows``, ``reference``, ``observed_order``,
+  ``omissions``, ``cheapest(digits)``, ``to_csv``, ``to_json``);
+- :func:`work_precision` draws error against wall time, one line per series;
+- :mod:`.richardson` holds the extrapolation and the observed order;
+- :mod:`.quantities` the quantities of interest (``t_X:0.7``, ``x_plus_final``,
+  ``touch_time``, ``wall_shape:T``).
+
+:func:`study` needs tqdm and :func:`work_precision` matplotlib (the ``convergence`` extra);
+they are imported when first used, so the rest works without them.
+"""
+
+from bendoframe.studies.convergence.quantities import Quantity, QuantityUndefined, parse_quantity
+from bendoframe.studies.convergence.richardson import (
+    RichardsonEstimate,
+    observed_order,
+    richardson,
+    significant_digits,
+)
+from bendoframe.studies.convergence.settings import Setting
+from bendoframe.studies.convergence.table import ConvergenceTable, Row, SeriesOrder
+
+_LAZY = {"study": ".studies", "work_precision": ".plot"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        from importlib import import_module
+
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value  # later look-ups find it without __getattr__
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = [
+    "ConvergenceTable", "Quantity", "QuantityUndefined", "RichardsonEstimate", "Row",
+    "SeriesOrder", "Setting", "observed_order", "parse_quantity", "richardson",
+    "significant_digits", "study", "work_precision",
+]

@@ -1,0 +1,17 @@
+"""The paper's figures as functions: each runs its cases as a sweep, draws a PNG with
+matplotlib and writes the data behind it (CSV) and a JSON note of settings and timing.
+
+- ``fig3`` - :func:`bendoframe.studies.figures.fig3.make`, t_0.7 against 1/(|nu| V_hat)
+- ``fig4`` - :func:`bendoframe.studies.figures.fig4.make`, the t_0.7 map and the touching curve
+- ``small-volume`` - :func:`bendoframe.studies.figures.small_volume.make`, nu t_0.7 against V_hat
+
+The ``figures`` extra installs matplotlib (plots) with the ``sweep`` extra's packages.
+"""
+
+from bendoframe.studies.figures import fig3, fig4, small_volume
+from bendoframe.studies.figures.common import FigureData, Settings
+
+#: name -> function(out_dir, settings, **options) -> FigureData
+FIGURES = {"fig3": fig3.make, "fig4": fig4.make, "small-volume": small_volume.make}
+
+__all__ = ["FIGURES", "FigureData", "Settings"]

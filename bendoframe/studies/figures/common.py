@@ -1,0 +1,152 @@
+"""What the figure scripts share: numerical settings, running a grid as a sweep, output.
+
+Each figure runs its cases through :func:`bendoframe.studies.sweep.run_sweep`, so a figure is
+parallel (local processes or a Dask cluster), resumable, and leaves the full record of
+every case - including the ones that touched or failed - next to its PNG.
+
+Plots use **matplotlib**'s object-oriented ``Figure`` (the Agg canvas): no pyplot state,
+no display needed, and the caller's backend is left alone.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from matplotlib.figure import Figure
+
+from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
+from bendoframe.studies.sweep.store import atomic_write_bytes
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How finely a figure is computed and where its cases run.
+
+    ``quick`` selects a few cases on a coarse mesh (for tests and a first look); the full
+    grids follow the paper. ``cells`` and ``rtol`` default to 20 and 1e-5 when quick, else
+    50 and 1e-6: five times quicker than the paper's n = 100, and within 3e-4 of it
+    typically (a few per cent where the walls nearly touch; see docs/figures.md).
+    """
+
+    quick: bool = False
+    cells: int | None = None
+    rtol: float | None = None
+    jobs: int | None = None
+    scheduler: str | None = None
+    progress: bool = True
+    max_wall_s: float | None = 900.0
+    work_dir: str | Path | None = None
+
+    def sweep_dir(self, out_dir: Path, name: str) -> Path:
+        """Where the sweep behind a figure keeps its records (default ``OUT/sweeps/NAME``)."""
+        return Path(self.work_dir or out_dir / "sweeps") / name
+
+    @property
+    def n_cells(self) -> int:
+        return self.cells or (20 if self.quick else 50)
+
+    @property
+    def tolerance(self) -> float:
+        return self.rtol or (1e-5 if self.quick else 1e-6)
+
+    def describe(self) -> dict[str, Any]:
+        return {
+            "quick": self.quick,
+            "cells": self.n_cells,
+            "rtol": self.tolerance,
+            "max_wall_s": self.max_wall_s,
+        }
+
+
+@dataclass
+class FigureData:
+    """A made figure: the table behind it and the files written."""
+
+    name: str
+    table: pd.DataFrame
+    png: Path
+    data: Path
+    meta: Path
+    wall_s: float
+    extra: dict[str, pd.DataFrame] = field(default_factory=dict)
+
+
+def base_scene(settings: Settings, x_plus: float) -> dict[str, Any]:
+    """The clamped-free, parallel, equal-angle scene of the paper at the figure's resolution."""
+    return {
+        "drop": {"x_plus": x_plus, "volume": 0.3},
+        "physics": {"bendability": 1.0},
+        "numerics": {
+            "cells": settings.n_cells,
+            "rtol": settings.tolerance,
+            "atol": settings.tolerance * 1e-3,
+        },
+        "run": {"t_end": 1e4},
+    }
+
+
+def run_grid(
+    directory: Path,
+    settings: Settings,
+    axes: dict[str, list[Any]],
+    *,
+    x_plus: float = 0.7,
+    combine: str = "product",
+    t_X: tuple[float, ...] = (0.7,),
+) -> pd.DataFrame:
+    """Run the cases of ``axes`` on the paper's scene as a sweep recorded in ``directory``."""
+    spec = SweepSpec(
+        base=base_scene(settings, x_plus),
+        axes=axes,
+        combine=combine,
+        t_X=list(t_X),
+        max_wall_s=settings.max_wall_s,
+        output=directory,
+    )
+    run_sweep(spec, jobs=settings.jobs, scheduler=settings.scheduler, progress=settings.progress)
+    return load_results(directory)
+
+
+def write_csv(table: pd.DataFrame, path: Path) -> Path:
+    """Write a table as CSV atomically."""
+    atomic_write_bytes(path, table.to_csv(index=False).encode())
+    return path
+
+
+def finish(
+    name: str,
+    out_dir: Path,
+    fig: Figure,
+    table: pd.DataFrame,
+    settings: Settings,
+    start: float,
+    notes: dict[str, Any],
+    extra: dict[str, pd.DataFrame] | None = None,
+) -> FigureData:
+    """Write ``NAME.png``, ``NAME.csv`` (and ``NAME-<key>.csv`` for ``extra``) and ``NAME.json``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    png = out_dir / f"{name}.png"
+    tmp = out_dir / f".{name}.tmp.png"
+    fig.savefig(tmp, dpi=150)
+    tmp.replace(png)
+    data = write_csv(table, out_dir / f"{name}.csv")
+    for key, frame in (extra or {}).items():
+        write_csv(frame, out_dir / f"{name}-{key}.csv")
+    wall = time.perf_counter() - start
+    statuses = table["status"].value_counts().to_dict() if "status" in table else {}
+    meta = out_dir / f"{name}.json"
+    doc = {
+        "figure": name,
+        "settings": settings.describe(),
+        "wall_s": round(wall, 3),  # this invocation: small when it resumed finished sweeps
+        "cases": len(table),
+        "statuses": statuses,
+        **notes,
+    }
+    atomic_write_bytes(meta, json.dumps(doc, indent=1, default=str).encode())
+    return FigureData(name, table, png, data, meta, wall, dict(extra or {}))

@@ -1,0 +1,168 @@
+"""Running one case and reducing its result to a flat record (one row of the sweep table).
+
+A record never raises: an invalid scene, a solver failure or any exception in the run is
+caught and recorded with status ``failed``, the exception type and its message, so one
+bad case cannot stop a sweep. Every record has the same keys.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import socket
+import time
+from typing import Any
+
+from bendoframe.host.manager import load_plugins
+from bendoframe.host.provenance import provenance
+from bendoframe.interfaces.status import Status
+from bendoframe.scenes.result import Result
+from bendoframe.scenes.runner import run_scene
+from bendoframe.scenes.scene_io import SceneError, validate
+from bendoframe.studies.sweep.cases import Case
+
+#: Columns that are floats (null where undefined), in the order they are stored.
+FLOAT_FIELDS = (
+    "nu",
+    "V_hat",
+    "x_plus0",
+    "t_final",
+    "x_minus_final",
+    "x_plus_final",
+    "volume_drift",
+    "min_gap",
+    "min_gap_x",
+    "min_gap_t",
+    "touch_t",
+    "touch_x",
+    "solver_wall_s",
+    "wall_s",
+)
+
+
+class WallTimeExceeded(RuntimeError):
+    """A case ran longer than the sweep's ``max_wall_s``."""
+
+
+def t_X_column(X: float) -> str:
+    """The column holding t_X: ``t_0.7`` for X = 0.7."""
+    return f"t_{X:g}"
+
+
+def axis_value(value: Any) -> Any:
+    """A swept value as a table cell: scalars as they are, tables and lists as JSON text."""
+    if isinstance(value, (bool, int, float, str)) or value is None:
+        return value
+    return json.dumps(value, sort_keys=True)
+
+
+def _watchdog(limit: float | None):
+    if limit is None:
+        return None
+    start = time.perf_counter()
+
+    def check(t: float) -> None:
+        if time.perf_counter() - start > limit:
+            raise WallTimeExceeded(f"stopped after max_wall_s = {limit:g} s at t = {t:.6g}")
+
+    return check
+
+
+def _finite(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+def _outcome(result: Result, t_X: tuple[float, ...]) -> dict[str, Any]:
+    s = result.summary()
+    touched = result.status == Status.WALLS_TOUCH
+    out = {
+        "status": result.status.value,
+        "message": result.message,
+        "error": "",
+        "t_final": s["t"],
+        "x_minus_final": s["x_minus"],
+        "x_plus_final": s["x_plus"],
+        "volume_drift": _finite(s["volume_drift"]),
+        "min_gap": s["min_gap"],
+        "min_gap_x": s["min_gap_x"],
+        "min_gap_t": s["min_gap_t"],
+        # the walls_touch event ends the run, so the last sample is the touch
+        "touch_t": float(result.t[-1]) if touched else None,
+        "touch_x": float(result.min_gap_x[-1]) if touched else None,
+        "steps": s["steps"],
+        "solver_wall_s": result.wall_s,
+    }
+    out.update({t_X_column(X): result.t_X(X) for X in t_X})
+    return out
+
+
+def empty_outcome(t_X: tuple[float, ...]) -> dict[str, Any]:
+    """The outcome fields of a case that produced no result."""
+    out: dict[str, Any] = {
+        k: None for k in FLOAT_FIELDS if k not in ("nu", "V_hat", "x_plus0", "wall_s")
+    }
+    out.update({"status": Status.FAILED.value, "message": "", "error": "", "steps": 0})
+    out.update({t_X_column(X): None for X in t_X})
+    return out
+
+
+def _provenance(plugins) -> dict[str, Any]:
+    p = provenance(plugins)
+    return {
+        "bendoframe_version": p["versions"].get("bendoframe"),
+        "python": p["python"],
+        "numpy": p["versions"].get("numpy"),
+        "scipy": p["versions"].get("scipy"),
+        "plugins": json.dumps(p["plugins"], sort_keys=True),
+        "host": socket.gethostname(),
+        "finished": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+    }
+
+
+def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]:
+    """Validate and run one case; the record of how it went (never raises ``Exception``).
+
+    Parameters
+    ----------
+    case
+        The case, with its unvalidated scene mapping.
+    plugin_modules
+        Extra plugin modules to load (``bendoframe -p``); loaded again in each worker.
+    """
+    start = time.perf_counter()
+    plugins = load_plugins(tuple(plugin_modules))
+    record: dict[str, Any] = {"case_id": case.case_id, "case_index": case.index}
+    record.update({name: axis_value(v) for name, v in case.values.items()})
+    record.update({"nu": None, "V_hat": None, "x_plus0": None})
+    outcome = empty_outcome(case.t_X)
+    try:
+        scene = validate(case.scene, plugins)
+        record.update(
+            {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.drop.x_plus}
+        )
+        result = run_scene(scene, plugins, on_step=_watchdog(case.max_wall_s))
+        outcome = _outcome(result, case.t_X)
+    except SceneError as exc:
+        outcome.update(message=f"invalid scene: {exc}", error="SceneError")
+    except Exception as exc:  # noqa: BLE001 - a sweep records every failure and goes on
+        outcome.update(message=f"{type(exc).__name__}: {exc}", error=type(exc).__name__)
+    record.update(outcome)
+    record["wall_s"] = time.perf_counter() - start
+    record.update(_provenance(plugins))
+    return record
+
+
+def lost_record(case: Case, exc: BaseException) -> dict[str, Any]:
+    """The record of a case whose worker died (the executor raised instead of returning)."""
+    record: dict[str, Any] = {"case_id": case.case_id, "case_index": case.index}
+    record.update({name: axis_value(v) for name, v in case.values.items()})
+    record.update({"nu": None, "V_hat": None, "x_plus0": None})
+    record.update(empty_outcome(case.t_X))
+    record.update(message=f"worker lost: {type(exc).__name__}: {exc}", error=type(exc).__name__)
+    record["wall_s"] = None
+    record.update(
+        {k: None for k in ("bendoframe_version", "python", "numpy", "scipy", "plugins", "host")}
+    )
+    record["finished"] = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+    return record

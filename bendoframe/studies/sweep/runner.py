@@ -1,0 +1,107 @@
+"""Running a sweep: expand the cases, skip the finished ones, run the rest, consolidate.
+
+The progress bar is **tqdm** (a terminal bar that degrades to plain lines when the
+output is not a terminal, and stays quiet when disabled).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from bendoframe.studies.sweep.cases import expand
+from bendoframe.studies.sweep.distributed import run_dask
+from bendoframe.studies.sweep.local import run_processes
+from bendoframe.studies.sweep.spec import SweepSpec
+from bendoframe.studies.sweep.store import SweepStore
+
+
+@dataclass
+class SweepOutcome:
+    """What one invocation did: how many cases ran, were skipped, and how they ended."""
+
+    directory: Path
+    table: Path
+    cases: int
+    ran: int
+    skipped: int
+    statuses: Counter = field(default_factory=Counter)
+    wall_s: float = 0.0
+
+    def __str__(self) -> str:
+        ends = ", ".join(f"{k} {v}" for k, v in sorted(self.statuses.items())) or "none"
+        return (
+            f"{self.cases} cases: {self.ran} run, {self.skipped} already done "
+            f"({ends}) in {self.wall_s:.1f} s -> {self.table}"
+        )
+
+
+def run_sweep(
+    spec: SweepSpec,
+    *,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    plugin_modules: tuple[str, ...] = (),
+    retry_failed: bool = False,
+    progress: bool = True,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> SweepOutcome:
+    """Run every unfinished case of ``spec`` and write the consolidated table.
+
+    Parameters
+    ----------
+    jobs
+        Local worker processes (default: the number of CPUs; 1 runs in this process).
+    scheduler
+        A Dask scheduler address (``tcp://host:8786``); if given, the cases run there.
+    retry_failed
+        Run again the cases recorded as ``failed`` (e.g. after raising ``max_wall_s``).
+    on_record
+        Called with each new record after it is stored.
+
+    Returns
+    -------
+    SweepOutcome
+        Counts of this invocation; the records themselves are in ``outcome.table``.
+    """
+    start = time.perf_counter()
+    store = SweepStore(spec.output)
+    cases = expand(spec)
+    store.write_manifest(spec.model_dump(mode="json"), cases)
+    done = store.finished(cases, retry_failed=retry_failed)
+    todo = [c for c in cases if c.case_id not in done]
+    statuses: Counter = Counter()
+    bar = tqdm(total=len(todo), desc="sweep", unit="case", disable=not progress or not todo)
+
+    def finished(record: dict[str, Any]) -> None:
+        store.write(record)
+        statuses[record["status"]] += 1
+        bar.update(1)
+        bar.set_postfix_str(", ".join(f"{k} {v}" for k, v in sorted(statuses.items())))
+        if on_record is not None:
+            on_record(record)
+
+    try:
+        if scheduler:
+            run_dask(todo, plugin_modules, finished, scheduler)
+        else:
+            run_processes(todo, plugin_modules, finished, jobs or os.cpu_count() or 1)
+    finally:
+        bar.close()
+        table = store.consolidate(cases, {"spec": spec.model_dump(mode="json")})
+    return SweepOutcome(
+        store.directory,
+        table,
+        len(cases),
+        sum(statuses.values()),
+        len(done),
+        statuses,
+        time.perf_counter() - start,
+    )

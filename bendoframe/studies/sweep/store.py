@@ -1,0 +1,136 @@
+"""The record store of a sweep: one JSON part per finished case, and a consolidated table.
+
+Layout of the output directory::
+
+    sweep.json          what was asked (the spec and the case list)
+    parts/<case>.json   one record per finished case
+    results.parquet     every finished case of the current spec, in case order
+
+Every file is written to a temporary file in the same directory, flushed to disk and
+renamed over its target (``os.replace`` is atomic on POSIX and Windows), so a reader -
+or a rerun after an interrupt - sees either the old file or the new one, never half of
+one. A part exists exactly when its case finished; a rerun skips those cases.
+
+The table is Apache Parquet, written with **pyarrow**: columnar, typed, compressed, and
+read directly by ``pandas.read_parquet`` (and from there ``DataFrame.to_xarray``).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from bendoframe.studies.sweep.cases import Case
+from bendoframe.studies.sweep.record import FLOAT_FIELDS
+
+FORMAT = "bendoframe-sweep/1"
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` so that no reader ever sees a partial file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def _column(name: str, values: list[Any]) -> pa.Array:
+    """A typed column: floats for the known numeric fields, inferred otherwise.
+
+    A swept column mixing types (say numbers and strings) is stored as JSON text.
+    """
+    if name in FLOAT_FIELDS or name.startswith("t_"):
+        return pa.array(values, type=pa.float64())
+    try:
+        return pa.array(values)
+    except (pa.ArrowInvalid, pa.ArrowTypeError):
+        return pa.array([None if v is None else json.dumps(v) for v in values], type=pa.string())
+
+
+def to_table(records: list[dict[str, Any]], metadata: dict[str, Any] | None = None) -> pa.Table:
+    """Records (dicts with the same keys) as a pyarrow table, with JSON ``metadata``."""
+    names = list(records[0]) if records else ["case_id"]
+    columns = [_column(n, [r.get(n) for r in records]) for n in names]
+    meta = {b"bendoframe": json.dumps({"format": FORMAT, **(metadata or {})}).encode()}
+    return pa.Table.from_arrays(columns, names=names).replace_schema_metadata(meta)
+
+
+class SweepStore:
+    """The output directory of one sweep."""
+
+    def __init__(self, directory: str | Path):
+        self.directory = Path(directory)
+        self.parts = self.directory / "parts"
+        self.table_path = self.directory / "results.parquet"
+        self.manifest_path = self.directory / "sweep.json"
+
+    def part_path(self, case_id: str) -> Path:
+        return self.parts / f"{case_id}.json"
+
+    def write_manifest(self, spec: dict[str, Any], cases: list[Case]) -> None:
+        """Record what the sweep asks for (rewritten on every run)."""
+        doc = {
+            "format": FORMAT,
+            "spec": spec,
+            "cases": [{"index": c.index, "case_id": c.case_id, "values": c.values} for c in cases],
+        }
+        atomic_write_bytes(self.manifest_path, json.dumps(doc, indent=1, default=str).encode())
+
+    def write(self, record: dict[str, Any]) -> None:
+        """Store one finished case durably."""
+        atomic_write_bytes(self.part_path(record["case_id"]), json.dumps(record).encode())
+
+    def read(self, case_id: str) -> dict[str, Any] | None:
+        """The record of a finished case, or ``None``."""
+        try:
+            return json.loads(self.part_path(case_id).read_text())
+        except FileNotFoundError:
+            return None
+
+    def finished(self, cases: Iterable[Case], *, retry_failed: bool = False) -> set[str]:
+        """The ids of the cases that need not run again."""
+        done = set()
+        for case in cases:
+            record = self.read(case.case_id)
+            if record is not None and not (retry_failed and record["status"] == "failed"):
+                done.add(case.case_id)
+        return done
+
+    def consolidate(self, cases: list[Case], metadata: dict[str, Any] | None = None) -> Path:
+        """Write ``results.parquet`` from the parts of ``cases`` (finished ones, in case order)."""
+        records = []
+        for case in cases:
+            record = self.read(case.case_id)
+            if record is not None:
+                record["case_index"] = (
+                    case.index
+                )  # its place in the current spec, which may have grown
+                records.append(record)
+        table = to_table(records, metadata)
+        sink = pa.BufferOutputStream()
+        pq.write_table(table, sink)
+        atomic_write_bytes(self.table_path, sink.getvalue().to_pybytes())
+        return self.table_path
+
+
+def load_results(directory: str | Path):
+    """The consolidated table of a sweep directory (or a ``.parquet`` path) as a pandas DataFrame."""
+    path = Path(directory)
+    if path.is_dir():
+        path = SweepStore(path).table_path
+    return pd.read_parquet(path)
