@@ -18,7 +18,7 @@ import numpy as np
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 
 
 def scene(nu=5.0, volume=0.3, x_plus=0.7, cells=30, rtol=1e-5, t_end=1e7, support="clamped-free",

@@ -8,7 +8,7 @@ import numpy as np
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
 #: The paper's reference drop (nu = 5, V = 0.3, x_+(0) = 0.7), coarse and quick.

@@ -21,8 +21,8 @@ from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.solver.controller import integrate
 from bendoframe.solver.events import MeanSpeedWatch, equilibrium_event
+from bendoframe.solver.integrate import integrate
 
 CELLS = 16
 

@@ -11,7 +11,7 @@ from scipy.optimize import brentq
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 from bendoframe.solver.ode_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
 from bendoframe.toolkit.jacobian import GroupedJacobian
 

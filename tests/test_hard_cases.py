@@ -20,7 +20,7 @@ import pytest
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 
 DRIFT = 1e-6  # the bound on the relative volume drift
 

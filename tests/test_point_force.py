@@ -26,7 +26,7 @@ from hypothesis import strategies as st
 
 import bendoframe as bf
 from bendoframe.interfaces.model import Model
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 
 positions = st.floats(0.02, 0.98)
 bendabilities = st.floats(0.1, 10.0).flatmap(lambda a: st.sampled_from([a, -a]))

@@ -19,7 +19,7 @@ from test_properties import SIMULATIONS, geometries, signed_nu, supports
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.scene_io import SceneError
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 from bendoframe.studies.convergence.richardson import significant_digits
 from bendoframe.toolkit.matching import taylor_matrix
 

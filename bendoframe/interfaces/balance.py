@@ -31,6 +31,7 @@ class BalanceSystem(SemiDiscreteSystem):
     #: tolerance.
     volume_coordinate: int | None = None
     conserves_volume = True
+    form = "balance"
 
     @abstractmethod
     def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

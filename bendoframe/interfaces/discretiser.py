@@ -34,6 +34,9 @@ class SemiDiscreteSystem(ABC):
     conserves_volume: bool = False
     #: Where x_- and x_+ sit in the state vector (for the meniscus speed).
     menisci_index: tuple[int, int] = (-2, -1)
+    #: How the system is written, which decides the integrator that advances it: ``"ode"``
+    #: (dy/dt = rhs) or ``"balance"`` (:class:`~bendoframe.interfaces.balance.BalanceSystem`).
+    form: str = "ode"
 
     @abstractmethod
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:

@@ -18,8 +18,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from bendoframe.interfaces.status import Status
+from bendoframe.solver.record import RunArrays, Trajectory
 
-_ARRAYS = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x", "profile_t", "profile_x", "profile_h")
 _START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
 
 
@@ -32,29 +32,14 @@ def _hermite(t, t0, t1, x0, x1, v0, v1) -> float:
 
 
 @dataclass
-class Result:
-    """One run. Times are in units of tau_c; ``seconds`` converts where the scene was laboratory."""
+class Result(Trajectory):
+    """One run: its arrays and end (:class:`~bendoframe.solver.record.Trajectory`), with the
+    scene that made it and its provenance. Times are in units of tau_c; ``seconds`` converts
+    where the scene was laboratory."""
 
-    status: Status
-    message: str
-    t: np.ndarray
-    x_minus: np.ndarray
-    x_plus: np.ndarray
-    dx_plus: np.ndarray
-    volume: np.ndarray
-    min_gap: np.ndarray
-    min_gap_x: np.ndarray
-    profile_t: np.ndarray
-    profile_x: np.ndarray
-    profile_h: np.ndarray
-    stats: dict[str, int]
-    wall_s: float
-    scene: dict[str, Any]
-    provenance: dict[str, Any]
+    scene: dict[str, Any] = field(default_factory=dict)
+    provenance: dict[str, Any] = field(default_factory=dict)
     derived: dict[str, float] = field(default_factory=dict)
-    #: Every change of a meniscus's state, in time order: ``{"t", "side", "before", "after"}``
-    #: (the modes at t = 0 with ``before = None``); empty unless the wetting law pins.
-    state_changes: list[dict[str, Any]] = field(default_factory=list)
 
     # -- quantities ----------------------------------------------------------------------
 
@@ -130,7 +115,7 @@ class Result:
             "summary": self.summary(),
             "state_changes": self.state_changes,
         }
-        arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
+        arrays = self.arrays()
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
         try:
@@ -150,7 +135,7 @@ class Result:
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
-            arrays = {name: data[name] for name in _ARRAYS}
+            arrays = {name: data[name] for name in RunArrays.names()}
         if meta.get("format") != "bendoframe-result/1":
             raise ValueError(f"{path}: not a bendoframe result file")
         return cls(

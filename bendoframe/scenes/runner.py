@@ -9,13 +9,14 @@ import numpy as np
 
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.host.provenance import provenance
-from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.model import Model
 from bendoframe.scenes.result import Result
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
-from bendoframe.solver.controller import integrate
 from bendoframe.solver.events import equilibrium_event
+from bendoframe.solver.integrate import integrate
+from bendoframe.solver.record import Trajectory
+from bendoframe.solver.steppers import methods_for
 
 
 def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
@@ -53,37 +54,25 @@ def run_scene(
         system = discretiser.build(model, num.cells)
     except ValueError as exc:  # a discretiser refusing this model is a scene error
         raise SceneError(f"numerics.discretiser: {exc}") from None
-    if isinstance(system, BalanceSystem) and num.method != "BDF":
-        raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by BDF only, not {num.method!r}")
+    if num.method not in methods_for(system.form):
+        raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by "
+                         f"{', '.join(methods_for(system.form))}, not {num.method!r}")
     profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
     profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
     traj = integrate(
         system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
-        max_steps=num.max_steps,
-        max_volume_drift=num.max_volume_drift,
+        max_steps=num.max_steps, max_volume_drift=num.max_volume_drift, max_wall_s=ctl.max_wall_s,
         touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
-        # A strip without a free end holds the drop: it settles rather than leaving (issue 3).
+        # A strip without a free end holds the drop: it settles rather than leaving.
         extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
     )
     return Result(
-        status=traj.status,
-        message=traj.message,
-        t=np.array(traj.t),
-        x_minus=np.array(traj.x_minus),
-        x_plus=np.array(traj.x_plus),
-        dx_plus=np.array(traj.dx_plus),
-        volume=np.array(traj.volume),
-        min_gap=np.array(traj.min_gap),
-        min_gap_x=np.array(traj.min_gap_x),
-        profile_t=np.array(traj.profile_t),
-        profile_x=profile_x if ctl.profiles else np.empty(0),
-        profile_h=np.array(traj.profile_h).reshape(len(traj.profile_t), len(profile_x) if ctl.profiles else 0),
-        stats=traj.stats,
-        wall_s=traj.wall_s,
+        **{name: getattr(traj, name) for name in Trajectory.names()},
+        status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
+        state_changes=traj.state_changes, y_final=traj.y_final,
         scene=scene.model_dump(mode="json"),
         provenance=provenance(plugins),
         derived=scene.laboratory.derived() if scene.laboratory else {},
-        state_changes=traj.state_changes,
     )
 
 

@@ -145,6 +145,10 @@ class Run(_Strict):
     profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
     profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
     output: str | None = Field(default=None, description="where to write the result (.npz)")
+    max_wall_s: float = Field(
+        default=600.0, gt=0.0, le=1e7,
+        description="give up, with status failed and the path so far, after this many seconds",
+    )
     equilibrium_speed: float = Field(
         default=1e-7, gt=0.0, lt=1.0,
         description="a support without a free end: stop with status equilibrium once both menisci's "

@@ -1,214 +1,190 @@
-"""The time loop: scipy's stiff solvers stepped in our own loop, with terminal events.
+"""The time loop: one controller steps one stepper, and observers watch the run.
 
-One solver object runs the whole interval, so its step-size and order history is never
-thrown away; after each accepted step the events are checked on the step's dense output
-and profiles are interpolated at the requested times.
+A stepper is never restarted per output interval (its step-size and order history is kept);
+it is replaced only at a state change, where the right-hand side changes discontinuously.
+After each accepted step the terminal events are located on the step's dense output, the
+state changes before them are applied, and the observers record, guard and report.
 """
 
 from __future__ import annotations
 
+import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import LSODA, Radau
 
-from bendoframe.interfaces import SemiDiscreteSystem
-from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.interfaces import SemiDiscreteSystem, Status
 from bendoframe.interfaces.events import Event
-from bendoframe.interfaces.status import Status
-from bendoframe.solver.balance_bdf import BalanceBDF
 from bendoframe.solver.events import first_crossing, standard_events
-from bendoframe.solver.ode_bdf import NEWTON_MAXITER, FreshJacobianBDF
+from bendoframe.solver.observers import Observer, Step, Stop
+from bendoframe.solver.steppers import Stepper, make_stepper
 from bendoframe.solver.switching import ChatteringError, Switching
-from bendoframe.toolkit.jacobian import GroupedJacobian
 
-METHODS = {"BDF": FreshJacobianBDF, "Radau": Radau, "LSODA": LSODA}
+#: What a failed linear solve or an unphysical state raises inside a stepper: numerical
+#: failures, which end the run ``failed``. Anything else is a bug and propagates.
+NUMERICAL_ERRORS = (ArithmeticError, np.linalg.LinAlgError)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How to advance a system: integrator, tolerances, end time and the touch threshold."""
+
+    t_end: float
+    method: str = "BDF"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    touch_gap: float = 1e-3
 
 
 @dataclass
-class Trajectory:
-    """What a run computed, step by step, however it ended."""
+class Outcome:
+    """How a run ended, and what its stepper did; the path is in the observers' recorder."""
 
-    status: Status = Status.T_END
-    message: str = ""
-    t: list[float] = field(default_factory=list)
-    x_minus: list[float] = field(default_factory=list)
-    x_plus: list[float] = field(default_factory=list)
-    dx_plus: list[float] = field(default_factory=list)
-    volume: list[float] = field(default_factory=list)
-    min_gap: list[float] = field(default_factory=list)
-    min_gap_x: list[float] = field(default_factory=list)
-    profile_t: list[float] = field(default_factory=list)
-    profile_h: list[np.ndarray] = field(default_factory=list)
-    y_final: np.ndarray | None = None
+    status: Status
+    message: str
+    y_final: np.ndarray
     state_changes: list[dict] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
     wall_s: float = 0.0
 
 
-def _record(traj: Trajectory, system: SemiDiscreteSystem, t: float, y: np.ndarray) -> None:
-    xm, xp = system.menisci(y)
-    gap, where = system.min_gap(y)
-    traj.t.append(float(t))
-    traj.x_minus.append(xm)
-    traj.x_plus.append(xp)
-    traj.dx_plus.append(float(np.real(system.meniscus_speeds(t, y)[1])))
-    traj.volume.append(system.volume(y))
-    traj.min_gap.append(gap)
-    traj.min_gap_x.append(where)
+class Controller:
+    """Advances ``system`` from t = 0 until an event, ``t_end``, a limit or a failure.
 
-
-def integrate(
-    system: SemiDiscreteSystem,
-    *,
-    t_end: float,
-    method: str = "BDF",
-    rtol: float = 1e-6,
-    atol: float = 1e-9,
-    touch_gap: float = 1e-3,
-    profile_times: Sequence[float] = (),
-    profile_x: np.ndarray | None = None,
-    extra_events: Sequence[Event] = (),
-    on_step: Callable[[float], None] | None = None,
-    max_steps: int | None = None,
-    max_volume_drift: float | None = None,
-) -> Trajectory:
-    """Integrate ``system`` from t = 0 until an event fires, ``t_end``, or a failure.
-
-    Parameters
-    ----------
-    method
-        ``BDF`` (scipy's NDF formulas with a Jacobian refreshed within every step,
-        :class:`~bendoframe.solver.ode_bdf.FreshJacobianBDF`) or ``Radau`` (scipy's);
-        ``LSODA`` is accepted for comparison.
-    touch_gap
-        ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
-    profile_times, profile_x
-        Record h(profile_x) at these times (interpolated on the dense output).
-    on_step
-        Called with the time after every accepted step (progress bars).
-    max_steps
-        End with ``failed`` after this many accepted steps (``None``: no limit), so a run
-        whose steps collapse under round-off ends with a status instead of grinding on.
-    max_volume_drift
-        For a system that conserves volume exactly (``system.conserves_volume``), end with
-        ``failed`` once the relative drift exceeds this: the drift is then round-off in the
-        Newton solves, and the path past it cannot be trusted (``None``: no check).
+    ``observers`` see every step before the terminal events are acted on (guards, recorders,
+    progress); ``limits`` see it after (a step limit does not hide an event in its last step).
     """
-    traj = Trajectory()
-    start = time.perf_counter()
-    events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
-    # State changes (issue 7): None unless the system has switches (a pinning wetting law).
-    switching = Switching(system) if system.switches() else None
-    retired = []  # solvers replaced at a state change, for the statistics
-    wanted = sorted(t for t in profile_times if 0.0 <= t <= t_end)
-    if isinstance(system, BalanceSystem):  # a DAE in balance form: its own BDF
-        if method != "BDF":
-            raise ValueError(f"numerics.method: a system in balance form is advanced by BDF only, not {method!r}")
-        jac = None
-        solver = BalanceBDF(system, 0.0, system.y0, t_end, rtol=rtol, atol=atol)
-    else:
-        jac = None if system.has_jacobian else GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
-        options = {"jac": system.jacobian if system.has_jacobian else jac}
-        if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
-            options["refreshes"] = NEWTON_MAXITER if system.has_jacobian else 0
-        if method == "LSODA":
-            options = {}
-        solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
-    _record(traj, system, 0.0, system.y0)
-    while wanted and wanted[0] <= 0.0:
-        traj.profile_t.append(wanted.pop(0))
-        traj.profile_h.append(system.profile(system.y0, profile_x))
-    y = system.y0
-    while True:
-        t_old = solver.t
+
+    def __init__(self, system: SemiDiscreteSystem, settings: Settings, *,
+                 observers: Sequence[Observer] = (), limits: Sequence[Observer] = (),
+                 extra_events: Sequence[Event] = ()) -> None:
+        self.system, self.settings = system, settings
+        self.observers, self.limits = list(observers), list(limits)
+        self.extra_events = list(extra_events)
+        self.switching = Switching(system) if system.switches() else None
+        self.retired: list[Stepper] = []
+
+    def _events(self) -> list[Event]:
+        """The terminal events of the system's present state (its modes may change them)."""
+        return standard_events(self.system, self.settings.touch_gap) + self.extra_events + self.system.extra_events()
+
+    def _new_stepper(self, t: float, y: np.ndarray) -> None:
+        s = self.settings
+        self.stepper = make_stepper(self.system, t, y, s.t_end, method=s.method, rtol=s.rtol, atol=s.atol)
+        self.events = self._events()
+
+    def run(self) -> Outcome:
+        """Integrate, and say how the run ended."""
+        start = time.perf_counter()
+        y0 = self.system.y0
+        self._new_stepper(0.0, y0)
+        for observer in self.observers + self.limits:
+            observer.started(0.0, y0)
+        self.y = y0
+        stop = self._initial_check()
         try:
-            message = solver.step()
-        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-            traj.status, traj.message = Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}"
-            break
-        except RuntimeError as exc:  # scipy's sparse LU: "Factor is exactly singular"
-            if isinstance(exc, (NotImplementedError, RecursionError)):  # bugs, not numerics
-                raise
-            traj.status, traj.message = Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}"
-            break
-        if solver.status == "failed":
-            traj.status, traj.message = Status.FAILED, f"{message} (t={solver.t:.6g})"
-            break
-        if not np.all(np.isfinite(solver.y)):
-            traj.status, traj.message = Status.FAILED, f"the state became non-finite at t={solver.t:.6g}"
-            break
-        dense = solver.dense_output()
-        hit = first_crossing(events, dense, t_old, solver.t, solver.y)
-        t_stop = hit[1] if hit else solver.t
-        if switching is not None:  # -- state changes: the run goes on past them --------
-            t_from, restart = t_old, False
+            while stop is None:
+                stop = self._advance()
+        except KeyboardInterrupt:
+            stop = Stop(Status.INTERRUPTED, f"interrupted at t={self.y_time:.6g}")
+        return Outcome(status=stop.status, message=stop.message, y_final=np.asarray(self.y),
+                       state_changes=self._state_changes(), stats=self._stats(),
+                       wall_s=time.perf_counter() - start)
+
+    @property
+    def y_time(self) -> float:
+        return float(self.stepper.t)
+
+    def _initial_check(self) -> Stop | None:
+        gap, where = self.system.min_gap(self.system.y0)
+        if not gap > 0.0:
+            return Stop(Status.FAILED, f"the initial state has the walls crossed (smallest half-gap {gap:.3g} "
+                                       f"at x = {where:.3g}): the discretisation cannot represent this drop")
+        return None
+
+    def _step(self) -> Stop | None:
+        t_old = self.stepper.t
+        try:
+            message = self.stepper.step()
+        except NUMERICAL_ERRORS as exc:
+            return Stop(Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}")
+        if message is not None:
+            return Stop(Status.FAILED, f"{message} (t={self.stepper.t:.6g})")
+        if not np.all(np.isfinite(self.stepper.y)):
+            return Stop(Status.FAILED, f"the state became non-finite at t={self.stepper.t:.6g}")
+        return None
+
+    def _advance(self) -> Stop | None:
+        """One accepted step: events, state changes, observers; a :class:`Stop` ends the run."""
+        t_old = self.stepper.t
+        failure = self._step()
+        if failure is not None:
+            return failure
+        stepper = self.stepper
+        dense = stepper.dense_output()
+        hit = first_crossing(self.events, dense, t_old, stepper.t, stepper.y)
+        t_stop = hit[1] if hit else stepper.t
+        if self.switching is not None:
             try:
-                while not restart and (found := switching.first(dense, t_from, t_stop)) is not None:
-                    t_from = found[1]
-                    restart = switching.apply(*found)
+                t_change = self._state_changes_until(dense, t_old, t_stop)
             except ChatteringError as exc:
-                traj.status, traj.message = Status.FAILED, str(exc)
-                break
-            if restart:
-                while wanted and wanted[0] <= t_from:
-                    t_p = wanted.pop(0)
-                    traj.profile_t.append(t_p)
-                    traj.profile_h.append(system.profile(dense(t_p), profile_x))
-                y = dense(t_from)
-                if isinstance(solver, BalanceBDF):  # the interpolant keeps volume only to its error
-                    y = solver.project(y)
-                _record(traj, system, t_from, y)
-                retired.append(solver)
-                if isinstance(system, BalanceSystem):  # the modes change which rows are algebraic
-                    solver = BalanceBDF(system, t_from, y, t_end, rtol=rtol, atol=atol)
-                else:
-                    solver = METHODS[method](system.rhs, t_from, y, t_end, rtol=rtol, atol=atol, **options)
-                events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
-                continue
-        y_new = dense(t_stop) if hit else solver.y
-        if hit and isinstance(solver, BalanceBDF):  # the interpolant keeps volume only to its error
-            y_new = solver.project(y_new)
-        if max_volume_drift is not None and system.conserves_volume:
-            drift = abs(system.volume(y_new) / traj.volume[0] - 1.0)
-            if drift > max_volume_drift:  # the path kept (profiles too) is the trusted one
-                traj.status = Status.FAILED
-                traj.message = (f"volume would drift by {drift:.2g} at t={t_stop:.6g}, beyond "
-                                f"numerics.max_volume_drift = {max_volume_drift:g}: round-off in the solves")
-                break
-        while wanted and wanted[0] <= t_stop:
-            t_p = wanted.pop(0)
-            traj.profile_t.append(t_p)
-            traj.profile_h.append(system.profile(dense(t_p), profile_x))
-        y = y_new
-        _record(traj, system, t_stop, y)
-        if on_step is not None:
-            on_step(t_stop)
+                return Stop(Status.FAILED, str(exc))
+            if t_change is not None:  # the right-hand side changed: a new stepper from there
+                self.y = stepper.project(dense(t_change))
+                self._observe(Step(t_old, t_change, self.y, dense, restart=True), self.observers)
+                self.retired.append(stepper)
+                self._new_stepper(t_change, self.y)
+                return None
+        y = stepper.project(dense(t_stop)) if hit else stepper.y
+        stop = self._observe(Step(t_old, t_stop, y, dense), self.observers)
+        if stop is not None:
+            return stop
+        self.y = y
         if hit:
-            traj.status = hit[0].status
-            break
-        if solver.status == "finished":
-            traj.status = Status.T_END
-            break
-        if max_steps is not None and len(traj.t) - 1 >= max_steps:
-            traj.status = Status.FAILED
-            traj.message = f"gave up after {max_steps} steps at t={t_stop:.6g} (numerics.max_steps)"
-            break
-    traj.y_final = np.asarray(y)
-    solvers = retired + [solver]
-    if switching is not None:
-        initial = getattr(system, "initial_modes", {})
-        traj.state_changes = [{"t": 0.0, "side": side.value, "before": None, "after": mode.value}
-                              for side, mode in initial.items()]
-        traj.state_changes += [change.as_dict() for change in switching.changes]
-    traj.stats = {
-        "steps": len(traj.t) - 1,
-        "rhs_evaluations": sum(s.nfev for s in solvers),
-        "jacobian_evaluations": sum(s.njev for s in solvers),
-        "lu_decompositions": sum(s.nlu for s in solvers),
-        "rhs_evaluations_in_jacobians": (jac.evaluations * len(jac.groups)) if jac else 0,
-    }
-    traj.wall_s = time.perf_counter() - start
-    return traj
+            return self._terminal(hit[0], t_stop, y)
+        if stepper.finished:
+            return Stop(Status.T_END)
+        return self._observe(Step(t_old, t_stop, y, dense), self.limits)
+
+    def _state_changes_until(self, dense, t_from: float, t_to: float) -> float | None:
+        """Apply the state changes in (t_from, t_to]; the time of the first that needs a restart."""
+        while (found := self.switching.first(dense, t_from, t_to)) is not None:
+            t_from = found[1]
+            if self.switching.apply(*found):
+                return t_from
+        return None
+
+    @staticmethod
+    def _observe(step: Step, observers: Sequence[Observer]) -> Stop | None:
+        for observer in observers:
+            stop = observer.accepted(step)
+            if stop is not None:
+                return stop
+        return None
+
+    def _terminal(self, event: Event, t: float, y: np.ndarray) -> Stop:
+        """The event's status, if the state where it was located bears it out."""
+        if event.status is Status.WALLS_TOUCH:
+            gap = self.system.min_gap(y)[0]
+            touch = self.settings.touch_gap
+            if not math.isfinite(gap) or gap > touch * (1.0 + 1e-6) + 1e-12:
+                return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
+                                           f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
+                                           "interpolant is not accurate enough to locate it")
+        return Stop(event.status)
+
+    def _state_changes(self) -> list[dict]:
+        if self.switching is None:
+            return []
+        initial = [{"t": 0.0, "side": side.value, "before": None, "after": mode.value}
+                   for side, mode in self.system.initial_modes.items()]
+        return initial + [change.as_dict() for change in self.switching.changes]
+
+    def _stats(self) -> dict[str, int]:
+        totals: dict[str, int] = {}
+        for stepper in self.retired + [self.stepper]:
+            for key, value in stepper.counts().items():
+                totals[key] = totals.get(key, 0) + value
+        return totals

@@ -20,14 +20,23 @@ def standard_events(system: SemiDiscreteSystem, touch_gap: float) -> list[Event]
 
 
 def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new: np.ndarray):
-    """The earliest event that fires in (t_old, t_new], as ``(event, t)``, or ``None``."""
+    """The earliest event that fires in (t_old, t_new], as ``(event, t)``, or ``None``.
+
+    An event fires where the accepted state ``y_new`` has ``g <= 0``; it is located by
+    bracketing on the dense output, and only where the bracket changes sign.
+    """
     found = None
     for event in events:
         if event.g(t_new, y_new) > 0.0:
             continue
         def g(t: float, event: Event = event) -> float:
             return event.g(t, dense(t))
-        t = t_old if g(t_old) <= 0.0 else brentq(g, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+        if g(t_old) <= 0.0:  # already there when the step began (at t = 0, or after a restart)
+            t = t_old
+        elif g(t_new) > 0.0:  # the accepted state crosses, its interpolant does not: at the end
+            t = t_new
+        else:
+            t = brentq(g, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps)
         if found is None or t < found[1]:
             found = (event, t)
     return found

@@ -10,7 +10,7 @@ from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.interfaces import Discretiser, Effect
 from bendoframe.interfaces.effect import TERMS
 from bendoframe.interfaces.model import Model
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 from bendoframe.testing.params import instance
 
 #: The paper's reference case (supplement, "Numerical solution"): nu = 5, V_hat = 0.3, x_+(0) = 0.7.

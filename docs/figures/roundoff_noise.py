@@ -21,7 +21,7 @@ import numpy as np
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
-from bendoframe.solver.controller import integrate
+from bendoframe.solver.integrate import integrate
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "examples" / "reference.toml"

@@ -1,0 +1,88 @@
+"""The arrays of one run, declared once: the controller fills them, a result holds and saves them."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from bendoframe.interfaces import SemiDiscreteSystem, Status
+
+
+@dataclass
+class RunArrays:
+    """What a run computed: one entry per recorded state (every accepted step, every state
+    change), and the wall profiles h(profile_x) at the times ``profile_t``."""
+
+    t: np.ndarray
+    x_minus: np.ndarray
+    x_plus: np.ndarray
+    dx_plus: np.ndarray
+    volume: np.ndarray
+    min_gap: np.ndarray
+    min_gap_x: np.ndarray
+    profile_t: np.ndarray
+    profile_x: np.ndarray
+    profile_h: np.ndarray
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The array fields, in order (the keys a result file stores)."""
+        return tuple(f.name for f in fields(RunArrays))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The array fields by name."""
+        return {name: np.asarray(getattr(self, name)) for name in self.names()}
+
+
+@dataclass
+class Trajectory(RunArrays):
+    """One run's arrays with how it ended: the status, why, the solver's work and the final
+    state (the state changes of a pinning law in time order, the modes at t = 0 first)."""
+
+    status: Status = Status.T_END
+    message: str = ""
+    stats: dict[str, int] = field(default_factory=dict)
+    wall_s: float = 0.0
+    state_changes: list[dict] = field(default_factory=list)
+    y_final: np.ndarray | None = None
+
+
+_PATH = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x")
+
+
+@dataclass
+class Recorder:
+    """Collects :class:`RunArrays` while a run goes on."""
+
+    system: SemiDiscreteSystem
+    profile_x: np.ndarray
+    columns: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in _PATH})
+    profile_t: list[float] = field(default_factory=list)
+    profile_h: list[np.ndarray] = field(default_factory=list)
+
+    def state(self, t: float, y: np.ndarray) -> None:
+        """Record the state ``y`` at ``t``."""
+        system, c = self.system, self.columns
+        xm, xp = system.menisci(y)
+        gap, where = system.min_gap(y)
+        for name, value in zip(_PATH, (float(t), xm, xp, float(np.real(system.meniscus_speeds(t, y)[1])),
+                                       system.volume(y), gap, where)):
+            c[name].append(value)
+
+    def profile(self, t: float, y: np.ndarray) -> None:
+        """Record the wall profile of ``y`` at ``t``."""
+        self.profile_t.append(float(t))
+        self.profile_h.append(self.system.profile(y, self.profile_x))
+
+    @property
+    def steps(self) -> int:
+        """States recorded after the initial one."""
+        return len(self.columns["t"]) - 1
+
+    def arrays(self) -> RunArrays:
+        """The recorded arrays."""
+        profile_x = self.profile_x if self.profile_t else np.empty(0)
+        profile_h = np.array(self.profile_h).reshape(len(self.profile_t), profile_x.size)
+        return RunArrays(**{name: np.array(v) for name, v in self.columns.items()},
+                         profile_t=np.array(self.profile_t), profile_x=profile_x, profile_h=profile_h)
