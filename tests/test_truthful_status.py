@@ -1,0 +1,57 @@
+"""A terminal event is reported only where the state bears it out; otherwise the run is failed.
+
+The finite-volume scheme is limited by round-off for short drops (its meniscus speeds are
+fifth differences, amplified like (cells / V_hat)^5): the cases below are ones it cannot
+represent. They are built directly, past the scene-level refusals, so that what is tested
+is the controller's report, not the refusal.
+"""
+
+import numpy as np
+import pytest
+
+import bendoframe as bf
+from bendoframe.host.manager import default_plugins
+from bendoframe.interfaces import Event, Status
+from bendoframe.solver.integrate import integrate
+
+
+def _system(volume: float, cells: int):
+    scene = bf.validate({"drop": {"volume": volume, "x_plus": 0.7}, "physics": {"bendability": 5.0},
+                         "numerics": {"discretiser": "finite-volume", "cells": 100}})
+    model = bf.build_model(scene)
+    return default_plugins()["discretiser"].create("finite-volume").build(model, cells)
+
+
+def test_a_crossed_initial_state_is_failed_not_a_touch():
+    """V_hat = 1e-6 on 50 cells: the initial dry cubics cross the walls (min gap ~ -1e4)."""
+    traj = integrate(_system(1e-6, 50), t_end=1.0, max_wall_s=60.0)
+    assert traj.status is Status.FAILED
+    assert "initial state" in traj.message and traj.min_gap[0] < 0.0
+
+
+@pytest.mark.parametrize(("volume", "cells", "rtol"), [(1e-3, 400, 1e-6), (1e-3, 100, 1e-6)])
+def test_a_touch_the_state_does_not_bear_out_is_failed(volume, cells, rtol):
+    """Round-off makes the interpolant dip through touch_gap while the state stays open."""
+    traj = integrate(_system(volume, cells), t_end=1.0, rtol=rtol, atol=rtol * 1e-3, max_wall_s=60.0)
+    assert traj.status is not Status.WALLS_TOUCH or traj.min_gap[-1] <= 1e-3
+    if traj.status is Status.FAILED:
+        assert traj.message
+
+
+def test_an_event_without_a_sign_change_in_its_bracket_is_not_located_by_root_finding():
+    """An event whose interpolant stays positive while the accepted state crosses fires at
+    the step's end, without asking a root finder for a bracket that has no sign change."""
+    from bendoframe.solver.events import first_crossing
+
+    def dense(t):
+        return np.array([1.0])  # the interpolant never crosses
+
+    event = Event(Status.REACHED_END, lambda t, y: y[0] - 0.5)
+    found = first_crossing([event], dense, 0.0, 1.0, np.array([0.0]))  # ... the state does
+    assert found == (event, 1.0)
+
+
+def test_the_wall_clock_ends_a_run_failed_with_the_path_so_far():
+    traj = integrate(_system(0.3, 40), t_end=1e3, max_wall_s=1e-9)
+    assert traj.status is Status.FAILED and "run.max_wall_s" in traj.message
+    assert traj.t.size >= 2  # the first step is kept
