@@ -35,6 +35,15 @@ def test_skeleton_registers_and_says_what_is_missing(
     registry = collect(new_manager([module], entry_points=False))[kind]
     cls = registry.get(name)
     cls()  # every abstract method of the base has a stub, so the class can be built
+    # Plugin is an ABC: the same class without its stub cannot be built (an effect's terms
+    # are optional, so its base has no abstract method).
+    base = KINDS[kind][1]
+    method = STUBS[kind].signature.split("(")[0]
+    if kind != "effect":
+        assert method in base.__abstractmethods__
+        stubless = type(cls.__name__, (base,), {"name": name, "Params": cls.Params})
+        with pytest.raises(TypeError, match=method):
+            stubless()
     testing.check_params(kind, cls)  # the skeleton's parameters already conform
     with pytest.raises(NotImplementedError, match="not implemented yet"):
         testing.check_plugin(kind, cls)

@@ -132,6 +132,32 @@ def test_rejects_a_non_reciprocal_support() -> None:
         testing.check_plugin("support", Odd)
 
 
+def test_rejects_a_support_whose_energy_is_not_positive() -> None:
+    """A tip spring of the wrong sign, stronger than the strip: reciprocal and well posed,
+    but a tip load deflects the end against itself (w(1) = 1 / (3 - K) < 0)."""
+    from pathlib import Path
+
+    from bendoframe.host.manager import load_plugins
+
+    path = Path(__file__).parent / "support_plugins" / "wrong_sign_spring.py"
+    cls = load_plugins((str(path),))["support"].get("wrong-sign-spring")
+    with pytest.raises(AssertionError, match="energy"):
+        testing.check_plugin("support", cls)
+
+
+def test_a_support_without_conditions_cannot_be_built() -> None:
+    """Plugin is an ABC: the missing abstract method is named when the class is built."""
+    from bendoframe.interfaces import BeamSupport
+
+    class Forgetful(BeamSupport):
+        """A support that forgot its conditions."""
+
+        name = "forgetful"
+
+    with pytest.raises(TypeError, match="conditions"):
+        Forgetful()
+
+
 def test_rejects_a_wetting_law_that_is_not_holomorphic() -> None:
     from bendoframe.interfaces import WettingLaw
 

@@ -1,4 +1,6 @@
-"""Parameters of a plugin: a pydantic model that rejects unknown keys."""
+"""What every plugin is: a named abstract class with a pydantic model of its parameters."""
+
+from abc import ABC
 
 from pydantic import BaseModel, ConfigDict
 
@@ -13,8 +15,13 @@ class PluginParams(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class Plugin:
-    """What every plugin class has: a registry ``name``, a one-line docstring and ``Params``."""
+class Plugin(ABC):
+    """What every plugin class has: a registry ``name``, a one-line docstring and ``Params``.
+
+    An abstract base: a plugin that leaves one of its kind's ``@abstractmethod``s
+    unimplemented (a support without ``conditions()``) cannot be instantiated, so it fails
+    when it is created, with the missing method named, not later inside a run.
+    """
 
     name: str = ""
     Params: type[PluginParams] = PluginParams

@@ -43,11 +43,17 @@ def same_end(a: EndConditions, b: EndConditions) -> bool:
 
 
 def check_support(cls: type[BeamSupport], params: dict[str, Any] | None = None) -> None:
-    """Conditions of the right shape, a well-posed unloaded strip, and reciprocity.
+    """Conditions of the right shape, a unique deflection, reciprocity and positive energy.
 
-    Maxwell-Betti reciprocity: for a passive elastic support (zero right-hand sides) the
-    deflection at ``x`` under a unit load at ``s`` equals that at ``s`` under a load at
-    ``x``; the Green's function of a self-adjoint beam problem is symmetric.
+    * Well posed: the four conditions fix the unloaded cubic uniquely (no rigid-body
+      motion is free), so every load gives one deflection.
+    * Maxwell-Betti reciprocity: for a passive elastic support (zero right-hand sides) the
+      deflection at ``x`` under a unit load at ``s`` equals that at ``s`` under a load at
+      ``x``; the Green's function of a self-adjoint beam problem is symmetric.
+    * Positive energy: the work sum_ij f_i G(x_i, x_j) f_j of any set of point loads f_i is
+      twice the stored elastic energy (the strip's and its supports'), so the sampled Green's
+      matrix is positive definite, G(s, s) > 0 in particular. A spring of the wrong sign
+      stronger than the strip breaks this (its end gives way under a load).
     """
     support = instance(cls, params)
     conditions = support.conditions()
@@ -65,4 +71,13 @@ def check_support(cls: type[BeamSupport], params: dict[str, Any] | None = None) 
     assert np.allclose(green, green.T, rtol=0.0, atol=1e-10 * scale), (
         f"{cls.name}: the point-load response is not reciprocal (G(x, s) != G(s, x)); "
         "are the end conditions those of an elastic support?"
+    )
+    # Positive definite beyond round-off: the entries' round-off is below the 1e-10 of the
+    # largest allowed for reciprocity above, while an elastic support's smallest eigenvalue
+    # at these points is of order 1e-3 of the largest entry (clamped-free, clamped-clamped).
+    energy = np.linalg.eigvalsh(0.5 * (green + green.T))
+    assert np.all(np.diag(green) > 0.0) and energy[0] > 1e-10 * scale, (
+        f"{cls.name}: the elastic energy of point loads is not positive (the Green's matrix "
+        f"G(x_i, x_j) has eigenvalue {energy[0]:.3g}, largest entry {scale:.3g}); "
+        "does a spring or a moment condition have the wrong sign?"
     )
