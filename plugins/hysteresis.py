@@ -5,7 +5,7 @@ pinned: it holds still while the pressure the drop needs there stays in the wind
 
     p_r = -nu (cos theta_r / cos theta_ref) / h  <=  p  <=  p_a = -nu (cos theta_a / cos theta_ref) / h.
 
-The modes switch at integrator events (:mod:`bendoframe.toolkit.pinning`); with both menisci pinned
+The modes switch at integrator events (:mod:`bendoframe.interfaces.pinnable`); with both menisci pinned
 and the drop at rest the run ends with status ``pinned``: the drop is trapped (Bradley,
 Hewitt & Vella, Phys. Rev. Fluids 6, 114003, 2021). With theta_a = theta_r = theta_ref it
 is ``equal-angles``.

@@ -13,6 +13,7 @@ from bendoframe.interfaces.geometry import Geometry
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
 from bendoframe.interfaces.params import Plugin, PluginParams
+from bendoframe.interfaces.pinnable import PinnableSystem
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.support import (
@@ -43,6 +44,7 @@ __all__ = [
     "MeniscusMode",
     "MeniscusState",
     "Model",
+    "PinnableSystem",
     "PinningLaw",
     "Plugin",
     "PluginParams",

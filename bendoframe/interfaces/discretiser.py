@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -10,6 +12,7 @@ import scipy.sparse as sp
 
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.params import Plugin
+from bendoframe.interfaces.wetting import MeniscusMode, Side
 
 if TYPE_CHECKING:
     from bendoframe.interfaces.model import Model
@@ -34,6 +37,9 @@ class SemiDiscreteSystem(ABC):
     conserves_volume: bool = False
     #: Where x_- and x_+ sit in the state vector (for the meniscus speed).
     menisci_index: tuple[int, int] = (-2, -1)
+    #: The meniscus modes at t = 0, which a run records as its first state changes: set by
+    #: :meth:`~bendoframe.interfaces.pinnable.PinnableSystem.start_pinning`, empty otherwise.
+    initial_modes: Mapping[Side, MeniscusMode] = MappingProxyType({})
 
     @abstractmethod
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:

@@ -10,7 +10,7 @@ modes (:class:`~bendoframe.interfaces.wetting.MeniscusMode`):
 
 Physically p = -gamma cos(theta) / h, and theta_a >= theta_r gives p_a >= p_r whatever
 the wettability. The discretiser imposes the mode's condition; the switches between modes
-are integrator events (:mod:`bendoframe.toolkit.pinning`), never branches inside the right-hand side.
+are integrator events (:mod:`bendoframe.interfaces.pinnable`), never branches inside the right-hand side.
 """
 
 from __future__ import annotations

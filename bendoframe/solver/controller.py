@@ -199,9 +199,8 @@ def integrate(
     traj.y_final = np.asarray(y)
     solvers = retired + [solver]
     if switching is not None:
-        initial = getattr(system, "initial_modes", {})
         traj.state_changes = [{"t": 0.0, "side": side.value, "before": None, "after": mode.value}
-                              for side, mode in initial.items()]
+                              for side, mode in system.initial_modes.items()]
         traj.state_changes += [change.as_dict() for change in switching.changes]
     traj.stats = {
         "steps": len(traj.t) - 1,

@@ -36,8 +36,8 @@ from bendoframe.interfaces import (
     DropState,
     MeniscusMode,
     MeniscusState,
+    PinnableSystem,
     PinningLaw,
-    SemiDiscreteSystem,
     Side,
 )
 from bendoframe.interfaces.events import Event
@@ -46,14 +46,13 @@ from bendoframe.toolkit.effect_terms import EffectTerms, dry_side, jumped_condit
 from bendoframe.toolkit.fd_weights import fd_weights
 from bendoframe.toolkit.jacobian import GroupedJacobian
 from bendoframe.toolkit.matching import dry_cubic
-from bendoframe.toolkit.pinning import at_rest_event, initial_mode, pinning_switches
 
 _FACE4 = np.arange(-1.5, 2.0)  # stencil offsets about a face, 4 points
 _FACE6 = np.arange(-2.5, 3.0)  # 6 points
 _DRY_SAMPLES = 33  # points per dry region when searching for the narrowest gap
 
 
-class FiniteVolumeSystem(SemiDiscreteSystem):
+class FiniteVolumeSystem(PinnableSystem):
     """State ``y = (U_1 .. U_n, x_-, x_+)``; ``rhs`` accepts complex states (complex step)."""
 
     complex_step = True
@@ -80,13 +79,14 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         centres = model.x_minus0 + length * self.z_ext[3:-3]
         self.y0 = np.concatenate([length * model.geometry.h0(centres), [model.x_minus0, model.x_plus0]])
         self.jac_sparsity = self._sparsity()
-        # Effects and pinning (issue 7): both None for the paper's model, which then runs
-        # exactly the code it ran before they existed.
+        # Effects and pinning: both None for the paper's model, which then runs none of
+        # their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = conservative and not (self.effects is not None and self.effects.loss)
         self.modes: dict[Side, MeniscusMode] | None = None
         if isinstance(model.wetting, PinningLaw):
-            self._start_pinning()
+            y0 = self.y0
+            self.start_pinning(lambda: y0)  # the initial state does not depend on the modes
         # The analytic Jacobian covers the paper's model; effects and pinning switch terms
         # on and off, so there the complex-step Jacobian over column groups is exact instead.
         if self.effects is None and self.modes is None:
@@ -267,7 +267,7 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         i = int(np.argmin(h))
         return float(h[i]), float(x[i])
 
-    # -- effects and pinning (issue 7) ---------------------------------------------------
+    # -- effects and pinning -------------------------------------------------------------
 
     def _drop_state(self, t: float, y: np.ndarray) -> DropState:
         """What the effects see: one-sided meniscus gaps as in the kinematic conditions."""
@@ -299,17 +299,6 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
             d5 = d5 + length**8 * grad / self.mobility
         return d5
 
-    def _start_pinning(self) -> None:
-        """Each meniscus starts pinned if the pressure that holds it still is in its window."""
-        if self.mobility == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
-        self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
-        held = {side: self.pinned_pressure(side, 0.0, self.y0) for side in Side}
-        for side in Side:
-            state = self.meniscus_state(side, 0.0, self.y0)
-            self.modes[side] = initial_mode(self.model.wetting, state, held[side])
-        self.initial_modes = dict(self.modes)
-
     def meniscus_state(self, side: Side, t: float, y: np.ndarray) -> MeniscusState:
         """The wetting law's view of one meniscus (real), in its present mode."""
         n = self.n
@@ -331,23 +320,13 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
         stencil = D[0:6] if side is Side.MINUS else D[n : n + 6]
         return float(np.real(self.w4 @ stencil / length**5))
 
-    def outward_velocity(self, side: Side, t: float, y: np.ndarray) -> float:
-        """The meniscus speed out of the drop: -dx_-/dt at x_-, dx_+/dt at x_+."""
-        f = self.rhs(t, y)
-        return float(np.real(-f[self.n] if side is Side.MINUS else f[self.n + 1]))
-
-    def switches(self) -> list:
-        return [] if self.modes is None else pinning_switches(self)
-
     def extra_events(self) -> list[Event]:
         events = []
         if self.effects is not None:
             for ev in self.effects.events:
                 g = lambda t, y, ev=ev: float(np.real(ev.g(self._drop_state(t, y))))
                 events.append(Event(ev.status, g))
-        if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
-            events.append(at_rest_event(self))
-        return events
+        return events + super().extra_events()  # and ``pinned`` for a trapped drop
 
 
 def _zb(a: float, b: float) -> float:

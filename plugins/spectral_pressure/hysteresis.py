@@ -1,4 +1,4 @@
-"""Pinned menisci for the pressure scheme: what :mod:`bendoframe.toolkit.pinning` asks of a system.
+"""Pinned menisci for the pressure scheme: its side of :class:`~bendoframe.interfaces.PinnableSystem`.
 
 A pinned meniscus holds its position (its end row is the position, at zero rate) while its
 pressure, an unknown of the scheme, is free; the tested balances, whose natural condition
@@ -10,28 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from bendoframe.interfaces import MeniscusMode, MeniscusState, Side
-from bendoframe.toolkit.pinning import initial_mode, pinning_switches
+from bendoframe.interfaces import MeniscusState, PinnableSystem, Side
 
 
-class PinnedMenisci:
+class PinnedMenisci(PinnableSystem):
     """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`."""
-
-    def _start_pinning(self) -> np.ndarray:
-        """Each meniscus starts pinned if the pressure that holds it still is in its window;
-        returns the initial state for the modes found."""
-        if self.mobility == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
-        self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
-        held = self._initial_state()
-        for side in Side:
-            self.modes[side] = initial_mode(self.model.wetting, self.meniscus_state(side, 0.0, held),
-                                            self.pinned_pressure(side, 0.0, held))
-        self.initial_modes = dict(self.modes)
-        return self._initial_state()
-
-    def _pinned(self, side: Side) -> bool:
-        return self.modes is not None and self.modes[side] is MeniscusMode.PINNED
 
     def meniscus_state(self, side: Side, t: float, y: np.ndarray) -> MeniscusState:
         """The wetting law's view of one meniscus (real), in its present mode."""
@@ -43,11 +26,3 @@ class PinnedMenisci:
     def pinned_pressure(self, side: Side, t: float, y: np.ndarray) -> float:
         """w_xxxx at the meniscus: the unknown end pressure (while pinned, what holds it still)."""
         return float(np.real(y[0] if side is Side.MINUS else y[self.N]))
-
-    def outward_velocity(self, side: Side, t: float, y: np.ndarray) -> float:
-        """The meniscus speed out of the drop: -dx_-/dt at x_-, dx_+/dt at x_+."""
-        minus, plus = self.meniscus_speeds(t, y)
-        return -minus if side is Side.MINUS else plus
-
-    def switches(self) -> list:
-        return [] if self.modes is None else pinning_switches(self)

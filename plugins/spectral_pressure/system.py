@@ -48,7 +48,6 @@ from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.model import Model
 from bendoframe.toolkit.effect_terms import EffectTerms, dry_side
 from bendoframe.toolkit.matching import dry_cubic
-from bendoframe.toolkit.pinning import at_rest_event
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 
@@ -96,16 +95,16 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         self._h0_ends = np.array([self._h0_value, 0.0, self._h0_value, 0.0])
         self.support = SupportRows(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
-        # Effects (issue 7): None for the paper's model, which then runs none of their code.
+        # Effects: None for the paper's model, which then runs none of their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = not (self.effects is not None and self.effects.loss)
         self.volume_rows = np.arange(N + 1)  # the tested masses: the L_j sum to one
-        # Contact-angle hysteresis (issue 7): None unless the wetting law pins.
+        # Contact-angle hysteresis: None unless the wetting law pins.
         self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
         self._last_gaps: tuple[bytes, float, Gaps] | None = None
         if isinstance(model.wetting, PinningLaw):
-            self.y0 = self._start_pinning()
+            self.y0 = self.start_pinning(self._initial_state)
         else:
             self.y0 = self._initial_state()
 
@@ -184,8 +183,8 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
     def algebraic(self) -> np.ndarray:
         """The end rows are algebraic (the wetting law's pressure) unless their meniscus is pinned."""
         mask = np.zeros(self.N + 3, dtype=bool)
-        mask[self.N + 1] = not self._pinned(Side.MINUS)
-        mask[self.N + 2] = not self._pinned(Side.PLUS)
+        mask[self.N + 1] = not self.is_pinned(Side.MINUS)
+        mask[self.N + 2] = not self.is_pinned(Side.PLUS)
         return mask
 
     @property
@@ -194,7 +193,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         x_+ if x_- is pinned; none if both are pinned."""
         if self.modes is None:
             return self.N + 1
-        free = [i for i, side in ((self.N + 1, Side.MINUS), (self.N + 2, Side.PLUS)) if not self._pinned(side)]
+        free = [i for i, side in ((self.N + 1, Side.MINUS), (self.N + 2, Side.PLUS)) if not self.is_pinned(side)]
         return free[0] if free else None
 
     # -- the DAE ---------------------------------------------------------------------------
@@ -214,10 +213,10 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             force[0], force[N] = -losses[0], -losses[1]  # volume leaving through each meniscus
         force[: N + 1] -= minus_flux @ self.test_z
         # The end rows: the wetting law's pressure (algebraic), or for a pinned meniscus
-        # (bendoframe.toolkit.pinning) its position, held by d x/dt = 0 while its pressure is free;
+        # (bendoframe.interfaces.pinnable) its position, held by d x/dt = 0 while its pressure is free;
         # the tested balances then make the flux there vanish (their natural condition).
         for row, side, j, k in ((N + 1, Side.MINUS, 0, 0), (N + 2, Side.PLUS, N, 2)):
-            if self._pinned(side):
+            if self.is_pinned(side):
                 phi[row] = y[row]
             else:
                 force[row] = p[j] - self._pressure(side, t, y[row], ends[k], ends[k + 1])
@@ -246,7 +245,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         phi = np.zeros(N + 3, dtype=g.h.dtype)
         phi[: N + 1] = g.length * (g.h @ self.test)
         for row, side in ((N + 1, Side.MINUS), (N + 2, Side.PLUS)):
-            if self._pinned(side):
+            if self.is_pinned(side):
                 phi[row] = y[row]
         return phi
 
@@ -270,7 +269,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         flux_p = (3.0 * h**2 * p_z)[:, None] * s.h_p + (h**3)[:, None] * self.Dq
         force_y[: N + 1, : N + 1] = -(self.mobility / s.length) * (self.test_z.T @ flux_p)
         for row, side, k, x in ((N + 1, Side.MINUS, 0, xm), (N + 2, Side.PLUS, 2, xp)):
-            if self._pinned(side):  # Phi = x, F = 0
+            if self.is_pinned(side):  # Phi = x, F = 0
                 continue
             dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
                        for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
@@ -314,7 +313,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             if self.effects.loss:
                 losses = self.effects.losses(state)
         speeds = (float((q[0] + losses[0]) / h_minus), float((q[1] - losses[1]) / h_plus))
-        return tuple(0.0 if self._pinned(side) else v for side, v in zip(Side, speeds))
+        return tuple(0.0 if self.is_pinned(side) else v for side, v in zip(Side, speeds))
 
     def volume(self, y: np.ndarray) -> float:
         g = self.gaps(y)
@@ -363,9 +362,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         if self.effects is not None:
             events += [Event(ev.status, lambda t, y, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))))
                        for ev in self.effects.events]
-        if self.modes is not None and all(m is MeniscusMode.PINNED for m in self.modes.values()):
-            events.append(at_rest_event(self))
-        return events
+        return events + super().extra_events()
 
 
 def _z_to_x(length):
