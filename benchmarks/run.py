@@ -50,14 +50,14 @@ REFERENCE_RTOL = 1e-7
 ORDER = 2.0  # the scheme's spatial order (centred stencils, supplement "Numerical solution")
 
 
-def scene(cells: int, rtol: float, discretiser: str = "finite-volume"):
+def scene(cells: int, rtol: float, plugins, discretiser: str = "finite-volume"):
     """The reference scene at this resolution and tolerance (atol = 1e-3 rtol: U ~ 0.3)."""
     return bf.validate({
         "drop": {"volume": 0.3, "x_plus": 0.7},
         "physics": {"bendability": 5.0},
         "numerics": {"discretiser": discretiser, "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 100.0},
-    })
+    }, plugins)
 
 
 def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "finite-volume",
@@ -66,9 +66,9 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
     runs), with the solver's statistics and the quartiles of the wall time."""
     walls, cpus, result = [], [], None
     for _ in range(repeats):
-        s = scene(cells, rtol, discretiser)
+        s = scene(cells, rtol, plugins, discretiser)
         w0, c0 = time.perf_counter(), time.process_time()
-        result = bf.run_scene(s, plugins)
+        result = bf.run_scene(s)
         cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - w0)
     if earlier is not None:
@@ -86,8 +86,8 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
 def iteration_cost(cells: int, plugins, repeats: int = 20) -> dict:
     """CPU time of one full-Newton iteration's pieces at the initial state, by cell count:
     the analytic Jacobian, the LU of I - c J, one right-hand side and one solve."""
-    s = scene(cells, 1e-6)
-    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s, plugins), cells)
+    s = scene(cells, 1e-6, plugins)
+    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s), cells)
     y = system.y0
     J = system.jacobian(0.0, y)
     M = sp.identity(J.shape[0], format="csc") - 1e-3 * J

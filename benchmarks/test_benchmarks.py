@@ -42,7 +42,7 @@ def record(benchmark, result, reference: float) -> None:
 
 
 def run(benchmark, scene, rounds: int = 3, reference: float = REFERENCE_T07):
-    result = benchmark.pedantic(bf.run_scene, args=(scene, PLUGINS), rounds=rounds, iterations=1)
+    result = benchmark.pedantic(bf.run_scene, args=(scene,), rounds=rounds, iterations=1)
     record(benchmark, result, reference)
     return result
 

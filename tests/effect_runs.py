@@ -46,7 +46,7 @@ def trajectory_with_grouped_jacobian(sc: bf.Scene, with_system: bool = False):
     Newton tolerance. Comparing both with the same Jacobian isolates the effect's terms.
     """
     plugins = default_plugins()
-    model = bf.build_model(sc, plugins)
+    model = bf.build_model(sc)
     num = sc.numerics
     system = (
         plugins["discretiser"]

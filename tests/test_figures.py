@@ -149,3 +149,22 @@ def test_figure_command_rejects_bad_options(tmp_path, capsys):
     bad.write_text("a,b\n1,2\n")
     assert main(["figure", "fig3", "--quick", "--lab", str(bad), "-o", str(tmp_path)]) == 2
     assert "nu, V_hat, t_07" in capsys.readouterr().err
+
+
+def test_figure_runs_its_sweeps_with_the_plugins_given_by_p(monkeypatch, tmp_path):
+    """``bendoframe -p MODULE figure ...`` hands the module to every worker of the sweep."""
+    from pathlib import Path
+
+    import bendoframe.studies.figures.common as common
+
+    class Seen(Exception):
+        """Stops the figure once its first sweep is asked for."""
+
+    def record(spec, **options):
+        raise Seen(options)
+
+    plugin = str(Path(__file__).parent / "support_plugins" / "pinned_free.py")
+    monkeypatch.setattr(common, "run_sweep", record)
+    with pytest.raises(Seen) as seen:
+        main(["-p", plugin, "figure", "small-volume", "--quick", "--no-progress", "-o", str(tmp_path)])
+    assert seen.value.args[0]["plugin_modules"] == (plugin,)

@@ -79,7 +79,7 @@ def _reference_system(cells: int):
     plugins = default_plugins()
     scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "numerics": {"cells": cells}})
-    return plugins["discretiser"].create("finite-volume", {}).build(build_model(scene, plugins), cells)
+    return plugins["discretiser"].create("finite-volume", {}).build(build_model(scene), cells)
 
 
 def test_reference_run_matches_scipys_bdf_with_the_complex_step_jacobian():

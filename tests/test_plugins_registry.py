@@ -74,7 +74,7 @@ def test_ill_posed_support_is_a_scene_error():
         plugins,
     )
     with pytest.raises(bf.SceneError, match="rigid body"):
-        bf.build_model(scene, plugins)
+        bf.build_model(scene)
 
 
 def test_extra_plugin_object_registers_without_entry_points():

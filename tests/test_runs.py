@@ -104,7 +104,7 @@ def test_failed_integration_reports_why_and_keeps_what_it_computed():
     scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
                          "physics": {"bendability": 5.0, "wetting": "breaks-down"},
                          "numerics": QUICK, "run": {"t_end": 1.0}}, plugins)
-    result = bf.run_scene(scene, plugins)
+    result = bf.run_scene(scene)
     assert result.status == bf.Status.FAILED
     assert "t=" in result.message  # says when
     assert result.t[-1] <= 0.0101  # the path up to the breakdown is kept, and is finite

@@ -6,7 +6,8 @@ import math
 import pytest
 
 import bendoframe as bf
-from bendoframe.scenes.scene_io import apply_overrides, load_scene, parse_value
+from bendoframe import load_scene
+from bendoframe.scenes.scene_io import apply_overrides, parse_value
 
 GOOD = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
 
@@ -25,6 +26,7 @@ GOOD = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
         ("numerics.cells", 3, "numerics.cells"),
         ("numerics.rtol", 0.0, "numerics.rtol"),
         ("numerics.method", '"RK45"', "numerics.method"),
+        ("numerics.method", '"LSODA"', "numerics.method"),  # untested, so not offered
         ("run.t_end", -1.0, "run.t_end"),
         ("physics.bendability", "nan", "physics.bendability"),
         ("physics.bendability", "inf", "physics.bendability"),
@@ -56,6 +58,40 @@ def test_plugin_parameters_pass_through():
     data = apply_overrides(json.loads(json.dumps(GOOD)), ['numerics.discretiser={ name = "finite-volume", boundary_flux = "paper" }'])
     scene = bf.validate(data)
     assert scene.numerics.discretiser.params == {"boundary_flux": "paper"}
+
+
+def test_parameters_are_validated_once_and_kept(monkeypatch):
+    """The scene keeps each plugin's validated parameters; the run creates the plugins from
+    them without validating again."""
+    from bendoframe.host.registry import Registry
+    from bendoframe.interfaces import PluginParams
+
+    data = apply_overrides(json.loads(json.dumps(GOOD)), ['numerics.discretiser={ name = "finite-volume", boundary_flux = "paper" }'])
+    scene = bf.validate(data)
+    params = scene.numerics.discretiser.create().params
+    assert isinstance(params, PluginParams) and params.boundary_flux == "paper"
+
+    def no_second_validation(*args, **kwargs):
+        raise AssertionError("the run validated a plugin's parameters again")
+
+    monkeypatch.setattr(Registry, "create", no_second_validation)
+    monkeypatch.setattr(type(params), "model_validate", no_second_validation)
+    model = bf.build_model(scene)
+    assert model.wetting.name == "equal-angles"
+
+
+def test_a_scene_is_validated_against_a_plugin_set_given_explicitly():
+    """No hidden default below the top-level conveniences: a missing plugin set is a bug."""
+    from bendoframe.host.manager import default_plugins
+    from bendoframe.scenes.scene import Scene
+    from bendoframe.scenes.scene_io import validate
+
+    with pytest.raises(TypeError, match="plugin set"):
+        Scene.model_validate(GOOD)
+    plugins = default_plugins()
+    assert validate(GOOD, plugins).plugins is plugins
+    with pytest.raises(TypeError):
+        validate(GOOD)  # the scenes layer has no default
 
 
 @pytest.mark.parametrize("suffix", [".toml", ".json", ".yaml"])

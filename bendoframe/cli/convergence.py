@@ -80,8 +80,8 @@ def register(subparsers) -> None:
     p.add_argument("--quantity", type=_quantity, default="t_X:0.7", help=f"{SPECS}; default t_X:0.7")
     p.add_argument("--discretisers", type=_discretisers, default=None, metavar="NAME[:K=V],...",
                    help="discretisers to compare (default: the scene's)")
-    p.add_argument("--methods", type=_list_of(str, lambda m: m in ("BDF", "Radau", "LSODA"),
-                                              "BDF, Radau or LSODA"),
+    p.add_argument("--methods", type=_list_of(str, lambda m: m in ("BDF", "Radau"),
+                                              "BDF or Radau"),
                    default=None, help="integrators, e.g. BDF,Radau (default: the scene's)")
     p.add_argument("--order", type=_positive(float), default=None,
                    help="extrapolate the reference with this (formal) order instead of the observed one")

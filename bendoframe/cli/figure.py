@@ -73,6 +73,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         progress=not args.no_progress,
         max_wall_s=args.max_wall,
         work_dir=args.work,
+        plugin_modules=tuple(args.plugin),
     )
     options = {"lab": args.lab} if args.lab else {}
     try:

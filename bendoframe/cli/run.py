@@ -45,7 +45,7 @@ def _text(summary: dict, saved: Path | None) -> str:
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
-    result = run_scene(scene, plugins)
+    result = run_scene(scene)
     saved = None
     if not args.no_save:
         saved = result.save(args.output or scene.run.output or Path(args.scene).with_suffix(".npz").name)

@@ -36,6 +36,10 @@ class Plugins:
     def __getitem__(self, kind: str) -> Registry:
         return self.registries[kind]
 
+    def __deepcopy__(self, memo: dict) -> Plugins:
+        """The same set: a scene copied deeply still refers to the plugins it was validated with."""
+        return self
+
     def versions(self) -> dict[str, dict[str, str | None]]:
         """Every registered plugin as ``{"kind:name": {"module", "distribution", "version"}}``."""
         out: dict[str, dict[str, str | None]] = {}

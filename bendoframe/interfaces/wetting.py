@@ -28,10 +28,8 @@ class Side(str, Enum):
 class MeniscusState:
     """What a wetting law may look at: the meniscus, the local gap and slope, the time.
 
-    ``velocity`` is the meniscus speed from the flow (dx/dt if it were free to move); it
-    is ``None`` where a discretiser cannot provide it. ``mode`` is the meniscus's pinning
-    state for a law that has one (:class:`~bendoframe.interfaces.pinning.PinningLaw`),
-    else ``None``.
+    ``mode`` is the meniscus's pinning state for a law that has one
+    (:class:`~bendoframe.interfaces.pinning.PinningLaw`), else ``None``.
     """
 
     side: Side
@@ -40,7 +38,6 @@ class MeniscusState:
     h_x: float
     t: float
     bendability: float
-    velocity: float | None = None
     mode: MeniscusMode | None = None
 
 

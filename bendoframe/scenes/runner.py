@@ -1,4 +1,9 @@
-"""From a scene to a result: assemble the model from plugins, discretise, integrate."""
+"""From a scene to a result: assemble the model from plugins, discretise, integrate.
+
+The plugins are those the scene was validated against, created from the parameters
+validated then (:meth:`~bendoframe.scenes.scene.PluginSpec.create`); the result records
+that plugin set's versions.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.model import Model
@@ -18,34 +23,28 @@ from bendoframe.solver.controller import integrate
 from bendoframe.solver.events import equilibrium_event
 
 
-def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
+def build_model(scene: Scene) -> Model:
     """The :class:`Model` a scene describes, with each plugin created from its parameters."""
-    plugins = plugins or default_plugins()
     ch, ph = scene.channel, scene.physics
     try:
         return Model(
             bendability=scene.bendability,
             volume=scene.volume,
             x_plus0=scene.drop.x_plus,
-            support=plugins["support"].create(ch.support.name, ch.support.params),
-            geometry=plugins["geometry"].create(ch.geometry.name, ch.geometry.params),
-            wetting=plugins["wetting"].create(ph.wetting.name, ph.wetting.params),
-            effects=tuple(plugins["effect"].create(e.name, e.params) for e in ph.effects),
+            support=ch.support.create(),
+            geometry=ch.geometry.create(),
+            wetting=ph.wetting.create(),
+            effects=tuple(e.create() for e in ph.effects),
         )
     except ValueError as exc:
         raise SceneError(str(exc)) from None
 
 
-def run_scene(
-    scene: Scene,
-    plugins: Plugins | None = None,
-    on_step: Callable[[float], None] | None = None,
-) -> Result:
+def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -> Result:
     """Run one scene; the result says how it ended and keeps everything computed."""
-    plugins = plugins or default_plugins()
-    model = build_model(scene, plugins)
+    model = build_model(scene)
     num, ctl = scene.numerics, scene.run
-    discretiser = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params)
+    discretiser = num.discretiser.create()
     refusal = discretiser.capabilities.refusal(model, discretiser.name)
     if refusal is not None:
         raise SceneError(f"numerics.discretiser: {refusal}")
@@ -62,7 +61,7 @@ def run_scene(
         max_steps=num.max_steps,
         max_volume_drift=num.max_volume_drift,
         touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
-        # A strip without a free end holds the drop: it settles rather than leaving (issue 3).
+        # A strip without a free end holds the drop: it settles rather than leaving.
         extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
     )
     return Result(
@@ -81,12 +80,12 @@ def run_scene(
         stats=traj.stats,
         wall_s=traj.wall_s,
         scene=scene.model_dump(mode="json"),
-        provenance=provenance(plugins),
+        provenance=provenance(scene.plugins),
         derived=scene.laboratory.derived() if scene.laboratory else {},
         state_changes=traj.state_changes,
     )
 
 
-def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Result:
-    """Load, validate and run a scene file."""
-    return run_scene(load_scene(path, overrides, plugins), plugins)
+def run_file(path: str | Path, overrides: list[str], plugins: Plugins) -> Result:
+    """Load, validate (against ``plugins``) and run a scene file."""
+    return run_scene(load_scene(path, overrides, plugins))

@@ -1,7 +1,10 @@
 """Scenes: the validated description of one run (TOML, JSON or YAML on disk).
 
 Every number is checked for range and finiteness, unknown keys are rejected, and every
-plugin name is resolved against the registries, so a scene that validates can run.
+plugin name is resolved against the registries of the plugin set passed in the validation
+context (``Scene.model_validate(data, context={"plugins": plugins})``; the functions in
+:mod:`bendoframe.scenes.scene_io` do this). Each plugin's parameters are validated there,
+once, and kept with its class, so a scene that validates can run, with exactly those plugins.
 """
 
 from __future__ import annotations
@@ -13,12 +16,14 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    PrivateAttr,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
-from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.host.manager import Plugins
+from bendoframe.interfaces import Plugin, PluginParams
 from bendoframe.scenes.laboratory import Laboratory
 
 
@@ -32,6 +37,8 @@ class PluginSpec(_Strict):
 
     model_config = ConfigDict(extra="allow", allow_inf_nan=False)
     name: str
+    #: The registered class and its validated parameters, set when the scene is validated.
+    _plugin: tuple[type[Plugin], PluginParams] | None = PrivateAttr(default=None)
 
     @model_validator(mode="before")
     @classmethod
@@ -40,17 +47,43 @@ class PluginSpec(_Strict):
 
     @property
     def params(self) -> dict[str, Any]:
-        """The parameters other than the name."""
+        """The parameters other than the name, as written in the scene."""
         return dict(self.model_extra or {})
+
+    @property
+    def plugin_class(self) -> type[Plugin]:
+        """The registered class this spec names."""
+        return self._resolved()[0]
+
+    def create(self) -> Plugin:
+        """An instance of the plugin with the parameters validated with the scene."""
+        cls, params = self._resolved()
+        return cls(params)
+
+    def _resolved(self) -> tuple[type[Plugin], PluginParams]:
+        if self._plugin is None:
+            raise RuntimeError(f"plugin spec {self.name!r} was never validated against a plugin set")
+        return self._plugin
+
+
+def _plugins(info: ValidationInfo) -> Plugins:
+    """The plugin set a scene is validated against: given, never a hidden default."""
+    plugins = (info.context or {}).get("plugins")
+    if plugins is None:  # a bug in the caller, not a bad scene: a TypeError, not a field error
+        raise TypeError(
+            "a scene is validated against a plugin set: "
+            "Scene.model_validate(data, context={'plugins': plugins}) or bendoframe.validate(data)"
+        )
+    return plugins
 
 
 def _resolve(spec: PluginSpec, kind: str, info: ValidationInfo) -> PluginSpec:
-    """Check that ``spec`` names a registered plugin and that its parameters validate."""
-    plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
-    registry = plugins[kind]
+    """Check that ``spec`` names a registered plugin, validate its parameters, keep both."""
+    registry = _plugins(info)[kind]
     if spec.name not in registry:
         raise ValueError(f"unknown {kind} {spec.name!r}; registered: {', '.join(registry.names())}")
-    registry.get(spec.name).Params.model_validate(spec.params)
+    cls = registry.get(spec.name)
+    spec._plugin = (cls, cls.Params.model_validate(spec.params))
     return spec
 
 
@@ -104,7 +137,7 @@ class Numerics(_Strict):
 
     discretiser: PluginSpec = Field(default="finite-volume", description="spatial scheme")
     cells: int = Field(default=100, ge=1, le=100_000, description="cells in the drop")
-    method: Literal["BDF", "Radau", "LSODA"] = Field(default="BDF", description="stiff integrator")
+    method: Literal["BDF", "Radau"] = Field(default="BDF", description="stiff integrator")
     rtol: float = Field(default=1e-6, gt=0.0, lt=1.0, description="relative tolerance")
     atol: float = Field(default=1e-9, gt=0.0, lt=1.0, description="absolute tolerance")
     max_steps: int = Field(
@@ -130,8 +163,7 @@ class Numerics(_Strict):
         spec = info.data.get("discretiser")
         if spec is None:  # the discretiser itself was invalid; that error is reported
             return v
-        plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
-        minimum = plugins["discretiser"].get(spec.name).min_cells
+        minimum = spec.plugin_class.min_cells
         if v < minimum:
             raise ValueError(f"{spec.name!r} needs at least {minimum} cells")
         return v
@@ -155,15 +187,17 @@ class Run(_Strict):
 class Scene(_Strict):
     """One run: channel, drop, physics, numerics and run control; optionally laboratory units."""
 
-    channel: Channel = Field(default_factory=Channel)
+    channel: Channel = Field(default_factory=dict)  # dicts: validated with the context
     drop: Drop
-    physics: Physics = Field(default_factory=Physics)
-    numerics: Numerics = Field(default_factory=Numerics)
-    run: Run = Field(default_factory=Run)
+    physics: Physics = Field(default_factory=dict)
+    numerics: Numerics = Field(default_factory=dict)
+    run: Run = Field(default_factory=dict)
     laboratory: Laboratory | None = None
+    _plugins: Plugins | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
-    def _parameters(self) -> Scene:
+    def _parameters(self, info: ValidationInfo) -> Scene:
+        self._plugins = _plugins(info)
         lab = self.laboratory
         if lab is None:
             if self.physics.bendability is None:
@@ -183,6 +217,13 @@ class Scene(_Strict):
                 "(the drop must fit between the clamp and x_+(0))"
             )
         return self
+
+    @property
+    def plugins(self) -> Plugins:
+        """The plugin set the scene was validated against (its results record their versions)."""
+        if self._plugins is None:
+            raise RuntimeError("the scene was never validated against a plugin set")
+        return self._plugins
 
     @property
     def bendability(self) -> float:

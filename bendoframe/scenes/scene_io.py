@@ -10,7 +10,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene import Scene
 
 
@@ -77,14 +77,14 @@ def format_errors(error: ValidationError) -> str:
     return "\n".join(lines)
 
 
-def validate(data: dict[str, Any], plugins: Plugins | None = None) -> Scene:
-    """A validated :class:`Scene` from a mapping, or :class:`SceneError` naming the fields."""
+def validate(data: dict[str, Any], plugins: Plugins) -> Scene:
+    """A :class:`Scene` validated against ``plugins``, or :class:`SceneError` naming the fields."""
     try:
-        return Scene.model_validate(data, context={"plugins": plugins or default_plugins()})
+        return Scene.model_validate(data, context={"plugins": plugins})
     except ValidationError as exc:
         raise SceneError(format_errors(exc)) from None
 
 
-def load_scene(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Scene:
-    """Read, override and validate a scene file."""
+def load_scene(path: str | Path, overrides: list[str], plugins: Plugins) -> Scene:
+    """Read, override and validate a scene file against ``plugins``."""
     return validate(apply_overrides(read_mapping(path), list(overrides)), plugins)

@@ -12,7 +12,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import LSODA, Radau
+from scipy.integrate import Radau
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.interfaces.balance import BalanceSystem
@@ -24,7 +24,7 @@ from bendoframe.solver.ode_bdf import NEWTON_MAXITER, FreshJacobianBDF
 from bendoframe.solver.switching import ChatteringError, Switching
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
-METHODS = {"BDF": FreshJacobianBDF, "Radau": Radau, "LSODA": LSODA}
+METHODS = {"BDF": FreshJacobianBDF, "Radau": Radau}
 
 
 @dataclass
@@ -81,8 +81,7 @@ def integrate(
     ----------
     method
         ``BDF`` (scipy's NDF formulas with a Jacobian refreshed within every step,
-        :class:`~bendoframe.solver.ode_bdf.FreshJacobianBDF`) or ``Radau`` (scipy's);
-        ``LSODA`` is accepted for comparison.
+        :class:`~bendoframe.solver.ode_bdf.FreshJacobianBDF`) or ``Radau`` (scipy's).
     touch_gap
         ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
     profile_times, profile_x
@@ -114,8 +113,6 @@ def integrate(
         options = {"jac": system.jacobian if system.has_jacobian else jac}
         if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
             options["refreshes"] = NEWTON_MAXITER if system.has_jacobian else 0
-        if method == "LSODA":
-            options = {}
         solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
     _record(traj, system, 0.0, system.y0)
     while wanted and wanted[0] <= 0.0:

@@ -18,7 +18,7 @@ def _meniscus_states(law: WettingLaw) -> list[MeniscusState]:
         (MeniscusMode.ADVANCING, MeniscusMode.RECEDING) if isinstance(law, PinningLaw) else (None,)
     )
     return [
-        MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=nu, velocity=None, mode=mode)
+        MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=nu, mode=mode)
         for side, (x, h, h_x), t, nu, mode in product(
             Side,
             [(0.4, 0.8, -0.3), (0.7, 1.1, 0.2), (0.95, 0.05, 0.0)],
@@ -66,5 +66,5 @@ def check_wetting_law(cls: type[WettingLaw], params: dict[str, Any] | None = Non
 
 def _with_h(state: MeniscusState, h: complex) -> MeniscusState:
     return MeniscusState(
-        state.side, state.x, h, state.h_x, state.t, state.bendability, state.velocity, state.mode
+        state.side, state.x, h, state.h_x, state.t, state.bendability, state.mode
     )

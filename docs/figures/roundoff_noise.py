@@ -35,7 +35,7 @@ def front_speed_noise(cells: int, rng: np.random.Generator) -> dict[str, float]:
     plugins = default_plugins()
     scene = bf.load_scene(SCENE, [f"numerics.cells={cells}"])
     system = plugins["discretiser"].create(scene.numerics.discretiser.name, scene.numerics.discretiser.params) \
-        .build(build_model(scene, plugins), cells)
+        .build(build_model(scene), cells)
     traj = integrate(system, t_end=T, rtol=1e-6, atol=1e-9)
     y = traj.y_final
     i = system.menisci_index[1]

@@ -123,7 +123,8 @@ def study(
     repeat
         Run each setting this many times and keep the fastest wall time.
     plugins
-        The registries (default: the installed plugins).
+        The registries (default: those a validated ``scene`` was validated against, else
+        the installed plugins).
     progress
         Draw a tqdm progress bar on stderr.
     on_row
@@ -135,7 +136,7 @@ def study(
         Rows for every setting (failed ones with their status and message), the reference
         with its observed order, and the observed order of every series.
     """
-    plugins = plugins or default_plugins()
+    plugins = plugins or (scene.plugins if isinstance(scene, Scene) else default_plugins())
     base_scene = scene if isinstance(scene, Scene) else validate(dict(scene), plugins)
     base = base_scene.model_dump(mode="json", exclude_none=True)
     qty = quantity if isinstance(quantity, Quantity) else parse_quantity(quantity)
@@ -221,7 +222,7 @@ def _run_setting(s: Setting, base: dict[str, Any], qty: Quantity, plugins: Plugi
         return Row(s, INVALID, str(exc).replace("\n", "; "))
     best: Row | None = None
     for _ in range(repeat):
-        row = _run_once(s, scene, qty, plugins, budget_s)
+        row = _run_once(s, scene, qty, budget_s)
         if not row.ok:
             return row
         if best is None or row.wall_s < best.wall_s:
@@ -229,7 +230,7 @@ def _run_setting(s: Setting, base: dict[str, Any], qty: Quantity, plugins: Plugi
     return best
 
 
-def _run_once(s: Setting, scene: Scene, qty: Quantity, plugins: Plugins, budget_s: float | None) -> Row:
+def _run_once(s: Setting, scene: Scene, qty: Quantity, budget_s: float | None) -> Row:
     start, cpu_start = time.perf_counter(), time.process_time()
     steps = 0
 
@@ -240,7 +241,7 @@ def _run_once(s: Setting, scene: Scene, qty: Quantity, plugins: Plugins, budget_
             raise _OverBudget(t, steps)
 
     try:
-        result = run_scene(scene, plugins, on_step=watch)
+        result = run_scene(scene, on_step=watch)
     except _OverBudget as over:
         spent = time.perf_counter() - start
         return Row(s, TIMEOUT, f"stopped after {spent:.1f} s > budget {budget_s:g} s, at t={over.t:.6g} "

@@ -31,6 +31,8 @@ class Settings:
     grids follow the paper. ``cells`` and ``rtol`` default to 20 and 1e-5 when quick, else
     50 and 1e-6: five times quicker than the paper's n = 100, and within 3e-4 of it
     typically (a few per cent where the walls nearly touch; see docs/figures.md).
+    ``plugin_modules`` are loaded besides the installed plugins in every worker
+    (``bendoframe -p``).
     """
 
     quick: bool = False
@@ -41,6 +43,7 @@ class Settings:
     progress: bool = True
     max_wall_s: float | None = 900.0
     work_dir: str | Path | None = None
+    plugin_modules: tuple[str, ...] = ()
 
     def sweep_dir(self, out_dir: Path, name: str) -> Path:
         """Where the sweep behind a figure keeps its records (default ``OUT/sweeps/NAME``)."""
@@ -108,7 +111,8 @@ def run_grid(
         max_wall_s=settings.max_wall_s,
         output=directory,
     )
-    run_sweep(spec, jobs=settings.jobs, scheduler=settings.scheduler, progress=settings.progress)
+    run_sweep(spec, jobs=settings.jobs, scheduler=settings.scheduler, progress=settings.progress,
+              plugin_modules=settings.plugin_modules)
     return load_results(directory)
 
 

@@ -141,7 +141,7 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
         record.update(
             {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.drop.x_plus}
         )
-        result = run_scene(scene, plugins, on_step=_watchdog(case.max_wall_s))
+        result = run_scene(scene, on_step=_watchdog(case.max_wall_s))
         outcome = _outcome(result, case.t_X)
     except SceneError as exc:
         outcome.update(message=f"invalid scene: {exc}", error="SceneError")
