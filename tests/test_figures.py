@@ -155,7 +155,7 @@ def test_figure_runs_its_sweeps_with_the_plugins_given_by_p(monkeypatch, tmp_pat
     """``bendoframe -p MODULE figure ...`` hands the module to every worker of the sweep."""
     from pathlib import Path
 
-    import bendoframe.studies.figures.common as common
+    from bendoframe.studies.figures import common
 
     class Seen(Exception):
         """Stops the figure once its first sweep is asked for."""
