@@ -12,7 +12,7 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
 from bendoframe.solver.controller import integrate
-from bendoframe.solver.ode_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
+from bendoframe.solver.ode_bdf import FreshJacobianBDF, solve_newton
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
 LAMBDA = np.array([-1.0, -1e3, -1e8])  # one slow and two stiff components
@@ -49,28 +49,37 @@ def test_agrees_with_scipys_bdf_on_a_smooth_problem():
     np.testing.assert_allclose(ours.y, theirs.y, atol=1e-7)  # both within ~1e-8 of sin 2
 
 
-def _linear_newton(noise: float, rng):
-    """BDF's Newton, y = y_p + c f(y) - psi, for f = -y plus a round-off-like noise of size
-    ``noise``, with psi = -c y_p: the predictor y_p solves it, so every correction is noise."""
-    fun = lambda t, y: -y + noise * rng.standard_normal(y.size)
+def _linear_newton(corrections: float, rng):
+    """BDF's Newton, y = y_p + c f(y) - psi, for f = -y plus a round-off-like noise whose
+    Newton corrections have norm ``corrections`` in units of the local-error tolerance,
+    with psi = -c y_p: the predictor y_p solves it, so every correction is noise."""
     c = 0.5
-    refactor = lambda y: (lambda b: b / (1.0 + c))  # exact (I - c J)^-1
     scale = np.full(4, 1e-6)
+    # A correction is (I - c J)^-1 c * noise = noise / 3 here; its scaled RMS is then
+    # ``corrections`` up to the spread of four normal samples (seeded).
+    noise = 3.0 * corrections * scale[0]
+    fun = lambda t, y: -y + noise * rng.standard_normal(y.size)
+    refactor = lambda y: (lambda b: b / (1.0 + c))  # exact (I - c J)^-1
     y_p = np.full(4, 0.5)
     return solve_newton(fun, 0.0, y_p, c, -c * y_p, refactor, scale, refreshes=0)
 
 
-def test_newton_accepts_a_noise_floor_below_its_tolerance(rng):
-    # Noise of 1e-10 against a tolerance scale of 1e-6: the corrections stall near 1e-4 of
-    # the tolerance, which scipy's test (1e-3 at rtol = 1e-6) would still reject when stalled.
-    converged, _, y, _ = _linear_newton(1e-10, rng)
+# A scaled norm of 1 is the whole local error a step may make. A Newton iteration whose
+# corrections are still a tenth of that has not converged: it would spend a tenth of the
+# step's error budget on the iteration, and the error estimate, a difference of iterates,
+# would carry it. Corrections of 1/300 of it are converged for any use the step makes of
+# them. The two bracket the Newton tolerance between 1/300 and 1/10, around ode15s's 3 %
+# (Shampine & Reichelt 1997), independently of the constant in the code.
+
+
+def test_newton_accepts_a_noise_floor_far_below_the_error_budget(rng):
+    converged, _, y, _ = _linear_newton(1.0 / 300.0, rng)
     assert converged
-    np.testing.assert_allclose(y, 0.5, atol=1e-9)
+    np.testing.assert_allclose(y, 0.5, atol=1e-9)  # the iterate is within the noise, 1e-8
 
 
-def test_newton_rejects_a_noise_floor_above_its_tolerance(rng):
-    # Corrections of ~10 tolerances are not a converged Newton iteration, noise or not.
-    converged, _, _, _ = _linear_newton(1e-6 / NEWTON_TOL, rng)
+def test_newton_rejects_a_noise_floor_of_a_tenth_of_the_error_budget(rng):
+    converged, _, _, _ = _linear_newton(0.1, rng)
     assert not converged
 
 
