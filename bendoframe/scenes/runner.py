@@ -1,4 +1,9 @@
-"""From a scene to a result: assemble the model from plugins, discretise, integrate."""
+"""From a scene to a result: assemble the model from plugins, discretise, integrate.
+
+The plugins are those the scene was validated against, created from the parameters
+validated then (:meth:`~bendoframe.scenes.scene.PluginSpec.create`); the result records
+that plugin set's versions.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.model import Model
 from bendoframe.scenes.result import Result
@@ -19,34 +24,28 @@ from bendoframe.solver.record import Trajectory
 from bendoframe.solver.steppers import methods_for
 
 
-def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
+def build_model(scene: Scene) -> Model:
     """The :class:`Model` a scene describes, with each plugin created from its parameters."""
-    plugins = plugins or default_plugins()
     ch, ph = scene.channel, scene.physics
     try:
         return Model(
             bendability=scene.bendability,
             volume=scene.volume,
             x_plus0=scene.drop.x_plus,
-            support=plugins["support"].create(ch.support.name, ch.support.params),
-            geometry=plugins["geometry"].create(ch.geometry.name, ch.geometry.params),
-            wetting=plugins["wetting"].create(ph.wetting.name, ph.wetting.params),
-            effects=tuple(plugins["effect"].create(e.name, e.params) for e in ph.effects),
+            support=ch.support.create(),
+            geometry=ch.geometry.create(),
+            wetting=ph.wetting.create(),
+            effects=tuple(e.create() for e in ph.effects),
         )
     except ValueError as exc:
         raise SceneError(str(exc)) from None
 
 
-def run_scene(
-    scene: Scene,
-    plugins: Plugins | None = None,
-    on_step: Callable[[float], None] | None = None,
-) -> Result:
+def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -> Result:
     """Run one scene; the result says how it ended and keeps everything computed."""
-    plugins = plugins or default_plugins()
-    model = build_model(scene, plugins)
+    model = build_model(scene)
     num, ctl = scene.numerics, scene.run
-    discretiser = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params)
+    discretiser = num.discretiser.create()
     refusal = discretiser.capabilities.refusal(model, discretiser.name)
     if refusal is not None:
         raise SceneError(f"numerics.discretiser: {refusal}")
@@ -71,11 +70,11 @@ def run_scene(
         status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
         state_changes=traj.state_changes, y_final=traj.y_final,
         scene=scene.model_dump(mode="json"),
-        provenance=provenance(plugins),
+        provenance=provenance(scene.plugins),
         derived=scene.laboratory.derived() if scene.laboratory else {},
     )
 
 
-def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Result:
-    """Load, validate and run a scene file."""
-    return run_scene(load_scene(path, overrides, plugins), plugins)
+def run_file(path: str | Path, overrides: list[str], plugins: Plugins) -> Result:
+    """Load, validate (against ``plugins``) and run a scene file."""
+    return run_scene(load_scene(path, overrides, plugins))
