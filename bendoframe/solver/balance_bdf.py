@@ -23,59 +23,26 @@ The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
 from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.solver.ndf import ALPHA, ERROR_CONST, GAMMA, MAX_ORDER, NDFDenseOutput, rescale_matrix, unit_rescale
 
-MAX_ORDER = 5
 NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
 _COMPLEX_STEP = 1e-30
 _NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
 _RESTORE_MAXITER = 10  # volume corrections along a stale slope, while the defect shrinks
 _FIRST_TOL = 0.1  # stricter when only the last rate vouches for one iteration (ode15s)
-_KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])  # NDF coefficients
-_GAMMA = np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, MAX_ORDER + 1))])
-_ALPHA = (1.0 - _KAPPA) * _GAMMA
-_ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
-
-
-@functools.lru_cache(maxsize=MAX_ORDER)
-def _unit_rescale(order: int) -> np.ndarray:
-    """:func:`_rescale_matrix` at factor 1, which every step change uses."""
-    return _rescale_matrix(order, 1.0)
-
-
-def _rescale_matrix(order: int, factor: float) -> np.ndarray:
-    """Maps backward differences at step h to those at step factor * h (Shampine & Reichelt)."""
-    i = np.arange(1, order + 1)[:, None]
-    j = np.arange(1, order + 1)[None, :]
-    m = np.zeros((order + 1, order + 1))
-    m[1:, 1:] = (i - 1 - factor * j) / i
-    m[0] = 1.0
-    return np.cumprod(m, axis=0)
+_STALL_RATE = 0.5  # a fresh Jacobian's Newton contracts far faster unless it sees round-off
+_ROUNDOFF_TOL = 0.5  # ode15s's Newton tolerance (errit <= 0.5 rtol), for round-off-limited corrections
 
 
 def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(x * x)))
-
-
-class BalanceDenseOutput:
-    """The interpolating polynomial of the last step, from its backward differences."""
-
-    def __init__(self, t: float, h: float, order: int, differences: np.ndarray) -> None:
-        self.t, self.h, self.order = t, h, order
-        self.differences = differences
-
-    def __call__(self, t: float) -> np.ndarray:
-        k = self.order
-        shifts = self.t - self.h * np.arange(k)
-        factors = np.cumprod((t - shifts) / (self.h * (1.0 + np.arange(k))))
-        return self.differences[0] + factors @ self.differences[1 : k + 1]
 
 
 class BalanceBDF:
@@ -94,6 +61,8 @@ class BalanceBDF:
         self._norm_size = self._n_rows + self.measured.size
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
+        self.rejected_steps = self.newton_failures = self.newton_iterations = 0
+        self.order_steps = [0] * (MAX_ORDER + 1)  # accepted steps at each order
         # Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),
         # less at tight tolerances, where its errors over hundreds of steps would add up to
         # the truncation error (at 3 %, t_0.7 at rtol 1e-8 lost 0.3 of its 6.7 digits).
@@ -142,7 +111,7 @@ class BalanceBDF:
 
     def _change_step(self, factor: float) -> None:
         k = self.order
-        ru = (_rescale_matrix(k, factor) @ _unit_rescale(k)).T
+        ru = (rescale_matrix(k, factor) @ unit_rescale(k)).T
         self.table[: k + 1] = ru @ self.table[: k + 1]
         self.h *= factor
         self.n_equal_steps = 0
@@ -163,16 +132,18 @@ class BalanceBDF:
                 t_new = self.t_bound
             n = self.y.size
             pred = self.table[: k + 1].sum(axis=0)
-            alpha = _ALPHA[k] if self._started else 1.0
-            psis = (_GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / alpha
+            alpha = ALPHA[k] if self._started else 1.0
+            psis = (GAMMA[1 : k + 1] @ self.table[1 : k + 1]) / alpha
             y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
             c = h / alpha
             scales = (self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
             converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged and not self._fresh:  # a stale matrix: refresh it, same step
+                self.newton_failures += 1
                 self._jacobian = None
                 converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged:
+                self.newton_failures += 1
                 self._change_step(0.5)
                 continue
             # The volume row of the formulas, V - V_pred + psi_V = c (sum of F), is linear in
@@ -182,6 +153,7 @@ class BalanceBDF:
             y_new, phi_new = self._restore_volume(t_new, y_new, volume)
             error_norm = self._error_norm(phi_new - phi_pred, y_new - y_pred, phi_new, y_new, k)
             if error_norm > 1.0:
+                self.rejected_steps += 1
                 self._change_step(max(MIN_FACTOR, SAFETY * error_norm ** (-1.0 / (k + 1))))
                 continue
             break
@@ -241,7 +213,7 @@ class BalanceBDF:
         """
         m = self.measured
         y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
-        return _ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
+        return ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
 
     def _norm(self, masses: np.ndarray, y: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
         """RMS of the balanced rows of ``masses`` over the mass scale and of the measured
@@ -263,29 +235,22 @@ class BalanceBDF:
         that one iteration may do, and an iteration that cannot converge within
         ``NEWTON_MAXITER`` is abandoned early.
         """
-        alg = self.algebraic
         phi, frame, force = self._balance(t_new, y_pred)
         if self._jacobian is None:
-            self._jacobian = self.system.balance_jacobian(t_new, y_pred)
+            self._jacobian = self._evaluate_jacobian(t_new, y_pred)
             self.njev += 1
             self._fresh, self._lu = True, None
-        phi_y, force_y = self._jacobian
-        mass = phi_y + frame  # how a change dy moves the balanced quantities
+        mass = self._mass_matrix(frame)
         if self._lu is None or self._lu[0] != c:
-            matrix = np.where(alg[:, None], force_y, mass - c * force_y)
-            lu, piv, info = lapack.dgetrf(matrix)
-            if info < 0:
-                raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
-            self._lu, self._rate = (c, lu, piv), None
+            self._lu, self._rate = (c, self._factorise(mass, c)), None
             self.nlu += 1
-        _, lu, piv = self._lu
+        solve = self._lu[1]
         y = y_pred.copy()
         dy_norm_old = None
         for iteration in range(NEWTON_MAXITER):
-            residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
-            residual[alg] = -force[alg]
-            dy, _ = lapack.dgetrs(lu, piv, residual)
-            dy_norm = self._norm(mass @ dy, dy, scales)
+            self.newton_iterations += 1
+            dy = solve(self._residual(c, force, psi, phi, phi_pred, frame, y, y_pred, psi_y))
+            dy_norm = self._norm(self._moved(mass, dy), dy, scales)
             if not math.isfinite(dy_norm):  # F was not finite
                 return False, y, force
             y = y + dy
@@ -296,10 +261,13 @@ class BalanceBDF:
                     return True, y, force
             else:
                 rate = dy_norm / dy_norm_old
-                if rate >= 1.0:
-                    # Corrections that stop shrinking below the tolerance are round-off: at tiny
-                    # steps the matrix is nearly singular in pressure modes that carry no mass.
-                    return dy_norm < self.newton_tol, y, force
+                if rate >= 1.0 or (self._fresh and rate > _STALL_RATE):
+                    # Corrections that stop shrinking are round-off: at tiny steps the matrix is
+                    # nearly singular in pressure modes that carry no mass; with a Jacobian of
+                    # this step, whose Newton converges quadratically, they are the noise of
+                    # the residual, which no iteration can remove: converged if below ode15s's
+                    # Newton tolerance.
+                    return dy_norm < (_ROUNDOFF_TOL if self._fresh else self.newton_tol), y, force
                 self._rate = rate if self._rate is None else max(0.9 * self._rate, rate)
                 error = rate / (1.0 - rate) * dy_norm
                 if error < self.newton_tol:
@@ -310,8 +278,43 @@ class BalanceBDF:
             dy_norm_old = dy_norm
         return False, y, force
 
+    # -- the pieces of the Newton iteration that depend on the form of the system ---------
+
+    def _evaluate_jacobian(self, t: float, y: np.ndarray):
+        return self.system.balance_jacobian(t, y)
+
+    def _mass_matrix(self, frame: np.ndarray) -> np.ndarray:
+        """How a change dy moves the balanced quantities: dPhi/dy + G."""
+        return self._jacobian[0] + frame
+
+    def _moved(self, mass: np.ndarray, dy: np.ndarray) -> np.ndarray:
+        return mass @ dy
+
+    def _factorise(self, mass: np.ndarray, c: float):
+        """A solver for the Newton matrix, dPhi/dy + G - c dF/dy (dF/dy on algebraic rows)."""
+        force_y = self._jacobian[1]
+        matrix = np.where(self.algebraic[:, None], force_y, mass - c * force_y)
+        lu, piv, info = lapack.dgetrf(matrix)
+        if info < 0:
+            raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
+        return lambda b: lapack.dgetrs(lu, piv, b)[0]
+
+    def _residual(self, c, force, psi, phi, phi_pred, frame, y, y_pred, psi_y) -> np.ndarray:
+        """The step's equations at the iterate: c F - psi - (Phi - Phi_pred) - G (y - y_pred + psi_y)."""
+        residual = c * force - psi - (phi - phi_pred) - frame @ (y - y_pred + psi_y)
+        residual[self.algebraic] = -force[self.algebraic]
+        return residual
+
+    def counts(self) -> dict[str, int]:
+        """The work done so far, and the accepted steps at each order."""
+        return {"rhs_evaluations": self.nfev, "jacobian_evaluations": self.njev,
+                "lu_decompositions": self.nlu, "newton_iterations": self.newton_iterations,
+                "newton_failures": self.newton_failures, "rejected_steps": self.rejected_steps,
+                **{f"steps_at_order_{k}": self.order_steps[k] for k in range(1, MAX_ORDER + 1)}}
+
     def _accept(self, t_new, y_new, d, d_phi, error_norm) -> None:
         k = self.order
+        self.order_steps[k] += 1
         self.n_equal_steps += 1
         self._fresh, self._started = False, True
         self.t, self.y = t_new, y_new
@@ -320,7 +323,7 @@ class BalanceBDF:
         table[k + 2] = delta - table[k + 1]
         table[k + 1] = delta
         table[: k + 2] = np.cumsum(table[k + 1 :: -1], axis=0)[::-1]  # table[i] += table[i + 1], i = k .. 0
-        self._last = BalanceDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
+        self._last = NDFDenseOutput(self.t, self.h, k, self.D[: k + 1].copy())
         if self.t >= self.t_bound:
             self.status = "finished"
             return
@@ -338,5 +341,5 @@ class BalanceBDF:
         self.order = k + change
         self._change_step(min(MAX_FACTOR, SAFETY * float(np.max(factors))))
 
-    def dense_output(self) -> BalanceDenseOutput:
+    def dense_output(self) -> NDFDenseOutput:
         return self._last

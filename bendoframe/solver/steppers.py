@@ -16,7 +16,7 @@ from scipy.integrate import OdeSolver, Radau
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.solver.balance_bdf import BalanceBDF
-from bendoframe.solver.ode_bdf import NEWTON_MAXITER, FreshJacobianBDF
+from bendoframe.solver.ode_form import OdeBDF
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
 Dense = Callable[[float], np.ndarray]
@@ -51,11 +51,13 @@ class Stepper(ABC):
         """The work done so far: evaluations, Jacobians, LU decompositions."""
 
 
-class BalanceStepper(Stepper):
-    """:class:`~bendoframe.solver.balance_bdf.BalanceBDF` on a system in balance form."""
+class NDFStepper(Stepper):
+    """The NDF/BDF integrator (:mod:`~bendoframe.solver.balance_bdf`) on a system in balance form,
+    or on an ODE as its special case (:mod:`~bendoframe.solver.ode_form`)."""
 
-    def __init__(self, system, t0: float, y0: np.ndarray, t_end: float, rtol: float, atol: float) -> None:
-        self.solver = BalanceBDF(system, t0, y0, t_end, rtol=rtol, atol=atol)
+    def __init__(self, solver: BalanceBDF, jacobian: GroupedJacobian | None = None) -> None:
+        self.solver = solver
+        self.jacobian = jacobian
 
     t = property(lambda self: self.solver.t)
     y = property(lambda self: self.solver.y)
@@ -74,9 +76,12 @@ class BalanceStepper(Stepper):
         return self.solver.project(y)
 
     def counts(self) -> dict[str, int]:
-        s = self.solver
-        return {"rhs_evaluations": s.nfev, "jacobian_evaluations": s.njev, "lu_decompositions": s.nlu,
-                "rhs_evaluations_in_jacobians": 0}
+        grouped = self.jacobian.evaluations * len(self.jacobian.groups) if self.jacobian else 0
+        return {**self.solver.counts(), "rhs_evaluations_in_jacobians": grouped}
+
+
+def _balance(system, t0, y0, t_end, rtol, atol) -> Stepper:
+    return NDFStepper(BalanceBDF(system, t0, y0, t_end, rtol=rtol, atol=atol))
 
 
 class ScipyStepper(Stepper):
@@ -107,24 +112,29 @@ class ScipyStepper(Stepper):
                 "lu_decompositions": s.nlu, "rhs_evaluations_in_jacobians": grouped}
 
 
-def _ode(method: str) -> Callable[..., Stepper]:
-    def make(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
-        jac = None if system.has_jacobian else GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
-        options = {"jac": system.jacobian if system.has_jacobian else jac}
-        if method == "BDF":  # full Newton with an analytic Jacobian; J at the predictor otherwise
-            solver = FreshJacobianBDF(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol,
-                                      refreshes=NEWTON_MAXITER if system.has_jacobian else 0, **options)
-        else:
-            solver = Radau(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol, **options)
-        return ScipyStepper(solver, jac)
-    return make
+def _jacobian(system: SemiDiscreteSystem) -> tuple[Callable, GroupedJacobian | None]:
+    """The system's analytic Jacobian, or complex-step / central differences on its sparsity."""
+    if system.has_jacobian:
+        return system.jacobian, None
+    grouped = GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
+    return grouped, grouped
+
+
+def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+    jac, grouped = _jacobian(system)
+    return NDFStepper(OdeBDF(system.rhs, jac, t0, y0, t_end, rtol=rtol, atol=atol), grouped)
+
+
+def _radau(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+    jac, grouped = _jacobian(system)
+    return ScipyStepper(Radau(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol, jac=jac), grouped)
 
 
 #: (system form, numerics.method) -> how to make its stepper.
 STEPPERS: dict[tuple[str, str], Callable[..., Stepper]] = {
-    ("ode", "BDF"): _ode("BDF"),
-    ("ode", "Radau"): _ode("Radau"),
-    ("balance", "BDF"): BalanceStepper,
+    ("ode", "BDF"): _ode_bdf,
+    ("ode", "Radau"): _radau,
+    ("balance", "BDF"): _balance,
 }
 
 

@@ -1,0 +1,124 @@
+"""An ODE dy/dt = f(t, y) advanced as the special case Phi = y, G = 0, F = f of the balance form.
+
+:class:`OdeBDF` is :class:`~bendoframe.solver.balance_bdf.BalanceBDF` with the same NDF
+formulas, order and step-size selection, Newton test and Jacobian policy; only what the
+form changes is written here:
+
+* every row is differential and balanced, so the Newton matrix is I - c J and a Newton
+  correction moves the balanced quantities by itself;
+* J is a sparse matrix (a discretiser's analytic Jacobian, or
+  :class:`~bendoframe.toolkit.jacobian.GroupedJacobian` on its sparsity pattern), factorised
+  by SuperLU (:func:`scipy.sparse.linalg.splu`) on J's own structure, or a dense array,
+  factorised by LAPACK;
+* the error is measured component by component, relative to each component's size (the
+  weights of ode15s and scipy's BDF), not on one scale for all the masses.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg import lapack
+from scipy.sparse.linalg import splu
+
+from bendoframe.solver.balance_bdf import BalanceBDF
+from bendoframe.solver.ndf import ERROR_CONST
+
+
+class _AsBalance:
+    """What :class:`BalanceBDF` reads of a system, for dy/dt = f: all rows differential."""
+
+    measured = ()
+    volume_rows = None
+    volume_coordinate = None
+    conserves_volume = True
+    complex_step = False
+
+    def __init__(self, size: int) -> None:
+        self.algebraic = np.zeros(size, dtype=bool)
+
+    @staticmethod
+    def masses(t: float, y: np.ndarray) -> np.ndarray:
+        return y
+
+
+class OdeBDF(BalanceBDF):
+    """Integrates dy/dt = ``fun(t, y)`` from ``t0`` to ``t_bound`` with the Jacobian ``jac(t, y)``.
+
+    Parameters
+    ----------
+    fun
+        The right-hand side.
+    jac
+        df/dy: a sparse matrix (any format; CSC with sorted indices is used as it is) or a
+        dense array.
+    """
+
+    def __init__(self, fun: Callable, jac: Callable, t0: float, y0: np.ndarray, t_bound: float,
+                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
+        self.fun, self.jac = fun, jac
+        self._diagonal: tuple[np.ndarray, np.ndarray] | None = None  # (indices, slots)
+        super().__init__(_AsBalance(np.size(y0)), t0, y0, t_bound, rtol=rtol, atol=atol)
+
+    def _balance(self, t: float, y: np.ndarray):
+        self.nfev += 1
+        return y, None, self.fun(t, y)
+
+    def _evaluate_jacobian(self, t: float, y: np.ndarray):
+        J = self.jac(t, y)
+        if sp.issparse(J):
+            J = sp.csc_matrix(J)
+            if not J.has_sorted_indices:
+                J.sort_indices()
+            return J
+        return np.asarray(J, dtype=float)
+
+    def _mass_matrix(self, frame) -> None:
+        return None
+
+    def _moved(self, mass, dy: np.ndarray) -> np.ndarray:
+        return dy
+
+    def _factorise(self, mass, c: float):
+        """A solver for I - c J: SuperLU on J's structure when J is sparse, else LAPACK."""
+        J = self._jacobian
+        if not sp.issparse(J):
+            lu, piv, info = lapack.dgetrf(np.eye(J.shape[0]) - c * J)
+            if info < 0:
+                raise ValueError(f"LAPACK getrf: argument {-info} is invalid")
+            return lambda b: lapack.dgetrs(lu, piv, b)[0]
+        slots = self._diagonal_slots(J)
+        if slots is None:
+            matrix = sp.csc_matrix(sp.identity(J.shape[0]) - c * J)
+        else:  # I - c J on J's own structure, without sparse arithmetic
+            data = -c * J.data
+            data[slots] += 1.0
+            matrix = sp.csc_matrix((data, J.indices, J.indptr), shape=J.shape)
+        return splu(matrix).solve
+
+    def _diagonal_slots(self, J: sp.csc_matrix) -> np.ndarray | None:
+        """Where J stores its diagonal (``None`` if an entry is not stored); cached per structure."""
+        if self._diagonal is not None and self._diagonal[0] is J.indices:
+            return self._diagonal[1]
+        cols = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
+        slots = np.flatnonzero(J.indices == cols)
+        slots = slots if slots.size == J.shape[0] else None
+        self._diagonal = (J.indices, slots)
+        return slots
+
+    def _residual(self, c, force, psi, phi, phi_pred, frame, y, y_pred, psi_y) -> np.ndarray:
+        return c * force - psi - (y - y_pred)
+
+    def _mass_scale(self, phi: np.ndarray) -> np.ndarray:
+        return self.atol + self.rtol * np.abs(phi)
+
+    def _norm(self, masses: np.ndarray, y: np.ndarray, scales) -> float:
+        v = masses / scales[0]
+        return float(np.sqrt(v @ v / v.size))
+
+    def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
+        """RMS of the local error over atol + rtol max(|y_old|, |y_new|), component by component."""
+        scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0]), np.abs(y_new))
+        return ERROR_CONST[k] * self._norm(d_y, d_y, (scale,))
