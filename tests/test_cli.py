@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).parent.parent
-QUICK = ["--set", "numerics.cells=24", "--set", "numerics.rtol=1e-5", "--set", "numerics.atol=1e-8"]
+QUICK = ["--set", "numerics.cells=8", "--set", "numerics.rtol=1e-6", "--set", "numerics.atol=1e-9"]  # spectral, 4 digits
 
 
 def bendoframe(*args, cwd):

@@ -30,7 +30,7 @@ from bendoframe.studies.convergence.settings import Setting, discretiser_label, 
 from bendoframe.studies.convergence.studies import _reference
 from bendoframe.studies.convergence.table import Row
 
-REFERENCE = Path(__file__).parents[1] / "examples" / "reference.toml"
+REFERENCE = Path(__file__).parents[1] / "examples" / "reference_finite_volume.toml"  # an algebraic scheme
 DOCS_FIGURES = Path(__file__).parents[1] / "docs" / "figures"
 
 # The supplement's scheme is second order in dz = 1/n: centred second-order stencils for

@@ -1,14 +1,18 @@
 """``bendoframe convergence SCENE``: refine cells and tolerance, measure error and cost.
 
 Prints the table (settings, values, errors against a Richardson-extrapolated reference,
-significant digits, wall time), the observed orders and the omitted settings, and writes
-``convergence.csv``, ``convergence.json`` and ``work_precision.png`` to ``--out``.
+significant digits, wall time), the observed orders (a spectral scheme: its geometric rate)
+and the omitted settings, and writes ``convergence.csv``, ``convergence.json`` and
+``work_precision.png`` to ``--out``. By default it climbs the discretiser's own ladder of
+resolutions and tolerances within a wall-clock budget (``--budget``, 120 s); when the
+budget is spent, or on Ctrl-C, it stops, and writes the finished rows all the same.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -72,9 +76,12 @@ def register(subparsers) -> None:
     )
     p.add_argument("scene", help="scene file (.toml, .json, .yaml)")
     p.add_argument("--cells", type=_list_of(int, lambda n: n >= 1, "integers >= 1"),
-                   default=[25, 50, 100, 200], help="cell counts, e.g. 25,50,100,200 (default)")
+                   default=None, help="cell counts (degrees for spectral-pressure), e.g. 25,50,100 "
+                                      "(default: the discretiser's ladder)")
     p.add_argument("--rtol", type=_list_of(float, lambda r: 0.0 < r < 1.0, "numbers in (0, 1)"),
-                   default=None, help="relative tolerances, e.g. 1e-4,1e-6,1e-8 (default: the scene's)")
+                   default=None, help="relative tolerances, e.g. 1e-6,1e-8 (default: the discretiser's ladder)")
+    p.add_argument("--quick", action="store_true",
+                   help="the discretiser's short ladder at its tightest tolerance")
     p.add_argument("--atol-ratio", type=_positive(float), default=None,
                    help="atol = ratio * rtol (default: the scene's atol / rtol)")
     p.add_argument("--quantity", type=_quantity, default="t_X:0.7", help=f"{SPECS}; default t_X:0.7")
@@ -85,8 +92,11 @@ def register(subparsers) -> None:
                    default=None, help="integrators, e.g. BDF,Radau (default: the scene's)")
     p.add_argument("--order", type=_positive(float), default=None,
                    help="extrapolate the reference with this (formal) order instead of the observed one")
-    p.add_argument("--budget", type=_positive(float), default=None, metavar="SECONDS",
-                   help="stop a run after this wall time and record it as a timeout")
+    p.add_argument("--budget", type=_positive(float), default=120.0, metavar="SECONDS",
+                   help="wall-clock budget of the whole study (default 120): once spent, the study "
+                        "stops and writes the rows it has")
+    p.add_argument("--run-budget", type=_positive(float), default=None, metavar="SECONDS",
+                   help="stop one run after this wall time, record it as a timeout and skip harder settings")
     p.add_argument("--repeat", type=_positive(int), default=1, help="runs per setting; the fastest is kept")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field, e.g. --set drop.volume=0.1 (repeatable)")
@@ -107,9 +117,10 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         raise ImportError(f"{exc}; install them with: pip install 'bendoframe[convergence]'") from None
     scene = load_scene(args.scene, args.overrides, plugins)
     table = study(
-        scene, cells=args.cells, rtols=args.rtol, quantity=args.quantity,
+        scene, cells=args.cells, rtols=args.rtol, quick=args.quick, quantity=args.quantity,
         discretisers=args.discretisers, methods=args.methods, atol_ratio=args.atol_ratio,
-        order=args.order, budget_s=args.budget, repeat=args.repeat, plugins=plugins, progress=not args.no_progress,
+        order=args.order, budget_s=args.run_budget, study_budget_s=args.budget, repeat=args.repeat,
+        plugins=plugins, progress=not args.no_progress,
     )
     out = Path(args.out or f"convergence-{Path(args.scene).stem}")
     files = [table.to_csv(out / "convergence.csv"), table.to_json(out / "convergence.json")]
@@ -121,4 +132,8 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     else:
         print(table.format())
         print("\n".join(f"wrote {f}" for f in files))
+    if table.stopped:
+        print(f"stopped early: {table.stopped}", file=sys.stderr)
+        if "Ctrl-C" in table.stopped:
+            return 130  # the shell's code for an interrupted command
     return 0 if table.reference.limit is not None else 1

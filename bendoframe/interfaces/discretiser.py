@@ -79,13 +79,64 @@ class SemiDiscreteSystem(ABC):
 
 
 class Discretiser(Plugin):
-    """Builds a :class:`SemiDiscreteSystem` for a model at a given resolution."""
+    """Builds a :class:`SemiDiscreteSystem` for a model at a given resolution.
+
+    Besides :meth:`build`, a scheme declares what a scene gets when its ``[numerics]``
+    leaves a setting out (``default_cells``, ``default_rtol``, ``default_atol``), the
+    resolutions and tolerances a convergence study climbs (``ladder_cells``,
+    ``ladder_rtols``), and, in :meth:`check_settings`, the settings it cannot meet in
+    double precision, refused before any integration starts.
+    """
 
     #: The fewest cells (or modes) the scheme accepts.
     min_cells: int = 1
+    #: ``numerics.cells`` when a scene does not give it.
+    default_cells: int = 50
+    #: ``numerics.rtol`` and ``numerics.atol`` when a scene does not give them.
+    default_rtol: float = 1e-6
+    default_atol: float = 1e-9
+    #: The resolutions a convergence study runs by default, coarse to fine, and the
+    #: tolerances it runs them at (the tightest first: the reference's), with the subset
+    #: ``--quick`` runs.
+    ladder_cells: tuple[int, ...] = (25, 50, 100)
+    ladder_rtols: tuple[float, ...] = (1e-8, 1e-6)
+    quick_cells: tuple[int, ...] = (25, 50)
+    #: How the error falls with the resolution n: ``"algebraic"`` (error ~ n^-p, the
+    #: observed order p is reported) or ``"geometric"`` (error ~ 10^(-r n), the rate r in
+    #: digits per unit of n is reported).
+    convergence: str = "algebraic"
     #: The physics the scheme carries besides the paper's model (default: none of it).
     capabilities: Capabilities = Capabilities()
 
     @abstractmethod
     def build(self, model: Model, cells: int) -> SemiDiscreteSystem:
         """The ODE system for ``model`` with ``cells`` degrees of freedom in the drop."""
+
+    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
+        """Why the scheme cannot meet these settings, or ``None`` when it can.
+
+        Called before :meth:`build`; the message becomes a scene error, so it should name
+        the field (``numerics.cells``, ``numerics.rtol``, ``physics.bendability``, ...),
+        the limit and the remedy. The default refuses only tolerances below what double
+        precision resolves (:func:`tolerance_refusal`).
+        """
+        return tolerance_refusal(rtol, atol)
+
+
+#: The tightest relative tolerance any scheme is asked for by default: 450 units of round-off. Below
+#: it the error estimate of every step is noise and a BDF step size collapses.
+MIN_RTOL = 1e-13
+
+
+def tolerance_refusal(rtol: float, atol: float, min_rtol: float = MIN_RTOL,
+                      min_atol: float | None = None) -> str | None:
+    """The refusal of tolerances below ``min_rtol`` (and ``min_atol``, default
+    ``min_rtol`` times the unit state), or ``None``."""
+    if rtol < min_rtol:
+        return (f"numerics.rtol = {rtol:g} is below what double precision resolves for this scheme "
+                f"(rtol >= {min_rtol:.2g}); loosen numerics.rtol")
+    floor = min_rtol * 1e-3 if min_atol is None else min_atol
+    if atol < floor:
+        return (f"numerics.atol = {atol:g} is below what double precision resolves for this scheme "
+                f"(atol >= {floor:.2g}); loosen numerics.atol")
+    return None

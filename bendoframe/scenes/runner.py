@@ -49,6 +49,9 @@ def run_scene(
     refusal = discretiser.capabilities.refusal(model, discretiser.name)
     if refusal is not None:
         raise SceneError(f"numerics.discretiser: {refusal}")
+    refusal = discretiser.check_settings(model, num.cells, num.rtol, num.atol)
+    if refusal is not None:  # a setting the scheme cannot meet in double precision
+        raise SceneError(refusal)
     try:
         system = discretiser.build(model, num.cells)
     except ValueError as exc:  # a discretiser refusing this model is a scene error

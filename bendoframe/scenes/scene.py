@@ -100,13 +100,22 @@ class Physics(_Strict):
 
 
 class Numerics(_Strict):
-    """How the model is discretised and integrated."""
+    """How the model is discretised and integrated.
 
-    discretiser: PluginSpec = Field(default="finite-volume", description="spatial scheme")
-    cells: int = Field(default=100, ge=1, le=100_000, description="cells in the drop")
+    ``cells``, ``rtol`` and ``atol`` left out are the discretiser's own defaults
+    (:attr:`~bendoframe.interfaces.Discretiser.default_cells` ...): for the default
+    ``spectral-pressure`` the degree and tolerances that give the reference scene five
+    significant digits of t_0.7 (docs/performance.md).
+    """
+
+    discretiser: PluginSpec = Field(default="spectral-pressure", description="spatial scheme")
+    cells: int | None = Field(
+        default=None, ge=1, le=100_000,
+        description="cells in the drop (the polynomial degree for spectral-pressure); default: the discretiser's",
+    )
     method: Literal["BDF", "Radau", "LSODA"] = Field(default="BDF", description="stiff integrator")
-    rtol: float = Field(default=1e-6, gt=0.0, lt=1.0, description="relative tolerance")
-    atol: float = Field(default=1e-9, gt=0.0, lt=1.0, description="absolute tolerance")
+    rtol: float | None = Field(default=None, gt=0.0, lt=1.0, description="relative tolerance; default: the discretiser's")
+    atol: float | None = Field(default=None, gt=0.0, lt=1.0, description="absolute tolerance; default: the discretiser's")
     max_steps: int = Field(
         default=100_000, ge=1, le=10**9,
         description="give up, with status failed, after this many accepted steps",
@@ -124,17 +133,22 @@ class Numerics(_Strict):
     def _discretiser(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
         return _resolve(v, "discretiser", info)
 
-    @field_validator("cells")
+    @model_validator(mode="wrap")
     @classmethod
-    def _enough_cells(cls, v: int, info: ValidationInfo) -> int:
-        spec = info.data.get("discretiser")
-        if spec is None:  # the discretiser itself was invalid; that error is reported
-            return v
+    def _defaults(cls, data: Any, handler, info: ValidationInfo) -> Numerics:
+        """Fill the settings left out from the discretiser's defaults, then check the cells."""
+        numerics = handler(data)
         plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
-        minimum = plugins["discretiser"].get(spec.name).min_cells
-        if v < minimum:
-            raise ValueError(f"{spec.name!r} needs at least {minimum} cells")
-        return v
+        scheme = plugins["discretiser"].get(numerics.discretiser.name)
+        if numerics.cells is None:
+            numerics.cells = scheme.default_cells
+        if numerics.rtol is None:
+            numerics.rtol = scheme.default_rtol
+        if numerics.atol is None:
+            numerics.atol = scheme.default_atol
+        if numerics.cells < scheme.min_cells:
+            raise ValueError(f"numerics.cells: {numerics.discretiser.name!r} needs at least {scheme.min_cells} cells")
+        return numerics
 
 
 class Run(_Strict):

@@ -2,10 +2,12 @@
 
 from typing import Literal
 
+from bendoframe_plugins.finite_volume.roundoff import refusal
 from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 from pydantic import Field
 
 from bendoframe.interfaces import Discretiser, PluginParams
+from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
@@ -21,13 +23,36 @@ class FiniteVolumeParams(PluginParams):
     )
 
 
+#: The tightest tolerance accepted. At the paper's 100 cells the round-off floor of t_0.7 is
+#: already 1.5e-5 and rtol 1e-8 takes thousands of steps (docs/performance.md): tighter
+#: tolerances buy steps, not digits.
+MIN_RTOL = 1e-10
+
+
 class FiniteVolume(Discretiser):
-    """Cell averages of U = (x_+ - x_-) h on the mapped drop, ghost points at the menisci."""
+    """Cell averages of U = (x_+ - x_-) h on the mapped drop, ghost points at the menisci.
+
+    Notes
+    -----
+    The supplement's scheme, second order in the cells. Its meniscus speeds are fifth
+    differences of the state, so its round-off floor grows like (cells / V_hat)^5
+    (:mod:`.roundoff`): settings past it are refused before a run.
+    """
 
     name = "finite-volume"
     Params = FiniteVolumeParams
     min_cells = 8
+    default_cells = 100  # the paper's
+    default_rtol, default_atol = 1e-6, 1e-9
+    ladder_cells = (25, 35, 50, 70, 100)
+    quick_cells = (25, 35, 50)
+    ladder_rtols = (1e-7, 1e-6)
+    convergence = "algebraic"
     capabilities = Capabilities.everything()
+
+    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
+        """Tolerances double precision resolves, and the round-off floor of :mod:`.roundoff`."""
+        return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL) or refusal(cells, model.volume, model.bendability, model.x_plus0)
 
     def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
         return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")

@@ -19,6 +19,8 @@ class PointForce(Discretiser):
 
     name = "point-force"
     min_cells = 1
+    default_cells = 1  # unused: the model has no resolution
+    ladder_cells = quick_cells = (1,)
     capabilities = Capabilities(wetting_laws=frozenset({"equal-angles"}))
 
     def build(self, model: Model, cells: int) -> PointForceSystem:

@@ -4,8 +4,14 @@ from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
 
 from bendoframe.interfaces import Discretiser
 from bendoframe.interfaces.capabilities import Capabilities
+from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
+
+
+#: The tightest tolerance measured to run cleanly (reference scene, N = 12: 506, 719 and
+#: 1026 steps at 1e-11, 1e-12, 1e-13 with atol = rtol).
+MIN_RTOL = 1e-13
 
 
 class SpectralPressure(Discretiser):
@@ -16,7 +22,9 @@ class SpectralPressure(Discretiser):
     ``numerics.cells`` is the degree N of the pressure polynomial (N + 1 unknowns plus the
     two menisci). The flux is a first derivative of the unknowns rather than a fifth
     difference of the state, so drops of any length run in double precision and the error
-    falls spectrally with N (8 to 12 give six digits of t_0.7 for the reference scene).
+    falls geometrically with N (N = 16 at rtol 5e-8, the default, gives six digits of t_0.7
+    for the reference scene and resolves the pressure layer at a front whose gap closes
+    as it leaves, across the paper's map; docs/performance.md, docs/stability.md).
     The system is an index-1 DAE advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`
     (``numerics.method = "BDF"``). Effects enter as in the finite-volume scheme (body force
     in the flux, losses through the menisci, shear jumps in the dry cubics); a pinned
@@ -25,7 +33,17 @@ class SpectralPressure(Discretiser):
 
     name = "spectral-pressure"
     min_cells = 4
+    default_cells = 16
+    default_rtol, default_atol = 5e-8, 5e-11
+    ladder_cells = (4, 6, 8, 10, 12, 14, 16)
+    quick_cells = (4, 6, 8, 10, 12)
+    ladder_rtols = (1e-10, 1e-7)
+    convergence = "geometric"
     capabilities = Capabilities.everything()
+
+    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
+        """Tolerances down to 1e-13 (the reference scene runs there in 1026 steps at N = 12)."""
+        return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
         return SpectralPressureSystem(model, cells)

@@ -3,7 +3,16 @@
 ``study(scene, cells=[...], rtols=[...])`` runs the scene at every combination of
 discretiser, integrator, tolerance and cell count, one run at a time (so the wall times
 are not distorted by runs competing for the cores), and measures each setting's error
-in the quantity of interest against a Richardson-extrapolated reference.
+in the quantity of interest against a Richardson-extrapolated reference. Without
+``cells`` and ``rtols`` it climbs the discretiser's own ladder
+(:attr:`~bendoframe.interfaces.Discretiser.ladder_cells`, ``ladder_rtols``; ``quick``:
+``quick_cells`` at the tightest tolerance). A study stops cleanly, keeping the rows it
+has, when its wall-clock budget ``study_budget_s`` is spent or on Ctrl-C: the table says
+so (``stopped``) and lists the settings not run.
+
+A scheme that converges geometrically (``convergence = "geometric"``, e.g.
+``spectral-pressure``) is measured against its finest degree and reports its rate in
+digits per degree (:mod:`.geometric`), not an algebraic order.
 
 The reference is extrapolated from the finest three cell counts of one series - by
 default the first discretiser and method at the tightest tolerance whose fine runs
@@ -27,6 +36,7 @@ from bendoframe.interfaces.status import Status
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
+from bendoframe.studies.convergence.geometric import GeometricRate, finest_reference, geometric_rate
 from bendoframe.studies.convergence.quantities import Quantity, QuantityUndefined, parse_quantity
 from bendoframe.studies.convergence.richardson import (
     RichardsonEstimate,
@@ -67,8 +77,10 @@ class _OverBudget(Exception):
 def study(
     scene: Scene | Mapping[str, Any],
     *,
-    cells: Sequence[int] = (25, 50, 100, 200),
+    cells: Sequence[int] | None = None,
     rtols: Sequence[float] | None = None,
+    quick: bool = False,
+    study_budget_s: float | None = None,
     quantity: str | Quantity = "t_X:0.7",
     discretisers: Sequence[DiscretiserSpec] | None = None,
     methods: Sequence[str] | None = None,
@@ -90,9 +102,16 @@ def study(
     scene
         A validated :class:`Scene` or a scene mapping; its numerics are the defaults.
     cells
-        Cell counts to run, e.g. doubling 25, 50, ..., 1600.
+        Cell counts to run, e.g. doubling 25, 50, ..., 1600 (default: the first
+        discretiser's ``ladder_cells``, or ``quick_cells`` with ``quick``).
     rtols
-        Integrator relative tolerances (default: the scene's).
+        Integrator relative tolerances (default: the first discretiser's
+        ``ladder_rtols``; with ``quick`` only the tightest of them).
+    quick
+        The short ladder (see ``cells`` and ``rtols``).
+    study_budget_s
+        Wall-clock budget of the whole study: once spent, the run under way is stopped
+        (``timeout``) and the settings left are ``skipped``, and the table says so.
     quantity
         A :class:`Quantity` or its spec: ``t_X:0.7``, ``x_plus_final``, ``touch_time``,
         ``wall_shape:T``.
@@ -142,11 +161,18 @@ def study(
     num = base_scene.numerics
     specs = [parse_discretiser(d) for d in (discretisers or [{"name": num.discretiser.name,
                                                                **num.discretiser.params}])]
+    scheme = plugins["discretiser"].get(specs[0]["name"]) if specs[0]["name"] in plugins["discretiser"] else None
     methods = list(methods or [num.method])
-    rtols = sorted(set(rtols or [num.rtol]), reverse=True)  # loose to tight
+    if rtols is None:
+        rtols = (scheme.ladder_rtols[:1] if quick else scheme.ladder_rtols) if scheme else [num.rtol]
+    if cells is None:
+        cells = (scheme.quick_cells if quick else scheme.ladder_cells) if scheme else [num.cells]
+    rtols = sorted(set(rtols), reverse=True)  # loose to tight
     cells = sorted({int(n) for n in cells})
     ratio = atol_ratio if atol_ratio is not None else num.atol / num.rtol
     _check(cells, rtols, ratio, repeat, budget_s)
+    if study_budget_s is not None and not study_budget_s > 0.0:
+        raise ValueError(f"study_budget_s must be > 0 (seconds), got {study_budget_s}")
 
     settings = [
         Setting(discretiser_label(spec), method, rtol, float(f"{ratio * rtol:.12g}"), n, spec)
@@ -154,18 +180,33 @@ def study(
     ]
     rows: list[Row] = []
     timeouts: list[Setting] = []
+    stopped = ""
+    deadline = None if study_budget_s is None else time.perf_counter() + study_budget_s
     bar = tqdm(total=len(settings), desc=f"convergence {qty.label}", unit="run", disable=not progress)
     try:
         for s in settings:
+            if stopped:
+                rows.append(Row(s, SKIPPED, f"not run: {stopped}"))
+                continue
             bar.set_postfix_str(f"{s.discretiser} {s.method} rtol={s.rtol:.0e} cells={s.cells}")
             blocker = next((b for b in timeouts if _harder(s, b)), None)
             if blocker is not None:
                 row = Row(s, SKIPPED, f"not run: {blocker.cells} cells at rtol={blocker.rtol:.0e} "
                                       f"already exceeded the {budget_s:g} s budget")
             else:
-                row = _run_setting(s, base, qty, plugins, budget_s, repeat)
+                left = None if deadline is None else max(deadline - time.perf_counter(), 0.0)
+                run_budget = budget_s if left is None else min(left, budget_s or left)
+                try:
+                    row = _run_setting(s, base, qty, plugins, run_budget, repeat)
+                except KeyboardInterrupt:
+                    stopped = "the study was interrupted (Ctrl-C)"
+                    rows.append(Row(s, SKIPPED, f"not run: {stopped}"))
+                    continue
                 if row.status == TIMEOUT:
-                    timeouts.append(s)
+                    if left is not None and run_budget == left:
+                        stopped = f"the study's {study_budget_s:g} s budget was spent"
+                    else:
+                        timeouts.append(s)
             rows.append(row)
             bar.update(1)
             if on_row is not None:
@@ -173,17 +214,21 @@ def study(
     finally:
         bar.close()
 
+    geometric = scheme is not None and scheme.convergence == "geometric"
+    estimate = _finest if geometric else _estimate
     if reference is not None:
         ref = RichardsonEstimate(None, reference, None, (), reason="given")
         ref_series = None
     else:
         usable = rows if reference_cells is None else \
             [r for r in rows if r.setting.cells in set(reference_cells)]
-        ref_series, ref = _reference(usable, reference_series, specs, methods, rtols, order)
+        ref_series, ref = _reference(usable, reference_series, specs, methods, rtols, order, estimate)
     _measure(rows, ref)
     return ConvergenceTable(
         quantity=qty.spec, label=qty.label, rows=rows, reference=ref, reference_series=ref_series,
-        series=_series_orders(rows), scene=base, provenance=provenance(plugins), budget_s=budget_s,
+        series=[] if geometric else _series_orders(rows), scene=base, provenance=provenance(plugins),
+        budget_s=budget_s, study_budget_s=study_budget_s, stopped=stopped,
+        rates=_rates(rows, ref, ref_series) if geometric else [],
     )
 
 
@@ -261,23 +306,26 @@ def _run_once(s: Setting, scene: Scene, qty: Quantity, plugins: Plugins, budget_
     return Row(s, OK, result.status.value, value=value, summary=qty.summary(value), **cost)
 
 
-def _reference(rows, chosen, specs, methods, rtols, order=None) -> tuple[tuple[str, str, float], RichardsonEstimate]:
+def _reference(rows, chosen, specs, methods, rtols, order=None,
+               estimate=None) -> tuple[tuple[str, str, float], RichardsonEstimate]:
     """The series the reference comes from, and its estimate.
 
     Unless chosen, the first discretiser and method at the tightest tolerance whose
     finest three cell counts give an estimate (a tight tolerance whose fine runs failed
     falls back to the next looser one); if none does, the tightest and its reason.
+    ``estimate`` turns a series' rows into the estimate (default: Richardson).
     """
+    _estimate_of = estimate or _estimate
     if chosen is not None:
         spec, method, rtol = chosen
         series = (discretiser_label(parse_discretiser(spec)), method, float(rtol))
-        return series, _estimate([r for r in rows if r.setting.series == series], order)
+        return series, _estimate_of([r for r in rows if r.setting.series == series], order)
     candidates = [(discretiser_label(specs[0]), methods[0], rtol) for rtol in sorted(rtols)]
     for series in candidates:
-        estimate = _estimate([r for r in rows if r.setting.series == series], order)
-        if estimate.limit is not None:
-            return series, estimate
-    return candidates[0], _estimate([r for r in rows if r.setting.series == candidates[0]], order)
+        found = _estimate_of([r for r in rows if r.setting.series == series], order)
+        if found.limit is not None:
+            return series, found
+    return candidates[0], _estimate_of([r for r in rows if r.setting.series == candidates[0]], order)
 
 
 def _estimate(rows: Iterable[Row], order: float | None = None) -> RichardsonEstimate:
@@ -285,6 +333,29 @@ def _estimate(rows: Iterable[Row], order: float | None = None) -> RichardsonEsti
     if not ok:
         return RichardsonEstimate(None, None, None, (), reason="no setting of the reference series succeeded")
     return richardson([1.0 / r.setting.cells for r in ok], [r.value for r in ok], order)
+
+
+def _finest(rows: Iterable[Row], order: float | None = None) -> RichardsonEstimate:
+    """The finest degree as the reference of a geometrically converging series."""
+    ok = [r for r in rows if r.ok]
+    return finest_reference([r.setting.cells for r in ok], [r.value for r in ok])
+
+
+def _rates(rows: list[Row], ref: RichardsonEstimate, ref_series) -> list[tuple[tuple[str, str, float], GeometricRate]]:
+    """The geometric rate of every series against the reference. Errors below 100 rtol
+    of the value are the integrator's rather than the degree's, and are left out of the fit."""
+    if ref.limit is None:
+        return []
+    groups: dict[tuple[str, str, float], list[Row]] = {}
+    for r in rows:
+        if r.ok and r.error is not None and r.error > 0.0:
+            groups.setdefault(r.setting.series, []).append(r)
+    out = []
+    for series, members in groups.items():
+        members.sort(key=lambda r: r.setting.cells)
+        floor = 100.0 * series[2] * magnitude(ref.limit)
+        out.append((series, geometric_rate([r.setting.cells for r in members], [r.error for r in members], floor)))
+    return out
 
 
 def _measure(rows: list[Row], ref: RichardsonEstimate) -> None:

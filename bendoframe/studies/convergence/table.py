@@ -107,6 +107,12 @@ class ConvergenceTable:
     scene: dict[str, Any]
     provenance: dict[str, Any]
     budget_s: float | None = None
+    study_budget_s: float | None = None
+    #: Why the study stopped before its last setting ("" when it ran them all).
+    stopped: str = ""
+    #: A geometrically converging scheme's rate of every series: ((discretiser, method,
+    #: rtol), :class:`~bendoframe.studies.convergence.geometric.GeometricRate`).
+    rates: list = field(default_factory=list)
 
     @property
     def observed_order(self) -> float | None:
@@ -147,8 +153,10 @@ class ConvergenceTable:
         if ref.limit is None:
             lines.append(f"reference: none ({ref.reason})")
         else:
-            where = "given" if self.reference_series is None else \
-                "Richardson from {} {} rtol={:.0e}".format(*self.reference_series)
+            series = self.reference_series
+            where = "given" if series is None else "{} {} rtol={:.0e}".format(*series)
+            if series is not None:
+                where = f"{ref.reason} of {where}" if ref.reason else f"Richardson from {where}"
             order = "" if ref.observed is None else f", observed order {ref.observed:.3f}"
             if ref.order is not None and ref.order != ref.observed:
                 order += f", extrapolated with order {ref.order:g}"
@@ -158,6 +166,13 @@ class ConvergenceTable:
             orders = ", ".join(_fmt(p, ".3f") for p in s.orders)
             lines.append(f"  order {s.discretiser} {s.method} rtol={s.rtol:.0e}, cells "
                          f"{'/'.join(map(str, s.cells))}: {orders}")
+        for (disc, method, rtol), rate in self.rates:
+            fit = "-" if rate.digits_per_degree is None else f"{rate.digits_per_degree:.2f} digits per degree"
+            over = f" (fitted over N = {'/'.join(map(str, rate.degrees))})" if rate.degrees else ""
+            lines.append(f"  geometric rate {disc} {method} rtol={rtol:.0e}: {fit}{over}"
+                         + (f" {rate.reason}" if rate.reason else ""))
+        if self.stopped:
+            lines.append(f"stopped early: {self.stopped}; the rows above are the finished ones")
         if self.omissions:
             lines.append(f"omitted ({len(self.omissions)} of {len(self.rows)} settings):")
             for r in self.omissions:
@@ -198,6 +213,13 @@ class ConvergenceTable:
                       "discretiser_spec": r.setting.discretiser_spec} for r in self.rows],
             "omissions": [{**r.record(), "value": None} for r in self.omissions],
             "budget_s": self.budget_s,
+            "study_budget_s": self.study_budget_s,
+            "stopped": self.stopped or None,
+            "geometric_rates": [
+                {"discretiser": d, "method": m, "rtol": r, "digits_per_degree": rate.digits_per_degree,
+                 "degrees": list(rate.degrees), "reason": rate.reason}
+                for (d, m, r), rate in self.rates
+            ],
             "scene": self.scene,
             "provenance": self.provenance,
         })

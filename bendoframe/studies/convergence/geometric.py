@@ -1,0 +1,66 @@
+"""Geometric (spectral) convergence: error ~ 10^(-r N), and its rate r in digits per degree.
+
+A spectral scheme's error in a smooth quantity falls like rho^-N with the degree N, so an
+algebraic order fitted to three degrees (Richardson's p in error ~ N^-p) grows without
+bound along the ladder and means nothing. Here the reference is the finest degree of the
+series (its error is rho^-(N_max - N) times smaller than that of each coarser degree), and
+the rate r = log10(rho) is the slope of a least-squares line through log10|q_N - q_ref|
+against N, over the degrees whose error stands above the integrator's (``floor``).
+
+References
+----------
+L. N. Trefethen, *Approximation Theory and Approximation Practice* (SIAM 2013), ch. 8:
+a function analytic in a Bernstein ellipse of parameter rho has Chebyshev interpolants
+converging like rho^-N.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from bendoframe.studies.convergence.richardson import RichardsonEstimate, Value, distance
+
+
+@dataclass(frozen=True)
+class GeometricRate:
+    """The fitted rate: ``digits_per_degree`` = r in error ~ C 10^(-r N), over ``degrees``."""
+
+    digits_per_degree: float | None
+    degrees: tuple[int, ...]
+    reason: str = ""
+
+
+def finest_reference(degrees: Sequence[int], values: Sequence[Value]) -> RichardsonEstimate:
+    """The finest degree's value as the reference; its uncertainty the change from the
+    next coarser degree (an upper bound once the error falls geometrically)."""
+    if not degrees:
+        return RichardsonEstimate(None, None, None, (), reason="no setting of the reference series succeeded")
+    order = np.argsort(degrees)
+    n = [int(degrees[i]) for i in order]
+    q = [values[i] for i in order]
+    uncertainty = distance(q[-1], q[-2]) if len(q) > 1 else None
+    return RichardsonEstimate(None, q[-1], uncertainty, tuple(1.0 / k for k in n),
+                              reason=f"finest degree N = {n[-1]} (geometric convergence)")
+
+
+def geometric_rate(degrees: Sequence[int], errors: Sequence[float], floor: float = 0.0) -> GeometricRate:
+    """Fit log10(error) = a - r N over the degrees whose error exceeds ``floor``.
+
+    ``errors`` are distances to the reference (the reference's own degree, whose error is
+    zero by construction, is left out). At least two degrees are needed.
+    """
+    pairs = [(int(n), float(e)) for n, e in zip(degrees, errors) if e is not None and e > max(floor, 0.0)]
+    if len(pairs) < 2:
+        return GeometricRate(None, tuple(n for n, _ in pairs),
+                             reason="fewer than two degrees with an error above the integrator's")
+    n = np.array([p[0] for p in pairs], dtype=float)
+    log_error = np.log10([p[1] for p in pairs])
+    slope, _ = np.polyfit(n, log_error, 1)
+    rate = -float(slope)
+    if not math.isfinite(rate):
+        return GeometricRate(None, tuple(int(k) for k in n), reason="the fit is not finite")
+    return GeometricRate(rate, tuple(int(k) for k in n))
