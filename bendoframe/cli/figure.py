@@ -16,10 +16,12 @@ def register(subparsers) -> None:
     p.add_argument(
         "-o", "--output", default="figures", help="output directory (default: ./figures)"
     )
-    p.add_argument("--quick", action="store_true", help="a few cases on a coarse mesh (seconds)")
-    p.add_argument("--cells", type=int, help="cells in the drop (default 50, or 20 with --quick)")
+    p.add_argument("--quick", action="store_true", help="a few cases at a coarse setting (seconds)")
+    p.add_argument("--discretiser", help="the scheme (default: the scenes' default, spectral-pressure)")
+    p.add_argument("--cells", type=int,
+                   help="cells (degree for spectral-pressure); default: the scheme's, or 8 with --quick")
     p.add_argument(
-        "--rtol", type=float, help="relative tolerance (default 1e-6, or 1e-5 with --quick)"
+        "--rtol", type=float, help="relative tolerance (default: the scheme's, or 1e-6 with --quick)"
     )
     p.add_argument(
         "--max-wall",
@@ -68,6 +70,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         quick=args.quick,
         cells=args.cells,
         rtol=args.rtol,
+        discretiser=args.discretiser,
         jobs=args.jobs,
         scheduler=args.scheduler,
         progress=not args.no_progress,

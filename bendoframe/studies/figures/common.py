@@ -27,15 +27,17 @@ from bendoframe.studies.sweep.store import atomic_write_bytes
 class Settings:
     """How finely a figure is computed and where its cases run.
 
-    ``quick`` selects a few cases on a coarse mesh (for tests and a first look); the full
-    grids follow the paper. ``cells`` and ``rtol`` default to 20 and 1e-5 when quick, else
-    50 and 1e-6: five times quicker than the paper's n = 100, and within 3e-4 of it
-    typically (a few per cent where the walls nearly touch; see docs/figures.md).
+    ``quick`` selects a few cases at a coarse setting (for tests and a first look); the
+    full grids follow the paper. Without ``cells`` and ``rtol`` the cases run the default
+    scheme at its defaults (``spectral-pressure``, six digits of the reference t_0.7);
+    ``quick`` runs it at degree 8, rtol 1e-6 (four digits). ``discretiser`` names
+    another scheme (``finite-volume`` with ``cells = 100`` is the paper's).
     """
 
     quick: bool = False
     cells: int | None = None
     rtol: float | None = None
+    discretiser: str | None = None
     jobs: int | None = None
     scheduler: str | None = None
     progress: bool = True
@@ -47,18 +49,32 @@ class Settings:
         return Path(self.work_dir or out_dir / "sweeps") / name
 
     @property
-    def n_cells(self) -> int:
-        return self.cells or (20 if self.quick else 50)
+    def n_cells(self) -> int | None:
+        """The resolution asked for (``None``: the scheme's default)."""
+        return self.cells or (8 if self.quick else None)
 
     @property
-    def tolerance(self) -> float:
-        return self.rtol or (1e-5 if self.quick else 1e-6)
+    def tolerance(self) -> float | None:
+        """The rtol asked for (``None``: the scheme's default)."""
+        return self.rtol or (1e-6 if self.quick else None)
+
+    def numerics(self) -> dict[str, Any]:
+        """The scene's ``[numerics]``: only what was asked for, the rest the scheme's defaults."""
+        out: dict[str, Any] = {}
+        if self.discretiser is not None:
+            out["discretiser"] = self.discretiser
+        if self.n_cells is not None:
+            out["cells"] = self.n_cells
+        if self.tolerance is not None:
+            out["rtol"], out["atol"] = self.tolerance, self.tolerance * 1e-3
+        return out
 
     def describe(self) -> dict[str, Any]:
         return {
             "quick": self.quick,
-            "cells": self.n_cells,
-            "rtol": self.tolerance,
+            "discretiser": self.discretiser or "default",
+            "cells": self.n_cells or "default",
+            "rtol": self.tolerance or "default",
             "max_wall_s": self.max_wall_s,
         }
 
@@ -81,11 +97,7 @@ def base_scene(settings: Settings, x_plus: float) -> dict[str, Any]:
     return {
         "drop": {"x_plus": x_plus, "volume": 0.3},
         "physics": {"bendability": 1.0},
-        "numerics": {
-            "cells": settings.n_cells,
-            "rtol": settings.tolerance,
-            "atol": settings.tolerance * 1e-3,
-        },
+        "numerics": settings.numerics(),
         "run": {"t_end": 1e4},
     }
 
