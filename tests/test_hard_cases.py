@@ -31,7 +31,7 @@ def scene(nu: float = 5.0, volume: float = 0.3, x_plus: float = 0.7, cells: int 
         "channel": {"support": support},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"cells": cells, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": "finite-volume", "cells": cells, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end, **run},
     }
 
@@ -44,6 +44,16 @@ def run(data: dict) -> bf.Result:
     return result
 
 
+def integrate_unchecked(data: dict, **options):
+    """Integrate a scene's finite-volume system directly, past the scheme's refusal of
+    settings beyond its round-off floor: how the scheme itself behaves there."""
+    cells = data["numerics"]["cells"]
+    system = (default_plugins()["discretiser"].create("finite-volume")
+              .build(bf.build_model(bf.validate(data)), cells))
+    return integrate(system, t_end=data["run"]["t_end"], rtol=data["numerics"]["rtol"], atol=1e-9,
+                     max_steps=100_000, max_volume_drift=DRIFT, **options)
+
+
 def small_drop_x_plus(t: np.ndarray, nu: float, volume: float, x0: float) -> np.ndarray:
     """x_+(t) = 6 X / (6 - |nu| V X t): the supplement's small-drop law."""
     return 6 * x0 / (6 - abs(nu) * volume * x0 * t)
@@ -52,20 +62,13 @@ def small_drop_x_plus(t: np.ndarray, nu: float, volume: float, x0: float) -> np.
 # -- tiny drops: beyond double precision with this scheme -------------------------------------
 
 
-@pytest.mark.parametrize("volume", [0.005, 0.01])
-def test_tiny_drops_fail_cleanly(volume):
-    """V = 0.005, 0.01 at the coarsest grid (8 cells). The drop is ~1/100 of the strip:
-    the fastest mode relaxes on ~(l/n)^6 |nu| ~ 1e-18 while the drop moves on ~50, a
-    stiffness ratio past 1/eps, and BDF's Newton matrix becomes singular in floating
-    point ("Factor is exactly singular"). The run must say so, not crash or hang."""
-    data = scene(volume=volume, cells=8)
-    result = run(data)
-    if result.status == bf.Status.REACHED_END:  # the scheme got better: check the physics
-        t_asym = 6 * (1 - 0.7) / (5.0 * volume * 0.7)
-        assert result.t_X(0.7) == pytest.approx(t_asym, rel=3 * 5.0 * volume)
-        return
-    assert result.status == bf.Status.FAILED, json.dumps(data)
-    assert result.message, "a failed run must say why"
+@pytest.mark.parametrize("volume, cells", [(0.005, 8), (0.01, 8), (0.01, 30)])
+def test_tiny_drops_are_refused_before_a_run(volume, cells):
+    """V = 0.005, 0.01: one ulp of U moves dx_+/dt by 5 to 5000 times the drop's speed
+    (docs/stability.md). Run, they failed after thousands of collapsing steps or drifted
+    in volume; the scheme now refuses them, naming the field and the remedy."""
+    with pytest.raises(bf.SceneError, match=r"^numerics\.cells = .*spectral-pressure"):
+        bf.run_scene(bf.validate(scene(volume=volume, cells=cells)))
 
 
 def test_a_tiny_drop_moves_at_the_small_drop_speed_until_it_fails():
@@ -74,26 +77,15 @@ def test_a_tiny_drop_moves_at_the_small_drop_speed_until_it_fails():
 
     Not for V = 0.005: there one ulp of U moves dx_+/dt by ~400 times the drop's speed
     (``docs/stability.md``), and the path before the failure is ~25 % off the law."""
-    result = run(scene(volume=0.01, cells=8))
-    started = np.searchsorted(result.t, 1e-4)
-    assert result.t[-1] > 10 * result.t[started], "failed before the start-up was over"
-    moved = result.x_plus[-1] - result.x_plus[started]
-    predicted = (small_drop_x_plus(result.t[-1] - result.t[started], 5.0, 0.01, result.x_plus[started])
-                 - result.x_plus[started])
+    traj = integrate_unchecked(scene(volume=0.01, cells=8))
+    t, x_plus = np.array(traj.t), np.array(traj.x_plus)
+    started = np.searchsorted(t, 1e-4)
+    assert t[-1] > 10 * t[started], "failed before the start-up was over"
+    moved = x_plus[-1] - x_plus[started]
+    predicted = (small_drop_x_plus(t[-1] - t[started], 5.0, 0.01, x_plus[started])
+                 - x_plus[started])
     # the asymptotic law's relative error is O(|nu| V) = 5 % here: 10 % is a real check
     assert moved == pytest.approx(predicted, rel=0.1), (moved, predicted)
-
-
-@pytest.mark.slow
-def test_tiny_drop_on_a_30_cell_grid_fails_with_the_solvers_message():
-    """The same limit at 30 cells, where round-off in dx_+/dt is 5000 times the drop's
-    speed: ~3000-4000 collapsing steps (~1 min), then ``failed``. Not held to the volume
-    bound: the noisy Newton updates drift the volume by 2e-6 to 2e-5 before the failure
-    (docs/stability.md); the 8-cell case above is the regression test that is."""
-    result = bf.run_scene(bf.validate(scene(volume=0.01, cells=30)))
-    assert result.status == bf.Status.FAILED
-    assert any(why in result.message for why in ("step size", "singular", "volume would drift"))
-    assert np.all(np.isfinite(result.x_plus)) and np.all(np.isfinite(result.volume))
 
 
 # -- a drop against the clamp ----------------------------------------------------------------
@@ -238,32 +230,12 @@ def test_the_coarsest_grid_runs_and_the_scheme_is_second_order(coarse_grids):
     assert 1.6 < order < 2.6, t  # 2 expected; 8 cells is barely asymptotic
 
 
-def test_a_1600_cell_run_ends_with_a_status_within_its_step_budget():
+def test_a_1600_cell_grid_is_refused_before_a_run():
     """1600 cells: one ulp of U moves dx_+/dt by ~300, 2500 times the drop's speed, and the
-    steps collapse to ~1e-8 (docs/stability.md). ``numerics.max_steps`` turns the endless
-    grind into ``failed`` with a message naming the budget."""
-    data = scene(cells=1600, rtol=1e-6)
-    data["numerics"]["max_steps"] = 40
-    result = run(data)
-    if result.status == bf.Status.FAILED and "max_steps" in result.message:
-        assert result.stats["steps"] == 40
-        assert result.t[-1] < 1e-3  # 40 collapsing steps go nowhere (measured t = 6.8e-6)
-        return
-    # anything else must be a named end with a reason (scipy's own failure, say)
-    assert result.status == bf.Status.FAILED and result.message, result.status
-
-
-@pytest.mark.slow
-def test_a_1600_cell_grid_ends_with_a_named_status():
-    """The same grid with a budget of 3000 steps (a few minutes): scipy's BDF failed by
-    itself at t ~ 7e-6; the current BDF grinds on at steps of ~1e-8 until the budget."""
-    data = scene(cells=1600, rtol=1e-6)
-    data["numerics"]["max_steps"] = 3000
-    result = run(data)
-    if result.status == bf.Status.REACHED_END:  # round-off no longer dominates: check it
-        assert result.t_X(0.7) == pytest.approx(0.9722, rel=1e-3)  # 100 cells, rtol 1e-6
-        return
-    assert result.status == bf.Status.FAILED and result.message
+    steps collapsed to ~1e-8 until numerics.max_steps (docs/stability.md). The predicted
+    floor refuses it, with the most cells the scheme resolves at this drop."""
+    with pytest.raises(bf.SceneError, match=r"^numerics\.cells = 1600: .*use at most \d+ cells"):
+        bf.run_scene(bf.validate(scene(cells=1600, rtol=1e-6)))
 
 
 # -- what to use instead for tiny drops ------------------------------------------------------
@@ -300,7 +272,9 @@ def test_the_two_models_meet_where_both_are_resolved():
 def test_the_volume_guard_keeps_only_the_trusted_path():
     """V = 0.005 at 8 cells trips numerics.max_volume_drift: every state kept, the profiles
     included, is within the bound, and the message names the setting to change."""
-    result = run(scene(volume=0.005, cells=8, profiles=200, profile_points=5, t_end=50.0))
-    assert result.status == bf.Status.FAILED
-    assert "numerics.max_volume_drift" in result.message
-    assert result.profile_t.size == 0 or result.profile_t[-1] <= result.t[-1]
+    traj = integrate_unchecked(scene(volume=0.005, cells=8, t_end=50.0),
+                               profile_times=np.linspace(0.0, 50.0, 200), profile_x=np.linspace(0.0, 1.0, 5))
+    assert traj.status == bf.Status.FAILED
+    assert "numerics.max_volume_drift" in traj.message
+    assert not traj.profile_t or traj.profile_t[-1] <= traj.t[-1]
+    assert max(abs(v / traj.volume[0] - 1.0) for v in traj.volume) <= DRIFT

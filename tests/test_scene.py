@@ -48,7 +48,7 @@ def test_missing_bendability_is_named():
 def test_defaults_fill_the_example_scene():
     scene = bf.validate(GOOD)
     assert scene.channel.support.name == "clamped-free"
-    assert scene.numerics.discretiser.name == "finite-volume"
+    assert scene.numerics.discretiser.name == "spectral-pressure"  # the default scheme
     assert scene.x_minus0 == pytest.approx(0.4)
 
 
