@@ -7,8 +7,8 @@ from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 from pydantic import Field
 
 from bendoframe.interfaces import Discretiser, PluginParams
-from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.capabilities import Capabilities
+from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
 

@@ -8,7 +8,6 @@ from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
 
-
 #: The tightest tolerance measured to run cleanly (reference scene, N = 12: 506, 719 and
 #: 1026 steps at 1e-11, 1e-12, 1e-13 with atol = rtol).
 MIN_RTOL = 1e-13

@@ -17,12 +17,13 @@ converging like rho^-N.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from bendoframe.studies.convergence.richardson import RichardsonEstimate, Value, distance
+from bendoframe.studies.convergence.richardson import RichardsonEstimate, Value, distance, magnitude
+from bendoframe.studies.convergence.table import Row
 
 
 @dataclass(frozen=True)
@@ -64,3 +65,27 @@ def geometric_rate(degrees: Sequence[int], errors: Sequence[float], floor: float
     if not math.isfinite(rate):
         return GeometricRate(None, tuple(int(k) for k in n), reason="the fit is not finite")
     return GeometricRate(rate, tuple(int(k) for k in n))
+
+
+def finest_estimate(rows: Iterable[Row], order: float | None = None) -> RichardsonEstimate:
+    """The finest degree as the reference of a geometrically converging series (``order``
+    is accepted for the study's estimate signature and unused)."""
+    ok = [r for r in rows if r.ok]
+    return finest_reference([r.setting.cells for r in ok], [r.value for r in ok])
+
+
+def series_rates(rows: list[Row], ref: RichardsonEstimate) -> list[tuple[tuple[str, str, float], GeometricRate]]:
+    """The geometric rate of every series against the reference. Errors below 100 rtol
+    of the value are the integrator's rather than the degree's, and are left out of the fit."""
+    if ref.limit is None:
+        return []
+    groups: dict[tuple[str, str, float], list[Row]] = {}
+    for r in rows:
+        if r.ok and r.error is not None and r.error > 0.0:
+            groups.setdefault(r.setting.series, []).append(r)
+    out = []
+    for series, members in groups.items():
+        members.sort(key=lambda r: r.setting.cells)
+        floor = 100.0 * series[2] * magnitude(ref.limit)
+        out.append((series, geometric_rate([r.setting.cells for r in members], [r.error for r in members], floor)))
+    return out

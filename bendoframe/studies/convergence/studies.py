@@ -36,7 +36,7 @@ from bendoframe.interfaces.status import Status
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
-from bendoframe.studies.convergence.geometric import GeometricRate, finest_reference, geometric_rate
+from bendoframe.studies.convergence.geometric import finest_estimate, series_rates
 from bendoframe.studies.convergence.quantities import Quantity, QuantityUndefined, parse_quantity
 from bendoframe.studies.convergence.richardson import (
     RichardsonEstimate,
@@ -215,7 +215,7 @@ def study(
         bar.close()
 
     geometric = scheme is not None and scheme.convergence == "geometric"
-    estimate = _finest if geometric else _estimate
+    estimate = finest_estimate if geometric else _estimate
     if reference is not None:
         ref = RichardsonEstimate(None, reference, None, (), reason="given")
         ref_series = None
@@ -228,7 +228,7 @@ def study(
         quantity=qty.spec, label=qty.label, rows=rows, reference=ref, reference_series=ref_series,
         series=[] if geometric else _series_orders(rows), scene=base, provenance=provenance(plugins),
         budget_s=budget_s, study_budget_s=study_budget_s, stopped=stopped,
-        rates=_rates(rows, ref, ref_series) if geometric else [],
+        rates=series_rates(rows, ref) if geometric else [],
     )
 
 
@@ -333,29 +333,6 @@ def _estimate(rows: Iterable[Row], order: float | None = None) -> RichardsonEsti
     if not ok:
         return RichardsonEstimate(None, None, None, (), reason="no setting of the reference series succeeded")
     return richardson([1.0 / r.setting.cells for r in ok], [r.value for r in ok], order)
-
-
-def _finest(rows: Iterable[Row], order: float | None = None) -> RichardsonEstimate:
-    """The finest degree as the reference of a geometrically converging series."""
-    ok = [r for r in rows if r.ok]
-    return finest_reference([r.setting.cells for r in ok], [r.value for r in ok])
-
-
-def _rates(rows: list[Row], ref: RichardsonEstimate, ref_series) -> list[tuple[tuple[str, str, float], GeometricRate]]:
-    """The geometric rate of every series against the reference. Errors below 100 rtol
-    of the value are the integrator's rather than the degree's, and are left out of the fit."""
-    if ref.limit is None:
-        return []
-    groups: dict[tuple[str, str, float], list[Row]] = {}
-    for r in rows:
-        if r.ok and r.error is not None and r.error > 0.0:
-            groups.setdefault(r.setting.series, []).append(r)
-    out = []
-    for series, members in groups.items():
-        members.sort(key=lambda r: r.setting.cells)
-        floor = 100.0 * series[2] * magnitude(ref.limit)
-        out.append((series, geometric_rate([r.setting.cells for r in members], [r.error for r in members], floor)))
-    return out
 
 
 def _measure(rows: list[Row], ref: RichardsonEstimate) -> None:
