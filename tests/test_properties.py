@@ -35,7 +35,7 @@ def make_scene(nu: float, volume: float, x_plus: float, cells: int = 24, t_end: 
         "channel": {"support": support, "geometry": geometry},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"cells": cells, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": "finite-volume", "cells": cells, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end},
     }
 

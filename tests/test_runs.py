@@ -9,7 +9,7 @@ import bendoframe as bf
 from bendoframe.host.manager import load_plugins
 from bendoframe.scenes.result import Result
 
-QUICK = {"cells": 24, "rtol": 1e-6, "atol": 1e-9}
+QUICK = {"discretiser": "finite-volume", "cells": 24, "rtol": 1e-6, "atol": 1e-9}  # the paper's scheme
 
 
 def run(nu, volume=0.3, x_plus=0.7, t_end=50.0, **numerics):

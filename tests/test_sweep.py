@@ -34,7 +34,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BASE = {
     "drop": {"volume": 0.3, "x_plus": 0.7},
     "physics": {"bendability": 5.0},
-    "numerics": {"cells": 20, "rtol": 1e-5, "atol": 1e-8},
+    "numerics": {"discretiser": "finite-volume", "cells": 20, "rtol": 1e-5, "atol": 1e-8},
 }
 # Columns that legitimately differ between two runs of the same case.
 VOLATILE = ["wall_s", "solver_wall_s", "finished", "host"]
@@ -278,7 +278,7 @@ def test_local_processes_and_a_dask_cluster_give_the_same_records(tmp_path):
 def test_the_sweep_command_runs_resumes_and_rejects_bad_files(tmp_path, capsys):
     (tmp_path / "scene.toml").write_text(
         "[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n"
-        "[numerics]\ncells = 20\nrtol = 1e-5\natol = 1e-8\n"
+        "[numerics]\ndiscretiser = \"finite-volume\"\ncells = 20\nrtol = 1e-5\natol = 1e-8\n"
     )
     (tmp_path / "nu.toml").write_text(
         '[sweep]\nbase = "scene.toml"\nt_X = [0.7, 0.9]\n[axes]\n"physics.bendability" = [5.0, 7.0]\n'
