@@ -71,7 +71,6 @@ def _python_files() -> list[Path]:
             for p in (ROOT / d).rglob("*.py")]
 
 
-@pytest.mark.xfail(strict=True, reason="the ODE BDF still subclasses scipy's BDF")
 def test_no_file_imports_scipys_private_integrators() -> None:
     private = re.compile(r"^\s*(from|import)\s+scipy\.integrate\._ivp", re.MULTILINE)
     offenders = [str(p.relative_to(ROOT)) for p in _python_files() if private.search(p.read_text())]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from bendoframe.solver.ode_bdf import FreshJacobianBDF, solve_newton
 from scipy.integrate import BDF
 from scipy.optimize import brentq
 
@@ -12,7 +13,6 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
 from bendoframe.solver.integrate import integrate
-from bendoframe.solver.ode_bdf import FreshJacobianBDF, solve_newton
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
 LAMBDA = np.array([-1.0, -1e3, -1e8])  # one slow and two stiff components

@@ -29,7 +29,15 @@ import numpy as np
 from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
-from bendoframe.solver.ndf import ALPHA, ERROR_CONST, GAMMA, MAX_ORDER, NDFDenseOutput, rescale_matrix, unit_rescale
+from bendoframe.solver.ndf import (
+    ALPHA,
+    ERROR_CONST,
+    GAMMA,
+    MAX_ORDER,
+    NDFDenseOutput,
+    rescale_matrix,
+    unit_rescale,
+)
 
 NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
