@@ -7,7 +7,7 @@
 
     python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 2e-6 1e-6 1e-8 --rounds 5
 
-The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and 5), with the
+The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (the paper's reference case), with the
 default discretiser (``finite-volume``, conservative boundary fluxes) or ``--discretiser``, and BDF. For each
 (cells, rtol) it reports the median wall time of ``--repeats`` runs and its interquartile
 range (model assembly and integration; plugin discovery is done once, outside the timing),

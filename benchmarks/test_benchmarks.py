@@ -4,8 +4,8 @@
     python -m pytest benchmarks --benchmark-only -k spectral     # the fast scheme only
     python -m pytest benchmarks --benchmark-only --benchmark-json out.json
 
-The reference scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and
-5). Each benchmark stores t_0.7, its significant digits against ``REFERENCE_T07``, the
+The reference scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (the paper's
+reference case). Each benchmark stores t_0.7, its significant digits against ``REFERENCE_T07``, the
 steps and the end status in ``extra_info``; a setting that fails is timed to its failure
 and says so there. ``benchmarks/run.py`` prints the same measurements as a table.
 """

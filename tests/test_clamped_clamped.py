@@ -11,9 +11,6 @@ finer grids make the V_hat = 0.05 runs much slower without changing these checks
 
 from __future__ import annotations
 
-import re
-from pathlib import Path
-
 import numpy as np
 import pytest
 from bendoframe_plugins.clamped_clamped import ClampedClamped
@@ -174,9 +171,3 @@ def test_issue_case_V005(nu):
     t = np.linspace(0.0, min(left.t[-1], right.t[-1]), 300)
     mirror = CubicSpline(left.t, _centre(left))(t) + CubicSpline(right.t, _centre(right))(t) - 1.0
     assert np.max(np.abs(mirror)) < 1e-4
-
-
-def test_docs_example_runs():
-    page = Path(__file__).resolve().parent.parent / "docs" / "plugins" / "clamped-clamped.md"
-    for code in re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL):
-        exec(compile(code, page.name, "exec"), {})  # noqa: S102 -- our own docs pages

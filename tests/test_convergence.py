@@ -127,7 +127,7 @@ def reference_study():
 def test_observed_spatial_order_of_t07_is_two(reference_study):
     table = reference_study
     assert [r.status for r in table.rows] == ["ok"] * 3
-    # Issue 2: "observed spatial order of t_0.7 close to 2 over a refinement sequence".
+    # The scheme's formal order is 2 (centred stencils): the observed order of t_0.7 is close.
     # The integrator's error (<= ~3e-5 per run, below) perturbs the finest difference
     # (~6e-4) by up to ~10 %, i.e. the order by up to log2(1.1) ~ 0.14: hence 0.15.
     assert table.observed_order == pytest.approx(FORMAL_ORDER, abs=0.15)
@@ -135,7 +135,7 @@ def test_observed_spatial_order_of_t07_is_two(reference_study):
     errors = [r.error for r in table.rows]
     assert errors[0] > errors[1] > errors[2]
     # the extrapolated t_0.7 is below every computed value (they converge from above) and
-    # within the 100-cell run's distance of it (issue 5: t_0.7 = 0.9722 at 100 cells)
+    # within the 100-cell run's distance of it (t_0.7 = 0.9722 at 100 cells)
     values = [r.value for r in table.rows]
     assert table.reference.limit < min(values)
     assert table.reference.limit == pytest.approx(0.9722, abs=5e-4)

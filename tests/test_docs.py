@@ -2,11 +2,8 @@
 
 * Every hook in :mod:`bendoframe.interfaces.hookspecs`, and every one of its arguments, is on
   ``docs/plugin_hooks.md`` under a heading of its own (as datasette checks its hooks).
-* Every ``python`` code block of every page runs, page by page in one namespace (later
-  blocks use what earlier ones defined), in a temporary directory. A MyST comment on the
-  line before a block changes that: ``% test: skip (reason)`` leaves it out and
-  ``% test: slow`` runs it only with ``-m slow``. The effects pages are run by
-  ``tests/test_effects_docs.py``.
+* Every page's ``python`` blocks run, and every value a comment says a line prints is
+  checked to the digits shown (:mod:`docs_harness` has the rules and the markers).
 """
 
 from __future__ import annotations
@@ -16,18 +13,12 @@ import re
 from pathlib import Path
 
 import pytest
+from docs_harness import ClaimError, blocks, check_claim, run_page
 
 from bendoframe.interfaces import hookspecs
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 HOOKS_PAGE = DOCS / "plugin_hooks.md"
-#: Pages whose code another test runs.
-ELSEWHERE = {"effects"}
-
-_FENCE = re.compile(
-    r"^(?:% test: (?P<marker>skip|slow)[^\n]*\n)?```python\n(?P<code>.*?)^```",
-    re.MULTILINE | re.DOTALL,
-)
 
 
 def hook_specs() -> dict[str, list[str]]:
@@ -72,17 +63,13 @@ def test_every_documented_hook_exists() -> None:
 
 
 def pages() -> list[Path]:
-    return sorted(
-        p
-        for p in DOCS.rglob("*.md")
-        if "_build" not in p.parts and not ELSEWHERE & set(p.relative_to(DOCS).parts)
-    )
+    return sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts)
 
 
 def page_params():
     """One test per page with code; a page with slow blocks gets a second, slow, test."""
     for page in pages():
-        markers = [b["marker"] for b in _FENCE.finditer(page.read_text())]
+        markers = [b["marker"] for b in blocks(page.read_text())]
         name = page.relative_to(DOCS).as_posix()
         if any(m != "skip" for m in markers):
             yield pytest.param(page, False, id=name)
@@ -91,22 +78,54 @@ def page_params():
 
 
 @pytest.mark.parametrize(("page", "with_slow"), list(page_params()))
-def test_code_blocks_run(page: Path, with_slow: bool, tmp_path, monkeypatch) -> None:
+def test_code_blocks_run_and_print_what_they_claim(page: Path, with_slow: bool, tmp_path, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)  # a page may write files
     monkeypatch.setenv("MPLBACKEND", "Agg")
-    namespace: dict = {"__name__": f"docs.{page.stem}"}
-    text = page.read_text()
-    for block in _FENCE.finditer(text):
-        if block["marker"] == "skip" or (block["marker"] == "slow" and not with_slow):
-            continue
-        line = text[: block.start("code")].count("\n") + 1
-        # Blank lines keep the traceback's line numbers those of the page.
-        code = "\n" * (line - 1) + block["code"]
-        exec(compile(code, str(page), "exec"), namespace)  # noqa: S102 -- our own pages
+    run_page(page, with_slow)
 
 
 def test_marker_syntax_is_understood() -> None:
     text = "% test: skip (needs data)\n```python\nraise SystemExit\n```\n```python\nx = 1\n```\n"
-    blocks = list(_FENCE.finditer(text))
-    assert [b["marker"] for b in blocks] == ["skip", None]
-    assert blocks[1]["code"] == "x = 1\n"
+    found = blocks(text)
+    assert [b["marker"] for b in found] == ["skip", None]
+    assert found[1]["code"] == "x = 1\n"
+
+
+@pytest.mark.parametrize(
+    ("printed", "claim"),
+    [
+        ("0.97205", "0.97205"),
+        ("0.9720549", "0.97205"),  # within half a unit of the last digit shown
+        ("reached_end 0.972", "reached_end 0.972: prose may follow"),
+        ("51.42857142857143", "51.4285..."),  # the leading digits
+        ("1.3e-15", "< 1e-12: round-off"),
+        ("failed volume would drift by 1.1e-06 at t=4.00046, beyond", "failed volume would drift by 1.1e-06 ..."),
+        ("x_-(0) = -0.1 must be >= 0 (the drop)", "x_-(0) = -0.1 must be >= 0 ..."),  # >= is prose
+    ],
+)
+def test_a_true_claim_passes(printed: str, claim: str) -> None:
+    check_claim(printed, claim)
+
+
+@pytest.mark.parametrize(
+    ("printed", "claim"),
+    [
+        ("0.97211", "0.97205"),  # a digit shown is wrong
+        ("0.9720551", "0.97205"),  # just past half a unit
+        ("51.4286", "51.4285..."),
+        ("pinned 0.72", "reached_end 0.72"),
+        ("2e-12", "< 1e-12"),
+        ("reached_end", "0.97"),  # a number claimed where a word is printed
+    ],
+)
+def test_a_false_claim_fails(printed: str, claim: str) -> None:
+    with pytest.raises(ClaimError):
+        check_claim(printed, claim)
+
+
+def test_a_page_whose_claim_is_wrong_fails(tmp_path: Path) -> None:
+    page = tmp_path / "wrong.md"
+    page.write_text("```python\nfor k in (1, 2):\n    print(k / 3)  # 0.333; 0.667\n```\n"
+                    "```python\nprint(round(2 / 3, 3))  # 0.666\n```\n")
+    with pytest.raises(ClaimError, match="line 6"):
+        run_page(page)

@@ -1,4 +1,4 @@
-"""Effects beyond the paper (issue 7): each absent unless named, each checked against physics.
+"""Effects beyond the paper: each absent unless named, each checked against physics.
 
 The independent checks are limits with closed forms: a nearly rigid channel (|nu| << 1,
 where bending adds only |nu| V x^2 / 6 to any speed) drains at the Poiseuille speed under

@@ -1,4 +1,5 @@
-"""The examples on the effects pages run, and every effect plugin has a page (issue 7)."""
+"""Every effect plugin has a docs page with a figure made by a script (tests/test_docs.py runs
+the pages' code)."""
 
 from __future__ import annotations
 
@@ -10,18 +11,6 @@ import pytest
 from bendoframe.host.manager import default_plugins
 
 PAGES = Path(__file__).resolve().parent.parent / "docs" / "effects"
-_BLOCK = re.compile(r"```python\n(.*?)```", re.DOTALL)
-
-
-def _examples():
-    for page in sorted(PAGES.glob("*.md")):
-        for i, code in enumerate(_BLOCK.findall(page.read_text())):
-            yield pytest.param(code, id=f"{page.stem}-{i}")
-
-
-@pytest.mark.parametrize("code", list(_examples()))
-def test_the_example_runs(code):
-    exec(compile(code, "<docs>", "exec"), {})  # noqa: S102 -- our own docs pages
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,4 @@
-"""Contact-angle hysteresis (issue 7): pinning by events, trapping, and the zero-window limit."""
+"""Contact-angle hysteresis: pinning by events, trapping, and the zero-window limit."""
 
 from __future__ import annotations
 

@@ -8,9 +8,6 @@ clamped/clamped law, the times against eq. S45 and the decay time 48 / (|nu| V_h
 
 from __future__ import annotations
 
-import re
-from pathlib import Path
-
 import numpy as np
 import pytest
 from bendoframe_plugins.clamped_clamped import ClampedClamped
@@ -324,13 +321,6 @@ def test_full_model_tends_to_the_clamped_clamped_law():
         errors.append(abs(moved / (small.x_plus[-1] - small.x_plus[0]) - 1))
     assert errors[0] < 0.06
     assert errors[1] < errors[0] / 3 and errors[2] < errors[1] / 3  # second order in V_hat
-
-
-def test_docs_example_runs():
-    page = Path(__file__).resolve().parent.parent / "docs" / "plugins" / "point-force.md"
-    for code in re.findall(r"```python\n(.*?)```", page.read_text(), re.DOTALL):
-        exec(compile(code, page.name, "exec"), {})  # noqa: S102 -- our own docs pages
-
 
 
 def test_a_scene_with_effects_is_refused_by_name():

@@ -47,7 +47,7 @@ def t07(**kwargs) -> float:
 
 @pytest.mark.parametrize("nu", [2.0, 5.0, -2.0])
 def test_small_drops_extrapolate_to_the_point_force_limit(nu):
-    """Issue 2: |nu| V t_0.7 at V = 0.005, 0.01, 0.02 extrapolates to 6 (1 - X) / X = 2.5714.
+    """|nu| V t_0.7 at V = 0.005, 0.01, 0.02 extrapolates to 6 (1 - X) / X = 2.5714.
 
     A quadratic in V through the three points; its value at V = 0 amplifies each point's
     error by the sum of |Lagrange weights|, 5. Measured: 2.571432, 2.571401, 2.571435, so

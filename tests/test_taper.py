@@ -9,7 +9,6 @@ a tabulated profile interpolates exactly what a not-a-knot cubic spline can repr
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
@@ -197,12 +196,6 @@ def test_scene_code_is_never_evaluated():
 # -- the docs pages ------------------------------------------------------------------------
 
 _DOCS = Path(__file__).resolve().parent.parent / "docs" / "plugins"
-
-
-@pytest.mark.parametrize("page", ["linear-taper.md", "profile.md"])
-def test_docs_examples_run(page):
-    for code in re.findall(r"```python\n(.*?)```", (_DOCS / page).read_text(), re.DOTALL):
-        exec(compile(code, page, "exec"), {})  # noqa: S102 -- our own docs pages
 
 
 def test_taper_page_shows_the_map_and_its_script():

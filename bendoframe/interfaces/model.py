@@ -37,7 +37,7 @@ class Model:
         conditions = self.support.conditions()
         check_well_posed(conditions)
         object.__setattr__(self, "conditions", conditions)
-        for effect in self.effects:  # an effect that cannot act at this nu says so (issue 7)
+        for effect in self.effects:  # an effect that cannot act at this nu says so
             effect.check(self.bendability)
         if self.bendability == 0.0 and not self.geometry.is_parallel():
             # Pressures are scaled with B H0 / L^4, so nu = 0 removes the capillary pressure

@@ -99,7 +99,7 @@ def integrate(
     traj = Trajectory()
     start = time.perf_counter()
     events = standard_events(system, touch_gap) + list(extra_events) + system.extra_events()
-    # State changes (issue 7): None unless the system has switches (a pinning wetting law).
+    # State changes: None unless the system has switches (a pinning wetting law).
     switching = Switching(system) if system.switches() else None
     retired = []  # solvers replaced at a state change, for the statistics
     wanted = sorted(t for t in profile_times if 0.0 <= t <= t_end)
