@@ -1,19 +1,17 @@
-"""BDF with a fresh Jacobian per step: exact solutions, the Newton test, the reference run."""
+"""The NDF integrator on ODEs (bendoframe.solver.ode_form): exact solutions, invariants, failure.
+
+An ODE dy/dt = f is the balance form with Phi = y, G = 0, F = f, advanced by the same
+formulas, Newton rules and step-size control as the balance-form DAEs (tests/test_dae_bdf.py).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 import scipy.sparse as sp
-from scipy.integrate import BDF
-from scipy.optimize import brentq
+from scipy.linalg import expm
 
-import bendoframe as bf
-from bendoframe.host.manager import default_plugins
-from bendoframe.scenes.runner import build_model
-from bendoframe.solver.integrate import integrate
-from bendoframe.solver.ode_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
-from bendoframe.toolkit.jacobian import GroupedJacobian
+from bendoframe.solver.ode_form import OdeBDF
 
 LAMBDA = np.array([-1.0, -1e3, -1e8])  # one slow and two stiff components
 
@@ -25,79 +23,81 @@ def _prothero_robinson(sparse: bool):
     return fun, jac
 
 
-@pytest.mark.parametrize("sparse", [True, False], ids=["sparse", "dense"])
-def test_follows_the_exact_solution_of_a_stiff_problem(sparse):
-    fun, jac = _prothero_robinson(sparse)
-    solver = FreshJacobianBDF(fun, 0.0, np.zeros(3), 3.0, jac=jac, rtol=1e-6, atol=1e-9)
+def _run(solver: OdeBDF) -> OdeBDF:
     while solver.status == "running":
-        solver.step()
-    assert solver.status == "finished"
-    # Local errors of rtol per step accumulate over ~100 steps on the slow component; the
-    # stiff ones are slaved to sin t to O(1 / |lambda|): 1e-5 is ten times the rtol.
-    np.testing.assert_allclose(solver.y, np.sin(3.0), atol=1e-5)
-    # One factorisation per Jacobian, none reused stale (scipy's constructor adds one J at t0).
-    assert solver.njev == solver.nlu + 1
+        assert solver.step() is None
+    return solver
 
 
-def test_agrees_with_scipys_bdf_on_a_smooth_problem():
+@pytest.mark.parametrize("sparse", [True, False], ids=["sparse", "dense"])
+def test_global_error_follows_the_tolerance_on_a_stiff_problem(sparse):
+    """The error at t = 3 is within 30 rtol at each tolerance (local errors of rtol per step
+    accumulate over the run; the stiff components are slaved to sin t to 1/|lambda|), and
+    it falls with the tolerance: three decades of rtol buy at least two of error."""
+    fun, jac = _prothero_robinson(sparse)
+    errors = []
+    for rtol in (1e-5, 1e-8):
+        solver = _run(OdeBDF(fun, jac, 0.0, np.zeros(3), 3.0, rtol=rtol, atol=rtol))
+        errors.append(np.max(np.abs(solver.y - np.sin(3.0))))
+        assert errors[-1] < 30 * rtol
+    assert errors[1] < 1e-2 * errors[0]
+
+
+def test_a_linear_problem_needs_one_jacobian():
+    """J is constant, so Newton with the first J converges every step: one evaluation, and an
+    LU only when the step changes."""
     fun, jac = _prothero_robinson(True)
-    ours = FreshJacobianBDF(fun, 0.0, np.zeros(3), 2.0, jac=jac, rtol=1e-8, atol=1e-11)
-    theirs = BDF(fun, 0.0, np.zeros(3), 2.0, jac=jac, rtol=1e-8, atol=1e-11)
-    for solver in (ours, theirs):
-        while solver.status == "running":
-            solver.step()
-    np.testing.assert_allclose(ours.y, theirs.y, atol=1e-7)  # both within ~1e-8 of sin 2
+    solver = _run(OdeBDF(fun, jac, 0.0, np.zeros(3), 3.0, rtol=1e-6, atol=1e-6))
+    counts = solver.counts()
+    assert counts["jacobian_evaluations"] == 1
+    assert counts["newton_failures"] == 0
+    assert counts["lu_decompositions"] <= sum(counts[f"steps_at_order_{k}"] for k in range(1, 6))
+    assert counts["steps_at_order_5"] + counts["steps_at_order_4"] > 0  # high orders are used
 
 
-def _linear_newton(noise: float, rng):
-    """BDF's Newton, y = y_p + c f(y) - psi, for f = -y plus a round-off-like noise of size
-    ``noise``, with psi = -c y_p: the predictor y_p solves it, so every correction is noise."""
-    fun = lambda t, y: -y + noise * rng.standard_normal(y.size)
-    c = 0.5
-    refactor = lambda y: (lambda b: b / (1.0 + c))  # exact (I - c J)^-1
-    scale = np.full(4, 1e-6)
-    y_p = np.full(4, 0.5)
-    return solve_newton(fun, 0.0, y_p, c, -c * y_p, refactor, scale, refreshes=0)
+def _exchange(n: int):
+    """A chain of n tanks with exchange rates k_i between neighbours: y' = K y, the columns of
+    K sum to zero, so sum(y) is a linear invariant; stiff (rates 1 .. 1e3)."""
+    rates = np.logspace(0, 3, n - 1)
+    K = np.zeros((n, n))
+    for i, k in enumerate(rates):
+        K[i, i] -= k
+        K[i + 1, i] += k
+        K[i, i + 1] += k
+        K[i + 1, i + 1] -= k
+    return (lambda t, y: K @ y), (lambda t, y: sp.csc_matrix(K)), K
 
 
-def test_newton_accepts_a_noise_floor_below_its_tolerance(rng):
-    # Noise of 1e-10 against a tolerance scale of 1e-6: the corrections stall near 1e-4 of
-    # the tolerance, which scipy's test (1e-3 at rtol = 1e-6) would still reject when stalled.
-    converged, _, y, _ = _linear_newton(1e-10, rng)
-    assert converged
-    np.testing.assert_allclose(y, 0.5, atol=1e-9)
+def test_a_linear_invariant_is_kept_to_round_off():
+    """NDF formulas are linear in the differences and the Newton matrix I - cK keeps column
+    sums, so sum(y) changes only by the round-off of the LU solves, eps cond(I - cK) per
+    step (cond <= 1e3 c here): below 1e-12 of the total over the ~100 steps."""
+    fun, jac, K = _exchange(12)
+    y0 = np.linspace(1.0, 2.0, 12)
+    solver = _run(OdeBDF(fun, jac, 0.0, y0, 5.0, rtol=1e-6, atol=1e-9))
+    assert abs(solver.y.sum() - y0.sum()) < 1e-12 * y0.sum()
+    # and the state is the exact solution exp(5 K) y0 to 30 rtol (the accumulated local errors)
+    np.testing.assert_allclose(solver.y, expm(5.0 * K) @ y0, rtol=0.0, atol=30 * 1e-6 * y0.max())
 
 
-def test_newton_rejects_a_noise_floor_above_its_tolerance(rng):
-    # Corrections of ~10 tolerances are not a converged Newton iteration, noise or not.
-    converged, _, _, _ = _linear_newton(1e-6 / NEWTON_TOL, rng)
-    assert not converged
+def test_dense_output_interpolates_within_the_last_step():
+    """The interpolant's error in the last step is of the order of the local tolerance."""
+    fun, jac = _prothero_robinson(False)
+    solver = _run(OdeBDF(fun, jac, 0.0, np.zeros(3), 1.0, rtol=1e-8, atol=1e-8))
+    dense = solver.dense_output()
+    t = 1.0 - 0.5 * dense.h
+    np.testing.assert_allclose(dense(t), np.sin(t), atol=1e-6)
+    np.testing.assert_allclose(dense(1.0), solver.y, atol=1e-14)
 
 
-def _reference_system(cells: int):
-    """The paper's reference case (nu = 5, V = 0.3, x_+(0) = 0.7) on ``cells`` cells."""
-    plugins = default_plugins()
-    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
-                         "numerics": {"cells": cells}})
-    return plugins["discretiser"].create("finite-volume", {}).build(build_model(scene, plugins), cells)
-
-
-def test_reference_run_matches_scipys_bdf_with_the_complex_step_jacobian():
-    """t_0.7 at 40 cells: the new path (fresh analytic J, full Newton) against the old one.
-
-    Both integrate the same semi-discrete system at rtol = 1e-6; each has a temporal error
-    of ~2e-5 there (measured by refining rtol), so they agree to 5e-5.
-    """
-    system = _reference_system(40)
-    ours = integrate(system, t_end=10.0, rtol=1e-6, atol=1e-9)
-    old = BDF(system.rhs, 0.0, system.y0, 10.0, rtol=1e-6, atol=1e-9,
-              jac=GroupedJacobian(system.rhs, system.jac_sparsity, complex_step=True))
-    while old.status == "running" and old.y[-1] < 1.0:
-        old.step()
-    dense = old.dense_output()
-    t_old = brentq(lambda s: dense(s)[-1] - 1.0, old.t_old, old.t)
-    assert ours.status == bf.Status.REACHED_END
-    assert ours.t[-1] == pytest.approx(t_old, rel=5e-5)
-    # Conservative boundary fluxes: the volume is a linear invariant of the scheme, kept by
-    # BDF up to the round-off of the Newton solves (cond(I - cJ) ~ 1e10 at 40 cells).
-    assert abs(ours.volume[-1] / ours.volume[0] - 1.0) < 1e-10
+def test_a_blow_up_ends_with_a_reason_not_a_hang():
+    """y' = y^2, y(0) = 1 blows up at t = 1: the step size collapses and ``step`` says so."""
+    solver = OdeBDF(lambda t, y: y * y, lambda t, y: np.diag(2.0 * y), 0.0, np.ones(1), 2.0,
+                    rtol=1e-6, atol=1e-6)
+    message = None
+    for _ in range(100_000):
+        message = solver.step()
+        if message is not None:
+            break
+    assert solver.status == "failed" and "step size" in message
+    assert solver.t == pytest.approx(1.0, abs=1e-3)
