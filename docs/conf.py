@@ -70,6 +70,7 @@ PAGE_ORDER = [
     "experiments",
     "accuracy",
     "stability",
+    "integrator",
     "performance",
     "figures*",
 ]

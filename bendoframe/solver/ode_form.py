@@ -96,7 +96,14 @@ class OdeBDF(BalanceBDF):
             data = -c * J.data
             data[slots] += 1.0
             matrix = sp.csc_matrix((data, J.indices, J.indptr), shape=J.shape)
-        return splu(matrix).solve
+        try:
+            return splu(matrix).solve
+        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+            if "singular" not in str(exc):
+                raise
+            # c |lambda_max| beyond 1/eps: the identity is lost to rounding. A Newton failure
+            # (non-finite corrections), so the step is halved, which bounds c |lambda_max|.
+            return lambda b: np.full_like(b, np.nan)
 
     def _diagonal_slots(self, J: sp.csc_matrix) -> np.ndarray | None:
         """Where J stores its diagonal (``None`` if an entry is not stored); cached per structure."""
