@@ -7,8 +7,9 @@
 
     python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 2e-6 1e-6 1e-8 --rounds 5
 
-The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (issues 2 and 5), with the
-default discretiser (``finite-volume``, conservative boundary fluxes) or ``--discretiser``, and BDF. For each
+The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1, with the paper's
+discretiser (``finite-volume``, conservative boundary fluxes; the scenes' default is
+``spectral-pressure``) or ``--discretiser``, and BDF. For each
 (cells, rtol) it reports the median wall time of ``--repeats`` runs and its interquartile
 range (model assembly and integration; plugin discovery is done once, outside the timing),
 the steps, the CPU time per step, t_0.7 and its significant digits against a reference.

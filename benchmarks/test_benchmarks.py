@@ -54,11 +54,20 @@ def test_spectral_pressure(benchmark, cells, rtol):
     assert result.status is bf.Status.REACHED_END
 
 
-@pytest.mark.parametrize("cells", [50, 100, 200, 400, 800])
+@pytest.mark.parametrize("cells", [50, 100, 200])
 def test_finite_volume(benchmark, cells):
     """rtol 1e-5; from ~200 cells round-off stalls the Newton iterations (docs/performance.md),
-    so each run is capped at 3000 steps and a capped run reports ``failed``."""
-    run(benchmark, reference_scene("finite-volume", cells, 1e-5, max_steps=3000), rounds=3 if cells <= 200 else 1)
+    so each run is capped at 3000 steps and a capped run reports ``failed``. 400 and 800
+    cells are refused before a run (the predicted round-off floor, docs/stability.md)."""
+    run(benchmark, reference_scene("finite-volume", cells, 1e-5, max_steps=3000), rounds=3)
+
+
+def test_the_default_setting(benchmark):
+    """A scene without [numerics]: spectral-pressure at its defaults (N = 16, rtol 5e-8)."""
+    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
+                         "run": {"t_end": 100.0}})
+    result = run(benchmark, scene, rounds=5)
+    assert result.status is bf.Status.REACHED_END
 
 
 def test_point_force(benchmark):
