@@ -7,8 +7,9 @@
 
     python benchmarks/run.py --discretiser spectral-pressure --cells 6 8 12 --rtols 1e-5 2e-6 1e-6 1e-8 --rounds 5
 
-The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (the paper's reference case), with the
-default discretiser (``finite-volume``, conservative boundary fluxes) or ``--discretiser``, and BDF. For each
+The scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1, with the paper's
+discretiser (``finite-volume``, conservative boundary fluxes; the scenes' default is
+``spectral-pressure``) or ``--discretiser``, and BDF. For each
 (cells, rtol) it reports the median wall time of ``--repeats`` runs and its interquartile
 range (model assembly and integration; plugin discovery is done once, outside the timing),
 the steps, the CPU time per step, t_0.7 and its significant digits against a reference.
@@ -50,14 +51,14 @@ REFERENCE_RTOL = 1e-7
 ORDER = 2.0  # the scheme's spatial order (centred stencils, supplement "Numerical solution")
 
 
-def scene(cells: int, rtol: float, plugins, discretiser: str = "finite-volume"):
+def scene(cells: int, rtol: float, discretiser: str = "finite-volume"):
     """The reference scene at this resolution and tolerance (atol = 1e-3 rtol: U ~ 0.3)."""
     return bf.validate({
         "drop": {"volume": 0.3, "x_plus": 0.7},
         "physics": {"bendability": 5.0},
         "numerics": {"discretiser": discretiser, "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 100.0},
-    }, plugins)
+    })
 
 
 def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "finite-volume",
@@ -66,9 +67,9 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
     runs), with the solver's statistics and the quartiles of the wall time."""
     walls, cpus, result = [], [], None
     for _ in range(repeats):
-        s = scene(cells, rtol, plugins, discretiser)
+        s = scene(cells, rtol, discretiser)
         w0, c0 = time.perf_counter(), time.process_time()
-        result = bf.run_scene(s)
+        result = bf.run_scene(s, plugins)
         cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - w0)
     if earlier is not None:
@@ -86,8 +87,8 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
 def iteration_cost(cells: int, plugins, repeats: int = 20) -> dict:
     """CPU time of one full-Newton iteration's pieces at the initial state, by cell count:
     the analytic Jacobian, the LU of I - c J, one right-hand side and one solve."""
-    s = scene(cells, 1e-6, plugins)
-    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s), cells)
+    s = scene(cells, 1e-6)
+    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s, plugins), cells)
     y = system.y0
     J = system.jacobian(0.0, y)
     M = sp.identity(J.shape[0], format="csc") - 1e-3 * J
