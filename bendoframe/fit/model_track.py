@@ -1,0 +1,236 @@
+"""The model at a track's times: one scene run per parameter vector, interpolated.
+
+The run's meniscus path is kept at every accepted step with the front's speed, so x_+ at
+the measured times comes from the cubic Hermite interpolant of (t, x_+, dx_+/dt), which is
+as accurate as the integrator's own dense output (third order in the step); x_- has no
+recorded speed and is interpolated by a monotone cubic (PCHIP).
+
+Before the model's t = 0 (track times below t0) the drop is where the scene places it:
+the walls are held until release. After the run has ended the drop stays where it ended:
+at the free end (``reached_end``) or trapped between touching walls (``walls_touch``),
+both real predictions that a later measured point is compared with. A parameter vector
+that gives no valid scene, or a run that fails, gets a *penalty*: every residual is twice
+the largest possible distance in the channel, so the search moves away from it without
+ever seeing a NaN.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Any
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+
+from ..plugin_manager import Plugins, load_plugins
+from ..result import Result
+from ..run import run_scene
+from ..scene import Scene
+from ..scene_io import SceneError, validate
+from ..status import Status
+from .parameters import T0, FreeParameter, set_dotted
+from .track import LENGTH_UNITS, TIME_UNITS, Track, resolve_units
+
+#: The scheme each evaluation uses unless the scene names its discretiser: the
+#: pressure-unknown Chebyshev scheme at degree 8, four digits of t_0.7 in ~40 ms
+#: (docs/performance.md), far below the scatter of a tracked meniscus.
+FAST_NUMERICS = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6}
+#: The run is asked to last this much longer than the track's last time needs, so that a
+#: later t0 a little earlier can use the same run.
+_T_END_MARGIN = 1.25
+#: Runs remembered per process (each holds a path of a few hundred steps).
+_MEMO = 64
+
+
+@cache
+def _plugins(modules: tuple[str, ...]) -> Plugins:
+    """The registries, once per process (workers of a pool each build their own)."""
+    return load_plugins(modules)
+
+
+def fit_mapping(raw: dict[str, Any], scene: Scene) -> dict[str, Any]:
+    """The scene as a mapping, with the fast scheme unless ``raw`` names a discretiser."""
+    mapping = scene.model_dump(mode="json")
+    if "discretiser" not in (raw.get("numerics") or {}):
+        mapping["numerics"] = {**mapping["numerics"], **FAST_NUMERICS}
+    return mapping
+
+
+@dataclass
+class Prediction:
+    """The model's positions at the track's times (track units) and how its run ended.
+
+    ``ok`` is false for a penalty (invalid scene or failed run); ``result`` is ``None`` then
+    only if no run was possible.
+    """
+
+    x_plus: np.ndarray
+    x_minus: np.ndarray | None
+    ok: bool
+    status: str
+    message: str
+    result: Result | None = None
+    time_factor: float = 1.0
+    length_factor: float = 1.0
+    t0: float = 0.0
+
+    def model_time(self, t_track: np.ndarray) -> np.ndarray:
+        """Track times in the model's units (tau_c from its t = 0)."""
+        return (np.asarray(t_track) - self.t0) / self.time_factor
+
+    def track_time(self, t_model: np.ndarray) -> np.ndarray:
+        """Model times in the track's units and clock."""
+        return np.asarray(t_model) * self.time_factor + self.t0
+
+
+@dataclass
+class ModelTrack:
+    """A scene mapping, its free parameters and one track: residuals of a parameter vector."""
+
+    mapping: dict[str, Any]
+    free: tuple[FreeParameter, ...]
+    track: Track
+    plugin_modules: tuple[str, ...] = ()
+    units: tuple[str, str] = field(init=False)
+    #: L in the track's units at the starting parameters (for the channel check and penalty).
+    length: float = field(init=False)
+
+    _memo: dict = field(init=False, repr=False, default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.units = resolve_units(self.track, self.mapping.get("laboratory") is not None)
+        scene, _ = self.scene(np.array([p.initial for p in self.free]))
+        self.length = self.factors(scene)[1]
+
+    def __getstate__(self) -> dict:
+        """Sent to a worker without the remembered runs (they are large and per process)."""
+        return {**self.__dict__, "_memo": {}}
+
+    @property
+    def keys(self) -> list[str]:
+        return [p.key for p in self.free]
+
+    @property
+    def n_free(self) -> int:
+        return len(self.free)
+
+    def scene(self, values: np.ndarray) -> tuple[Scene, float]:
+        """The validated scene at ``values`` and its t0 (:class:`SceneError` if invalid)."""
+        mapping, t0 = self.mapping, 0.0
+        for p, v in zip(self.free, values):
+            if p.key == T0:
+                t0 = float(v)
+            else:
+                mapping = set_dotted(mapping, p.key, float(v))
+        scene = validate(mapping, _plugins(self.plugin_modules))
+        return scene, t0
+
+    def factors(self, scene: Scene) -> tuple[float, float]:
+        """Track time per tau_c and track length per L for this scene."""
+        time_unit, length_unit = self.units
+        lab = scene.laboratory
+        t_f = 1.0 if time_unit == "tau_c" else lab.capillary_time / TIME_UNITS[time_unit]
+        x_f = 1.0 if length_unit == "L" else lab.length / LENGTH_UNITS[length_unit]
+        return t_f, x_f
+
+    def predict(self, values: np.ndarray) -> Prediction:
+        """The model at ``values``, interpolated at the track's times."""
+        try:
+            scene, t0 = self.scene(values)
+        except SceneError as exc:
+            return self._penalty(str(exc).splitlines()[0])
+        t_f, x_f = self.factors(scene)
+        t_needed = (self.track.t[-1] - t0) / t_f
+        if t_needed <= 0.0:  # every measured time lies before the model's start
+            x_plus = np.full(self.track.t.size, scene.drop.x_plus * x_f)
+            x_minus = None if self.track.x_minus is None else np.full(self.track.t.size, scene.x_minus0 * x_f)
+            return Prediction(x_plus, x_minus, True, "not_started", "", None, t_f, x_f, t0)
+        outcome = self.run(values, scene, t_needed)
+        if isinstance(outcome, str):
+            return self._penalty(outcome)
+        result = outcome
+        if result.status == Status.FAILED:
+            return self._penalty(result.message, result)
+        tau = (self.track.t - t0) / t_f
+        x_plus = x_f * _hermite_path(result, tau)
+        x_minus = None
+        if self.track.x_minus is not None:
+            x_minus = x_f * _held(PchipInterpolator(*_distinct(result.t, result.x_minus)), result, tau,
+                                  result.x_minus)
+        return Prediction(x_plus, x_minus, True, result.status.value, result.message, result, t_f, x_f, t0)
+
+    def run(self, values: np.ndarray, scene: Scene, t_needed: float) -> Result | str:
+        """The scene's run lasting at least ``t_needed`` (tau_c), or why it could not run.
+
+        Runs are remembered by their physical parameters (not t0): a shift of the track's
+        clock only re-interpolates the same path, so the search's steps and derivatives in
+        t0 cost no run. A remembered run that stopped at its ``t_end`` before ``t_needed``
+        is run again, longer.
+        """
+        key = tuple(float(v) for p, v in zip(self.free, values) if p.key != T0)
+        known = self._memo.get(key)
+        if known is not None and not (
+            isinstance(known, Result) and known.status == Status.T_END and known.t[-1] < t_needed
+        ):
+            return known
+        if len(self._memo) >= _MEMO:
+            self._memo.pop(next(iter(self._memo)))
+        t_end = t_needed * _T_END_MARGIN
+        scene = scene.model_copy(update={"run": scene.run.model_copy(update={"t_end": t_end})})
+        try:
+            outcome: Result | str = run_scene(scene, _plugins(self.plugin_modules))
+        except SceneError as exc:  # e.g. a discretiser that refuses this model
+            outcome = str(exc).splitlines()[0]
+        self._memo[key] = outcome
+        return outcome
+
+    def _penalty(self, message: str, result: Result | None = None) -> Prediction:
+        far = 2.0 * max(self.length, float(np.max(self.track.x_plus)))
+        x_minus = None if self.track.x_minus is None else self.track.x_minus + far
+        return Prediction(self.track.x_plus + far, x_minus, False, "failed", message, result)
+
+    def weights(self) -> np.ndarray:
+        """1/sigma for every measured position (ones without uncertainties)."""
+        tr = self.track
+        plus = np.ones(tr.t.size) if tr.sigma_plus is None else 1.0 / tr.sigma_plus
+        if tr.x_minus is None:
+            return plus
+        minus = np.ones(tr.t.size) if tr.sigma_minus is None else 1.0 / tr.sigma_minus
+        return np.concatenate([plus, minus])
+
+    def data(self) -> np.ndarray:
+        tr = self.track
+        return tr.x_plus if tr.x_minus is None else np.concatenate([tr.x_plus, tr.x_minus])
+
+    def residuals_of(self, prediction: Prediction) -> np.ndarray:
+        """(model - data) / sigma, x_+ first then x_-."""
+        model = prediction.x_plus if prediction.x_minus is None else np.concatenate(
+            [prediction.x_plus, prediction.x_minus])
+        return (model - self.data()) * self.weights()
+
+    def residuals(self, values: np.ndarray) -> np.ndarray:
+        return self.residuals_of(self.predict(values))
+
+
+def _distinct(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Drop repeated times (an event can record the same instant twice): keep the last."""
+    keep = np.append(np.diff(t) > 0.0, True)
+    return (t[keep], *(y[keep] for y in ys))
+
+
+def _held(curve, result: Result, tau: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``curve`` inside the run, the first value before it and the last value after it."""
+    t = result.t
+    inside = np.clip(tau, t[0], t[-1])
+    out = curve(inside) if t.size > 1 else np.full(tau.shape, values[0])
+    out = np.where(tau <= t[0], values[0], out)
+    return np.where(tau >= t[-1], values[-1], out)
+
+
+def _hermite_path(result: Result, tau: np.ndarray) -> np.ndarray:
+    """x_+ at model times ``tau`` from the cubic Hermite interpolant of the run's steps."""
+    t, x, v = _distinct(result.t, result.x_plus, result.dx_plus)
+    if t.size < 2:
+        return np.full(tau.shape, x[0])
+    return _held(CubicHermiteSpline(t, x, v), result, tau, result.x_plus)

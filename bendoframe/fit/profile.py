@@ -1,0 +1,138 @@
+"""Profile likelihood: each parameter's interval with the others re-fitted at every value.
+
+For Gaussian errors ``-2 log L = chi^2 / s^2 + const``; the profile of parameter k is
+``chi^2_min(p_k)`` over all other parameters. The interval where it rises by less than
+``s^2`` (one standard deviation, 68.3 %) equals ``p_k +/- SE`` when the model is linear in
+its parameters near the fit, and differs from it when it is not, which is the point of
+computing it: a parameter the track does not determine has a profile that stays flat,
+and its interval is unbounded on that side.
+
+Each side is walked outward from the best fit in steps of one standard error (or of a
+quarter of the parameter's size where the standard error is larger or infinite), each
+re-fit of the others starting where the covariance predicts their conditional optimum,
+until the rise passes the threshold, a bound is met, the scene becomes invalid, or
+``STEPS`` steps are taken.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .least_squares import _Task, solve
+from .model_track import ModelTrack
+from .workers import Workers
+
+STEPS = 4  # steps per side: 4 standard errors, or one parameter size where undetermined
+_UNDETERMINED_STEP = 0.25  # of the parameter's size
+
+
+@dataclass
+class Profile:
+    """A parameter's profile: the values tried, the rise of chi^2 there (in units of
+    the one-sigma threshold s^2), and the interval.
+
+    ``lower``/``upper`` are ``None`` where the profile never rose by the threshold on
+    that side within the values tried (the data do not bound the parameter there);
+    ``stopped`` says why each side ended: ``"crossed"``, ``"bound"``, ``"invalid"``
+    (the scene or its run failed beyond) or ``"flat"`` (every step taken, no crossing).
+    """
+
+    key: str
+    values: list[float]
+    rise: list[float]
+    lower: float | None
+    upper: float | None
+    stopped: tuple[str, str]
+
+    @property
+    def bounded(self) -> bool:
+        return self.lower is not None and self.upper is not None
+
+
+@dataclass(frozen=True)
+class _Side:
+    model: ModelTrack
+    best: np.ndarray
+    k: int
+    step: float
+    limit: float  # the bound on this side
+    cost_min: float
+    threshold: float
+    slope: np.ndarray  # d(conditional optimum)/d(p_k), from the covariance
+
+
+def _walk(side: _Side) -> tuple[list[tuple[float, float]], str]:
+    """(value, chi^2 rise) outward from the best fit on one side, and why it stopped."""
+    out: list[tuple[float, float]] = []
+    x = side.best.copy()
+    for i in range(1, STEPS + 1):
+        value = side.best[side.k] + i * side.step
+        at_bound = (value - side.limit) * np.sign(side.step) >= 0.0
+        if at_bound:
+            value = side.limit
+        start = x + side.slope * (value - x[side.k])
+        fit = solve(_Task(side.model, start, fixed=((side.k, float(value)),)))
+        if not fit.ok:
+            return out, "invalid"
+        x = fit.x
+        out.append((float(value), 2.0 * (fit.cost - side.cost_min)))
+        if out[-1][1] >= side.threshold:
+            return out, "crossed"
+        if at_bound:
+            return out, "bound"
+    return out, "flat"
+
+
+def _crossing(points: list[tuple[float, float]], centre: float, threshold: float) -> float | None:
+    """Where the rise first reaches ``threshold``, by linear interpolation of sqrt(rise).
+
+    sqrt of a parabola is linear in the parameter, so this is exact for a linear model.
+    """
+    previous = (centre, 0.0)
+    for value, rise in points:
+        if rise >= threshold:
+            a, b = math.sqrt(max(previous[1], 0.0)), math.sqrt(rise)
+            frac = (math.sqrt(threshold) - a) / (b - a) if b > a else 1.0
+            return previous[0] + frac * (value - previous[0])
+        previous = (value, rise)
+    return None
+
+
+def profiles(
+    model: ModelTrack,
+    best: np.ndarray,
+    cost_min: float,
+    covariance: np.ndarray,
+    standard_errors: np.ndarray,
+    residual_variance: float,
+    workers: Workers,
+) -> list[Profile]:
+    """The profile of every free parameter (all sides in parallel)."""
+    threshold = residual_variance  # a rise of chi^2 by s^2: one standard deviation
+    sides = []
+    for k, p in enumerate(model.free):
+        se = standard_errors[k]
+        determined = math.isfinite(se) and 0.0 < se < _UNDETERMINED_STEP * 4 * p.scale
+        step = se if determined else _UNDETERMINED_STEP * p.scale
+        slope = np.zeros(model.n_free)
+        if determined and covariance[k, k] > 0:
+            slope = covariance[:, k] / covariance[k, k]
+        for sign, limit in ((-1.0, p.lower), (1.0, p.upper)):
+            sides.append(_Side(model, best, k, sign * step, limit, cost_min, threshold, slope))
+    walks = workers.map(_walk, sides)
+    out = []
+    for k, p in enumerate(model.free):
+        (down, why_down), (up, why_up) = walks[2 * k], walks[2 * k + 1]
+        pts = sorted([*down, (float(best[k]), 0.0), *up])
+        out.append(Profile(
+            key=p.key,
+            values=[v for v, _ in pts],
+            rise=[r / threshold for _, r in pts],
+            lower=_crossing(down, float(best[k]), threshold),
+            upper=_crossing(up, float(best[k]), threshold),
+            stopped=(why_down, why_up),
+        ))
+    return out

@@ -1,0 +1,98 @@
+"""The fit's report: one JSON-ready mapping per track, their spread, and a text table."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from .fit_track import TrackFit
+
+
+def _num(v: float | None) -> float | None:
+    """JSON has no inf or NaN: both become ``null``."""
+    return None if v is None or not math.isfinite(v) else float(v)
+
+
+def track_report(fitted: TrackFit) -> dict[str, Any]:
+    """The numbers of one track's fit (``bendoframe fit --json``, one entry per track)."""
+    keys = fitted.model.keys
+    unc = fitted.uncertainty
+    result = fitted.prediction.result
+    t07 = result.t_X(0.7) if result is not None else None
+    out: dict[str, Any] = {
+        "track": fitted.track.name,
+        "units": {"time": fitted.model.units[0], "length": fitted.model.units[1]},
+        "points": int(fitted.track.t.size),
+        "measured_positions": fitted.track.n_values,
+        "values": fitted.values,
+        "standard_errors": {k: _num(se) for k, se in zip(keys, unc.standard_errors)},
+        "correlation": {k: {kk: _num(unc.correlation[i, j]) for j, kk in enumerate(keys)}
+                        for i, k in enumerate(keys)},
+        "chi2": fitted.chi2,
+        "dof": unc.dof,
+        "reduced_chi2": _num(fitted.reduced_chi2),
+        "residual_rms": math.sqrt(fitted.chi2 / max(fitted.residuals.size, 1)),
+        "profile": {p.key: {"lower": _num(p.lower), "upper": _num(p.upper), "level": 0.683,
+                            "stopped": list(p.stopped), "values": p.values, "rise": p.rise}
+                    for p in fitted.profiles},
+        "determined": fitted.determined,
+        "reach": {
+            "in_reach": fitted.reach.in_reach, "status": fitted.reach.status,
+            "model_x_plus_max": _num(fitted.reach.model_x_plus_max),
+            "model_end_t": _num(fitted.reach.model_end_t),
+            "track_end_t": fitted.reach.track_end_t, "track_end_x_plus": fitted.reach.track_end_x_plus,
+        },
+        "model_t_07": _num(None if t07 is None else t07 * fitted.prediction.time_factor),
+        "starts": [{"start": dict(zip(keys, map(float, f.start))), "end": dict(zip(keys, map(float, f.x))),
+                    "cost": f.cost, "evaluations": f.nfev} for f in fitted.starts],
+        "warnings": fitted.warnings,
+    }
+    return out
+
+
+def _fmt(v: float | None) -> str:
+    return "unbounded" if v is None else f"{v:.6g}"
+
+
+def text(report: dict[str, Any]) -> str:
+    """The report of one track as a table a researcher reads in a terminal."""
+    lines = [f"track {report['track']}: {report['points']} points, "
+             f"units {report['units']['time']} {report['units']['length']}"]
+    width = max(len(k) for k in report["values"])
+    lines.append(f"  {'parameter':<{width}}  {'value':>12}  {'std error':>10}  profile 68% interval")
+    for key, value in report["values"].items():
+        se = report["standard_errors"][key]
+        prof = report["profile"].get(key)
+        interval = f"[{_fmt(prof['lower'])}, {_fmt(prof['upper'])}]" if prof else "(not computed)"
+        flag = "" if report["determined"][key] else "   NOT DETERMINED"
+        lines.append(f"  {key:<{width}}  {value:12.6g}  {_fmt(se) if se is not None else 'inf':>10}  {interval}{flag}")
+    keys = list(report["values"])
+    if len(keys) > 1:
+        lines.append("  correlation")
+        for k in keys:
+            row = " ".join("   nan" if report["correlation"][k][kk] is None else f"{report['correlation'][k][kk]:+6.3f}"
+                           for kk in keys)
+            lines.append(f"    {k:<{width}}  {row}")
+    chi = f"chi^2 = {report['chi2']:.4g} on {report['dof']} dof"
+    if report["reduced_chi2"] is not None:
+        chi += f", reduced chi^2 = {report['reduced_chi2']:.3g}"
+    else:
+        chi += f" (no uncertainties: rms residual {report['residual_rms']:.3g})"
+    lines.append("  " + chi)
+    reach = report["reach"]
+    lines.append(f"  model run ends {reach['status']}; track end "
+                 f"{'in' if reach['in_reach'] else 'OUT OF'} the model's reach")
+    if report["model_t_07"] is not None:
+        lines.append(f"  best-fit model t_0.7 = {report['model_t_07']:.4g} {report['units']['time']}")
+    lines += [f"  warning: {w}" for w in report["warnings"]]
+    return "\n".join(lines)
+
+
+def spread_text(spread: dict[str, dict[str, float]]) -> str:
+    """The repetitions' spread, one line per parameter."""
+    lines = [f"{'parameter':<24} {'mean':>12} {'std':>10} {'sem':>10} {'mean fit SE':>11}  n"]
+    for key, s in spread.items():
+        lines.append(f"{key:<24} {s['mean']:12.6g} {s['std']:10.3g} {s['standard_error_of_mean']:10.3g} "
+                     f"{s['mean_fit_standard_error']:11.3g}  {s['n']}")
+    return "\n".join(lines)
+

@@ -1,0 +1,46 @@
+"""Where a fit's independent pieces run: in this process, or on the sweep's process pool.
+
+The starts of a multi-start search, the profiles of different parameters and the walkers
+of a posterior sample are independent model runs. With ``jobs > 1`` they go to a
+``ProcessPoolExecutor`` started by :func:`bendoframe.sweep.local.pool_context` (a fork
+server with bendoframe and its plugins preloaded), kept for the whole fit so workers start
+once. The pool needs the ``sweep`` extra; one job needs nothing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+
+class Workers:
+    """``map(fn, items)`` over ``jobs`` processes (``jobs = 1``: in this process).
+
+    Use as a context manager; the pool is started on the first map with more than one item.
+    """
+
+    def __init__(self, jobs: int = 1) -> None:
+        self.jobs = max(1, int(jobs))
+        self._pool: ProcessPoolExecutor | None = None
+
+    def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> list[Any]:
+        items = list(items)
+        if self.jobs == 1 or len(items) <= 1:
+            return [fn(item) for item in items]
+        if self._pool is None:
+            from ..sweep.local import pool_context  # the sweep extra, only when parallel
+
+            self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=pool_context())
+        return list(self._pool.map(fn, items))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+    def __enter__(self) -> Workers:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
