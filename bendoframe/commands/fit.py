@@ -114,7 +114,7 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
 def _numbered(path: str, name: str, count: int) -> Path:
     """``corner.png`` for one track; ``corner-NAME.png`` for each of several."""
     p = Path(path)
-    return p if count == 1 else p.with_name(f"{p.stem}-{name}{p.suffix}")
+    return p if count == 1 else p.with_name(f"{p.stem}-{Path(name).stem}{p.suffix}")
 
 
 def _json_default(value):

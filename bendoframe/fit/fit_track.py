@@ -22,7 +22,10 @@ from .uncertainty import Uncertainty, uncertainty
 from .workers import Workers
 
 #: A correlation this close to +/-1 says two parameters are determined only as a combination.
-DEGENERATE_CORRELATION = 0.99
+#: An exactly degenerate pair (E and b, which enter only as E b^3) measures 0.99999 here:
+#: the finite differences of the two differ by their truncation error, ~1e-3 (the steps
+#: change E b^3 by 1 % and 3 %), and that alone keeps the correlation off -1.
+DEGENERATE_CORRELATION = 0.999
 
 
 @dataclass
@@ -71,11 +74,21 @@ class TrackFit:
 
     @property
     def determined(self) -> dict[str, bool]:
-        """A parameter is determined if its SE is finite and its profile bounded both sides."""
+        """Whether the track determines each parameter.
+
+        Determined: its standard error is finite and smaller than the parameter's size
+        (its start's magnitude; a tenth of the track's duration for t0), it is not
+        correlated with another by more than ``DEGENERATE_CORRELATION``, and, where
+        profiles were computed, its profile rises by the one-sigma threshold on both sides.
+        """
         out = {}
+        corr = np.abs(np.nan_to_num(self.uncertainty.correlation, nan=1.0))
+        np.fill_diagonal(corr, 0.0)
         for k, p in enumerate(self.model.free):
+            se = self.uncertainty.standard_errors[k]
             profile_ok = self.profiles[k].bounded if self.profiles else True
-            out[p.key] = bool(math.isfinite(self.uncertainty.standard_errors[k]) and profile_ok)
+            alone = not np.any(corr[k] > DEGENERATE_CORRELATION)
+            out[p.key] = bool(math.isfinite(se) and se < p.scale and profile_ok and alone)
         return out
 
 
@@ -107,7 +120,8 @@ def _warnings(fitted: TrackFit) -> list[str]:
         out.append(f"{', '.join(names)} enter the track only through one combination (degenerate)")
     for key, ok in fitted.determined.items():
         if not ok:
-            out.append(f"{key} is not determined by the track (its profile does not rise on both sides)")
+            out.append(f"{key} is not determined by the track (standard error above its size, a "
+                       "degenerate partner, or a profile that does not rise on both sides)")
     if not fitted.reach.in_reach:
         out.append(f"the model's drop does not reach the track's last position x_+ = "
                    f"{fitted.reach.track_end_x_plus:g} (run ended {fitted.reach.status}, "

@@ -29,7 +29,8 @@ from .workers import Workers
 DIFF_STEP = 1e-3
 #: Stop when a step moves the parameters by less than this fraction of their size (well
 #: below a typical standard error of ~1e-2 of it) or the cost by less than FTOL of itself
-#: (a change of chi^2 far below its one-sigma rise of chi^2 / (n - k)).
+#: (a change of chi^2 far below its one-sigma rise of chi^2 / (n - k)). scipy's gradient test
+#: is absolute, meaningless for residuals in metres, and is turned off.
 XTOL = 1e-6
 FTOL = 1e-8
 #: Unbounded parameters: the coarse grid tries their start and start -/+ this many sizes.
@@ -97,7 +98,7 @@ def solve(task: _Task) -> LocalFit:
     sol = least_squares(
         lambda u: model.residuals(values(u)), u0, bounds=(u_lower, u_upper), method="trf",
         loss=task.loss, f_scale=task.f_scale, diff_step=DIFF_STEP, x_scale=1.0,
-        max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=FTOL,
+        max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=None,  # gtol is absolute: off
     )
     prediction = model.predict(values(sol.x))  # remembered: no new run
     r = model.residuals_of(prediction)
@@ -165,7 +166,13 @@ def fit(
     return best, fits
 
 
-def jacobian(model: ModelTrack, x: np.ndarray, step: float = 2 * DIFF_STEP) -> np.ndarray:
+#: Step of the central differences for the covariance, as a fraction of each parameter's
+#: size: truncation error ~ step^2 = 1e-4 and noise ~ rtol / step = 1e-4 of the derivative
+#: balance here (a smaller step would make an exact degeneracy look like a weak one).
+JACOBIAN_STEP = 1e-2
+
+
+def jacobian(model: ModelTrack, x: np.ndarray, step: float = JACOBIAN_STEP) -> np.ndarray:
     """d(residuals)/d(parameters) at ``x`` by central differences (one-sided at a bound)."""
     cols = []
     for k, p in enumerate(model.free):

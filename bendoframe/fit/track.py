@@ -100,20 +100,20 @@ def read_csv(path: Path) -> Track:
         if required not in header:
             raise TrackError(f"{name}: no column {required!r} (the header is {','.join(header)})")
     values: dict[str, list[float]] = {h: [] for h in header}
-    for number, row in enumerate(rows[1:], start=2):
+    for number, row in enumerate(rows[1:], start=1):
         if len(row) != len(header):
             raise TrackError(f"{name}: data row {number} has {len(row)} fields, the header {len(header)}")
         for h, cell in zip(header, row):
             try:
                 values[h].append(float(cell))
             except ValueError:
-                raise TrackError(f"{name}: row {number}, column {h}: {cell.strip()!r} is not a number") from None
+                raise TrackError(f"{name}: data row {number}, column {h}: {cell.strip()!r} is not a number") from None
     arrays = {h: np.array(v) for h, v in values.items()}
     sigma = arrays.get("sigma")
     if sigma is not None and ("sigma_plus" in arrays or "sigma_minus" in arrays):
         raise TrackError(f"{name}: give 'sigma' or 'sigma_plus'/'sigma_minus', not both")
     track = Track(
-        name=path.stem,
+        name=path.name,
         t=arrays["t"],
         x_plus=arrays["x_plus"],
         x_minus=arrays.get("x_minus"),
@@ -135,7 +135,7 @@ def check(track: Track, name: str) -> None:
             continue
         bad = np.nonzero(~np.isfinite(v))[0]
         if bad.size:
-            raise TrackError(f"{name}: column {column}, row {bad[0] + 2}: {v[bad[0]]} (values must be finite)")
+            raise TrackError(f"{name}: column {column}, data row {bad[0] + 1}: {v[bad[0]]} (values must be finite)")
     if track.t.size == 0:
         raise TrackError(f"{name}: no data rows")
     steps = np.diff(track.t)
@@ -143,7 +143,7 @@ def check(track: Track, name: str) -> None:
         k = int(np.nonzero(steps <= 0.0)[0][0])
         what = "repeated" if steps[k] == 0.0 else "decreasing"
         raise TrackError(
-            f"{name}: column t must increase strictly; rows {k + 2} and {k + 3} have {what} times "
+            f"{name}: column t must increase strictly; data rows {k + 1} and {k + 2} have {what} times "
             f"{track.t[k]:g}, {track.t[k + 1]:g}"
         )
     if track.sigma_plus is not None and "x_minus" in columns and track.x_minus is not None \
@@ -157,7 +157,7 @@ def check(track: Track, name: str) -> None:
             raise TrackError(f"{name}: column {column} must be > 0 (a standard uncertainty)")
     if track.x_minus is not None and np.any(track.x_minus >= track.x_plus):
         k = int(np.nonzero(track.x_minus >= track.x_plus)[0][0])
-        raise TrackError(f"{name}: row {k + 2}: x_minus = {track.x_minus[k]:g} must be < x_plus = {track.x_plus[k]:g}")
+        raise TrackError(f"{name}: data row {k + 1}: x_minus = {track.x_minus[k]:g} must be < x_plus = {track.x_plus[k]:g}")
 
 
 def read_tracks(path: str | Path) -> list[Track]:
@@ -173,16 +173,24 @@ def read_tracks(path: str | Path) -> list[Track]:
     return [read_csv(path)]
 
 
+#: A measured position may lie this far (a fraction of L) outside 0 <= x <= L: a meniscus
+#: tracked at the channel's end carries its measurement error too. Beyond it the number
+#: is not a position in this channel (e.g. millimetres read as metres).
+CHANNEL_TOLERANCE = 0.02
+
+
 def check_in_channel(track: Track, length: float) -> None:
-    """Every position lies in the channel, 0 <= x <= ``length`` (``length``: L in the track's units)."""
+    """Every position lies in the channel, 0 <= x <= ``length`` (L in the track's units),
+    to within ``CHANNEL_TOLERANCE`` of L."""
+    tol = CHANNEL_TOLERANCE * length
     for column, v in (("x_plus", track.x_plus), ("x_minus", track.x_minus)):
         if v is None:
             continue
-        outside = np.nonzero((v < 0.0) | (v > length * (1.0 + 1e-12)))[0]
+        outside = np.nonzero((v < -tol) | (v > length + tol))[0]
         if outside.size:
             k = int(outside[0])
             raise TrackError(
-                f"{track.name}: column {column}, row {k + 2}: {v[k]:g} lies outside the channel "
+                f"{track.name}: column {column}, data row {k + 1}: {v[k]:g} lies outside the channel "
                 f"0 <= x <= {length:g}"
             )
 

@@ -7,7 +7,7 @@ by default). With per-point uncertainties the residuals are in units of sigma an
 ``s^2`` is the reduced chi^2: near 1 when the model and the stated sigmas agree.
 
 The inverse is taken through the singular values of J scaled to each parameter's size.
-A direction of parameter space that changes the track by less than ``1e-6`` of the best
+A direction of parameter space that changes the track by less than ``RCOND`` of the best
 determined direction is a degeneracy (the parameters enter the model only through one
 combination, or the track does not see them); its parameters get an infinite standard
 error rather than a large, meaningless number.
@@ -20,10 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 
 #: Singular values below this fraction of the largest are taken as exact degeneracies.
-#: A finite-difference Jacobian of runs at rtol 1e-6 carries ~1e-3 relative noise, so an
-#: exactly degenerate pair shows singular-value ratios of ~1e-3, not 0: this threshold
-#: catches only those below the noise; the profile likelihood catches the rest.
-RCOND = 1e-6
+#: The covariance's Jacobian (central differences, see ``least_squares.JACOBIAN_STEP``)
+#: carries ~1e-4 relative noise, so an exactly degenerate pair shows a ratio of ~1e-4, not
+#: 0. Below 1e-3 the weak direction's error is over 1000 times the strong one's: unless
+#: the strong one is determined to 0.1 %, the weak one is not determined at all.
+RCOND = 1e-3
 #: A parameter whose share of a degenerate direction exceeds this is reported undetermined.
 _SHARE = 0.1
 
