@@ -243,7 +243,7 @@ def test_bad_tracks_and_keys_exit_2_with_one_line(tmp_path) -> None:
         procs[name] = _cli("fit", "scene.toml", "good.csv", "--free", key, cwd=tmp_path)
     expected = {**{k: v[1] for k, v in BAD_TRACKS.items()}, **{k: v[1] for k, v in BAD_KEYS.items()}}
     for name, proc in procs.items():
-        out, err = proc.communicate(timeout=300)
+        _, err = proc.communicate(timeout=300)
         assert proc.returncode == 2, (name, err)
         assert "Traceback" not in err and len(err.strip().splitlines()) == 1, (name, err)
         assert expected[name] in err, (name, err)

@@ -49,7 +49,7 @@ def register(subparsers) -> None:
     p.set_defaults(func=main)
 
 
-def _positive(name: str, value: int | float | None, minimum: float) -> None:
+def _positive(name: str, value: float | None, minimum: float) -> None:
     if value is not None and not value >= minimum:
         raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
 

@@ -56,8 +56,8 @@ def _fmt(v: float | None) -> str:
 
 def text(report: dict[str, Any]) -> str:
     """The report of one track as a table a researcher reads in a terminal."""
-    lines = [f"track {report['track']}: {report['points']} points, "
-             f"units {report['units']['time']} {report['units']['length']}"]
+    lines = [(f"track {report['track']}: {report['points']} points, "
+              f"units {report['units']['time']} {report['units']['length']}")]
     width = max(len(k) for k in report["values"])
     lines.append(f"  {'parameter':<{width}}  {'value':>12}  {'std error':>10}  profile 68% interval")
     for key, value in report["values"].items():

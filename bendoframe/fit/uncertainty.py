@@ -52,7 +52,7 @@ def uncertainty(J: np.ndarray, r: np.ndarray, scales: np.ndarray) -> Uncertainty
     dof = n - k
     s2 = float(r @ r) / dof if dof > 0 else float("nan")
     Js = J * scales  # d r / d (p / scale)
-    U, S, Vt = np.linalg.svd(Js, full_matrices=False)
+    _, S, Vt = np.linalg.svd(Js, full_matrices=False)
     keep = S > RCOND * S[0] if S.size and S[0] > 0 else np.zeros(S.size, bool)
     inv = (Vt[keep].T / S[keep] ** 2) @ Vt[keep]
     cov = s2 * inv * np.outer(scales, scales)
