@@ -40,7 +40,7 @@ def _start(**physics):
 
 
 def _fit(model):
-    model._memo.clear()  # every round starts cold: no remembered runs
+    model.forget()  # every round starts cold: no remembered runs
     return fit_track(model, Workers(1))
 
 

@@ -68,6 +68,7 @@ PAGE_ORDER = [
     "effects/index",
     "effects/*",
     "experiments",
+    "fitting",
     "accuracy",
     "stability",
     "performance",

@@ -106,7 +106,7 @@ def test_an_offset_alone_costs_one_run_and_its_posterior_agrees(rng) -> None:
     track = noisy_track(rng, with_sigma=True)
     model = make_model(track, mapping(), [("t0", -0.5, 0.5)], PLUGINS)
     fitted = fit_track(model, Workers(1), starts=1, profile=False)
-    assert len(model._memo) == 1
+    assert model.remembered() == 1
     t0, se = fitted.best.x[0], fitted.uncertainty.standard_errors[0]
     assert abs(t0 - T0) < 2 * se
     variance = fitted.uncertainty.residual_variance  # the same noise estimate as the SE's

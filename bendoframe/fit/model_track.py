@@ -16,6 +16,8 @@ ever seeing a NaN.
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
@@ -39,8 +41,10 @@ FAST_NUMERICS = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6}
 #: The run is asked to last this much longer than the track's last time needs, so that a
 #: later t0 a little earlier can use the same run.
 _T_END_MARGIN = 1.25
-#: Runs remembered per process (each holds a path of a few hundred steps).
+#: Runs remembered per process (each holds a path of a few hundred steps), shared by every
+#: task a pool worker is given for the same scene and free keys.
 _MEMO = 64
+_RUNS: dict[tuple, Result | str] = {}
 
 
 @cache
@@ -96,16 +100,24 @@ class ModelTrack:
     #: L in the track's units at the starting parameters (for the channel check and penalty).
     length: float = field(init=False)
 
-    _memo: dict = field(init=False, repr=False, default_factory=dict)
+    #: names the scene, free keys and plugins: the key of this fit's runs in ``_RUNS``
+    fingerprint: str = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        text = json.dumps([self.mapping, self.keys, list(self.plugin_modules)], sort_keys=True)
+        self.fingerprint = hashlib.sha256(text.encode()).hexdigest()
         self.units = resolve_units(self.track, self.mapping.get("laboratory") is not None)
         scene, _ = self.scene(np.array([p.initial for p in self.free]))
         self.length = self.factors(scene)[1]
 
-    def __getstate__(self) -> dict:
-        """Sent to a worker without the remembered runs (they are large and per process)."""
-        return {**self.__dict__, "_memo": {}}
+    def forget(self) -> None:
+        """Drop this fit's remembered runs (in this process)."""
+        for key in [k for k in _RUNS if k[0] == self.fingerprint]:
+            del _RUNS[key]
+
+    def remembered(self) -> int:
+        """How many runs of this fit this process remembers."""
+        return sum(1 for k in _RUNS if k[0] == self.fingerprint)
 
     @property
     def keys(self) -> list[str]:
@@ -168,21 +180,21 @@ class ModelTrack:
         t0 cost no run. A remembered run that stopped at its ``t_end`` before ``t_needed``
         is run again, longer.
         """
-        key = tuple(float(v) for p, v in zip(self.free, values) if p.key != T0)
-        known = self._memo.get(key)
+        key = (self.fingerprint, *(float(v) for p, v in zip(self.free, values) if p.key != T0))
+        known = _RUNS.get(key)
         if known is not None and not (
             isinstance(known, Result) and known.status == Status.T_END and known.t[-1] < t_needed
         ):
             return known
-        if len(self._memo) >= _MEMO:
-            self._memo.pop(next(iter(self._memo)))
+        if len(_RUNS) >= _MEMO:
+            _RUNS.pop(next(iter(_RUNS)))
         t_end = t_needed * _T_END_MARGIN
         scene = scene.model_copy(update={"run": scene.run.model_copy(update={"t_end": t_end})})
         try:
             outcome: Result | str = run_scene(scene, _plugins(self.plugin_modules))
         except SceneError as exc:  # e.g. a discretiser that refuses this model
             outcome = str(exc).splitlines()[0]
-        self._memo[key] = outcome
+        _RUNS[key] = outcome
         return outcome
 
     def _penalty(self, message: str, result: Result | None = None) -> Prediction:
