@@ -8,12 +8,14 @@ Targets (docs/fitting.md): a one-parameter fit under 10 s, a two-parameter fit u
 whole analysis: coarse grid, two trust-region starts, covariance and profiles, on the
 reference case nu = 5, V_hat = 0.3 from x_+(0) = 0.6 with the fit's fast scheme
 (spectral-pressure, degree 8, rtol 1e-6). ``extra_info`` keeps the model runs, the fitted
-values and their standard errors, and the machine's load average (a shared machine's
-timings vary with it).
+values and their standard errors, the median CPU time of the rounds, and the machine's
+load average (on a shared machine the wall time varies with it; the CPU time much less).
 """
 
 from __future__ import annotations
 
+import statistics
+import time
 from pathlib import Path
 
 import numpy as np
@@ -39,13 +41,20 @@ def _start(**physics):
     return fit_mapping(raw, bf.validate(raw))
 
 
+CPU_S: list[float] = []
+
+
 def _fit(model):
     model.forget()  # every round starts cold: no remembered runs
-    return fit_track(model, Workers(1))
+    c0 = time.process_time()
+    fitted = fit_track(model, Workers(1))
+    CPU_S.append(time.process_time() - c0)
+    return fitted
 
 
 def _record(benchmark, fitted) -> None:
     benchmark.extra_info.update({
+        "cpu_s_median": statistics.median(CPU_S[-3:]),  # this process's CPU: less load-dependent
         "values": fitted.values,
         "standard_errors": [float(s) for s in fitted.uncertainty.standard_errors],
         "starts_evaluations": [f.nfev for f in fitted.starts],

@@ -208,10 +208,6 @@ BAD_TRACKS = {
     "few": ("t,x_plus\n0,0.70\n", "cannot determine"),
     "outside": ("t,x_plus\n0,0.70\n0.1,1.3\n0.2,0.73\n", "outside the channel"),
 }
-BAD_KEYS = {
-    "not-a-number": ("physics.wetting", "is not a number"),
-    "bounds-reversed": ("physics.bendability=5:1", "LO < HI"),
-}
 MORE_BAD_TRACKS = {
     "negative": ("t,x_plus\n0,0.70\n0.1,-0.1\n0.2,0.73\n", "outside the channel"),
     "text": ("t,x_plus\n0,0.70\n0.1,far\n0.2,0.73\n", "is not a number"),
@@ -220,6 +216,8 @@ MORE_BAD_TRACKS = {
     "minus-ahead": ("t,x_plus,x_minus\n0,0.70,0.8\n0.1,0.72,0.4\n", "must be < x_plus"),
 }
 MORE_BAD_KEYS = {
+    "not-a-number": ("physics.wetting", "is not a number"),
+    "bounds-reversed": ("physics.bendability=5:1", "LO < HI"),
     "no-such-key": ("physics.viscosity", "has no 'viscosity'"),
     "integer-setting": ("numerics.cells", "not allowed"),
     "bound-invalid": ("drop.volume=-1:0.5", "the bound -1 is not allowed"),
@@ -230,18 +228,15 @@ SCENE = '[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n'
 GOOD = "t,x_plus\n0,0.70\n0.1,0.72\n0.2,0.73\n"
 
 
-def test_bad_tracks_and_keys_exit_2_with_one_line(tmp_path) -> None:
+def test_bad_tracks_exit_2_with_one_line(tmp_path) -> None:
     """Through the real command line (side by side), exit status 2, one line on stderr
     naming the problem, no traceback."""
     (tmp_path / "scene.toml").write_text(SCENE)
-    (tmp_path / "good.csv").write_text(GOOD)
     procs = {}
     for name, (text, _) in BAD_TRACKS.items():
         (tmp_path / f"{name}.csv").write_text(text)
         procs[name] = _cli("fit", "scene.toml", f"{name}.csv", "--free", "physics.bendability", cwd=tmp_path)
-    for name, (key, _) in BAD_KEYS.items():
-        procs[name] = _cli("fit", "scene.toml", "good.csv", "--free", key, cwd=tmp_path)
-    expected = {**{k: v[1] for k, v in BAD_TRACKS.items()}, **{k: v[1] for k, v in BAD_KEYS.items()}}
+    expected = {k: v[1] for k, v in BAD_TRACKS.items()}
     for name, proc in procs.items():
         _, err = proc.communicate(timeout=300)
         assert proc.returncode == 2, (name, err)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import sys
@@ -67,6 +68,8 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     _positive("--starts", args.starts, 1)
     _positive("--steps", args.steps, 2)
     _positive("--f-scale", args.f_scale, 1e-300)
+    if args.posterior and importlib.util.find_spec("emcee") is None:
+        raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
     raw = apply_overrides(read_mapping(args.scene), list(args.overrides))
     mapping = fit_mapping(raw, validate(raw, plugins))
     free = parse_free(args.free)
