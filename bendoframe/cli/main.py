@@ -7,13 +7,13 @@ import sys
 
 from pydantic import ValidationError
 
-from bendoframe.cli import convergence, figure, new_plugin, plugins, run, sweep
+from bendoframe.cli import convergence, figure, fit, new_plugin, plugins, run, sweep
 from bendoframe.host.manager import load_plugins
 from bendoframe.host.registry import DuplicatePluginError
 from bendoframe.scenes.scene_io import SceneError, format_errors
 
 #: Each module adds its parser with ``register(subparsers)``; its handler is ``set_defaults(func=...)``.
-MODULES = [run, plugins, sweep, figure, convergence, new_plugin]
+MODULES = [run, plugins, sweep, figure, convergence, fit, new_plugin]
 
 
 def parser() -> argparse.ArgumentParser:
