@@ -46,7 +46,7 @@ def scene(nu: float, volume: float):
 def run_once(nu: float, volume: float, plugins) -> dict:
     s = scene(nu, volume)
     w0, c0 = time.perf_counter(), time.process_time()
-    result = bf.run_scene(s, plugins)
+    result = bf.run_scene(s)
     cpu, wall = time.process_time() - c0, time.perf_counter() - w0
     return {"status": result.status.value, "message": result.message, "t07": result.t_X(X_START),
             "wall_s": wall, "cpu_s": cpu, "stats": dict(result.stats)}

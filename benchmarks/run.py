@@ -69,7 +69,7 @@ def measure(cells: int, rtol: float, repeats: int, plugins, discretiser: str = "
     for _ in range(repeats):
         s = scene(cells, rtol, discretiser)
         w0, c0 = time.perf_counter(), time.process_time()
-        result = bf.run_scene(s, plugins)
+        result = bf.run_scene(s)
         cpus.append(time.process_time() - c0)
         walls.append(time.perf_counter() - w0)
     if earlier is not None:

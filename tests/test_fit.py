@@ -58,7 +58,7 @@ def test_a_time_offset_is_a_pure_shift_of_the_models_path() -> None:
     third order in the step: 1e-6 of L is far below it at rtol 1e-6)."""
     run_times = np.linspace(0.0, 0.9, 7)
     clean = synthetic_track(mapping(), run_times + 0.3, t0=0.3)
-    direct = bf.run_scene(bf.validate(mapping()), PLUGINS)
+    direct = bf.run_scene(bf.validate(mapping(), PLUGINS))
     np.testing.assert_allclose(clean.x_plus, np.interp(run_times, direct.t, direct.x_plus), atol=2e-4)
     # before the release the drop waits at x_+(0); x_- is predicted too
     early = synthetic_track(mapping(), np.array([0.0, 0.1]), t0=0.2, with_x_minus=True)

@@ -191,7 +191,7 @@ class ModelTrack:
         t_end = t_needed * _T_END_MARGIN
         scene = scene.model_copy(update={"run": scene.run.model_copy(update={"t_end": t_end})})
         try:
-            outcome: Result | str = run_scene(scene, _plugins(self.plugin_modules))
+            outcome: Result | str = run_scene(scene)
         except SceneError as exc:  # e.g. a discretiser that refuses this model
             outcome = str(exc).splitlines()[0]
         _RUNS[key] = outcome
