@@ -67,6 +67,7 @@ PAGE_ORDER = [
     "plugins/*",
     "effects/index",
     "effects/*",
+    "trapping",
     "experiments",
     "accuracy",
     "stability",

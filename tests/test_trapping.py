@@ -159,3 +159,16 @@ def test_the_trapped_set_at_a_front_position_is_a_thin_band(model):
     assert hi.pressure == pytest.approx(edge.pressure, rel=1e-9)
     assert abs(lo.margins[1]) < 1e-9  # the low end: the rear on its receding edge
     assert 0.0 < hi.x_minus - lo.x_minus < 1e-4
+
+
+@pytest.mark.slow
+def test_the_quick_trapping_figure(tmp_path):
+    # Two drops at lambda = 0.02, nu = 2: from 0.7 trapped below x_+*, from 0.85 escaped.
+    from bendoframe.figures import FIGURES, Settings
+
+    made = FIGURES["trapping"](tmp_path, Settings(quick=True, jobs=1, progress=False))
+    assert made.png.exists() and made.data.exists()
+    table = made.table.set_index("x_plus0")
+    assert table.loc[0.7, "status"] == "pinned" and table.loc[0.85, "status"] == "reached_end"
+    star = made.extra["escape"]["x_plus_star"].iloc[0]
+    assert table.loc[0.7, "x_plus_final"] <= star < 0.85  # x_+* to xtol 1e-3 in quick

@@ -7,17 +7,17 @@ import sys
 
 from ..plugin_manager import Plugins
 
-NAMES = ("fig3", "fig4", "small-volume")
+NAMES = ("fig3", "fig4", "small-volume", "trapping")
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("figure", help="make one of the paper's figures (PNG + data)")
-    p.add_argument("name", choices=NAMES, help="fig3, fig4 or small-volume (the supplement's)")
+    p.add_argument("name", choices=NAMES, help="fig3, fig4, small-volume (the supplement's) or trapping (PRF 2021)")
     p.add_argument(
         "-o", "--output", default="figures", help="output directory (default: ./figures)"
     )
     p.add_argument("--quick", action="store_true", help="a few cases on a coarse mesh (seconds)")
-    p.add_argument("--cells", type=int, help="cells in the drop (default 50, or 20 with --quick)")
+    p.add_argument("--cells", type=int, help="cells in the drop (default 50, or 20 with --quick; trapping: 12)")
     p.add_argument(
         "--rtol", type=float, help="relative tolerance (default 1e-6, or 1e-5 with --quick)"
     )

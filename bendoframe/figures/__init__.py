@@ -4,14 +4,16 @@ matplotlib and writes the data behind it (CSV) and a JSON note of settings and t
 - ``fig3`` - :func:`bendoframe.figures.fig3.make`, t_0.7 against 1/(|nu| V_hat)
 - ``fig4`` - :func:`bendoframe.figures.fig4.make`, the t_0.7 map and the touching curve
 - ``small-volume`` - :func:`bendoframe.figures.small_volume.make`, nu t_0.7 against V_hat
+- ``trapping`` - :func:`bendoframe.figures.trapping.make`, where hysteresis traps a drop (PRF 2021)
 
 The ``figures`` extra installs matplotlib (plots) with the ``sweep`` extra's packages.
 """
 
-from . import fig3, fig4, small_volume
+from . import fig3, fig4, small_volume, trapping
 from .common import FigureData, Settings
 
 #: name -> function(out_dir, settings, **options) -> FigureData
-FIGURES = {"fig3": fig3.make, "fig4": fig4.make, "small-volume": small_volume.make}
+FIGURES = {"fig3": fig3.make, "fig4": fig4.make, "small-volume": small_volume.make,
+           "trapping": trapping.make}
 
 __all__ = ["FIGURES", "FigureData", "Settings"]
