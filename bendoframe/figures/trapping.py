@@ -195,6 +195,10 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
     fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=7)
     curves = pd.concat([nu_curve, lam_curve], ignore_index=True)
     notes = {
+        # the scheme actually used (settings.describe() reports the PRL figures' defaults)
+        "discretiser": "spectral-pressure",
+        "points": settings.cells or 12,
+        "rtol_used": settings.rtol or 1e-6,
         "volume": VOLUME,
         "t_end": grid["t_end"],
         "nu_map_lambda": LAMBDA,

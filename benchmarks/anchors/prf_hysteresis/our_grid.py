@@ -1,0 +1,89 @@
+"""Our runs on the grid the authors' code is run on under Octave (run_octave.py).
+
+nu = 2, V_hat = 0.2, t_end = 10, x_+(0) in {0.7, 0.77, 0.8, 0.85, 0.9} and lambda in
+{0.01, 0.02, 0.05}, on the spectral-pressure scheme (12 points, rtol 1e-6) and the
+finite-volume scheme (50 cells, rtol 1e-8, as their 50 cells and RelTol 1e-8). Each end
+state is put through the quasi-static check: ``rest_state`` says whether the final
+configuration is a rest state (both pressures in their windows, to 1e-4 |nu|), and
+``x_plus_star`` is the largest front position at which any drop can rest.
+
+Usage::
+
+    python benchmarks/anchors/prf_hysteresis/our_grid.py --out benchmarks/results/prf_ours_grid.csv
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import sys
+import time
+from pathlib import Path
+
+import bendoframe as bf
+from bendoframe.figures.trapping import VOLUME, authors_law, escape_position
+from bendoframe.run import build_model
+from bendoframe.trapping import rest_state
+
+NU = 2.0
+SCHEMES = {
+    "spectral-pressure": {
+        "discretiser": "spectral-pressure",
+        "cells": 12,
+        "rtol": 1e-6,
+        "atol": 1e-9,
+    },
+    "finite-volume": {"discretiser": "finite-volume", "cells": 50, "rtol": 1e-8, "atol": 1e-10},
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--schemes", nargs="+", default=list(SCHEMES), choices=list(SCHEMES))
+    args = ap.parse_args(argv)
+    rows = []
+    for lam in (0.01, 0.02, 0.05):
+        star = escape_position(NU, lam, 1e-5)
+        for scheme, x0 in itertools.product(args.schemes, (0.7, 0.77, 0.8, 0.85, 0.9)):
+            scene = bf.validate(
+                {
+                    "drop": {"volume": VOLUME, "x_plus": x0},
+                    "physics": {"bendability": NU, "wetting": authors_law(lam)},
+                    "numerics": SCHEMES[scheme],
+                    "run": {"t_end": 10.0},
+                }
+            )
+            start = time.perf_counter()
+            r = bf.run_scene(scene)
+            wall = time.perf_counter() - start
+            model = build_model(scene)
+            s = rest_state(model.conditions, model.wetting, NU, VOLUME, r.x_minus[-1], r.x_plus[-1])
+            front = [c for c in r.state_changes if c["side"] == "plus" and c["after"] == "pinned"]
+            rows.append(
+                {
+                    "scheme": scheme,
+                    "lambda": lam,
+                    "x_plus0": x0,
+                    "status": r.status.value,
+                    "t_final": f"{r.t[-1]:.6g}",
+                    "x_minus": f"{r.x_minus[-1]:.7f}",
+                    "x_plus": f"{r.x_plus[-1]:.7f}",
+                    "front_pins_at": f"{front[0]['t']:.6g}" if front else "",
+                    "end_is_rest_state": min(s.margins) >= -1e-4 * NU,
+                    "x_plus_star": f"{star:.5f}",
+                    "wall_s": f"{wall:.1f}",
+                }
+            )
+            print(rows[-1], flush=True)
+    with args.out.open("w", newline="") as fh:
+        fh.write(f"# python {' '.join(sys.argv)}\n")
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
