@@ -9,7 +9,10 @@ configuration is a rest state (both pressures in their windows, to 1e-4 |nu|), a
 
 Usage::
 
-    python benchmarks/anchors/prf_hysteresis/our_grid.py --out benchmarks/results/prf_ours_grid.csv
+    python benchmarks/anchors/prf_hysteresis/our_grid.py --schemes spectral-pressure \
+        --out benchmarks/results/prf_ours_grid.csv
+    python benchmarks/anchors/prf_hysteresis/our_grid.py --schemes finite-volume --lambdas 0.02 \
+        --out benchmarks/results/prf_ours_grid_fv.csv
 """
 
 from __future__ import annotations
@@ -42,9 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--schemes", nargs="+", default=list(SCHEMES), choices=list(SCHEMES))
+    ap.add_argument("--lambdas", nargs="+", type=float, default=[0.01, 0.02, 0.05])
     args = ap.parse_args(argv)
     rows = []
-    for lam in (0.01, 0.02, 0.05):
+    for lam in args.lambdas:
         star = escape_position(NU, lam, 1e-5)
         for scheme, x0 in itertools.product(args.schemes, (0.7, 0.77, 0.8, 0.85, 0.9)):
             scene = bf.validate(
@@ -71,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
                     "x_minus": f"{r.x_minus[-1]:.7f}",
                     "x_plus": f"{r.x_plus[-1]:.7f}",
                     "front_pins_at": f"{front[0]['t']:.6g}" if front else "",
-                    "end_is_rest_state": min(s.margins) >= -1e-4 * NU,
+                    "end_is_rest_state": bool(min(s.margins) >= -1e-4 * NU),
                     "x_plus_star": f"{star:.5f}",
                     "wall_s": f"{wall:.1f}",
                 }
