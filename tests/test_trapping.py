@@ -63,8 +63,8 @@ def model():
 
 
 def test_the_authors_anchor_case_traps_where_their_code_does(runs):
-    # Their code (Octave, 50 cells, RelTol = AbsTol = 1e-8) stops at x_+ = 0.703551,
-    # x_- = 0.497150 (benchmarks/results/prf_octave.csv). The trapped position moves by
+    # Their code (under Octave, 50 cells, RelTol = AbsTol = 1e-8) stops at x_+ = 0.703551,
+    # x_- = 0.497150 (docs/effects/hysteresis.md). The trapped position moves by
     # < 1e-7 with tolerance and scheme (docs/effects/hysteresis.md), so 1e-5 is the
     # six digits their output gives, with room for their 50-cell error.
     r = runs[0.7]
