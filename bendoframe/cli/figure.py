@@ -7,12 +7,12 @@ import sys
 
 from bendoframe.host.manager import Plugins
 
-NAMES = ("fig3", "fig4", "small-volume")
+NAMES = ("fig3", "fig4", "small-volume", "trapping")
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("figure", help="make one of the paper's figures (PNG + data)")
-    p.add_argument("name", choices=NAMES, help="fig3, fig4 or small-volume (the supplement's)")
+    p.add_argument("name", choices=NAMES, help="fig3, fig4, small-volume (the supplement's) or trapping (PRF 2021)")
     p.add_argument(
         "-o", "--output", default="figures", help="output directory (default: ./figures)"
     )
