@@ -1,20 +1,42 @@
-"""The ``bendoframe`` command line. Bad input exits with status 2 and a message, never a traceback."""
+"""The ``bendoframe`` command line.
+
+Bad input exits with status 2 and one line naming the file, the field or the flag, never a
+traceback. An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what
+was kept; a closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything
+else is a bug: its traceback, then one line naming the plugin or module it came from, and
+exit status 1.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import traceback
 
 from pydantic import ValidationError
 
+from . import interrupts
+from .blame import culprit
 from .commands import MODULES
-from .plugin_manager import load_plugins
-from .registry import DuplicatePluginError
-from .scene_io import SceneError, format_errors
+from .plugin_manager import Plugins, PluginImportError, load_plugins
+from .registry import DuplicatePluginError, UnknownPluginError
+from .atomic_file import OutputPathError
+from .scene_io import SceneError, format_errors, one_line
+
+#: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
+BROKEN_PIPE = 141
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a usage error on one line (the usage itself is in ``--help``)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {one_line(message)} (see {self.prog} --help)\n")
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
+    p = _Parser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
     p.add_argument("-p", "--plugin", action="append", default=[], metavar="MODULE",
                    help="also load this plugin module (dotted name or .py file); repeatable")
     sub = p.add_subparsers(dest="command", required=True)
@@ -23,18 +45,43 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def _report_bug(exc: BaseException, plugin_specs: list[str], plugins: Plugins | None) -> int:
+    traceback.print_exception(exc, file=sys.stderr)
+    print(f"bendoframe: internal error in {culprit(exc, plugins, plugin_specs)}: "
+          f"{one_line(f'{type(exc).__name__}: {exc}')} (a bug: the traceback above shows where)",
+          file=sys.stderr)
+    return 1
+
+
+def _error(message: str) -> int:
+    print(f"bendoframe: {one_line(message)}", file=sys.stderr)
+    return 2
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
+    interrupts.install()
+    plugins = None
     try:
         plugins = load_plugins(tuple(args.plugin))
-        return args.func(args, plugins)
+        status = args.func(args, plugins)
+        sys.stdout.flush()  # a closed pipe shows here, inside the handlers below
+        return status
     except SceneError as exc:
-        print(f"bendoframe: invalid scene:\n{exc}", file=sys.stderr)
+        return _error(f"invalid scene: {exc}")
     except ValidationError as exc:
-        print(f"bendoframe: invalid input:\n{format_errors(exc)}", file=sys.stderr)
-    except (DuplicatePluginError, ImportError, FileNotFoundError) as exc:
-        print(f"bendoframe: {exc}", file=sys.stderr)
-    return 2
+        return _error(f"invalid input: {format_errors(exc)}")
+    except (OutputPathError, DuplicatePluginError, UnknownPluginError, PluginImportError, ImportError, FileNotFoundError) as exc:
+        return _error(str(exc))
+    except BrokenPipeError:
+        # the reader went away (``| head``): nothing more to say, and nobody to say it to
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return BROKEN_PIPE
+    except KeyboardInterrupt:
+        return interrupts.report("nothing was computed or saved")
+    except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
+        return _report_bug(exc, args.plugin, plugins)
 
 
 if __name__ == "__main__":

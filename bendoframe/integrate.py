@@ -125,6 +125,9 @@ def integrate(
         t_old = solver.t
         try:
             message = solver.step()
+        except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep the path up to the last accepted step
+            traj.status, traj.message = Status.INTERRUPTED, f"interrupted at t={t_old:.6g}"
+            break
         except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
             traj.status, traj.message = Status.FAILED, f"{type(exc).__name__} at t={t_old:.6g}: {exc}"
             break

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .interfaces import EndConditions, SupportConditions
+from .interfaces import EndConditions, PluginConfigError, SupportConditions
 
 
 def taylor_matrix(d: float) -> np.ndarray:
@@ -81,7 +81,7 @@ def check_well_posed(support: SupportConditions) -> None:
     """
     system = np.vstack([support.at_0.matrix, support.at_1.matrix @ taylor_matrix(1.0)])
     if np.linalg.matrix_rank(system) < 4:
-        raise ValueError(
+        raise PluginConfigError(
             "the end conditions leave the unloaded strip free to move as a rigid body "
             "(the four conditions on the cubic w(x) are not independent)"
         )

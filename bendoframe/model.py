@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .interfaces import BeamSupport, Effect, Geometry, SupportConditions, WettingLaw
+from .interfaces import BeamSupport, Effect, Geometry, PluginConfigError, SupportConditions, WettingLaw
 from .matching import check_well_posed
 
 
@@ -41,7 +41,7 @@ class Model:
             # Pressures are scaled with B H0 / L^4, so nu = 0 removes the capillary pressure
             # altogether; in a taper the limits nu -> 0+ and nu -> 0- move the drop in
             # opposite directions, so nu = 0 there has no meaning.
-            raise ValueError(
+            raise PluginConfigError(
                 "bendability = 0 (rigid walls) is defined only for a parallel channel; in a "
                 "taper the direction depends on the sign of cos(theta): give a small signed nu"
             )

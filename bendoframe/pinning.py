@@ -21,7 +21,7 @@ from __future__ import annotations
 from functools import partial
 
 from .events import Event
-from .interfaces import MeniscusMode, PinningLaw, Side
+from .interfaces import MeniscusMode, PinningLaw, PluginConfigError, Side
 from .status import Status
 from .switching import Switch
 
@@ -32,7 +32,7 @@ def initial_mode(law: PinningLaw, state, pinned_pressure: float) -> MeniscusMode
     """The mode at t = 0: pinned if the pressure that holds it still lies in the window."""
     p_r, p_a = (float(p.real) for p in law.window(state))
     if p_r > p_a:
-        raise ValueError(
+        raise PluginConfigError(
             "physics.wetting: the receding pressure exceeds the advancing one; "
             "physics.bendability and cos(theta_ref) must have the same sign"
         )

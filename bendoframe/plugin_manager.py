@@ -70,17 +70,33 @@ def collect(pm: pluggy.PluginManager) -> Plugins:
     return plugins
 
 
+class PluginImportError(ImportError):
+    """A ``-p`` module that does not exist or does not parse (bad input: one line, exit 2).
+
+    A module that parses but raises while it is imported is a bug in that plugin, and is
+    left to propagate: the command line reports it with its traceback, naming the plugin.
+    """
+
+
 def import_plugin_module(spec: str) -> ModuleType:
     """Import a plugin given as a dotted module name or a path to a ``.py`` file."""
     path = Path(spec)
-    if path.suffix == ".py":
-        if not path.is_file():
-            raise FileNotFoundError(f"plugin file {spec!r} does not exist")
-        module_spec = importlib.util.spec_from_file_location(path.stem, path)
-        module = importlib.util.module_from_spec(module_spec)
-        module_spec.loader.exec_module(module)
-        return module
-    return importlib.import_module(spec)
+    try:
+        if path.suffix == ".py":
+            if not path.is_file():
+                raise PluginImportError(f"-p {spec!r}: no such plugin file")
+            module_spec = importlib.util.spec_from_file_location(path.stem, path)
+            module = importlib.util.module_from_spec(module_spec)
+            module_spec.loader.exec_module(module)
+            return module
+        return importlib.import_module(spec)
+    except SyntaxError as exc:
+        where = f"{Path(exc.filename).name}, line {exc.lineno}" if exc.filename else f"line {exc.lineno}"
+        raise PluginImportError(f"-p {spec!r}: {exc.msg} ({where})") from None
+    except ModuleNotFoundError as exc:
+        if exc.name is None or not (spec == exc.name or spec.startswith(f"{exc.name}.")):
+            raise  # a dependency of the plugin is missing: reported as that module
+        raise PluginImportError(f"-p {spec!r}: no module named {exc.name!r} (a dotted name or a .py file)") from None
 
 
 @cache

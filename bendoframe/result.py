@@ -8,8 +8,6 @@ file can be understood, and reloaded, without the code or the scene that made it
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -17,6 +15,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
+from .atomic_file import write_atomic
 from .status import Status
 
 _ARRAYS = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x", "profile_t", "profile_x", "profile_h")
@@ -116,7 +115,11 @@ class Result:
     # -- files ---------------------------------------------------------------------------
 
     def save(self, path: str | Path) -> Path:
-        """Write the result atomically: a reader never sees a half-written file."""
+        """Write the result atomically: a reader never sees a half-written file.
+
+        Only a regular file is replaced (:func:`~bendoframe.atomic_file.write_atomic`); the
+        data are on the disk before the rename.
+        """
         path = Path(path)
         meta = {
             "format": "bendoframe-result/1",
@@ -131,18 +134,7 @@ class Result:
             "state_changes": self.state_changes,
         }
         arrays = {name: np.asarray(getattr(self, name)) for name in _ARRAYS}
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a result is not
-            os.replace(tmp, path)
-        except BaseException:
-            os.unlink(tmp)
-            raise
+        write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
         return path
 
     @classmethod

@@ -9,6 +9,7 @@ import numpy as np
 
 from .events import equilibrium_event
 from .integrate import integrate
+from .interfaces import PluginConfigError
 from .interfaces.conservative import ConservativeSystem
 from .model import Model
 from .plugin_manager import Plugins, default_plugins
@@ -19,7 +20,11 @@ from .scene_io import SceneError, load_scene
 
 
 def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
-    """The :class:`Model` a scene describes, with each plugin created from its parameters."""
+    """The :class:`Model` a scene describes, with each plugin created from its parameters.
+
+    A plugin refusing the scene raises :class:`PluginConfigError`, reported as a scene
+    error; any other exception is a bug in the plugin and propagates as one.
+    """
     plugins = plugins or default_plugins()
     ch, ph = scene.channel, scene.physics
     try:
@@ -32,7 +37,7 @@ def build_model(scene: Scene, plugins: Plugins | None = None) -> Model:
             wetting=plugins["wetting"].create(ph.wetting.name, ph.wetting.params),
             effects=tuple(plugins["effect"].create(e.name, e.params) for e in ph.effects),
         )
-    except ValueError as exc:
+    except PluginConfigError as exc:
         raise SceneError(str(exc)) from None
 
 
@@ -48,7 +53,7 @@ def run_scene(
     discretiser = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params)
     try:
         system = discretiser.build(model, num.cells)
-    except ValueError as exc:  # a discretiser refusing this model is a scene error
+    except PluginConfigError as exc:  # a discretiser refusing this model is a scene error
         raise SceneError(f"numerics.discretiser: {exc}") from None
     if isinstance(system, ConservativeSystem) and num.method != "BDF":
         raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by BDF only, not {num.method!r}")

@@ -131,9 +131,12 @@ class Numerics(_Strict):
         if spec is None:  # the discretiser itself was invalid; that error is reported
             return v
         plugins: Plugins = (info.context or {}).get("plugins") or default_plugins()
-        minimum = plugins["discretiser"].get(spec.name).min_cells
-        if v < minimum:
-            raise ValueError(f"{spec.name!r} needs at least {minimum} cells")
+        scheme = plugins["discretiser"].get(spec.name)
+        if v < scheme.min_cells:
+            raise ValueError(f"{spec.name!r} needs at least {scheme.min_cells} cells")
+        if v > scheme.max_cells:
+            raise ValueError(f"{spec.name!r} takes at most {scheme.max_cells} cells "
+                             "(beyond, round-off or memory make the run useless)")
         return v
 
 
@@ -144,12 +147,24 @@ class Run(_Strict):
     touch_gap: float = Field(default=1e-3, gt=0.0, lt=1.0, description="walls_touch threshold on h")
     profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
     profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
-    output: str | None = Field(default=None, description="where to write the result (.npz)")
+    output: str | None = Field(
+        default=None, min_length=1, max_length=4096,
+        description="where to write the result (.npz), relative to the scene file's directory and "
+        "inside it (the command line's -o may write anywhere)",
+    )
     equilibrium_speed: float = Field(
         default=1e-7, gt=0.0, lt=1.0,
         description="a support without a free end: stop with status equilibrium once both menisci's "
         "mean speed over the latest half of the run is below this",
     )
+
+
+    @field_validator("output")
+    @classmethod
+    def _output(cls, v: str | None) -> str | None:
+        if v is not None and ("\0" in v or not v.strip()):
+            raise ValueError("a file name: not blank, and without NUL characters")
+        return v
 
 
 class Scene(_Strict):

@@ -1,8 +1,20 @@
-"""Reading scenes from TOML, JSON or YAML, with ``--set key=value`` overrides."""
+"""Reading scenes from TOML, JSON or YAML, with ``--set key=value`` overrides.
+
+Input is read defensively, so that a malformed or hostile file ends in one line naming
+the file, in bounded time and memory: only regular files are read (a FIFO would block,
+``/dev/zero`` never ends), at most :data:`MAX_FILE_BYTES`; the text must be UTF-8; YAML
+aliases are refused (a few hundred bytes of nested aliases expand to gigabytes); numbers
+longer than Python's 4300-digit conversion limit and mappings nested deeper than
+:data:`MAX_DEPTH` are refused; values echoed in messages are cut to :data:`MAX_ECHO`.
+"""
 
 from __future__ import annotations
 
 import json
+import os
+import re
+import stat
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -13,40 +25,139 @@ from pydantic import ValidationError
 from .plugin_manager import Plugins, default_plugins
 from .scene import Scene
 
+#: A scene or sweep file larger than this is refused (the largest example is ~2 KB; a
+#: sweep listing 100 000 axis values inline is ~2 MB).
+MAX_FILE_BYTES = 4 * 1024 * 1024
+#: Tables and arrays nested deeper than this are refused (a scene needs 4 levels).
+MAX_DEPTH = 32
+#: Characters of an offending value shown in a message.
+MAX_ECHO = 60
+#: Characters of one error line.
+MAX_LINE = 400
+#: Python refuses to convert longer digit strings to int (``sys.get_int_max_str_digits``).
+MAX_DIGITS = sys.get_int_max_str_digits() or 4300
+_LONG_NUMBER = re.compile(r"\d{%d,}" % (MAX_DIGITS + 1))
+
 
 class SceneError(ValueError):
     """A scene that cannot be read or does not validate; the message names each field."""
 
 
-def read_mapping(path: str | Path) -> dict[str, Any]:
-    """The raw mapping in a ``.toml``, ``.json``, ``.yaml`` or ``.yml`` file."""
+def shorten(text: str, limit: int = MAX_ECHO) -> str:
+    """``text`` cut to ``limit`` characters, saying how much was left out."""
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text) - limit} more characters)"
+
+
+def one_line(text: str, limit: int = MAX_LINE) -> str:
+    """A message on one line (its lines joined by ``; ``), at most ``limit`` characters."""
+    return shorten("; ".join(line.strip() for line in str(text).splitlines() if line.strip()), limit)
+
+
+def read_text(path: str | Path, what: str = "scene") -> str:
+    """The UTF-8 text of a regular file of at most :data:`MAX_FILE_BYTES`, or :class:`SceneError`."""
     path = Path(path)
     try:
-        text = path.read_text()
+        # O_NONBLOCK: opening a FIFO does not wait for a writer; fstat then refuses it
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as exc:
-        raise SceneError(f"cannot read scene {str(path)!r}: {exc.strerror}") from None
+        raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {exc.strerror}") from None
+    except ValueError:  # an embedded NUL
+        raise SceneError(f"cannot read {what} {shorten(repr(str(path)))}: a path holds no NUL") from None
+    with os.fdopen(fd, "rb") as fh:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
+            raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {kind}")
+        data = fh.read(MAX_FILE_BYTES + 1)
+    if len(data) > MAX_FILE_BYTES:
+        raise SceneError(f"{path.name}: larger than {MAX_FILE_BYTES // 1024 // 1024} MiB; a {what} file is small")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"{path.name}: not UTF-8 text (byte {exc.start}: {data[exc.start:exc.start + 1]!r})") from None
+
+
+class _NoAliasLoader(yaml.SafeLoader):
+    """PyYAML's safe loader without aliases: ``*name`` is refused where it appears."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, "aliases (*name) are not allowed in a scene: write the value out",
+                event.start_mark)
+        return super().compose_node(parent, index)
+
+
+def depth(value: Any, limit: int = MAX_DEPTH) -> int:
+    """How deep tables and arrays nest in ``value`` (0 for a scalar; counting stops past ``limit``)."""
+    level, frontier = 0, [value]
+    while level <= limit:
+        containers = [item for item in frontier if isinstance(item, (dict, list))]
+        if not containers:
+            return level
+        level += 1
+        frontier = [child for c in containers for child in (c.values() if isinstance(c, dict) else c)]
+    return level
+
+
+def _check_shape(data: Any, where: str) -> None:
+    if depth(data) > MAX_DEPTH:
+        raise SceneError(f"{where}: tables or arrays nested deeper than {MAX_DEPTH} levels")
+
+
+def _check_numbers(text: str, where: str) -> None:
+    long = _LONG_NUMBER.search(text)
+    if long:
+        line = f" (line {text.count(chr(10), 0, long.start()) + 1})" if "\n" in text else ""
+        raise SceneError(f"{where}: a number of {len(long.group())} digits{line}; at most {MAX_DIGITS}")
+
+
+def _parse_error(exc: Exception) -> str:
+    """A parser's complaint on one line, with the line and column where it has them."""
+    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem_mark is not None:
+        mark = exc.problem_mark
+        return f"{exc.problem} (line {mark.line + 1}, column {mark.column + 1})"
+    return one_line(exc)
+
+
+def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
+    """The raw mapping in a ``.toml``, ``.json``, ``.yaml`` or ``.yml`` file."""
+    path = Path(path)
+    if path.suffix not in (".toml", ".json", ".yaml", ".yml"):
+        raise SceneError(f"{shorten(path.name)}: a {what} is .toml, .json, .yaml or .yml")
+    text = read_text(path, what)
+    _check_numbers(text, path.name)
     try:
         if path.suffix == ".toml":
             data = tomllib.loads(text)
         elif path.suffix == ".json":
             data = json.loads(text)
-        elif path.suffix in (".yaml", ".yml"):
-            data = yaml.safe_load(text)
         else:
-            raise SceneError(f"{path.name}: a scene is .toml, .json, .yaml or .yml")
+            data = yaml.load(text, Loader=_NoAliasLoader)  # noqa: S506 - a safe loader, minus aliases
     except (tomllib.TOMLDecodeError, json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise SceneError(f"{path.name} is not valid {path.suffix[1:].upper()}: {exc}") from None
+        raise SceneError(f"{path.name} is not valid {path.suffix[1:].upper()}: {_parse_error(exc)}") from None
+    except RecursionError:
+        raise SceneError(f"{path.name}: tables or arrays nested too deeply (at most {MAX_DEPTH} levels)") from None
     if not isinstance(data, dict):
-        raise SceneError(f"{path.name}: a scene is a table of sections, not {type(data).__name__}")
+        raise SceneError(f"{path.name}: a {what} is a table of sections, not {type(data).__name__}")
+    _check_shape(data, path.name)
     return data
 
 
 def parse_value(text: str) -> Any:
     """A ``--set`` value: a TOML value (number, bool, string, array, inline table) or a bare word."""
+    _check_numbers(text, f"--set value {shorten(text, 20)!r}")
     try:
-        return tomllib.loads(f"v = {text}")["v"]
+        value = tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+    except RecursionError:
+        raise SceneError(f"--set value {shorten(text)!r}: nested too deeply") from None
+    _check_shape(value, f"--set value {shorten(text)!r}")
+    return value
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
@@ -54,31 +165,34 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
     for item in overrides:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
-            raise SceneError(f"--set {item!r}: expected KEY=VALUE, e.g. drop.volume=0.1")
+            raise SceneError(f"--set {shorten(item)!r}: expected KEY=VALUE, e.g. drop.volume=0.1")
         *parents, leaf = key.strip().split(".")
+        if len(parents) >= MAX_DEPTH:
+            raise SceneError(f"--set {shorten(key)!r}: more than {MAX_DEPTH} levels")
         table = data
         for part in parents:
             table = table.setdefault(part, {})
             if not isinstance(table, dict):
-                raise SceneError(f"--set {item!r}: {part!r} is not a table")
+                raise SceneError(f"--set {shorten(item)!r}: {shorten(part)!r} is not a table")
         table[leaf] = parse_value(value.strip())
     return data
 
 
 def format_errors(error: ValidationError) -> str:
-    """One line per problem: ``field.path: message (got value)``."""
+    """One line per problem: ``field.path: message (got value)``, long values cut short."""
     lines = []
     for e in error.errors():
-        where = ".".join(str(p) for p in e["loc"]) or "scene"
-        message = e["msg"].removeprefix("Value error, ")
+        where = shorten(".".join(str(p) for p in e["loc"]) or "scene")
+        message = shorten(e["msg"].removeprefix("Value error, "), MAX_LINE)
         got = e.get("input")
-        shown = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {got!r})"
+        shown = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {shorten(repr(got))})"
         lines.append(f"{where}: {message}{shown}")
     return "\n".join(lines)
 
 
 def validate(data: dict[str, Any], plugins: Plugins | None = None) -> Scene:
     """A validated :class:`Scene` from a mapping, or :class:`SceneError` naming the fields."""
+    _check_shape(data, "scene")
     try:
         return Scene.model_validate(data, context={"plugins": plugins or default_plugins()})
     except ValidationError as exc:

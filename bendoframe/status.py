@@ -14,3 +14,4 @@ class Status(str, Enum):
     EVAPORATED = "evaporated"  # the drop shrank to the evaporation effect's end volume
     PINNED = "pinned"  # both menisci pinned and the drop at rest: trapped by hysteresis
     FAILED = "failed"  # the integrator gave up, or the state left the physical range
+    INTERRUPTED = "interrupted"  # stopped by the user (Ctrl-C, SIGTERM): the path so far is kept

@@ -20,7 +20,7 @@ import numpy as np
 from pydantic import Field
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import DropState, Effect, PluginParams
+from bendoframe.interfaces import DropState, Effect, PluginConfigError, PluginParams
 
 
 class InclinationParams(PluginParams):
@@ -36,7 +36,7 @@ class Inclination(Effect):
 
     def check(self, bendability: float) -> None:
         if bendability == 0.0:
-            raise ValueError(
+            raise PluginConfigError(
                 "effect inclination: physics.bendability = 0 has no pressure scale; give nu != 0"
             )
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 from pydantic import Field
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import DropState, Effect, PluginParams, Side
+from bendoframe.interfaces import DropState, Effect, PluginConfigError, PluginParams, Side
 
 
 class LineForceParams(PluginParams):
@@ -35,7 +35,7 @@ class LineForce(Effect):
 
     def check(self, bendability: float) -> None:
         if bendability * self.params.ratio < 0.0:
-            raise ValueError(
+            raise PluginConfigError(
                 f"effect line-force: ratio = {self.params.ratio} must have the sign of "
                 f"physics.bendability = {bendability} (tan(theta) and cos(theta) share a sign)"
             )

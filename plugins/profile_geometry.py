@@ -22,6 +22,14 @@ class ProfileParams(PluginParams):
         ),
     )
 
+    @field_validator("points", mode="before")
+    @classmethod
+    def _pairs(cls, points: object) -> object:
+        # a TOML or JSON array of pairs arrives as lists; each pair is a (x, h0) tuple
+        if isinstance(points, list):
+            return [tuple(p) if isinstance(p, list) else p for p in points]
+        return points
+
     @field_validator("points")
     @classmethod
     def _table(cls, points: list[tuple[float, float]]) -> list[tuple[float, float]]:

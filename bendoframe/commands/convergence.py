@@ -12,6 +12,7 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
+from .. import interrupts
 from ..convergence.quantities import SPECS, parse_quantity
 from ..convergence.settings import parse_discretiser
 from ..plugin_manager import Plugins
@@ -106,11 +107,15 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     except ImportError as exc:
         raise ImportError(f"{exc}; install them with: pip install 'bendoframe[convergence]'") from None
     scene = load_scene(args.scene, args.overrides, plugins)
-    table = study(
-        scene, cells=args.cells, rtols=args.rtol, quantity=args.quantity,
-        discretisers=args.discretisers, methods=args.methods, atol_ratio=args.atol_ratio,
-        order=args.order, budget_s=args.budget, repeat=args.repeat, plugins=plugins, progress=not args.no_progress,
-    )
+    try:
+        table = study(
+            scene, cells=args.cells, rtols=args.rtol, quantity=args.quantity,
+            discretisers=args.discretisers, methods=args.methods, atol_ratio=args.atol_ratio,
+            order=args.order, budget_s=args.budget, repeat=args.repeat, plugins=plugins,
+            progress=not args.no_progress,
+        )
+    except KeyboardInterrupt:  # the table needs every setting: nothing partial is written
+        return interrupts.report("nothing was written; the study starts again from the beginning")
     out = Path(args.out or f"convergence-{Path(args.scene).stem}")
     files = [table.to_csv(out / "convergence.csv"), table.to_json(out / "convergence.json")]
     png = out / "work_precision.png"

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
+from .. import interrupts
 from ..plugin_manager import Plugins
 
 NAMES = ("fig3", "fig4", "small-volume")
@@ -77,5 +79,8 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     except ValueError as exc:  # a laboratory CSV that does not parse
         print(f"bendoframe: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        work = args.work or Path(args.output) / "sweeps"
+        return interrupts.report(f"the finished cases are kept in {work}; the same command resumes")
     print(f"{made.name}: {len(made.table)} cases in {made.wall_s:.1f} s -> {made.png}, {made.data}")
     return 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import shutil
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,6 +19,9 @@ from ..interfaces.effect import TERMS
 from ..plugin_manager import KINDS, Plugins
 
 _NAME = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
+#: Characters of a plugin name: it becomes a distribution, a package and a class name
+#: (``bendoframe-NAME``, ``bendoframe_NAME``), each far below a file name's 255 bytes.
+MAX_NAME = 64
 
 
 @dataclass(frozen=True)
@@ -224,25 +228,35 @@ def create(kind: str, name: str, where: Path) -> Path:
     """Write the skeleton under ``where``; returns the package directory."""
     if kind not in STUBS:
         raise ValueError(f"KIND must be one of {', '.join(sorted(STUBS))}, got {kind!r}")
-    if not _NAME.match(name):
+    if len(name) > MAX_NAME or not _NAME.match(name):
         raise ValueError(
-            f"NAME {name!r}: lower-case words joined by '-', starting with a letter (e.g. spring-support)"
+            f"NAME {name[:MAX_NAME]!r}{'...' if len(name) > MAX_NAME else ''}: lower-case words joined by "
+            f"'-', starting with a letter, at most {MAX_NAME} characters (e.g. spring-support)"
         )
-    root = Path(where) / names(name)[0]
+    where = Path(where)
+    if where.exists() and not where.is_dir():
+        raise NotADirectoryError(f"--dir {str(where)!r} is not a directory")
+    root = where / names(name)[0]
     if root.exists():
         raise FileExistsError(f"{root} already exists; choose another NAME or --dir")
-    for relative, text in files(kind, name).items():
-        path = root / relative
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
+    try:
+        for relative, text in files(kind, name).items():
+            path = root / relative
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+    except BaseException:  # a half-written skeleton is worse than none
+        shutil.rmtree(root, ignore_errors=True)
+        raise
     return root
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     try:
         root = create(args.kind, args.name, Path(args.dir))
-    except (ValueError, FileExistsError) as exc:
-        print(f"bendoframe: new-plugin: {exc}", file=sys.stderr)
+    except (ValueError, OSError) as exc:  # a bad NAME or --dir; a directory we cannot write
+        message = str(exc) if isinstance(exc, (ValueError, FileExistsError, NotADirectoryError)) else (
+            f"cannot write in --dir {args.dir!r}: {exc.strerror}")
+        print(f"bendoframe: new-plugin: {message}", file=sys.stderr)
         return 2
     if args.name in plugins[args.kind]:
         print(

@@ -1,14 +1,30 @@
-"""``bendoframe run SCENE``: run one scene, print a summary, write the result."""
+"""``bendoframe run SCENE``: run one scene, print a summary, write the result.
+
+The output path is checked before the run starts (:func:`~bendoframe.atomic_file.check_output`).
+A scene's ``run.output`` is relative to the scene file's directory and must stay inside
+it (a scene from elsewhere cannot write over your files); ``-o`` may name any path. If
+saving still fails after the run (a full disk), the result is written to a fallback
+file and the message says where. Ctrl-C or SIGTERM during the run keeps the path so far:
+it is saved with status ``interrupted`` and the exit status is 130 (143).
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import sys
+import tempfile
+import time
 from pathlib import Path
 
+from .. import interrupts
+from ..atomic_file import OutputPathError, check_output
 from ..plugin_manager import Plugins
+from ..result import Result
 from ..run import run_scene
 from ..scene_io import load_scene
+from ..status import Status
 
 
 def register(subparsers) -> None:
@@ -43,15 +59,53 @@ def _text(summary: dict, saved: Path | None) -> str:
     return "\n".join(lines)
 
 
+def output_path(args: argparse.Namespace, scene_output: str | None) -> Path | None:
+    """Where the result goes (checked writable), or ``None`` with ``--no-save``."""
+    if args.no_save:
+        return None
+    if args.output is not None:
+        return check_output(args.output, "-o")
+    if scene_output is None:
+        return check_output(Path(args.scene).with_suffix(".npz").name, "the result")
+    home = Path(args.scene).resolve().parent
+    target = (home / scene_output).resolve()
+    if not target.is_relative_to(home):
+        raise OutputPathError(
+            f"run.output {scene_output[:80]!r} leaves the scene's directory {home}; "
+            "name a file inside it, or give -o on the command line")
+    return check_output(target, "run.output")
+
+
+def save(result: Result, target: Path) -> tuple[Path | None, str]:
+    """Save ``result`` at ``target``, else at a fallback file; the path and what went wrong."""
+    try:
+        return result.save(target), ""
+    except OSError as exc:
+        problem = f"cannot write {target}: {exc.strerror or exc}"
+    stamp = f"{target.stem[:60]}.unsaved-{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}.npz"
+    for directory in (Path.cwd(), Path(tempfile.gettempdir()), Path.home()):
+        try:
+            return result.save(directory / stamp), problem
+        except OSError:
+            continue
+    return None, problem
+
+
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
+    target = output_path(args, scene.run.output)
     result = run_scene(scene, plugins)
-    saved = None
-    if not args.no_save:
-        saved = result.save(args.output or scene.run.output or Path(args.scene).with_suffix(".npz").name)
+    saved, problem = save(result, target) if target is not None else (None, "")
     summary = result.summary()
     if args.json:
         print(json.dumps({**summary, "result": str(saved) if saved else None}))
     else:
         print(_text(summary, saved))
-    return 0 if result.status.value != "failed" else 1
+    if result.status == Status.INTERRUPTED:
+        kept = f"the path to t = {summary['t']:.6g} is saved in {saved}" if saved else "nothing was saved"
+        return interrupts.report(f"{kept} (status interrupted)" + (f"; {problem}" if problem else ""))
+    if problem:
+        where = f"the result was saved to {saved} instead" if saved else "the result could not be saved anywhere"
+        print(f"bendoframe: {problem}; {where}", file=sys.stderr)
+        return 1
+    return 0 if result.status != Status.FAILED else 1

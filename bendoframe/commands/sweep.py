@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .. import interrupts
 from ..plugin_manager import Plugins
+from ..scene_io import one_line
 
 
 def register(subparsers) -> None:
@@ -43,17 +45,15 @@ def register(subparsers) -> None:
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     from ..sweep import SweepError, load_sweep, run_sweep  # pandas, pyarrow: only for this command
+    from ..sweep.record import ERROR
 
     if args.jobs is not None and args.jobs < 1:
         print(f"bendoframe: --jobs must be >= 1 (got {args.jobs})", file=sys.stderr)
         return 2
+    spec = None
     try:
         spec = load_sweep(args.sweep, args.output)
-    except SweepError as exc:
-        print(f"bendoframe: invalid sweep:\n{exc}", file=sys.stderr)
-        return 2
-    spec = spec.model_copy(update={"set": [*spec.set, *args.overrides]})
-    try:
+        spec = spec.model_copy(update={"set": [*spec.set, *args.overrides]})
         outcome = run_sweep(
             spec,
             jobs=args.jobs,
@@ -63,14 +63,19 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
             progress=not args.no_progress,
         )
     except SweepError as exc:
-        print(f"bendoframe: invalid sweep:\n{exc}", file=sys.stderr)
+        print(f"bendoframe: invalid sweep: {one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(
-            f"bendoframe: interrupted; the finished cases are in {spec.output}, "
-            "and the same command resumes",
-            file=sys.stderr,
+        if spec is None:
+            return interrupts.report("nothing was computed")
+        return interrupts.report(
+            f"the finished cases are in {spec.output} (results.parquet), and the same command resumes"
         )
-        return 130  # the shell's code for a SIGINT
     print(outcome)
+    errors = outcome.statuses.get(ERROR, 0)
+    if outcome.lost or errors:
+        print(f"bendoframe: {outcome.lost} cases lost their worker and {errors} raised an internal "
+              "error (see the message column); they are not kept as results: the same command "
+              "runs them again", file=sys.stderr)
+        return 1
     return 0

@@ -247,6 +247,8 @@ def _run_once(s: Setting, scene: Scene, qty: Quantity, plugins: Plugins, budget_
         return Row(s, ERROR, f"{type(exc).__name__}: {exc}")
     cost = {"wall_s": result.wall_s, "total_s": time.perf_counter() - start,
             "cpu_s": time.process_time() - cpu_start, "stats": dict(result.stats)}
+    if result.status == Status.INTERRUPTED:  # Ctrl-C stops the study, not just this run
+        raise KeyboardInterrupt
     if result.status == Status.FAILED:
         return Row(s, Status.FAILED.value, result.message, **cost)
     try:

@@ -3,7 +3,7 @@
 from .discretiser import Discretiser, SemiDiscreteSystem
 from .effect import DropState, Effect, EffectEvent
 from .geometry import Geometry
-from .params import Plugin, PluginParams
+from .params import Plugin, PluginConfigError, PluginParams
 from .pinning import PinningLaw
 from .support import DEFLECTION, MOMENT, SHEAR, SLOPE, BeamSupport, EndConditions, SupportConditions
 from .wetting import MeniscusMode, MeniscusState, Side, WettingLaw
@@ -24,6 +24,7 @@ __all__ = [
     "MeniscusState",
     "PinningLaw",
     "Plugin",
+    "PluginConfigError",
     "PluginParams",
     "SemiDiscreteSystem",
     "Side",

@@ -82,6 +82,9 @@ class Discretiser(Plugin):
 
     #: The fewest cells (or modes) the scheme accepts.
     min_cells: int = 1
+    #: The most cells (or modes) the scheme accepts: past it the memory or the round-off
+    #: makes the run useless. Every scheme should say; the default only bounds the memory.
+    max_cells: int = 100_000
 
     @abstractmethod
     def build(self, model: Model, cells: int) -> SemiDiscreteSystem:

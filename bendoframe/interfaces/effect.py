@@ -70,7 +70,7 @@ class Effect(Plugin):
         return getattr(type(self), term) is not getattr(Effect, term)
 
     def check(self, bendability: float) -> None:
-        """Raise ``ValueError`` (naming the parameter) if the effect cannot act at this nu."""
+        """Raise :class:`PluginConfigError` (naming the parameter) if the effect cannot act at this nu."""
 
     def body_force(self, state: DropState, x: np.ndarray) -> np.ndarray:
         """The body-force pressure gradient ``G`` at positions ``x`` in the drop (pressure

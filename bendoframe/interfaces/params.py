@@ -1,16 +1,28 @@
-"""Parameters of a plugin: a pydantic model that rejects unknown keys."""
+"""Parameters of a plugin: a strict pydantic model that rejects unknown keys."""
 
 from pydantic import BaseModel, ConfigDict
+
+
+class PluginConfigError(ValueError):
+    """A plugin refuses the configuration a scene gives it (naming the scene field).
+
+    Raise this, not a bare ``ValueError``, from :meth:`Effect.check`, from a discretiser's
+    ``build`` or from a system's set-up when the *scene* asks for something the plugin cannot
+    do: the command line reports it as invalid input (exit 2, one line). Any other exception
+    is a bug and is reported as one, with its traceback and the plugin's name.
+    """
 
 
 class PluginParams(BaseModel):
     """Base class of every plugin's parameters (none by default).
 
     A plugin declares ``Params = MyParams`` with fields carrying ``Field(description=...)``;
-    the scene validates them, and ``bendoframe plugins NAME`` shows their help.
+    the scene validates them, and ``bendoframe plugins NAME`` shows their help. Validation
+    is as strict as the core's: a TOML string ``"0.1"`` or ``true`` is not a number, and
+    numbers must be finite (``inf`` and ``nan`` are refused).
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class Plugin:

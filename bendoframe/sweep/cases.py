@@ -11,10 +11,11 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass
 from typing import Any
 
-from .spec import SweepSpec
+from .spec import MAX_CASES, SweepError, SweepSpec
 
 
 @dataclass(frozen=True)
@@ -59,8 +60,20 @@ def combinations(spec: SweepSpec) -> list[dict[str, Any]]:
     return [dict(zip(names, row)) for row in rows]
 
 
+def count(spec: SweepSpec) -> int:
+    """How many combinations ``spec`` makes, from the axis lengths (nothing is expanded)."""
+    lengths = [len(values) for values in spec.axes.values()]
+    return min(lengths) if spec.combine == "zip" else math.prod(lengths)
+
+
 def expand(spec: SweepSpec) -> list[Case]:
-    """Every case of ``spec``; a combination listed twice is one case."""
+    """Every case of ``spec``; a combination listed twice is one case.
+
+    The count is checked first (:data:`~bendoframe.sweep.spec.MAX_CASES`), so a spec built
+    in Python without validation cannot make a billion cases either.
+    """
+    if count(spec) > MAX_CASES:
+        raise SweepError(f"axes: {count(spec):.3g} cases, more than {MAX_CASES}")
     base = spec.base_scene()
     cases: list[Case] = []
     seen: set[str] = set()

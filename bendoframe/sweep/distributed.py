@@ -7,38 +7,66 @@ API, and returns each result as it finishes. The workers need bendoframe (and an
 versions and host name, so a mismatch shows in the table.
 
 Records come back to the client, which writes them: the output directory need not be
-shared with the workers.
+shared with the workers. The scheduler is reached (:func:`connect`) before anything is
+written, so an address that is wrong or down ends at once with one line and no table; a
+TCP address is probed with a plain socket first, which fails in milliseconds where the
+client would retry for its whole timeout.
 """
 
 from __future__ import annotations
 
+import socket
+
 from .cases import Case
 from .local import OnRecord
 from .record import lost_record, run_case
+from .spec import SweepError
+
+#: Seconds to wait for the scheduler before giving up.
+CONNECT_TIMEOUT_S = 10.0
 
 
-def run_dask(
-    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, address: str
-) -> None:
-    """Run the cases on the cluster whose scheduler is at ``address``."""
-    from dask.distributed import Client, as_completed  # optional dependency: the sweep extra
+def connect(address: str, timeout: float = CONNECT_TIMEOUT_S):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``, or :class:`SweepError`."""
+    from dask.distributed import Client  # optional dependency: the sweep extra
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
 
-    with Client(address) as client:
-        futures = client.map(
-            run_case,
-            cases,
-            plugin_modules=plugin_modules,
-            pure=False,
-            key=[f"bendoframe-case-{c.case_id}-{c.index}" for c in cases],
-        )
-        by_key = {f.key: c for f, c in zip(futures, cases)}
-        try:
-            for future in as_completed(futures):
-                try:
-                    record = future.result()
-                except Exception as exc:  # noqa: BLE001 - KilledWorker, lost connection, ...
-                    record = lost_record(by_key[future.key], exc)
-                on_record(record)
-        except BaseException:
-            client.cancel(futures)
-            raise
+    try:
+        scheme, location = parse_address(address)
+        if scheme == "tcp":
+            host, port = parse_host_port(location, 8786)
+            if not host:
+                raise ValueError("no host")
+            socket.create_connection((host, port), timeout=timeout).close()
+        return Client(address, timeout=timeout)
+    except (ValueError, TypeError) as exc:
+        raise SweepError(f"--scheduler {address!r}: not a scheduler address ({exc}); "
+                         "e.g. tcp://10.0.0.1:8786") from None
+    except OSError as exc:  # refused, unreachable, unknown host, timed out
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        raise SweepError(f"--scheduler {address!r}: cannot reach the scheduler: {reason}") from None
+
+
+def run_dask(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, client) -> None:
+    """Run the cases on the cluster of ``client`` (from :func:`connect`)."""
+    from dask.distributed import as_completed
+
+    futures = client.map(
+        run_case,
+        cases,
+        plugin_modules=plugin_modules,
+        pure=False,
+        key=[f"bendoframe-case-{c.case_id}-{c.index}" for c in cases],
+    )
+    by_key = {f.key: c for f, c in zip(futures, cases)}
+    try:
+        for future in as_completed(futures):
+            try:
+                record = future.result()
+            except Exception as exc:  # noqa: BLE001 - KilledWorker, lost connection: not the case's result
+                record = lost_record(by_key[future.key], exc)
+            on_record(record)
+    except BaseException:
+        client.cancel(futures)
+        raise

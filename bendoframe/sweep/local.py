@@ -5,12 +5,21 @@ arrives (the store writes it there, so only one process ever writes the director
 ``KeyboardInterrupt`` the cases not yet started are cancelled, the running ones are
 stopped, and the interrupt is raised again; the records already handed over are safe
 on disk, and a rerun starts the stopped cases afresh.
+
+A worker that dies (killed, out of memory, a script that starts a sweep without the
+``if __name__ == "__main__":`` guard) breaks the pool: its cases are not results. They are
+run again on a fresh pool, up to :data:`ATTEMPTS` times, and then handed over as ``lost``
+records, which the store does not keep, so the next run tries them again. Each worker
+watches its parent and exits when the parent is gone (``kill -9``), instead of finishing
+its case for nobody.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
+import threading
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
@@ -41,6 +50,10 @@ def pool_context() -> multiprocessing.context.BaseContext:
     return multiprocessing.get_context("spawn")
 
 
+#: Pools tried for the cases of dead workers before they are handed over as ``lost``.
+ATTEMPTS = 3
+
+
 def run_processes(
     cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int
 ) -> None:
@@ -48,9 +61,24 @@ def run_processes(
     if jobs <= 1 or len(cases) <= 1:
         run_serial(cases, plugin_modules, on_record)
         return
+    todo, lost = list(cases), []
+    for _ in range(ATTEMPTS):
+        lost = _run_pool(todo, plugin_modules, on_record, jobs)
+        todo = [case for case, _ in lost]
+        if not todo:
+            return
+    for case, exc in lost:
+        on_record(lost_record(case, exc))
+
+
+def _run_pool(
+    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int
+) -> list[tuple[Case, BaseException]]:
+    """One pool over ``cases``; the cases whose worker died, with the executor's exception."""
     pool = ProcessPoolExecutor(
-        max_workers=min(jobs, len(cases)), mp_context=pool_context(), initializer=_ignore_interrupts
+        max_workers=min(jobs, len(cases)), mp_context=pool_context(), initializer=_worker_init
     )
+    lost = []
     try:
         pending: dict[Future, Case] = {pool.submit(run_case, c, plugin_modules): c for c in cases}
         while pending:
@@ -59,18 +87,29 @@ def run_processes(
                 case = pending.pop(future)
                 try:
                     record = future.result()
-                except Exception as exc:  # noqa: BLE001 - a worker died (e.g. killed, out of memory)
-                    record = lost_record(case, exc)
+                except Exception as exc:  # noqa: BLE001 - run_case returns every case's error: this is the pool's
+                    lost.append((case, exc))
+                    continue
                 on_record(record)
     except BaseException:
         stop(pool)
         raise
     pool.shutdown(wait=True)
+    return lost
 
 
-def _ignore_interrupts() -> None:
-    """In a worker: leave Ctrl-C to the parent, which stops the workers (:func:`stop`)."""
+def _worker_init() -> None:
+    """In a worker: leave Ctrl-C to the parent (which stops the workers, :func:`stop`), and
+    exit when the parent is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        threading.Thread(target=_exit_with, args=(parent,), daemon=True, name="parent-watch").start()
+
+
+def _exit_with(parent: multiprocessing.process.BaseProcess) -> None:
+    parent.join()  # returns when the parent's sentinel closes: it has exited
+    os._exit(1)
 
 
 def stop(pool: ProcessPoolExecutor) -> None:

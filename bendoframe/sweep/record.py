@@ -1,8 +1,10 @@
 """Running one case and reducing its result to a flat record (one row of the sweep table).
 
-A record never raises: an invalid scene, a solver failure or any exception in the run is
-caught and recorded with status ``failed``, the exception type and its message, so one
-bad case cannot stop a sweep. Every record has the same keys.
+A record never raises for its case: an invalid scene and a solver failure are recorded
+with status ``failed`` (a result: a rerun keeps it); any other exception is a bug in the
+code, recorded with status ``error``, the exception and the plugin or module it came from
+(shown in the table, but run again by the next rerun, so a fixed plugin gets a fresh
+result). An interrupt is not a record: it stops the sweep. Every record has the same keys.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import socket
 import time
 from typing import Any
 
+from ..blame import culprit
 from ..plugin_manager import load_plugins
 from ..provenance import provenance
 from ..result import Result
@@ -21,6 +24,11 @@ from ..run import run_scene
 from ..scene_io import SceneError, validate
 from ..status import Status
 from .cases import Case
+
+#: The status of a record whose case raised a bug: shown in the table, run again by a rerun.
+ERROR = "error"
+#: The status of a case whose worker was lost (killed, a broken pool): not a result, not stored.
+LOST = "lost"
 
 #: Columns that are floats (null where undefined), in the order they are stored.
 FLOAT_FIELDS = (
@@ -145,8 +153,13 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
         outcome = _outcome(result, case.t_X)
     except SceneError as exc:
         outcome.update(message=f"invalid scene: {exc}", error="SceneError")
-    except Exception as exc:  # noqa: BLE001 - a sweep records every failure and goes on
-        outcome.update(message=f"{type(exc).__name__}: {exc}", error=type(exc).__name__)
+    except WallTimeExceeded as exc:
+        outcome.update(message=str(exc), error="WallTimeExceeded")
+    except Exception as exc:  # noqa: BLE001 - a bug in one case must not stop the sweep: recorded, not cached
+        outcome.update(status=ERROR, error=type(exc).__name__,
+                       message=f"internal error in {culprit(exc, plugins, plugin_modules)}: {type(exc).__name__}: {exc}")
+    if outcome["status"] == Status.INTERRUPTED.value:
+        raise KeyboardInterrupt  # the integrator kept the path; a sweep does not keep half a case
     record.update(outcome)
     record["wall_s"] = time.perf_counter() - start
     record.update(_provenance(plugins))
@@ -154,12 +167,19 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
 
 
 def lost_record(case: Case, exc: BaseException) -> dict[str, Any]:
-    """The record of a case whose worker died (the executor raised instead of returning)."""
+    """The record of a case whose worker died (the executor raised instead of returning).
+
+    Its status is :data:`LOST`: the sweep counts it and reports it, but does not store it,
+    so the next run computes the case.
+    """
     record: dict[str, Any] = {"case_id": case.case_id, "case_index": case.index}
     record.update({name: axis_value(v) for name, v in case.values.items()})
     record.update({"nu": None, "V_hat": None, "x_plus0": None})
     record.update(empty_outcome(case.t_X))
-    record.update(message=f"worker lost: {type(exc).__name__}: {exc}", error=type(exc).__name__)
+    hint = ("; a script that runs a sweep needs the `if __name__ == \"__main__\":` guard"
+            if type(exc).__name__ == "BrokenProcessPool" else "")
+    record.update(status=LOST, error=type(exc).__name__,
+                  message=f"worker lost: {type(exc).__name__}: {exc}{hint}")
     record["wall_s"] = None
     record.update(
         {k: None for k in ("bendoframe_version", "python", "numpy", "scipy", "plugins", "host")}

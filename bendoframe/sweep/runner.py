@@ -1,5 +1,9 @@
 """Running a sweep: expand the cases, skip the finished ones, run the rest, consolidate.
 
+The store is locked for the whole run (:mod:`.lock`), and a directory holding a different
+sweep (other axes) is refused. A scheduler is reached before anything is written. On an
+interrupt (Ctrl-C, SIGTERM) the table of the finished cases is still written.
+
 The progress bar is **tqdm** (a terminal bar that degrades to plain lines when the
 output is not a terminal, and stays quiet when disabled).
 """
@@ -17,9 +21,11 @@ from typing import Any
 from tqdm import tqdm
 
 from .cases import expand
-from .distributed import run_dask
+from .distributed import connect, run_dask
 from .local import run_processes
-from .spec import SweepSpec
+from .lock import DirectoryBusy, DirectoryLock
+from .record import LOST
+from .spec import SweepError, SweepSpec
 from .store import SweepStore
 
 
@@ -34,6 +40,11 @@ class SweepOutcome:
     skipped: int
     statuses: Counter = field(default_factory=Counter)
     wall_s: float = 0.0
+
+    @property
+    def lost(self) -> int:
+        """Cases whose worker was lost: not stored, run by the next invocation."""
+        return self.statuses.get(LOST, 0)
 
     def __str__(self) -> str:
         ends = ", ".join(f"{k} {v}" for k, v in sorted(self.statuses.items())) or "none"
@@ -74,6 +85,26 @@ def run_sweep(
     start = time.perf_counter()
     store = SweepStore(spec.output)
     cases = expand(spec)
+    client = connect(scheduler) if scheduler else None
+    try:
+        with DirectoryLock(store.directory):
+            ours = {"axes": sorted(spec.axes), "combine": spec.combine}
+            theirs = store.identity()
+            if theirs is not None and theirs != ours:
+                raise SweepError(
+                    f"{store.directory} holds another sweep (axes {theirs['axes']}, {theirs['combine']}); "
+                    f"this one sweeps {ours['axes']} ({ours['combine']}): choose another output directory"
+                )
+            return _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed,
+                               progress, on_record, start)
+    except DirectoryBusy as exc:
+        raise SweepError(str(exc)) from None
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, progress, on_record, start):
     store.write_manifest(spec.model_dump(mode="json"), cases)
     done = store.finished(cases, retry_failed=retry_failed)
     todo = [c for c in cases if c.case_id not in done]
@@ -81,7 +112,8 @@ def run_sweep(
     bar = tqdm(total=len(todo), desc="sweep", unit="case", disable=not progress or not todo)
 
     def finished(record: dict[str, Any]) -> None:
-        store.write(record)
+        if record["status"] != LOST:  # a lost worker is not the case's result: the next run retries
+            store.write(record)
         statuses[record["status"]] += 1
         bar.update(1)
         bar.set_postfix_str(", ".join(f"{k} {v}" for k, v in sorted(statuses.items())))
@@ -89,8 +121,8 @@ def run_sweep(
             on_record(record)
 
     try:
-        if scheduler:
-            run_dask(todo, plugin_modules, finished, scheduler)
+        if client is not None:
+            run_dask(todo, plugin_modules, finished, client)
         else:
             run_processes(todo, plugin_modules, finished, jobs or os.cpu_count() or 1)
     finally:
@@ -100,7 +132,7 @@ def run_sweep(
         store.directory,
         table,
         len(cases),
-        sum(statuses.values()),
+        sum(n for status, n in statuses.items() if status != LOST),
         len(done),
         statuses,
         time.perf_counter() - start,

@@ -32,6 +32,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from ..scene_io import SceneError, apply_overrides, format_errors, read_mapping
 
 _RANGE_KEYS = {"start", "stop", "num", "scale"}
+#: The most cases one sweep may hold; counted from the axis lengths before any case is made.
+MAX_CASES = 100_000
 
 
 class SweepError(ValueError):
@@ -135,10 +137,14 @@ class SweepSpec(BaseModel):
 
     @model_validator(mode="after")
     def _zip_lengths(self) -> SweepSpec:
+        lengths = {name: len(v) for name, v in self.axes.items()}
         if self.combine == "zip":
-            lengths = {name: len(v) for name, v in self.axes.items()}
             if len(set(lengths.values())) > 1:
                 raise ValueError(f"combine = 'zip' needs axes of equal length (got {lengths})")
+        elif math.prod(lengths.values()) > MAX_CASES:
+            sizes = " x ".join(str(n) for n in lengths.values())
+            raise ValueError(f"axes: {sizes} = {math.prod(lengths.values()):.3g} cases, more than "
+                             f"{MAX_CASES}; split the sweep or use combine = 'zip'")
         return self
 
     def base_scene(self) -> dict[str, Any]:
@@ -164,6 +170,8 @@ def sweep_from_mapping(data: dict[str, Any], root: Path = Path(".")) -> SweepSpe
         raise SweepError('give the base scene once: sweep.base = "scene.toml" or a [base] table')
     if base_path is not None:
         try:
+            if not isinstance(base_path, str):
+                raise SweepError(f"sweep.base: a file name, not {type(base_path).__name__}")
             inline = read_mapping(root / base_path)
         except SceneError as exc:
             raise SweepError(f"sweep.base: {exc}") from None
@@ -191,7 +199,7 @@ def load_sweep(path: str | Path, output: str | Path | None = None) -> SweepSpec:
     """
     path = Path(path)
     try:
-        data = read_mapping(path)
+        data = read_mapping(path, "sweep")
     except SceneError as exc:
         raise SweepError(f"sweep file: {exc}") from None
     spec = sweep_from_mapping(data, path.parent)

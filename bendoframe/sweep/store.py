@@ -4,12 +4,17 @@ Layout of the output directory::
 
     sweep.json          what was asked (the spec and the case list)
     parts/<case>.json   one record per finished case
+    parts/invalid/      parts that did not parse or lacked fields, kept aside (their cases rerun)
     results.parquet     every finished case of the current spec, in case order
+    .lock               held while a sweep writes the directory (:mod:`.lock`)
 
 Every file is written to a temporary file in the same directory, flushed to disk and
 renamed over its target (``os.replace`` is atomic on POSIX and Windows), so a reader -
 or a rerun after an interrupt - sees either the old file or the new one, never half of
-one. A part exists exactly when its case finished; a rerun skips those cases.
+one. A valid part exists exactly when its case finished; a rerun skips those cases. A part
+that is empty, truncated, not a record of its case (``{}``) or unreadable is moved to
+``parts/invalid/`` and its case counts as unfinished. A record whose status is ``error``
+(a bug, not a result) is stored, so the table shows it, but is not counted as finished.
 
 The table is Apache Parquet, written with **pyarrow**: columnar, typed, compressed, and
 read directly by ``pandas.read_parquet`` (and from there ``DataFrame.to_xarray``).
@@ -19,7 +24,7 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
+import time
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -28,25 +33,18 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from ..atomic_file import write_bytes_atomic
 from .cases import Case
-from .record import FLOAT_FIELDS
+from .record import ERROR, FLOAT_FIELDS
 
 FORMAT = "bendoframe-sweep/1"
+#: Fields every stored record has (a part without them is invalid).
+REQUIRED = ("case_id", "case_index", "status", "message", "error")
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` so that no reader ever sees a partial file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    write_bytes_atomic(path, data)
 
 
 def _column(name: str, values: list[Any]) -> pa.Array:
@@ -96,10 +94,36 @@ class SweepStore:
         atomic_write_bytes(self.part_path(record["case_id"]), json.dumps(record).encode())
 
     def read(self, case_id: str) -> dict[str, Any] | None:
-        """The record of a finished case, or ``None``."""
+        """The record of a finished case, or ``None`` (an invalid part is moved aside)."""
+        path = self.part_path(case_id)
         try:
-            return json.loads(self.part_path(case_id).read_text())
+            record = json.loads(path.read_bytes())
         except FileNotFoundError:
+            return None
+        except (ValueError, OSError):  # empty, truncated, not UTF-8 JSON, unreadable
+            record = None
+        if (not isinstance(record, dict) or any(k not in record for k in REQUIRED)
+                or record["case_id"] != case_id or not isinstance(record["status"], str)):
+            self.set_aside(path)
+            return None
+        return record
+
+    def set_aside(self, path: Path) -> Path:
+        """Move an invalid part to ``parts/invalid/`` (kept for inspection, out of the way)."""
+        aside = self.parts / "invalid" / f"{path.stem}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}.json"
+        aside.parent.mkdir(parents=True, exist_ok=True)
+        os.replace(path, aside)
+        return aside
+
+    def identity(self) -> dict[str, Any] | None:
+        """What makes the stored sweep the same sweep: its axis names and how they combine."""
+        try:
+            doc = json.loads(self.manifest_path.read_bytes())
+            spec = doc["spec"]
+            return {"axes": sorted(spec["axes"]), "combine": spec["combine"]}
+        except FileNotFoundError:
+            return None
+        except (ValueError, KeyError, TypeError, OSError):  # a manifest this code did not write
             return None
 
     def finished(self, cases: Iterable[Case], *, retry_failed: bool = False) -> set[str]:
@@ -107,7 +131,9 @@ class SweepStore:
         done = set()
         for case in cases:
             record = self.read(case.case_id)
-            if record is not None and not (retry_failed and record["status"] == "failed"):
+            if record is None or record["status"] == ERROR:
+                continue
+            if not (retry_failed and record["status"] == "failed"):
                 done.add(case.case_id)
         return done
 

@@ -27,6 +27,11 @@ class FiniteVolume(Discretiser):
     name = "finite-volume"
     Params = FiniteVolumeParams
     min_cells = 8
+    # Round-off in the fifth difference of the flux grows like n^6 (docs/accuracy.md): from
+    # about 140 cells it outweighs what refinement gains, and at 1600 the runs of
+    # tests/test_hard_cases.py still finish. 2000 leaves that study room and refuses the
+    # 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
+    max_cells = 2000
 
     def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
         return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")

@@ -37,6 +37,7 @@ from bendoframe.interfaces import (
     MeniscusMode,
     MeniscusState,
     PinningLaw,
+    PluginConfigError,
     SemiDiscreteSystem,
     Side,
 )
@@ -303,7 +304,7 @@ class FiniteVolumeSystem(SemiDiscreteSystem):
     def _start_pinning(self) -> None:
         """Each meniscus starts pinned if the pressure that holds it still is in its window."""
         if self.mobility == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
+            raise PluginConfigError("physics.wetting: a pinning wetting law needs bendability != 0")
         self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
         held = {side: self.pinned_pressure(side, 0.0, self.y0) for side in Side}
         for side in Side:

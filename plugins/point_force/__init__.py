@@ -1,7 +1,7 @@
 """The small-drop (point-force) model as a discretiser (built-in plugin ``point-force``)."""
 
 from bendoframe.hookspecs import hookimpl
-from bendoframe.interfaces import Discretiser
+from bendoframe.interfaces import Discretiser, PluginConfigError
 from bendoframe.model import Model
 from plugins.equal_angles import EqualAngles
 
@@ -24,13 +24,13 @@ class PointForce(Discretiser):
 
     def build(self, model: Model, cells: int) -> PointForceSystem:
         if not isinstance(model.wetting, EqualAngles):
-            raise ValueError(  # noqa: TRY004 -- a scene error, not a type bug
+            raise PluginConfigError(  # noqa: TRY004 -- a scene error, not a type bug
                 f"the point-force model is derived for equal contact angles (p = -nu / h); "
                 f"physics.wetting = {model.wetting.name!r} is not supported by it"
             )
         if model.effects:
             names = ", ".join(effect.name for effect in model.effects)
-            raise ValueError(
+            raise PluginConfigError(
                 f"the point-force model has no terms for physics.effects ({names}); "
                 "use the finite-volume discretiser"
             )

@@ -24,6 +24,10 @@ class SpectralPressure(Discretiser):
 
     name = "spectral-pressure"
     min_cells = 4
+    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 64 is far past any
+    # useful degree. Each step factorises dense (N + 1)-square matrices (N = 10^5 would ask
+    # for tens of GiB), and the Chebyshev differentiation's round-off grows like N^2.
+    max_cells = 64
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
         return SpectralPressureSystem(model, cells)

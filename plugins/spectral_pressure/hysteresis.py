@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bendoframe.interfaces import MeniscusMode, MeniscusState, Side
+from bendoframe.interfaces import MeniscusMode, MeniscusState, PluginConfigError, Side
 from bendoframe.pinning import initial_mode, pinning_switches
 
 
@@ -21,7 +21,7 @@ class PinnedMenisci:
         """Each meniscus starts pinned if the pressure that holds it still is in its window;
         returns the initial state for the modes found."""
         if self.mobility == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
+            raise PluginConfigError("physics.wetting: a pinning wetting law needs bendability != 0")
         self.modes = {Side.MINUS: MeniscusMode.PINNED, Side.PLUS: MeniscusMode.PINNED}
         held = self._initial_state()
         for side in Side:
