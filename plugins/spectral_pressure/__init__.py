@@ -24,10 +24,11 @@ class SpectralPressure(Discretiser):
 
     name = "spectral-pressure"
     min_cells = 4
-    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 64 is far past any
-    # useful degree. Each step factorises dense (N + 1)-square matrices (N = 10^5 would ask
-    # for tens of GiB), and the Chebyshev differentiation's round-off grows like N^2.
-    max_cells = 64
+    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
+    # useful degree, yet keeps the default numerics.cells = 100 valid. Each step factorises
+    # dense (N + 1)-square matrices: 130 KiB at N = 128, where N = 10^5 asks for tens of GiB;
+    # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
+    max_cells = 128
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
         return SpectralPressureSystem(model, cells)
