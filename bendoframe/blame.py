@@ -31,7 +31,7 @@ def culprit(exc: BaseException, plugins: Plugins | None = None,
             plugin_specs: tuple[str, ...] | list[str] = ()) -> str:
     """The plugin whose code raised ``exc``; else the innermost bendoframe module it passed."""
     owners = _owners(plugins, plugin_specs)
-    modules = [tb.tb_frame.f_globals.get("__name__", "?") for tb, _ in traceback.walk_tb(exc.__traceback__)]
+    modules = [frame.f_globals.get("__name__", "?") for frame, _ in traceback.walk_tb(exc.__traceback__)]
     for module in reversed(modules):
         for owner, label in owners.items():
             if module == owner or module.startswith(owner + "."):

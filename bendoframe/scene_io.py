@@ -65,11 +65,12 @@ def read_text(path: str | Path, what: str = "scene") -> str:
         raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {exc.strerror}") from None
     except ValueError:  # an embedded NUL
         raise SceneError(f"cannot read {what} {shorten(repr(str(path)))}: a path holds no NUL") from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
+        raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {kind}")
     with os.fdopen(fd, "rb") as fh:
-        mode = os.fstat(fd).st_mode
-        if not stat.S_ISREG(mode):
-            kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
-            raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {kind}")
         data = fh.read(MAX_FILE_BYTES + 1)
     if len(data) > MAX_FILE_BYTES:
         raise SceneError(f"{path.name}: larger than {MAX_FILE_BYTES // 1024 // 1024} MiB; a {what} file is small")
