@@ -18,6 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bendoframe.cli  # noqa: F401 - imported before the children fork, so each starts warm
+import bendoframe.sweep  # noqa: F401 - pandas and pyarrow too, for the sweep cases
 from bendoframe.plugin_manager import default_plugins
 from cli_process import exec_cli, fork_cli
 
