@@ -71,6 +71,7 @@ PAGE_ORDER = [
     "accuracy",
     "stability",
     "performance",
+    "reliability",
     "figures*",
 ]
 LAST = ["api"]
