@@ -279,3 +279,52 @@ def test_the_installed_program_gives_the_same_one_line(tmp_path):
     (tmp_path / "bomb.yaml").write_text("a: &a [1]\nb: [*a, *a]\n")
     out = exec_cli(["run", "bomb.yaml"], tmp_path)
     assert out.status == 2 and len(out.lines) == 1 and "aliases" in out.stderr, out.stderr
+
+
+# -- errors do not mix ------------------------------------------------------------------------
+
+BUGGY_EFFECT = '''
+from bendoframe.hookspecs import hookimpl
+from bendoframe.interfaces import Effect, PluginConfigError
+
+
+class Refusing(Effect):
+    """Refuses every scene, as a plugin should: PluginConfigError naming the field."""
+
+    name = "refusing"
+
+    def check(self, bendability):
+        raise PluginConfigError("effect refusing: physics.bendability must be imaginary")
+
+
+class Buggy(Effect):
+    """A bug at set-up: a ValueError that is not a refusal of the scene."""
+
+    name = "buggy"
+
+    def check(self, bendability):
+        return int("not a number")
+
+
+@hookimpl
+def bendoframe_register_effects(registry):
+    registry.add(Refusing)
+    registry.add(Buggy)
+'''
+
+
+def test_a_plugin_refusing_the_scene_is_bad_input(tmp_path):
+    (tmp_path / "effects_here.py").write_text(BUGGY_EFFECT)
+    scene_file(tmp_path)
+    refused(["-p", "effects_here.py", "run", "s.toml", "--no-save", "--set", 'physics.effects=["refusing"]'],
+            tmp_path, "physics.bendability must be imaginary")
+
+
+def test_a_plugin_bug_is_an_internal_error_naming_the_plugin(tmp_path):
+    (tmp_path / "effects_here.py").write_text(BUGGY_EFFECT)
+    scene_file(tmp_path)
+    out = fork_cli(["-p", "effects_here.py", "run", "s.toml", "--no-save", "--set", 'physics.effects=["buggy"]'],
+                   tmp_path, timeout=TIMEOUT)
+    assert out.status == 1, out.stderr
+    assert "Traceback" in out.stderr and "int(\"not a number\")" in out.stderr
+    assert out.lines[-1].startswith("bendoframe: internal error in effect plugin 'buggy'"), out.lines[-1]

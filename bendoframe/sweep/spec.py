@@ -141,6 +141,8 @@ class SweepSpec(BaseModel):
         if self.combine == "zip":
             if len(set(lengths.values())) > 1:
                 raise ValueError(f"combine = 'zip' needs axes of equal length (got {lengths})")
+            if max(lengths.values()) > MAX_CASES:
+                raise ValueError(f"axes: {max(lengths.values())} cases, more than {MAX_CASES}; split the sweep")
         elif math.prod(lengths.values()) > MAX_CASES:
             sizes = " x ".join(str(n) for n in lengths.values())
             raise ValueError(f"axes: {sizes} = {math.prod(lengths.values()):.3g} cases, more than "
