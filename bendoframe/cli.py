@@ -17,11 +17,11 @@ import traceback
 from pydantic import ValidationError
 
 from . import interrupts
+from .atomic_file import OutputPathError
 from .blame import culprit
 from .commands import MODULES
-from .plugin_manager import Plugins, PluginImportError, load_plugins
+from .plugin_manager import PluginImportError, Plugins, load_plugins
 from .registry import DuplicatePluginError, UnknownPluginError
-from .atomic_file import OutputPathError
 from .scene_io import SceneError, format_errors, one_line
 
 #: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
         return BROKEN_PIPE
     except KeyboardInterrupt:
         return interrupts.report("nothing was computed or saved")
-    except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
+    except Exception as exc:
         return _report_bug(exc, args.plugin, plugins)
 
 

@@ -36,7 +36,7 @@ MAX_ECHO = 60
 MAX_LINE = 400
 #: Python refuses to convert longer digit strings to int (``sys.get_int_max_str_digits``).
 MAX_DIGITS = sys.get_int_max_str_digits() or 4300
-_LONG_NUMBER = re.compile(r"\d{%d,}" % (MAX_DIGITS + 1))
+_LONG_NUMBER = re.compile(rf"\d{{{MAX_DIGITS + 1},}}")
 
 
 class SceneError(ValueError):
@@ -137,7 +137,7 @@ def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
         elif path.suffix == ".json":
             data = json.loads(text)
         else:
-            data = yaml.load(text, Loader=_NoAliasLoader)  # noqa: S506 - a safe loader, minus aliases
+            data = yaml.load(text, Loader=_NoAliasLoader)
     except (tomllib.TOMLDecodeError, json.JSONDecodeError, yaml.YAMLError) as exc:
         raise SceneError(f"{path.name} is not valid {path.suffix[1:].upper()}: {_parse_error(exc)}") from None
     except RecursionError:

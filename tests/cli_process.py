@@ -138,4 +138,4 @@ def start_cli(argv: list[str], cwd: Path, **popen) -> subprocess.Popen:
     """``python -m bendoframe.cli ARGV`` started, not waited for (for signals)."""
     return subprocess.Popen([sys.executable, "-m", "bendoframe.cli", *argv], cwd=cwd, env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_limit_memory, **popen)
+                            preexec_fn=_limit_memory, **popen)  # noqa: PLW1509 - only setrlimit

@@ -19,11 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_process import exec_cli, start_cli
 
 import bendoframe as bf
 from bendoframe.sweep import load_results
 from bendoframe.sweep.lock import DirectoryLock
-from cli_process import exec_cli, start_cli
 
 ROOT = Path(__file__).parent.parent
 #: A run that takes minutes (200 cells at rtol 1e-10) - it is always interrupted.
@@ -81,7 +81,7 @@ def test_an_interrupted_run_saves_its_path_as_interrupted(tmp_path, signum, stat
     run = start_cli(["run", str(ROOT / "examples" / "reference.toml"), *LONG, "-o", "r.npz"], tmp_path)
     started_stepping(run)
     run.send_signal(signum)
-    out, err = run.communicate(timeout=60)
+    _, err = run.communicate(timeout=60)
     assert run.returncode == status, err
     lines = [line for line in err.splitlines() if line.strip()]
     assert len(lines) == 1 and "Traceback" not in err and "r.npz" in lines[0] and "interrupted" in lines[0]
@@ -202,7 +202,7 @@ def test_an_interrupted_sweep_writes_its_table_stops_its_workers_and_resumes(tmp
     workers = children(sweep.pid)
     assert workers
     sweep.send_signal(signum)
-    out, err = sweep.communicate(timeout=60)
+    _, err = sweep.communicate(timeout=60)
     assert sweep.returncode == status, err
     assert "Traceback" not in err and "leaked" not in err, err
     assert len([line for line in err.splitlines() if line.strip()]) == 1

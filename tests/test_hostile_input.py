@@ -14,13 +14,13 @@ import os
 from pathlib import Path
 
 import pytest
+from cli_process import exec_cli, fork_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import bendoframe.cli  # noqa: F401 - imported before the children fork, so each starts warm
+import bendoframe.cli  # imported before the children fork, so each starts warm
 import bendoframe.sweep  # noqa: F401 - pandas and pyarrow too, for the sweep cases
 from bendoframe.plugin_manager import default_plugins
-from cli_process import exec_cli, fork_cli
 
 default_plugins()  # the plugin scan (seconds), done once here rather than in every child
 

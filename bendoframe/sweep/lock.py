@@ -11,6 +11,7 @@ from __future__ import annotations
 import fcntl
 import os
 from pathlib import Path
+from typing import Self
 
 
 class DirectoryBusy(RuntimeError):
@@ -24,7 +25,7 @@ class DirectoryLock:
         self.path = Path(directory) / ".lock"
         self._fd: int | None = None
 
-    def __enter__(self) -> DirectoryLock:
+    def __enter__(self) -> Self:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
         try:
