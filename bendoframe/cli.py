@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
         return BROKEN_PIPE
     except KeyboardInterrupt:
         return interrupts.report("nothing was computed or saved")
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
         return _report_bug(exc, args.plugin, plugins)
 
 

@@ -137,7 +137,7 @@ def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
         elif path.suffix == ".json":
             data = json.loads(text)
         else:
-            data = yaml.load(text, Loader=_NoAliasLoader)
+            data = yaml.load(text, Loader=_NoAliasLoader)  # PyYAML's safe loader, minus aliases
     except (tomllib.TOMLDecodeError, json.JSONDecodeError, yaml.YAMLError) as exc:
         raise SceneError(f"{path.name} is not valid {path.suffix[1:].upper()}: {_parse_error(exc)}") from None
     except RecursionError:
