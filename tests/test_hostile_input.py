@@ -186,6 +186,18 @@ def test_an_unreachable_scheduler_fails_fast_and_writes_no_table(tmp_path, addre
     assert not out_dir.exists()
 
 
+@pytest.mark.parametrize("text, words", [
+    ("sweep = 5\n", "a table"),
+    ('[sweep]\nbase = 5\n[axes]\nx = [1]\n', "sweep.base"),
+    ('[sweep]\nbase = "base.toml"\n[axes]\nx = "s"\n', "axis 'x'"),
+    ('[sweep]\nbase = "base.toml"\n[axes]\n"drop.volume" = {start = 0.1, stop = 0.2, num = 1e9}\n', "num"),
+])
+def test_a_malformed_sweep_file(tmp_path, text, words):
+    scene_file(tmp_path, "base.toml")
+    (tmp_path / "w.toml").write_text(text)
+    refused(["sweep", "w.toml", "--no-progress"], tmp_path, "invalid sweep", words)
+
+
 def test_a_sweep_of_a_billion_cases_is_counted_not_expanded(tmp_path):
     axes = "\n".join(f'"{k}" = {{ start = 0.1, stop = 0.2, num = 1000 }}'
                      for k in ("drop.volume", "drop.x_plus", "physics.bendability"))

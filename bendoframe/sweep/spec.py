@@ -160,7 +160,10 @@ class SweepSpec(BaseModel):
 def sweep_from_mapping(data: dict[str, Any], root: Path = Path(".")) -> SweepSpec:
     """A :class:`SweepSpec` from a sweep file's mapping; a relative ``sweep.base`` is in ``root``."""
     data = dict(data)
-    table = dict(data.pop("sweep", {}))
+    table = data.pop("sweep", {})
+    if not isinstance(table, dict):
+        raise SweepError(f"sweep: a table ([sweep]), not {type(table).__name__}")
+    table = dict(table)
     axes = data.pop("axes", None)
     inline = data.pop("base", None)
     if data:
