@@ -74,6 +74,7 @@ PAGE_ORDER = [
     "stability",
     "integrator",
     "performance",
+    "reliability",
     "figures*",
 ]
 LAST = ["api"]

@@ -12,7 +12,7 @@ from bendoframe.interfaces.events import Event, Switch
 from bendoframe.interfaces.geometry import Geometry
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
-from bendoframe.interfaces.params import Plugin, PluginParams
+from bendoframe.interfaces.params import Plugin, PluginConfigError, PluginParams
 from bendoframe.interfaces.pinnable import PinnableSystem
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.status import Status
@@ -47,6 +47,7 @@ __all__ = [
     "PinnableSystem",
     "PinningLaw",
     "Plugin",
+    "PluginConfigError",
     "PluginParams",
     "SemiDiscreteSystem",
     "Side",

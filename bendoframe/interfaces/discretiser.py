@@ -116,6 +116,9 @@ class Discretiser(Plugin):
     convergence: str = "algebraic"
     #: The physics the scheme carries besides the paper's model (default: none of it).
     capabilities: Capabilities = Capabilities()
+    #: The most cells (or modes) the scheme accepts: past it the memory or the round-off
+    #: makes the run useless. Every scheme should say; the default only bounds the memory.
+    max_cells: int = 100_000
 
     @abstractmethod
     def build(self, model: Model, cells: int) -> SemiDiscreteSystem:

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from bendoframe.interfaces.effect import Effect
 from bendoframe.interfaces.geometry import Geometry
+from bendoframe.interfaces.params import PluginConfigError
 from bendoframe.interfaces.support import BeamSupport, SupportConditions, check_well_posed
 from bendoframe.interfaces.wetting import WettingLaw
 
@@ -43,7 +44,7 @@ class Model:
             # Pressures are scaled with B H0 / L^4, so nu = 0 removes the capillary pressure
             # altogether; in a taper the limits nu -> 0+ and nu -> 0- move the drop in
             # opposite directions, so nu = 0 there has no meaning.
-            raise ValueError(
+            raise PluginConfigError(
                 "bendability = 0 (rigid walls) is defined only for a parallel channel; in a "
                 "taper the direction depends on the sign of cos(theta): give a small signed nu"
             )

@@ -30,6 +30,7 @@ import numpy as np
 
 from bendoframe.interfaces.discretiser import SemiDiscreteSystem
 from bendoframe.interfaces.events import Event, Switch
+from bendoframe.interfaces.params import PluginConfigError
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.wetting import MeniscusMode, MeniscusState, Side
@@ -84,7 +85,7 @@ class PinnableSystem(SemiDiscreteSystem):
         ``initial_state()`` is the state at t = 0 for the present :attr:`modes`.
         """
         if self.model.bendability == 0.0:
-            raise ValueError("physics.wetting: a pinning wetting law needs bendability != 0")
+            raise PluginConfigError("physics.wetting: a pinning wetting law needs bendability != 0")
         law: PinningLaw = self.model.wetting
         self.modes = {Side.MINUS: PINNED, Side.PLUS: PINNED}
         held = initial_state()
@@ -147,7 +148,7 @@ def _initial_mode(law: PinningLaw, state: MeniscusState, pinned_pressure: float)
     """The mode at t = 0: pinned if the pressure that holds the meniscus still is in the window."""
     p_r, p_a = (float(p.real) for p in law.window(state))
     if p_r > p_a:
-        raise ValueError(
+        raise PluginConfigError(
             "physics.wetting: the receding pressure exceeds the advancing one; "
             "physics.bendability and cos(theta_ref) must have the same sign"
         )

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bendoframe.interfaces.params import Plugin
+from bendoframe.interfaces.params import Plugin, PluginConfigError
 
 
 @dataclass(frozen=True)
@@ -49,13 +49,13 @@ _TAYLOR_0_TO_1 = np.array(
 
 
 def check_well_posed(support: SupportConditions) -> None:
-    """Raise ``ValueError`` if the unloaded strip is not pinned down (a rigid-body motion is free).
+    """Raise :class:`PluginConfigError` if the unloaded strip is not pinned down (a rigid-body motion is free).
 
     The cubic ``w`` on 0 <= x <= 1 with the four end conditions and no load must be unique.
     """
     system = np.vstack([support.at_0.matrix, support.at_1.matrix @ _TAYLOR_0_TO_1])
     if np.linalg.matrix_rank(system) < 4:
-        raise ValueError(
+        raise PluginConfigError(
             "the end conditions leave the unloaded strip free to move as a rigid body "
             "(the four conditions on the cubic w(x) are not independent)"
         )

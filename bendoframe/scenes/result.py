@@ -8,8 +8,6 @@ file can be understood, and reloaded, without the code or the scene that made it
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,6 +16,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from bendoframe.interfaces.status import Status
+from bendoframe.scenes.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 
 _START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
@@ -101,7 +100,11 @@ class Result(Trajectory):
     # -- files ---------------------------------------------------------------------------
 
     def save(self, path: str | Path) -> Path:
-        """Write the result atomically: a reader never sees a half-written file."""
+        """Write the result atomically: a reader never sees a half-written file.
+
+        Only a regular file is replaced (:func:`~bendoframe.scenes.atomic_file.write_atomic`); the
+        data are on the disk before the rename.
+        """
         path = Path(path)
         meta = {
             "format": "bendoframe-result/1",
@@ -116,18 +119,7 @@ class Result(Trajectory):
             "state_changes": self.state_changes,
         }
         arrays = self.arrays()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a result is not
-            os.replace(tmp, path)
-        except BaseException:
-            os.unlink(tmp)
-            raise
+        write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
         return path
 
     @classmethod

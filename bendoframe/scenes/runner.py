@@ -14,6 +14,7 @@ import numpy as np
 
 from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
+from bendoframe.interfaces import PluginConfigError
 from bendoframe.interfaces.model import Model
 from bendoframe.scenes.result import Result
 from bendoframe.scenes.scene import Scene
@@ -25,7 +26,11 @@ from bendoframe.solver.steppers import methods_for
 
 
 def build_model(scene: Scene) -> Model:
-    """The :class:`Model` a scene describes, with each plugin created from its parameters."""
+    """The :class:`Model` a scene describes, with each plugin created from its parameters.
+
+    A plugin refusing the scene raises :class:`~bendoframe.interfaces.PluginConfigError`,
+    reported as a scene error; any other exception is a bug and propagates as one.
+    """
     ch, ph = scene.channel, scene.physics
     try:
         return Model(
@@ -37,7 +42,7 @@ def build_model(scene: Scene) -> Model:
             wetting=ph.wetting.create(),
             effects=tuple(e.create() for e in ph.effects),
         )
-    except ValueError as exc:
+    except PluginConfigError as exc:
         raise SceneError(str(exc)) from None
 
 
@@ -54,7 +59,7 @@ def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -
         raise SceneError(refusal)
     try:
         system = discretiser.build(model, num.cells)
-    except ValueError as exc:  # a discretiser refusing this model is a scene error
+    except PluginConfigError as exc:  # a discretiser refusing this model is a scene error
         raise SceneError(f"numerics.discretiser: {exc}") from None
     if num.method not in methods_for(system.form):
         raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by "

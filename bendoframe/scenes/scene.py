@@ -169,7 +169,8 @@ class Numerics(_Strict):
     @model_validator(mode="wrap")
     @classmethod
     def _defaults(cls, data: Any, handler, info: ValidationInfo) -> Numerics:
-        """Fill the settings left out from the discretiser's defaults, then check the cells."""
+        """Fill the settings left out from the discretiser's defaults, then check the cells
+        against the range the discretiser accepts."""
         numerics = handler(data)
         scheme = numerics.discretiser.plugin_class
         if numerics.cells is None:
@@ -178,8 +179,12 @@ class Numerics(_Strict):
             numerics.rtol = scheme.default_rtol
         if numerics.atol is None:
             numerics.atol = scheme.default_atol
+        name = numerics.discretiser.name
         if numerics.cells < scheme.min_cells:
-            raise ValueError(f"numerics.cells: {numerics.discretiser.name!r} needs at least {scheme.min_cells} cells")
+            raise ValueError(f"numerics.cells: {name!r} needs at least {scheme.min_cells} cells")
+        if numerics.cells > scheme.max_cells:
+            raise ValueError(f"numerics.cells: {name!r} takes at most {scheme.max_cells} cells "
+                             "(beyond, round-off or memory make the run useless)")
         return numerics
 
 
@@ -190,7 +195,11 @@ class Run(_Strict):
     touch_gap: float = Field(default=1e-3, gt=0.0, lt=1.0, description="walls_touch threshold on h")
     profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
     profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
-    output: str | None = Field(default=None, description="where to write the result (.npz)")
+    output: str | None = Field(
+        default=None, min_length=1, max_length=4096,
+        description="where to write the result (.npz), relative to the scene file's directory and "
+        "inside it (the command line's -o may write anywhere)",
+    )
     max_wall_s: float = Field(
         default=600.0, gt=0.0, le=1e7,
         description="give up, with status failed and the path so far, after this many seconds",
@@ -200,6 +209,14 @@ class Run(_Strict):
         description="a support without a free end: stop with status equilibrium once both menisci's "
         "mean speed over the latest half of the run is below this",
     )
+
+
+    @field_validator("output")
+    @classmethod
+    def _output(cls, v: str | None) -> str | None:
+        if v is not None and ("\0" in v or not v.strip()):
+            raise ValueError("a file name: not blank, and without NUL characters")
+        return v
 
 
 class Scene(_Strict):

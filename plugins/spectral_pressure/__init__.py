@@ -43,6 +43,11 @@ class SpectralPressure(Discretiser):
     def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
         """Tolerances down to 1e-13 (the reference scene runs there in 1026 steps at N = 12)."""
         return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
+    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
+    # useful degree, yet keeps the default numerics.cells = 100 valid. Each step factorises
+    # dense (N + 1)-square matrices: 130 KiB at N = 128, where N = 10^5 asks for tens of GiB;
+    # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
+    max_cells = 128
 
     def build(self, model: Model, cells: int) -> SpectralPressureSystem:
         return SpectralPressureSystem(model, cells)
