@@ -6,8 +6,9 @@ Phys. Rev. Lett. 123, 074503 (2019), and its supplement.
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .api import run, sweep
 from .result import Result
-from .run import build_model, run_file, run_scene
+from .runner import build_model, run_file, run_scene
 from .scene import Scene
 from .scene_io import SceneError, load_scene, validate
 from .status import Status
@@ -19,5 +20,5 @@ except PackageNotFoundError:  # running from a source tree that was never instal
 
 __all__ = [
     "Result", "Scene", "SceneError", "Status", "__version__",
-    "build_model", "load_scene", "run_file", "run_scene", "validate",
+    "build_model", "load_scene", "run", "run_file", "run_scene", "sweep", "validate",
 ]

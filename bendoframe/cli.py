@@ -7,6 +7,7 @@ import sys
 
 from pydantic import ValidationError
 
+from . import __version__
 from .commands import MODULES
 from .plugin_manager import load_plugins
 from .registry import DuplicatePluginError
@@ -15,6 +16,7 @@ from .scene_io import SceneError, format_errors
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
+    p.add_argument("--version", action="version", version=f"bendoframe {__version__}")
     p.add_argument("-p", "--plugin", action="append", default=[], metavar="MODULE",
                    help="also load this plugin module (dotted name or .py file); repeatable")
     sub = p.add_subparsers(dest="command", required=True)

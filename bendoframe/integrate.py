@@ -2,7 +2,7 @@
 
 One solver object runs the whole interval, so its step-size and order history is never
 thrown away; after each accepted step the events are checked on the step's dense output
-and profiles are interpolated at the requested times.
+and wall profiles are kept evenly spaced over the run (:mod:`.profile_record`).
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from .fresh_bdf import NEWTON_MAXITER, FreshJacobianBDF
 from .interfaces import SemiDiscreteSystem
 from .interfaces.conservative import ConservativeSystem
 from .jacobian import GroupedJacobian
+from .profile_record import ProfileRecord
 from .status import Status
 from .switching import ChatteringError, Switching
 
@@ -39,8 +40,6 @@ class Trajectory:
     volume: list[float] = field(default_factory=list)
     min_gap: list[float] = field(default_factory=list)
     min_gap_x: list[float] = field(default_factory=list)
-    profile_t: list[float] = field(default_factory=list)
-    profile_h: list[np.ndarray] = field(default_factory=list)
     y_final: np.ndarray | None = None
     state_changes: list[dict] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
@@ -67,10 +66,10 @@ def integrate(
     rtol: float = 1e-6,
     atol: float = 1e-9,
     touch_gap: float = 1e-3,
-    profile_times: Sequence[float] = (),
-    profile_x: np.ndarray | None = None,
+    profiles: ProfileRecord | None = None,
     extra_events: Sequence[Event] = (),
     on_step: Callable[[float], None] | None = None,
+    on_front: Callable[[float, float], None] | None = None,
     max_steps: int | None = None,
     max_volume_drift: float | None = None,
 ) -> Trajectory:
@@ -84,10 +83,13 @@ def integrate(
         ``LSODA`` is accepted for comparison.
     touch_gap
         ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
-    profile_times, profile_x
-        Record h(profile_x) at these times (interpolated on the dense output).
+    profiles
+        Keeps wall profiles spread evenly over the run, from the accepted states
+        (:mod:`bendoframe.profile_record`); finished when the run ends.
     on_step
-        Called with the time after every accepted step (progress bars).
+        Called with the time after every accepted step (watchdogs).
+    on_front
+        Called with the time and x_+ after every accepted step (progress bars).
     max_steps
         End with ``failed`` after this many accepted steps (``None``: no limit), so a run
         whose steps collapse under round-off ends with a status instead of grinding on.
@@ -102,7 +104,6 @@ def integrate(
     # State changes (issue 7): None unless the system has switches (a pinning wetting law).
     switching = Switching(system) if system.switches() else None
     retired = []  # solvers replaced at a state change, for the statistics
-    wanted = sorted(t for t in profile_times if 0.0 <= t <= t_end)
     if isinstance(system, ConservativeSystem):  # a DAE in balance form: its own BDF
         if method != "BDF":
             raise ValueError(f"numerics.method: a system in balance form is advanced by BDF only, not {method!r}")
@@ -117,9 +118,8 @@ def integrate(
             options = {}
         solver = METHODS[method](system.rhs, 0.0, system.y0, t_end, rtol=rtol, atol=atol, **options)
     _record(traj, system, 0.0, system.y0)
-    while wanted and wanted[0] <= 0.0:
-        traj.profile_t.append(wanted.pop(0))
-        traj.profile_h.append(system.profile(system.y0, profile_x))
+    profiles = profiles or ProfileRecord(system, 0, np.empty(0), t_end)
+    profiles.step(0.0, system.y0)
     y = system.y0
     while True:
         t_old = solver.t
@@ -147,19 +147,17 @@ def integrate(
             try:
                 while not restart and (found := switching.first(dense, t_from, t_stop)) is not None:
                     t_from = found[1]
+                    profiles.flush()  # a profile may depend on the modes about to change
                     restart = switching.apply(*found)
             except ChatteringError as exc:
                 traj.status, traj.message = Status.FAILED, str(exc)
                 break
             if restart:
-                while wanted and wanted[0] <= t_from:
-                    t_p = wanted.pop(0)
-                    traj.profile_t.append(t_p)
-                    traj.profile_h.append(system.profile(dense(t_p), profile_x))
                 y = dense(t_from)
                 if isinstance(solver, BalanceBDF):  # the interpolant keeps volume only to its error
                     y = solver.project(y)
                 _record(traj, system, t_from, y)
+                profiles.step(t_from, y)
                 retired.append(solver)
                 if isinstance(system, ConservativeSystem):  # the modes change which rows are algebraic
                     solver = BalanceBDF(system, t_from, y, t_end, rtol=rtol, atol=atol)
@@ -177,14 +175,13 @@ def integrate(
                 traj.message = (f"volume would drift by {drift:.2g} at t={t_stop:.6g}, beyond "
                                 f"numerics.max_volume_drift = {max_volume_drift:g}: round-off in the solves")
                 break
-        while wanted and wanted[0] <= t_stop:
-            t_p = wanted.pop(0)
-            traj.profile_t.append(t_p)
-            traj.profile_h.append(system.profile(dense(t_p), profile_x))
         y = y_new
         _record(traj, system, t_stop, y)
+        profiles.step(t_stop, y)
         if on_step is not None:
             on_step(t_stop)
+        if on_front is not None:
+            on_front(t_stop, traj.x_plus[-1])
         if hit:
             traj.status = hit[0].status
             break
@@ -196,6 +193,7 @@ def integrate(
             traj.message = f"gave up after {max_steps} steps at t={t_stop:.6g} (numerics.max_steps)"
             break
     traj.y_final = np.asarray(y)
+    profiles.finish(traj.t[-1], traj.y_final)
     solvers = retired + [solver]
     if switching is not None:
         initial = getattr(system, "initial_modes", {})

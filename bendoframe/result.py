@@ -12,12 +12,17 @@ import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.optimize import brentq
 
+from . import result_view
 from .status import Status
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 _ARRAYS = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x", "profile_t", "profile_x", "profile_h")
 _START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
@@ -158,3 +163,23 @@ class Result:
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
             derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
         )
+
+    # -- looking at the run (bendoframe.result_view, bendoframe.plots) --------------------
+
+    def wall(self, t: float) -> result_view.Wall:
+        """The strips (at +-h(x)) and the drop (x_- to x_+) at time t: :func:`.result_view.wall`."""
+        return result_view.wall(self, t)
+
+    def speeds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(dx_-/dt, dx_+/dt) at every accepted step: :func:`.result_view.speeds`."""
+        return result_view.speeds(self)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The paths, one row per accepted step (needs pandas): :func:`.result_view.to_dataframe`."""
+        return result_view.to_dataframe(self)
+
+    def plot(self, path: str | Path | None = None, snapshots: int = 4) -> Figure:
+        """The run in one figure (needs matplotlib): :func:`bendoframe.plots.run_figure.draw`."""
+        from .plots.run_figure import draw
+
+        return draw(self, path, snapshots=snapshots)

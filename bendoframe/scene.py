@@ -142,7 +142,11 @@ class Run(_Strict):
 
     t_end: float = Field(default=1000.0, gt=0.0, description="end time (units of tau_c)")
     touch_gap: float = Field(default=1e-3, gt=0.0, lt=1.0, description="walls_touch threshold on h")
-    profiles: int = Field(default=0, ge=0, le=100_000, description="record h(x, t) at this many times")
+    profiles: int = Field(
+        default=32, ge=0, le=100_000,
+        description="keep h(x, t) at up to this many times evenly spaced over the run, and at its "
+        "end (at least half as many; 0: only the paths)",
+    )
     profile_points: int = Field(default=201, ge=2, le=100_000, description="points on 0 <= x <= 1")
     output: str | None = Field(default=None, description="where to write the result (.npz)")
     equilibrium_speed: float = Field(
@@ -171,9 +175,12 @@ class Scene(_Strict):
             if self.drop.volume is None:
                 raise ValueError("drop.volume is required (or give [laboratory])")
         else:
-            if self.physics.bendability is not None or self.drop.volume is not None:
+            if self.physics.bendability is not None:
+                raise ValueError("with [laboratory], physics.bendability is derived: remove it")
+            if (lab.relative_volume is None) == (self.drop.volume is None):
                 raise ValueError(
-                    "with [laboratory], physics.bendability and drop.volume are derived: remove them"
+                    "with [laboratory], V_hat is derived from laboratory.drop_volume or drop_length: "
+                    "give one of them, or drop.volume (a measured V_hat) alone"
                 )
         if not math.isfinite(self.bendability):
             raise ValueError("physics.bendability must be finite")
@@ -194,7 +201,7 @@ class Scene(_Strict):
     @property
     def volume(self) -> float:
         """V_hat, given or derived."""
-        if self.laboratory is not None:
+        if self.laboratory is not None and self.laboratory.relative_volume is not None:
             return self.laboratory.relative_volume
         return float(self.drop.volume)
 

@@ -73,7 +73,9 @@ def format_errors(error: ValidationError) -> str:
         message = e["msg"].removeprefix("Value error, ")
         got = e.get("input")
         shown = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {got!r})"
-        lines.append(f"{where}: {message}{shown}")
+        # a model-level check that names its own field ("laboratory.length = ...") says it once
+        lead = "" if message.startswith(f"{where}.") or message.startswith(f"{where}:") else f"{where}: "
+        lines.append(f"{lead}{message}{shown}")
     return "\n".join(lines)
 
 

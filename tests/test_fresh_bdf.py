@@ -13,7 +13,7 @@ from bendoframe.fresh_bdf import NEWTON_TOL, FreshJacobianBDF, solve_newton
 from bendoframe.integrate import integrate
 from bendoframe.jacobian import GroupedJacobian
 from bendoframe.plugin_manager import default_plugins
-from bendoframe.run import build_model
+from bendoframe.runner import build_model
 
 LAMBDA = np.array([-1.0, -1e3, -1e8])  # one slow and two stiff components
 

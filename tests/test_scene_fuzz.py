@@ -20,7 +20,7 @@ from hypothesis import given, note, settings
 from hypothesis import strategies as st
 
 import bendoframe as bf
-import bendoframe.run as run_module
+import bendoframe.runner as run_module
 from bendoframe.plugin_manager import default_plugins
 
 # -- valid scenes -----------------------------------------------------------------------

@@ -7,7 +7,8 @@ import json
 from pathlib import Path
 
 from ..plugin_manager import Plugins
-from ..run import run_scene
+from ..progress import FrontProgress
+from ..runner import run_scene
 from ..scene_io import load_scene
 
 
@@ -36,8 +37,8 @@ def _text(summary: dict, saved: Path | None) -> str:
         f"wall time     {num(summary['wall_s'], '.3f')} s ({summary['steps']} steps)",
     ]
     if "bendability" in summary:
-        lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}"
-                        f"  (tau_c = {num(summary['capillary_time_s'])} s)")
+        lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}")
+        lines.insert(2, f"tau_c         {num(summary['capillary_time_s'])} s")
     if saved is not None:
         lines.append(f"result        {saved}")
     return "\n".join(lines)
@@ -45,7 +46,13 @@ def _text(summary: dict, saved: Path | None) -> str:
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
-    result = run_scene(scene, plugins)
+    # a bar on a terminal for runs over a second; none with --json or into a pipe
+    progress = None if args.json else FrontProgress(scene.drop.x_plus, scene.run.t_end)
+    try:
+        result = run_scene(scene, plugins, on_front=progress)
+    finally:
+        if progress is not None:
+            progress.close()
     saved = None
     if not args.no_save:
         saved = result.save(args.output or scene.run.output or Path(args.scene).with_suffix(".npz").name)

@@ -110,7 +110,7 @@ class WallShape(Quantity):
     def prepare(self, data: dict[str, Any]) -> dict[str, Any]:
         run = data.setdefault("run", {})
         run["t_end"] = self.T
-        run["profiles"] = 2  # at t = 0 and t = T (profiles are spaced evenly on [0, t_end])
+        run["profiles"] = 2  # at t = 0 and at the end of the run, t = T
         return data
 
     def extract(self, result: Result) -> np.ndarray:

@@ -23,7 +23,7 @@ from tqdm import tqdm
 
 from ..plugin_manager import Plugins, default_plugins
 from ..provenance import provenance
-from ..run import run_scene
+from ..runner import run_scene
 from ..scene import Scene
 from ..scene_io import SceneError, validate
 from ..status import Status

@@ -24,7 +24,7 @@ from .common import FigureData, Settings, finish, run_grid
 X = 0.7
 FULL = {"volumes": [0.2, 0.3, 0.4, 0.5], "nus": [float(v) for v in np.geomspace(0.25, 10.0, 12)]}
 QUICK = {"volumes": [0.2, 0.5], "nus": [1.0, 4.0]}
-_LAB_FIELDS = tuple(Laboratory.model_fields)
+_LAB_FIELDS = tuple(f for f in Laboratory.model_fields if f != "drop_length")
 
 
 def read_laboratory_points(path: str | Path) -> pd.DataFrame:

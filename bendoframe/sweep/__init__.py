@@ -11,6 +11,9 @@ Optional dependencies (the ``sweep`` extra): pyarrow writes the Parquet table, p
 reads it back, tqdm draws the progress bar, dask[distributed] runs cases on a cluster.
 """
 
+import sys
+import types
+
 from .cases import Case, expand
 from .record import run_case, t_X_column
 from .runner import SweepOutcome, run_sweep
@@ -31,3 +34,19 @@ __all__ = [
     "sweep_from_mapping",
     "t_X_column",
 ]
+
+
+class _CallableSweepPackage(types.ModuleType):
+    """This package, callable as :func:`bendoframe.sweep` (the notebook API).
+
+    ``bendoframe.sweep`` names both this package and the function: importing the package
+    rebinds the name on ``bendoframe``, so the package forwards a call to the function.
+    """
+
+    def __call__(self, *args, **kwargs):
+        from ..api import sweep
+
+        return sweep(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableSweepPackage

@@ -17,7 +17,7 @@ from typing import Any
 from ..plugin_manager import load_plugins
 from ..provenance import provenance
 from ..result import Result
-from ..run import run_scene
+from ..runner import run_scene
 from ..scene_io import SceneError, validate
 from ..status import Status
 from .cases import Case
@@ -141,6 +141,8 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
         record.update(
             {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.drop.x_plus}
         )
+        # a record keeps no wall profiles, so the run computes none
+        scene = scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
         result = run_scene(scene, plugins, on_step=_watchdog(case.max_wall_s))
         outcome = _outcome(result, case.t_X)
     except SceneError as exc:

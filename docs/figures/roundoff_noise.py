@@ -21,7 +21,7 @@ import numpy as np
 import bendoframe as bf
 from bendoframe.integrate import integrate
 from bendoframe.plugin_manager import default_plugins
-from bendoframe.run import build_model
+from bendoframe.runner import build_model
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "examples" / "reference.toml"

@@ -41,6 +41,10 @@ class ChebyshevMaps:
         """The maps from nodal values to p, p_z and I4 at the points ``z``."""
         return self._values(self._coeffs, z), self._values(self._d1, z), self._values(self._i4, z)
 
+    def int4_at(self, z) -> np.ndarray:
+        """The map from nodal values to I4 alone at the points ``z`` (wall profiles)."""
+        return self._values(self._i4, z)
+
 
 @functools.lru_cache(maxsize=32)
 def maps_of_degree(n: int) -> ChebyshevMaps:

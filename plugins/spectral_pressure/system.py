@@ -348,7 +348,7 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
         h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
         z = (x[inside] - xm) * inv
-        _, _, i4 = self.cheb.at(z)
+        i4 = self.cheb.int4_at(z)
         h[inside] = h0(x[inside]) + length**4 * (i4 @ p) + np.vstack([z**k for k in range(4)]).T @ c
         return h
 

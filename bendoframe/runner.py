@@ -11,6 +11,7 @@ from .events import equilibrium_event
 from .integrate import integrate
 from .interfaces.conservative import ConservativeSystem
 from .model import Model
+from .profile_record import ProfileRecord
 from .plugin_manager import Plugins, default_plugins
 from .provenance import provenance
 from .result import Result
@@ -40,8 +41,12 @@ def run_scene(
     scene: Scene,
     plugins: Plugins | None = None,
     on_step: Callable[[float], None] | None = None,
+    on_front: Callable[[float, float], None] | None = None,
 ) -> Result:
-    """Run one scene; the result says how it ended and keeps everything computed."""
+    """Run one scene; the result says how it ended and keeps everything computed.
+
+    ``on_step(t)`` and ``on_front(t, x_plus)`` are called after every accepted step.
+    """
     plugins = plugins or default_plugins()
     model = build_model(scene, plugins)
     num, ctl = scene.numerics, scene.run
@@ -52,13 +57,13 @@ def run_scene(
         raise SceneError(f"numerics.discretiser: {exc}") from None
     if isinstance(system, ConservativeSystem) and num.method != "BDF":
         raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by BDF only, not {num.method!r}")
-    profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
-    profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
+    profile_x = np.linspace(0.0, 1.0, ctl.profile_points) if ctl.profiles else np.empty(0)
+    profiles = ProfileRecord(system, ctl.profiles, profile_x, ctl.t_end)
     traj = integrate(
         system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
         max_steps=num.max_steps,
         max_volume_drift=num.max_volume_drift,
-        touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
+        touch_gap=ctl.touch_gap, profiles=profiles, on_step=on_step, on_front=on_front,
         # A strip without a free end holds the drop: it settles rather than leaving (issue 3).
         extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
     )
@@ -72,14 +77,14 @@ def run_scene(
         volume=np.array(traj.volume),
         min_gap=np.array(traj.min_gap),
         min_gap_x=np.array(traj.min_gap_x),
-        profile_t=np.array(traj.profile_t),
-        profile_x=profile_x if ctl.profiles else np.empty(0),
-        profile_h=np.array(traj.profile_h).reshape(len(traj.profile_t), len(profile_x) if ctl.profiles else 0),
+        profile_t=np.array(profiles.t),
+        profile_x=profile_x,
+        profile_h=np.array(profiles.h).reshape(len(profiles.t), profile_x.size),
         stats=traj.stats,
         wall_s=traj.wall_s,
         scene=scene.model_dump(mode="json"),
         provenance=provenance(plugins),
-        derived=scene.laboratory.derived() if scene.laboratory else {},
+        derived={"relative_volume": scene.volume, **scene.laboratory.derived()} if scene.laboratory else {},
         state_changes=traj.state_changes,
     )
 

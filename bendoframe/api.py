@@ -1,0 +1,116 @@
+"""The notebook API: ``bendoframe.run(...)`` gives a Result, ``bendoframe.sweep(...)`` a table.
+
+Overrides are written either as keywords with ``__`` between the levels
+(``drop__volume=0.1``, ``numerics__discretiser="spectral-pressure"``) or as a mapping of
+dotted keys (``{"drop.volume": 0.1}``); both may be given, the keywords last. Values are
+Python objects (not TOML text as on the command line), and the scene is validated
+exactly as a file is.
+"""
+
+from __future__ import annotations
+
+import copy
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .plugin_manager import Plugins
+from .result import Result
+from .runner import run_scene
+from .scene import Scene
+from .scene_io import SceneError, read_mapping, validate
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+SceneLike = Scene | str | Path | Mapping[str, Any]
+
+
+def scene_mapping(scene: SceneLike) -> dict[str, Any]:
+    """A fresh scene mapping from a :class:`Scene`, a scene file's path or a mapping."""
+    if isinstance(scene, Scene):
+        return scene.model_dump(mode="json", exclude_none=True)
+    if isinstance(scene, (str, Path)):
+        return read_mapping(scene)
+    if isinstance(scene, Mapping):
+        return copy.deepcopy(dict(scene))
+    raise SceneError(f"a scene is a Scene, a path or a mapping, not {type(scene).__name__}")
+
+
+def with_overrides(data: dict[str, Any], overrides: Mapping[str, Any] | None, keywords: Mapping[str, Any]) -> dict[str, Any]:
+    """``data`` with dotted-key ``overrides`` and then ``a__b=value`` ``keywords`` set."""
+    items = [*(overrides or {}).items(), *((k.replace("__", "."), v) for k, v in keywords.items())]
+    for key, value in items:
+        *parents, leaf = key.split(".")
+        table = data
+        for part in parents:
+            table = table.setdefault(part, {})
+            if not isinstance(table, dict):
+                raise SceneError(f"override {key!r}: {part!r} is not a table")
+        table[leaf] = value
+    return data
+
+
+def run(
+    scene: SceneLike,
+    overrides: Mapping[str, Any] | None = None,
+    *,
+    plugins: Plugins | None = None,
+    **keywords: Any,
+) -> Result:
+    """Run a scene and return its :class:`~bendoframe.result.Result`.
+
+    Parameters
+    ----------
+    scene
+        A :class:`Scene`, the path of a scene file (.toml, .json, .yaml) or a mapping.
+    overrides
+        Dotted keys to set first, e.g. ``{"drop.volume": 0.1}``.
+    plugins
+        The plugin set (default: the installed plugins).
+    **keywords
+        Further overrides with ``__`` for the dots, e.g. ``drop__volume=0.1``.
+
+    Raises
+    ------
+    SceneError
+        If the scene, with its overrides, does not validate; the message names the fields.
+
+    Examples
+    --------
+    >>> result = run("examples/reference.toml", numerics__cells=24)  # doctest: +SKIP
+    >>> result.t_X(0.7), result.wall(1.0).h.min()                     # doctest: +SKIP
+    """
+    data = with_overrides(scene_mapping(scene), overrides, keywords)
+    return run_scene(validate(data, plugins), plugins)
+
+
+def sweep(
+    base: SceneLike,
+    axes: Mapping[str, list[Any]],
+    *,
+    combine: str = "product",
+    t_X: list[float] = (0.7,),
+    output: str | Path | None = None,
+    jobs: int = 1,
+    progress: bool = False,
+    **keywords: Any,
+) -> pd.DataFrame:
+    """Run ``base`` over ``axes`` (dotted field -> values) and return the table of records.
+
+    One row per case, with the columns of :mod:`bendoframe.sweep.record` (``nu``,
+    ``V_hat``, ``status``, ``t_0.7``, ...). ``output`` keeps the record store (a rerun
+    resumes); without it the records live in a temporary directory for the call.
+    ``jobs > 1`` runs cases in worker processes (from a script, under
+    ``if __name__ == "__main__":``). Further keywords override the base scene as in
+    :func:`run`. Needs the ``sweep`` extra.
+    """
+    from .sweep import SweepSpec, load_results, run_sweep
+
+    data = with_overrides(scene_mapping(base), None, keywords)
+    with tempfile.TemporaryDirectory(prefix="bendoframe-sweep-") as scratch:
+        spec = SweepSpec(base=data, axes=dict(axes), combine=combine, t_X=list(t_X),
+                         output=Path(output) if output is not None else Path(scratch))
+        run_sweep(spec, jobs=jobs, progress=progress)
+        return load_results(spec.output)

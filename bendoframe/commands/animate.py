@@ -1,0 +1,53 @@
+"""``bendoframe animate RESULT -o run.gif``: the strips and the drop moving, with a clock."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from ..plugin_manager import Plugins
+from .result_source import add_source, load_or_run
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("animate", help="animate a run: both strips, the drop, a clock (GIF or MP4)")
+    add_source(p)
+    p.add_argument("-o", "--output", help="animation file, .gif or .mp4 (default: RESULT.gif)")
+    p.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
+    p.add_argument("--duration", type=float, default=5.0, help="length of the animation in seconds (default 5)")
+    p.set_defaults(func=main)
+
+
+def _check(args: argparse.Namespace, out: Path) -> str | None:
+    if out.suffix.lower() not in (".gif", ".mp4"):
+        return f"--output: an animation is .gif or .mp4 (got {out.name!r})"
+    if not (math.isfinite(args.fps) and 0.1 <= args.fps <= 60.0):
+        return f"--fps must lie in 0.1 <= fps <= 60 (got {args.fps:g})"
+    if not (math.isfinite(args.duration) and 0.1 <= args.duration <= 600.0):
+        return f"--duration must lie in 0.1 <= seconds <= 600 (got {args.duration:g})"
+    if args.fps * args.duration > 5000:
+        return f"--fps x --duration is {args.fps * args.duration:.0f} frames; at most 5000"
+    return None
+
+
+def main(args: argparse.Namespace, plugins: Plugins) -> int:
+    out = Path(args.output or Path(args.result).with_suffix(".gif").name)
+    problem = _check(args, out)
+    if problem:
+        print(f"bendoframe: {problem}", file=sys.stderr)
+        return 2
+    from ..plots.animation import animate  # matplotlib loads only for this command
+
+    result = load_or_run(args, plugins)
+    if result.profile_t.size == 0:
+        print("bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to animate", file=sys.stderr)
+        return 2
+    try:
+        animate(result, out, fps=args.fps, duration=args.duration)
+    except ImportError as exc:  # an MP4 without imageio-ffmpeg
+        print(f"bendoframe: {exc}", file=sys.stderr)
+        return 2
+    print(out)
+    return 0

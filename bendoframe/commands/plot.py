@@ -1,0 +1,38 @@
+"""``bendoframe plot RESULT``: one figure of a run (paths, speed, channel snapshots)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..plugin_manager import Plugins
+from .result_source import add_source, load_or_run
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("plot", help="draw a run: meniscus paths, drop speed, channel snapshots")
+    add_source(p)
+    p.add_argument("-o", "--output", help="image file, .png, .svg or .pdf (default: RESULT.png)")
+    p.add_argument("--snapshots", type=int, default=4, help="channel snapshots evenly spaced in time (default 4)")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace, plugins: Plugins) -> int:
+    from ..plots.run_figure import FORMATS, draw  # matplotlib loads only for this command
+
+    out = Path(args.output or Path(args.result).with_suffix(".png").name)
+    if out.suffix.lower() not in FORMATS:
+        print(f"bendoframe: --output: a plot is {', '.join(FORMATS)} (got {out.name!r})", file=sys.stderr)
+        return 2
+    if not 2 <= args.snapshots <= 12:
+        print(f"bendoframe: --snapshots must lie in 2 <= N <= 12 (got {args.snapshots})", file=sys.stderr)
+        return 2
+    result = load_or_run(args, plugins)
+    if result.profile_t.size == 0:
+        print("bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to draw", file=sys.stderr)
+        return 2
+    out.parent.mkdir(parents=True, exist_ok=True)
+    draw(result, out, snapshots=args.snapshots)
+    print(out)
+    return 0

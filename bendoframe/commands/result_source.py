@@ -1,0 +1,42 @@
+"""What ``plot`` and ``animate`` draw: a result file, or a scene run first."""
+
+from __future__ import annotations
+
+import argparse
+import zipfile
+from pathlib import Path
+
+from ..plugin_manager import Plugins
+from ..progress import FrontProgress
+from ..result import Result
+from ..runner import run_scene
+from ..scene_io import SceneError, load_scene
+
+SCENE_SUFFIXES = (".toml", ".json", ".yaml", ".yml")
+
+
+def add_source(p: argparse.ArgumentParser) -> None:
+    """The positional RESULT (or scene) and ``--set`` for a scene."""
+    p.add_argument("result", metavar="RESULT", help="a result file (.npz), or a scene (.toml, .json, .yaml) to run first")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scene field when RESULT is a scene (repeatable)")
+
+
+def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
+    """The result in ``args.result``, or the result of running the scene there."""
+    path = Path(args.result)
+    if path.suffix.lower() in SCENE_SUFFIXES:
+        scene = load_scene(path, args.overrides, plugins)
+        progress = FrontProgress(scene.drop.x_plus, scene.run.t_end)
+        try:
+            return run_scene(scene, plugins, on_front=progress)
+        finally:
+            progress.close()
+    if args.overrides:
+        raise SceneError(f"--set applies to a scene, not to the result file {path.name}")
+    if not path.is_file():
+        raise SceneError(f"{args.result}: no such result file")
+    try:
+        return Result.load(path)
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
+        raise SceneError(f"{path.name}: not a bendoframe result file ({type(exc).__name__})") from None

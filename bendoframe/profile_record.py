@@ -1,0 +1,90 @@
+"""Wall profiles kept evenly over a run whose end is not known in advance.
+
+A run stops at an event (the drop reaches the end, the walls touch) long before ``t_end``
+as often as not, so profiles cannot be spaced over ``t_end``. :class:`ProfileRecord`
+divides time into slots of width s and keeps the first accepted state in each slot; when
+more than ``budget`` are held it doubles s, merging slots pairwise and keeping the earlier
+state of each pair. However long the run, between ``budget / 2`` and ``budget`` states are
+kept, roughly evenly spaced in time (each lies at the first accepted step after a
+multiple of s), plus the final state. Every kept profile is an accepted state of the
+integrator, not an interpolant, and keeping costs a copy per step: h(x) is evaluated
+once per kept state, at the end (or before the system changes its discrete state, since
+a profile may depend on it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .interfaces import SemiDiscreteSystem
+
+#: The first slot width is t_end / 2**_FIRST_LEVEL: fine enough for a run that ends early.
+_FIRST_LEVEL = 30
+
+
+class ProfileRecord:
+    """The first state in each time slot, slots doubled to stay within a budget.
+
+    Parameters
+    ----------
+    system
+        The discretised model; :meth:`SemiDiscreteSystem.profile` gives h(x) from a state.
+    budget
+        Keep at most this many states before the final one (0: keep nothing).
+    x
+        The positions 0 <= x <= 1 where h is evaluated.
+    t_end
+        The run's end time; the first slot width is a power-of-two fraction of it.
+    """
+
+    def __init__(self, system: SemiDiscreteSystem, budget: int, x: np.ndarray, t_end: float) -> None:
+        self.system, self.budget, self.x = system, budget, x
+        self.width = t_end / 2.0**_FIRST_LEVEL
+        # slot index -> (t, state) before evaluation, or (t, profile) after a flush
+        self._states: dict[int, tuple[float, np.ndarray]] = {}
+        self._profiles: dict[int, tuple[float, np.ndarray]] = {}
+        self.t: list[float] = []
+        self.h: list[np.ndarray] = []
+
+    def step(self, t: float, y: np.ndarray) -> None:
+        """Offer the accepted state ``y`` at time ``t``; kept if it opens a new slot."""
+        if not self.budget:
+            return
+        slot = math.floor(t / self.width)
+        if slot in self._states or slot in self._profiles:
+            return
+        self._states[slot] = (float(t), np.array(y, copy=True))
+        while len(self._states) + len(self._profiles) > self.budget:
+            self._merge()
+
+    def flush(self) -> None:
+        """Turn the held states into profiles now (the system is about to change its modes)."""
+        for slot, (t, y) in self._states.items():
+            self._profiles[slot] = (t, self.system.profile(y, self.x))
+        self._states.clear()
+
+    def finish(self, t_final: float, y_final: np.ndarray) -> None:
+        """Evaluate every kept state, and the final one, into :attr:`t` and :attr:`h`."""
+        if not self.budget:
+            return
+        self.flush()
+        for slot in sorted(self._profiles):
+            t, h = self._profiles[slot]
+            if t < t_final:
+                self.t.append(t)
+                self.h.append(h)
+        self.t.append(float(t_final))
+        self.h.append(self.system.profile(y_final, self.x))
+
+    def _merge(self) -> None:
+        """Double the slot width; of two merged slots keep the earlier state."""
+        self.width *= 2.0
+        for held in (self._profiles, self._states):  # every profile is older than every state
+            merged: dict[int, tuple[float, np.ndarray]] = {}
+            for slot in sorted(held):
+                if slot // 2 not in self._profiles or held is self._profiles:
+                    merged.setdefault(slot // 2, held[slot])
+            held.clear()
+            held.update(merged)

@@ -1,0 +1,48 @@
+"""A progress bar for one run: x_+ from x_+(0) to 1, or t over t_end if that is further.
+
+Drawn by tqdm (the ``plots`` or ``sweep`` extra) on standard error, only when standard
+error is a terminal and only once the run has lasted :data:`DELAY_S` seconds, so quick
+runs, pipes, logs and ``--json`` see nothing. Without tqdm there is no bar.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import IO
+
+#: A run shorter than this draws no bar.
+DELAY_S = 1.0
+_STEPS = 1000  # the bar's resolution
+
+
+class FrontProgress:
+    """Call with ``(t, x_plus)`` after each step; :meth:`close` at the end."""
+
+    def __init__(self, x_plus0: float, t_end: float, stream: IO[str] | None = None) -> None:
+        self.x0, self.t_end = x_plus0, t_end
+        self.done = 0
+        self.bar = None
+        stream = stream or sys.stderr
+        if not stream.isatty():
+            return
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            return
+        self.bar = tqdm(total=_STEPS, file=stream, delay=DELAY_S, leave=False, unit="",
+                        bar_format="{l_bar}{bar}| {elapsed}{postfix}")
+
+    def __call__(self, t: float, x_plus: float) -> None:
+        if self.bar is None:
+            return
+        front = (x_plus - self.x0) / (1.0 - self.x0) if self.x0 < 1.0 else 0.0
+        fraction = min(1.0, max(front, t / self.t_end, 0.0))
+        now = round(_STEPS * fraction)
+        if now > self.done:
+            self.bar.update(now - self.done)
+            self.done = now
+        self.bar.set_postfix_str(f"x+ = {x_plus:.4f}, t = {t:.4g}", refresh=False)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()

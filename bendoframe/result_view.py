@@ -1,0 +1,139 @@
+"""Reading a run back: the channel at any time, the paths as a table, laboratory scales.
+
+A :class:`~bendoframe.result.Result` keeps the meniscus paths at every accepted step and
+the wall h(x) at up to ``run.profiles`` times evenly spaced over the run plus its end
+(:mod:`bendoframe.profile_record`). :func:`wall` draws the channel at any time from them:
+the profile is interpolated linearly in time between the two kept profiles around t
+(exact at those times, at t = 0 and at the end), the menisci linearly between the two
+accepted steps around t.
+
+Why profiles and not states: a state means nothing without the discretised system that
+made it, and a result read from file would have to rebuild that system from its scene
+through the same plugins, at the same versions. A profile is a plain array; the file is
+self-describing and can be drawn years later by anyone with numpy. The profiles are
+spread over the run as it goes, not over ``t_end``, so a run that stops early at an
+event is covered as finely as one that runs to ``t_end``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from .result import Result
+
+
+@dataclass(frozen=True)
+class Wall:
+    """The channel at one time: the strips at +-h(x) and the drop on x_- < x < x_+.
+
+    Lengths along the channel are in units of L, the half-gap in units of H0 (the
+    channel is symmetric about its centre line: the upper strip is at +h, the lower at -h).
+    """
+
+    t: float
+    x: np.ndarray
+    h: np.ndarray
+    x_minus: float
+    x_plus: float
+
+    @property
+    def wetted(self) -> np.ndarray:
+        """True on the points of :attr:`x` that lie inside the drop."""
+        return (self.x >= self.x_minus) & (self.x <= self.x_plus)
+
+
+def wall(result: Result, t: float) -> Wall:
+    """The strips and the drop at time ``t`` (units of tau_c), 0 <= t <= the run's end.
+
+    Raises
+    ------
+    ValueError
+        If ``t`` lies outside the run, or the run kept no profiles (``run.profiles = 0``).
+    """
+    t_run = result.t
+    if not t_run[0] <= t <= t_run[-1]:
+        raise ValueError(f"t = {t:g} lies outside the run, {t_run[0]:g} <= t <= {t_run[-1]:g}")
+    pt, ph = result.profile_t, result.profile_h
+    if pt.size == 0:
+        raise ValueError("this run kept no wall profiles (run.profiles = 0)")
+    k = int(np.clip(np.searchsorted(pt, t, side="right") - 1, 0, pt.size - 1))
+    if k == pt.size - 1 or t <= pt[k]:
+        h = ph[k].copy()
+    else:
+        s = (t - pt[k]) / (pt[k + 1] - pt[k])
+        h = (1.0 - s) * ph[k] + s * ph[k + 1]
+    return Wall(
+        t=float(t),
+        x=result.profile_x,
+        h=h,
+        x_minus=float(np.interp(t, t_run, result.x_minus)),
+        x_plus=float(np.interp(t, t_run, result.x_plus)),
+    )
+
+
+def speeds(result: Result) -> tuple[np.ndarray, np.ndarray]:
+    """(dx_-/dt, dx_+/dt) at every accepted step.
+
+    dx_+/dt is the model's own meniscus speed (recorded by the integrator, eq. S13);
+    dx_-/dt is the second-order finite difference of x_-(t) on the step times.
+    """
+    t = result.t
+    if t.size < 3:
+        back = np.zeros_like(t) if t.size < 2 else np.full_like(t, (result.x_minus[1] - result.x_minus[0]) / (t[1] - t[0]))
+    else:
+        back = np.gradient(result.x_minus, t, edge_order=2)
+    return back, np.asarray(result.dx_plus, dtype=float)
+
+
+def to_dataframe(result: Result) -> pd.DataFrame:
+    """The paths as a table, one row per accepted step (pandas, the ``sweep`` extra).
+
+    Columns: ``t``, ``x_minus``, ``x_plus``, ``dx_minus``, ``dx_plus``, ``volume``,
+    ``min_gap``, ``min_gap_x``; for a laboratory run also ``t_s`` (seconds) and
+    ``x_minus_mm``, ``x_plus_mm``.
+    """
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError(
+            "Result.to_dataframe needs pandas: pip install 'bendoframe[sweep]'"
+        ) from None
+    back, front = speeds(result)
+    table = pd.DataFrame(
+        {
+            "t": result.t, "x_minus": result.x_minus, "x_plus": result.x_plus,
+            "dx_minus": back, "dx_plus": front, "volume": result.volume,
+            "min_gap": result.min_gap, "min_gap_x": result.min_gap_x,
+        }
+    )
+    lab = laboratory_scales(result)
+    if lab is not None:
+        table["t_s"] = table["t"] * lab.tau_s
+        table["x_minus_mm"] = table["x_minus"] * lab.length_mm
+        table["x_plus_mm"] = table["x_plus"] * lab.length_mm
+    return table
+
+
+@dataclass(frozen=True)
+class Scales:
+    """A laboratory run's scales: tau_c in seconds, L and H0 in millimetres."""
+
+    tau_s: float
+    length_mm: float
+    half_gap_mm: float
+
+
+def laboratory_scales(result: Result) -> Scales | None:
+    """The scales of a laboratory run, ``None`` for a dimensionless one."""
+    lab = result.scene.get("laboratory")
+    tau = result.derived.get("capillary_time_s")
+    if not lab or tau is None:
+        return None
+    return Scales(tau_s=float(tau), length_mm=1e3 * float(lab["length"]),
+                  half_gap_mm=0.5e3 * float(lab["wall_separation"]))
