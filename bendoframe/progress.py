@@ -2,11 +2,14 @@
 
 Drawn by tqdm (the ``plots`` or ``sweep`` extra) on standard error, only when standard
 error is a terminal and only once the run has lasted :data:`DELAY_S` seconds, so quick
-runs, pipes, logs and ``--json`` see nothing. Without tqdm there is no bar.
+runs, pipes, logs and ``--json`` see nothing. Without tqdm there is no bar. The
+environment variable ``BENDOFRAME_PROGRESS_DELAY`` (seconds) changes the delay.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
 import sys
 from typing import IO
 
@@ -29,7 +32,13 @@ class FrontProgress:
             from tqdm import tqdm
         except ImportError:
             return
-        self.bar = tqdm(total=_STEPS, file=stream, delay=DELAY_S, leave=False, unit="",
+        delay = float(os.environ.get("BENDOFRAME_PROGRESS_DELAY", DELAY_S))
+        # a terminal that reports no size (0 x 0) gets 80 x 24, as shutil assumes: tqdm
+        # would otherwise hide its bar "below the screen"
+        size = os.get_terminal_size(stream.fileno())
+        fallback = shutil.get_terminal_size()
+        self.bar = tqdm(total=_STEPS, file=stream, delay=delay, leave=False, unit="",
+                        ncols=min(size.columns or fallback.columns, 100), nrows=size.lines or fallback.lines,
                         bar_format="{l_bar}{bar}| {elapsed}{postfix}")
 
     def __call__(self, t: float, x_plus: float) -> None:

@@ -32,20 +32,23 @@ def frame_times(result: Result, fps: float, duration: float) -> np.ndarray:
 
 
 def frames(result: Result, times: np.ndarray):
-    """Each frame as an (height, width, 3) uint8 array."""
+    """Each frame as an (height, width, 3) uint8 array: one figure, its artists updated."""
     units = axes_for(result)
     gmax = float(np.max(result.profile_h)) * units.gap * 1.08
+    fig = Figure(figsize=SIZE_IN, dpi=DPI)
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.16, top=0.96)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.set(xlim=(0.0, units.length), ylim=(-gmax, gmax), xlabel=units.length_label, ylabel=units.gap_label)
+    clock = ax.text(0.02, 0.92, "", transform=ax.transAxes, fontsize=12, family="monospace", va="top")
     for t in times:
-        fig = Figure(figsize=SIZE_IN, dpi=DPI, layout="constrained")
-        canvas = FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
+        drawn = len(ax.lines), len(ax.collections)
         draw_channel(ax, result.wall(float(t)), units)
-        ax.set(xlim=(0.0, units.length), ylim=(-gmax, gmax), xlabel=units.length_label,
-               ylabel=units.gap_label)
-        ax.text(0.02, 0.92, units.clock(float(t)), transform=ax.transAxes, fontsize=12,
-                family="monospace", va="top")
+        clock.set_text(units.clock(float(t)))
         canvas.draw()
         yield np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
+        for artist in ax.lines[drawn[0]:] + ax.collections[drawn[1]:]:
+            artist.remove()
 
 
 def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float = 5.0) -> Path:
