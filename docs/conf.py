@@ -58,6 +58,7 @@ html_title = f"bendoframe {release}"
 # API reference comes last.
 PAGE_ORDER = [
     "tutorial",
+    "looking-at-a-run",
     "model",
     "scenes",
     "sweep*",

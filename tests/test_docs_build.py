@@ -43,6 +43,10 @@ def test_sphinx_builds_without_warnings(tmp_path: Path) -> None:
     assert "bendoframe_register_supports" in html
     api = (tmp_path / "html" / "api.html").read_text()
     assert "check_plugin" in api  # autodoc imported the modules and rendered their docstrings
+    # MathJax is bundled (sphinx-mathjax-offline): equations render without a network
+    model = (tmp_path / "html" / "model.html").read_text()
+    assert 'src="_static/mathjax/tex-chtml.js"' in model and "cdn.jsdelivr" not in model
+    assert (tmp_path / "html" / "_static" / "mathjax" / "tex-chtml.js").is_file()
 
 
 def test_every_page_is_in_the_table_of_contents() -> None:

@@ -33,7 +33,8 @@ def register(subparsers) -> None:
         metavar="DIR",
         help="where the sweeps keep their records (default: OUTPUT/sweeps); reruns resume",
     )
-    p.add_argument("--lab", metavar="CSV", help="fig3 only: overlay laboratory points from CSV")
+    p.add_argument("--lab", metavar="CSV", help="fig3 only: overlay laboratory points from CSV "
+                   "(SI rows of one channel also draw t_0.7 in seconds)")
     p.add_argument("-j", "--jobs", type=int, help="local worker processes (default: all CPUs)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run the cases on a Dask cluster")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

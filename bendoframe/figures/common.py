@@ -129,6 +129,9 @@ def finish(
     extra: dict[str, pd.DataFrame] | None = None,
 ) -> FigureData:
     """Write ``NAME.png``, ``NAME.csv`` (and ``NAME-<key>.csv`` for ``extra``) and ``NAME.json``."""
+    if settings.quick and fig.axes:  # a quick figure says so on its face, not only in its JSON
+        ax = fig.axes[0]
+        ax.set_title(f"{ax.get_title()}\nquick: a few cases on a coarse mesh", fontsize=10)
     out_dir.mkdir(parents=True, exist_ok=True)
     png = out_dir / f"{name}.png"
     tmp = out_dir / f".{name}.tmp.png"

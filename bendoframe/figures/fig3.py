@@ -33,7 +33,8 @@ def read_laboratory_points(path: str | Path) -> pd.DataFrame:
     The CSV holds either dimensionless columns ``nu, V_hat, t_07`` (t_0.7 / tau_c), or the
     :class:`~bendoframe.laboratory.Laboratory` fields (SI units, drop volume in uL, angle
     in degrees) and the measured ``t_07_s`` in seconds, from which nu, V_hat and tau_c
-    are derived as in the paper. An optional ``label`` column groups the points.
+    (column ``tau_c_s``) are derived as in the paper. An optional ``label`` column groups
+    the points.
     """
     raw = pd.read_csv(path)
     if {"nu", "V_hat", "t_07"} <= set(raw.columns):
@@ -50,9 +51,10 @@ def read_laboratory_points(path: str | Path) -> pd.DataFrame:
                     "nu": lab.bendability,
                     "V_hat": lab.relative_volume,
                     "t_07": float(row["t_07_s"]) / lab.capillary_time,
+                    "tau_c_s": lab.capillary_time,
                 }
             )
-        out = pd.DataFrame(rows, columns=["nu", "V_hat", "t_07"])
+        out = pd.DataFrame(rows, columns=["nu", "V_hat", "t_07", "tau_c_s"])
     else:
         raise ValueError(
             f"{path}: a laboratory CSV has columns nu, V_hat, t_07 (dimensionless) or "
@@ -61,6 +63,14 @@ def read_laboratory_points(path: str | Path) -> pd.DataFrame:
     out["abscissa"] = 1.0 / (out["nu"].abs() * out["V_hat"])
     out["label"] = raw["label"].astype(str) if "label" in raw else "experiment"
     return out
+
+
+def _one_channel(points: pd.DataFrame | None) -> float | None:
+    """tau_c in seconds when every laboratory point shares one channel (and so one tau_c)."""
+    if points is None or "tau_c_s" not in points or points["tau_c_s"].isna().any():
+        return None
+    tau = points["tau_c_s"].to_numpy(dtype=float)
+    return float(tau[0]) if np.allclose(tau, tau[0], rtol=1e-9, atol=0.0) else None
 
 
 def make(
@@ -112,6 +122,10 @@ def make(
         title=r"Fig. 3: $x_+(0) = 0.7$",
     )
     ax.legend(fontsize=7)
+    tau = _one_channel(points)
+    if tau is not None:  # one laboratory channel: its seconds on the right
+        seconds = ax.secondary_yaxis("right", functions=(lambda t: t * tau, lambda s: s / tau))
+        seconds.set_ylabel(rf"$t_{{0.7}}$ (s), $\tau_c = {tau:.3g}$ s")
     extra = {"laboratory": points} if points is not None else {}
     notes = {
         "x_plus0": 0.7,

@@ -20,8 +20,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from matplotlib.colors import LogNorm
+from matplotlib.colors import ListedColormap, LogNorm
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from ..sweep import t_X_column
 from .common import FigureData, Settings, finish, run_grid
@@ -150,6 +151,18 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
         norm=LogNorm() if values.count() else None,
     )
     fig.colorbar(mesh, ax=ax, label=r"$t_{0.7}/\tau_c$")
+    # the cells whose walls touched before the drop reached the end, shaded and named
+    status = data.pivot_table(index="nu", columns="V_hat", values="status", aggfunc="first")
+    touched = status.reindex(index=nus, columns=volumes).eq("walls_touch").to_numpy()
+    ax.pcolormesh(
+        cell_edges(volumes, 0.05),
+        cell_edges(nus, 0.5),
+        np.ma.masked_where(~touched, np.ones(touched.shape)),
+        cmap=ListedColormap(["0.8"]),
+        hatch="//",
+        edgecolor="0.55",
+        lw=0,
+    )
     ok = curve.dropna(subset=["nu_touch"])
     ax.errorbar(
         ok["V_hat"],
@@ -161,7 +174,12 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
         label=rf"walls touch, $x_+(0) = {TOUCH_X_PLUS0}$",
     )
     ax.set(xlabel=r"$\hat V$", ylabel=r"$\nu$", title=r"Fig. 4: $t_{0.7}/\tau_c$, $x_+(0) = 0.7$")
-    ax.legend(fontsize=7, loc="lower right")
+    handles, _ = ax.get_legend_handles_labels()
+    handles.append(Patch(facecolor="0.8", edgecolor="0.55", hatch="//",
+                         label=rf"walls touch first, $x_+(0) = {X}$"))
+    handles.append(Patch(facecolor="white", edgecolor="0.55", label=r"blank: $\nu = 0$ (rigid) or failed"))
+    # below the axes, so that no cell of the map is hidden
+    fig.legend(handles=handles, fontsize=7, loc="outside lower center", ncols=2, frameon=False)
     notes = {
         "x_plus0": X,
         "case_wall_s_total": float(table["wall_s"].sum() + touch_runs["wall_s"].sum()),
