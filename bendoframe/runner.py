@@ -11,8 +11,8 @@ from .events import equilibrium_event
 from .integrate import integrate
 from .interfaces.conservative import ConservativeSystem
 from .model import Model
-from .profile_record import ProfileRecord
 from .plugin_manager import Plugins, default_plugins
+from .profile_record import ProfileRecord
 from .provenance import provenance
 from .result import Result
 from .scene import Scene

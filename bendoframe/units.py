@@ -50,7 +50,8 @@ def to_unit(value: Any, unit: str, what: str) -> float:
         dimensions, or a value that is not finite; the message says which.
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ValueError(f"expected a number in {unit} or a string with units, not {type(value).__name__}")
+        # ValueError, not TypeError: pydantic reports a validator's ValueError against the field
+        raise ValueError(f"expected a number in {unit} or a string with units, not {type(value).__name__}")  # noqa: TRY004
     if isinstance(value, str):
         value = _parse(value, unit, what)
     number = float(value)

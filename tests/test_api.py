@@ -33,7 +33,7 @@ def test_the_readme_quickstart_runs_and_is_at_most_eight_lines(tmp_path, monkeyp
     shutil.copy(ROOT / "examples" / "reference_4_digits.toml", tmp_path / "examples")
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - the README is ours, run as a user would
     result, table = namespace["result"], namespace["table"]
     assert result.status == bf.Status.REACHED_END
     assert (tmp_path / "run.png").stat().st_size > 10_000
@@ -63,5 +63,6 @@ def test_run_refuses_a_bad_override_naming_the_field():
 
 
 def test_version():
-    out = subprocess.run([sys.executable, "-m", "bendoframe.cli", "--version"], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "bendoframe.cli", "--version"], capture_output=True, text=True,
+                         check=False)
     assert out.returncode == 0 and out.stdout.strip() == f"bendoframe {bf.__version__}"

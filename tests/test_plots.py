@@ -182,7 +182,7 @@ def _run_cli(stderr_is_terminal: bool, tmp_path: Path) -> str:
     env = {**os.environ, "BENDOFRAME_PROGRESS_DELAY": "0"}
     command = [sys.executable, "-m", "bendoframe.cli", "run", str(scene), "--no-save"]
     if not stderr_is_terminal:
-        done = subprocess.run(command, capture_output=True, env=env, timeout=120)
+        done = subprocess.run(command, capture_output=True, env=env, timeout=120, check=False)
         assert done.returncode == 0
         return done.stderr.decode()
     master, slave = pty.openpty()
