@@ -66,3 +66,13 @@ def test_version():
     out = subprocess.run([sys.executable, "-m", "bendoframe.cli", "--version"], capture_output=True, text=True,
                          check=False)
     assert out.returncode == 0 and out.stdout.strip() == f"bendoframe {bf.__version__}"
+
+
+def test_bendoframe_sweep_is_the_function_and_the_package():
+    """``bendoframe.sweep`` names the notebook function and the sweep package; importing
+    the package rebinds the name, so the package forwards calls to the function."""
+    import bendoframe.sweep as package
+    from bendoframe import api
+
+    assert callable(bf.sweep) and package.SweepSpec is not None
+    assert bf.sweep is package or bf.sweep is api.sweep

@@ -211,3 +211,24 @@ def test_progress_bar_on_a_terminal_and_not_in_a_pipe(tmp_path):
     on_terminal = _run_cli(True, tmp_path)
     assert "%|" in on_terminal and "x+ = " in on_terminal
     assert _run_cli(False, tmp_path) == ""
+
+
+def test_a_result_read_from_file_draws_the_same_wall(result, saved):
+    loaded = bf.Result.load(saved)
+    t = 0.37 * float(result.t[-1])
+    np.testing.assert_array_equal(loaded.wall(t).h, result.wall(t).h)
+
+
+def test_a_laboratory_run_is_drawn_in_seconds_and_millimetres():
+    from bendoframe.plots.run_figure import draw
+
+    lab = {"youngs_modulus": 63e9, "strip_thickness": 180e-6, "wall_separation": 430e-6, "length": 27e-3,
+           "width": 5e-3, "viscosity": 0.048, "surface_tension": 0.022, "contact_angle": 0.0, "drop_volume": 15.0}
+    run = bf.run({"laboratory": lab, "drop": {"x_plus": 0.7}, "numerics": FAST, "run": {"t_end": 0.05}})
+    tau = run.derived["capillary_time_s"]
+    table = run.to_dataframe()
+    np.testing.assert_allclose(table["t_s"], table["t"] * tau, rtol=1e-15)
+    np.testing.assert_allclose(table["x_plus_mm"], table["x_plus"] * 27.0, rtol=1e-15)
+    fig = draw(run)
+    assert fig.axes[0].get_xlabel() == "t (s)" and fig.axes[0].get_ylabel() == "x (mm)"
+    assert fig.axes[2].get_ylabel() == r"$\pm h$ (mm)"

@@ -131,3 +131,18 @@ def test_any_text_is_a_quantity_or_a_value_error(text):
     except ValueError:
         return
     assert math.isfinite(value)
+
+
+def test_the_run_summary_gives_the_groups_and_seconds(tmp_path, capsys):
+    from bendoframe.cli import main
+
+    scene = tmp_path / "lab.json"
+    scene.write_text(__import__("json").dumps({
+        "laboratory": WITH_UNITS, "drop": {"x_plus": 0.7}, "run": {"t_end": 0.05},
+        "numerics": {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "atol": 1e-9},
+    }))
+    assert main(["run", str(scene), "--no-save"]) == 0
+    out = capsys.readouterr().out
+    assert "nu, V_hat     8.26084, 0.258398" in out
+    assert "tau_c         7.39789 s" in out  # mu L^2 / (gamma H0) = 0.048 * 0.027^2 / (0.022 * 215e-6)
+    assert "t             0.05  (0.369894 s)" in out
