@@ -80,14 +80,17 @@ def wall(result: Result, t: float) -> Wall:
 def speeds(result: Result) -> tuple[np.ndarray, np.ndarray]:
     """(dx_-/dt, dx_+/dt) at every accepted step.
 
-    dx_+/dt is the model's own meniscus speed (recorded by the integrator, eq. S13);
+    dx_+/dt is the model's own meniscus speed (the kinematic condition, eq. S18, E:KBC,
+    recorded by the integrator);
     dx_-/dt is the second-order finite difference of x_-(t) on the step times.
     """
-    t = result.t
-    if t.size < 3:
-        back = np.zeros_like(t) if t.size < 2 else np.full_like(t, (result.x_minus[1] - result.x_minus[0]) / (t[1] - t[0]))
+    t, xm = result.t, result.x_minus
+    keep = np.concatenate([[True], np.diff(t) > 0.0])  # a state change on a step end repeats a time
+    if keep.sum() < 2:
+        back = np.zeros_like(t)
     else:
-        back = np.gradient(result.x_minus, t, edge_order=2)
+        order = 2 if keep.sum() >= 3 else 1
+        back = np.interp(t, t[keep], np.gradient(xm[keep], t[keep], edge_order=order))
     return back, np.asarray(result.dx_plus, dtype=float)
 
 

@@ -41,7 +41,7 @@ def draw(result: Result, path: str | Path | None = None, snapshots: int = 4) -> 
     """Draw ``result``; write it to ``path`` (by suffix: PNG, SVG or PDF) if given.
 
     Top left: x_-(t) and x_+(t) with the wetted length shaded. Top right: the speeds
-    dx_+/dt (the model's, eq. S13) and dx_-/dt. Bottom: the channel at ``snapshots`` times
+    dx_+/dt (the kinematic condition, eq. S18) and dx_-/dt. Bottom: the channel at ``snapshots`` times
     evenly spaced over the run, the drop shaded.
     """
     if path is not None and Path(path).suffix.lower() not in FORMATS:
