@@ -41,9 +41,10 @@ class ChebyshevMaps:
         """The maps from nodal values to p, p_z and I4 at the points ``z``."""
         return self._values(self._coeffs, z), self._values(self._d1, z), self._values(self._i4, z)
 
-    def int4_at(self, z) -> np.ndarray:
-        """The map from nodal values to I4 alone at the points ``z`` (wall profiles)."""
-        return self._values(self._i4, z)
+    def int4_of(self, p: np.ndarray, z) -> np.ndarray:
+        """I4 of the polynomial with nodal values ``p`` at the points ``z`` (wall profiles):
+        one series summed, rather than the map of every nodal value."""
+        return C.chebval(2.0 * np.asarray(z, dtype=float) - 1.0, self._i4 @ p)
 
 
 @functools.lru_cache(maxsize=32)

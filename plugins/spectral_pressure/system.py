@@ -348,8 +348,8 @@ class SpectralPressureSystem(PinnedMenisci, ConservativeSystem):
         h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
         h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
         z = (x[inside] - xm) * inv
-        i4 = self.cheb.int4_at(z)
-        h[inside] = h0(x[inside]) + length**4 * (i4 @ p) + np.vstack([z**k for k in range(4)]).T @ c
+        cubic = np.vstack([z**k for k in range(4)]).T @ c
+        h[inside] = h0(x[inside]) + length**4 * self.cheb.int4_of(p, z) + cubic
         return h
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
