@@ -38,7 +38,11 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if problem:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
-    from ..plots.animation import animate  # matplotlib loads only for this command
+    try:  # matplotlib loads only for this command
+        from ..plots.animation import animate
+    except ImportError as exc:
+        print(f"bendoframe: animate needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
+        return 2
 
     result = load_or_run(args, plugins)
     if result.profile_t.size == 0:
@@ -48,6 +52,9 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         animate(result, out, fps=args.fps, duration=args.duration)
     except ImportError as exc:  # an MP4 without imageio-ffmpeg
         print(f"bendoframe: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"bendoframe: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     print(out)
     return 0

@@ -19,8 +19,11 @@ def register(subparsers) -> None:
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
-    from ..plots.run_figure import FORMATS, draw  # matplotlib loads only for this command
-
+    try:  # matplotlib loads only for this command
+        from ..plots.run_figure import FORMATS, draw
+    except ImportError as exc:
+        print(f"bendoframe: plot needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
+        return 2
     out = Path(args.output or Path(args.result).with_suffix(".png").name)
     if out.suffix.lower() not in FORMATS:
         print(f"bendoframe: --output: a plot is {', '.join(FORMATS)} (got {out.name!r})", file=sys.stderr)
@@ -32,7 +35,11 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if result.profile_t.size == 0:
         print("bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to draw", file=sys.stderr)
         return 2
-    out.parent.mkdir(parents=True, exist_ok=True)
-    draw(result, out, snapshots=args.snapshots)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        draw(result, out, snapshots=args.snapshots)
+    except OSError as exc:
+        print(f"bendoframe: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     print(out)
     return 0
