@@ -149,3 +149,14 @@ def test_figure_command_rejects_bad_options(tmp_path, capsys):
     bad.write_text("a,b\n1,2\n")
     assert main(["figure", "fig3", "--quick", "--lab", str(bad), "-o", str(tmp_path)]) == 2
     assert "nu, V_hat, t_07" in capsys.readouterr().err
+
+
+def test_fig3_draws_seconds_only_for_points_of_one_channel():
+    """t_0.7 in seconds needs one tau_c: laboratory points from one channel give it, points
+    from several channels, or dimensionless ones, do not."""
+    from bendoframe.figures.fig3 import _one_channel
+
+    assert _one_channel(pd.DataFrame({"tau_c_s": [7.4, 7.4]})) == 7.4
+    assert _one_channel(pd.DataFrame({"tau_c_s": [7.4, 3.1]})) is None
+    assert _one_channel(pd.DataFrame({"t_07": [1.0]})) is None
+    assert _one_channel(None) is None
