@@ -232,3 +232,33 @@ def test_a_laboratory_run_is_drawn_in_seconds_and_millimetres():
     fig = draw(run)
     assert fig.axes[0].get_xlabel() == "t (s)" and fig.axes[0].get_ylabel() == "x (mm)"
     assert fig.axes[2].get_ylabel() == r"$\pm h$ (mm)"
+
+
+class _Echo:
+    """A stand-in system whose 'profile' is the state itself, to watch what is kept."""
+
+    @staticmethod
+    def profile(y, x):
+        return np.array(y, dtype=float)
+
+
+@pytest.mark.parametrize("flush_every", [0, 97])  # 97: a state change now and then
+def test_profile_record_keeps_between_half_and_all_of_its_budget_evenly(flush_every):
+    from bendoframe.profile_record import ProfileRecord
+
+    budget, t_end = 16, 1000.0
+    record = ProfileRecord(_Echo(), budget, np.empty(0), t_end)
+    times = np.concatenate([[0.0], np.cumsum(np.full(5000, 1e-3))])  # 5000 steps to t = 5
+    for k, t in enumerate(times):
+        record.step(t, [t])
+        if flush_every and k % flush_every == 0:
+            record.flush()
+    record.finish(times[-1], [times[-1]])
+    kept = np.array(record.t)
+    assert budget // 2 <= kept.size - 1 <= budget  # plus the final state
+    assert kept[0] == 0.0 and kept[-1] == times[-1]
+    np.testing.assert_array_equal(np.array(record.h)[:, 0], kept)  # each profile is its own state
+    gaps = np.diff(kept[:-1])
+    # evenly spaced: the slot width, to within one step (1e-3), over a run the end of which
+    # was not known in advance (t_end = 1000 is 200 times the run)
+    assert gaps.max() - gaps.min() <= 1e-3 + 1e-12
