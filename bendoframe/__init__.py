@@ -10,6 +10,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
+from bendoframe.api import run, sweep
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.interfaces.status import Status
 from bendoframe.scenes import runner, scene_io
@@ -44,5 +45,5 @@ def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | Non
 
 __all__ = [
     "Result", "Scene", "SceneError", "Status", "__version__",
-    "build_model", "load_scene", "run_file", "run_scene", "validate",
+    "build_model", "load_scene", "run", "run_file", "run_scene", "sweep", "validate",
 ]

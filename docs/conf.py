@@ -29,6 +29,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax copied into the site: equations render offline
 ]
 source_suffix = {".md": "markdown"}
 root_doc = "index"
@@ -57,6 +58,7 @@ html_title = f"bendoframe {release}"
 # API reference comes last.
 PAGE_ORDER = [
     "tutorial",
+    "looking-at-a-run",
     "model",
     "scenes",
     "sweep*",

@@ -168,3 +168,12 @@ def test_figure_runs_its_sweeps_with_the_plugins_given_by_p(monkeypatch, tmp_pat
     with pytest.raises(Seen) as seen:
         main(["-p", plugin, "figure", "small-volume", "--quick", "--no-progress", "-o", str(tmp_path)])
     assert seen.value.args[0]["plugin_modules"] == (plugin,)
+def test_fig3_draws_seconds_only_for_points_of_one_channel():
+    """t_0.7 in seconds needs one tau_c: laboratory points from one channel give it, points
+    from several channels, or dimensionless ones, do not."""
+    from bendoframe.studies.figures.fig3 import _one_channel
+
+    assert _one_channel(pd.DataFrame({"tau_c_s": [7.4, 7.4]})) == 7.4
+    assert _one_channel(pd.DataFrame({"tau_c_s": [7.4, 3.1]})) is None
+    assert _one_channel(pd.DataFrame({"t_07": [1.0]})) is None
+    assert _one_channel(None) is None

@@ -21,6 +21,7 @@ import pytest
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.profile_record import ProfileRecord
 
 DRIFT = 1e-6  # the issue's bound on the relative volume drift
 
@@ -272,9 +273,12 @@ def test_the_two_models_meet_where_both_are_resolved():
 def test_the_volume_guard_keeps_only_the_trusted_path():
     """V = 0.005 at 8 cells trips numerics.max_volume_drift: every state kept, the profiles
     included, is within the bound, and the message names the setting to change."""
-    traj = integrate_unchecked(scene(volume=0.005, cells=8, t_end=50.0),
-                               profile_times=np.linspace(0.0, 50.0, 200), profile_x=np.linspace(0.0, 1.0, 5))
+    data = scene(volume=0.005, cells=8, t_end=50.0)
+    system = (default_plugins()["discretiser"].create("finite-volume")
+              .build(bf.build_model(bf.validate(data)), 8))
+    traj = integrate(system, t_end=50.0, rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000,
+                     max_volume_drift=DRIFT, profiles=ProfileRecord(system, 200, np.linspace(0.0, 1.0, 5), 50.0))
     assert traj.status == bf.Status.FAILED
     assert "numerics.max_volume_drift" in traj.message
-    assert not traj.profile_t or traj.profile_t[-1] <= traj.t[-1]
+    assert traj.profile_t.size and traj.profile_t[-1] <= traj.t[-1]
     assert max(abs(v / traj.volume[0] - 1.0) for v in traj.volume) <= DRIFT

@@ -16,7 +16,19 @@ import traceback
 
 from pydantic import ValidationError
 
-from bendoframe.cli import convergence, figure, fit, interrupts, new_plugin, plugins, run, sweep
+from bendoframe import __version__
+from bendoframe.cli import (
+    animate,
+    convergence,
+    figure,
+    fit,
+    interrupts,
+    new_plugin,
+    plot,
+    plugins,
+    run,
+    sweep,
+)
 from bendoframe.host.blame import culprit
 from bendoframe.host.manager import PluginImportError, Plugins, load_plugins
 from bendoframe.host.registry import DuplicatePluginError, UnknownPluginError
@@ -24,7 +36,7 @@ from bendoframe.scenes.atomic_file import OutputPathError
 from bendoframe.scenes.scene_io import SceneError, format_errors, one_line
 
 #: Each module adds its parser with ``register(subparsers)``; its handler is ``set_defaults(func=...)``.
-MODULES = [run, plugins, sweep, figure, convergence, fit, new_plugin]
+MODULES = [run, plot, animate, plugins, sweep, figure, convergence, fit, new_plugin]
 
 #: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
 BROKEN_PIPE = 141
@@ -39,6 +51,7 @@ class _Parser(argparse.ArgumentParser):
 
 def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
+    p.add_argument("--version", action="version", version=f"bendoframe {__version__}")
     p.add_argument("-p", "--plugin", action="append", default=[], metavar="MODULE",
                    help="also load this plugin module (dotted name or .py file); repeatable")
     sub = p.add_subparsers(dest="command", required=True)

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 from bendoframe.cli import interrupts
+from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.status import Status
 from bendoframe.scenes.atomic_file import OutputPathError, check_output
@@ -52,8 +53,8 @@ def _text(summary: dict, saved: Path | None) -> str:
         f"wall time     {num(summary['wall_s'], '.3f')} s ({summary['steps']} steps)",
     ]
     if "bendability" in summary:
-        lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}"
-                        f"  (tau_c = {num(summary['capillary_time_s'])} s)")
+        lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}")
+        lines.insert(2, f"tau_c         {num(summary['capillary_time_s'])} s")
     if saved is not None:
         lines.append(f"result        {saved}")
     return "\n".join(lines)
@@ -94,7 +95,13 @@ def save(result: Result, target: Path) -> tuple[Path | None, str]:
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
     target = output_path(args, scene.run.output)
-    result = run_scene(scene)
+    # a bar on a terminal for runs over a second; none with --json or into a pipe
+    progress = None if args.json else FrontProgress(scene.drop.x_plus, scene.run.t_end)
+    try:
+        result = run_scene(scene, on_front=progress)
+    finally:
+        if progress is not None:
+            progress.close()
     saved, problem = save(result, target) if target is not None else (None, "")
     summary = result.summary()
     if args.json:

@@ -21,6 +21,7 @@ from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
 from bendoframe.solver.events import equilibrium_event
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.profile_record import ProfileRecord
 from bendoframe.solver.record import Trajectory
 from bendoframe.solver.steppers import methods_for
 
@@ -46,8 +47,12 @@ def build_model(scene: Scene) -> Model:
         raise SceneError(str(exc)) from None
 
 
-def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -> Result:
-    """Run one scene; the result says how it ended and keeps everything computed."""
+def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None,
+              on_front: Callable[[float, float], None] | None = None) -> Result:
+    """Run one scene; the result says how it ended and keeps everything computed.
+
+    ``on_step(t)`` and ``on_front(t, x_plus)`` are called after every accepted step.
+    """
     model = build_model(scene)
     num, ctl = scene.numerics, scene.run
     discretiser = num.discretiser.create()
@@ -64,12 +69,12 @@ def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -
     if num.method not in methods_for(system.form):
         raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by "
                          f"{', '.join(methods_for(system.form))}, not {num.method!r}")
-    profile_x = np.linspace(0.0, 1.0, ctl.profile_points)
-    profile_times = np.linspace(0.0, ctl.t_end, ctl.profiles) if ctl.profiles else ()
+    profile_x = np.linspace(0.0, 1.0, ctl.profile_points) if ctl.profiles else np.empty(0)
+    profiles = ProfileRecord(system, ctl.profiles, profile_x, ctl.t_end)
     traj = integrate(
         system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
         max_steps=num.max_steps, max_volume_drift=num.max_volume_drift, max_wall_s=ctl.max_wall_s,
-        touch_gap=ctl.touch_gap, profile_times=profile_times, profile_x=profile_x, on_step=on_step,
+        touch_gap=ctl.touch_gap, profiles=profiles, on_step=on_step, on_front=on_front,
         # A strip without a free end holds the drop: it settles rather than leaving.
         extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
     )
@@ -79,7 +84,7 @@ def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None) -
         state_changes=traj.state_changes, y_final=traj.y_final,
         scene=scene.model_dump(mode="json"),
         provenance=provenance(scene.plugins),
-        derived=scene.laboratory.derived() if scene.laboratory else {},
+        derived={"relative_volume": scene.volume, **scene.laboratory.derived()} if scene.laboratory else {},
     )
 
 

@@ -187,7 +187,9 @@ def format_errors(error: ValidationError) -> str:
         message = shorten(e["msg"].removeprefix("Value error, "), MAX_LINE)
         got = e.get("input")
         shown = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {shorten(repr(got))})"
-        lines.append(f"{where}: {message}{shown}")
+        # a model-level check that names its own field ("laboratory.length = ...") says it once
+        lead = "" if message.startswith((f"{where}.", f"{where}:")) else f"{where}: "
+        lines.append(f"{lead}{message}{shown}")
     return "\n".join(lines)
 
 

@@ -152,6 +152,8 @@ class Controller:
         """Apply the state changes in (t_from, t_to]; the time of the first that needs a restart."""
         while (found := self.switching.first(dense, t_from, t_to)) is not None:
             t_from = found[1]
+            for observer in self.observers:
+                observer.changing()
             if self.switching.apply(*found):
                 return t_from
         return None

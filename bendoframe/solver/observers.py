@@ -9,12 +9,13 @@ a step it rejects out of the path.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from bendoframe.interfaces import SemiDiscreteSystem, Status
+from bendoframe.solver.profile_record import ProfileRecord
 from bendoframe.solver.record import Recorder
 from bendoframe.solver.steppers import Dense
 
@@ -45,6 +46,9 @@ class Observer:
     def started(self, t: float, y: np.ndarray) -> None:
         """The run starts from ``y`` at ``t``."""
 
+    def changing(self) -> None:
+        """The system is about to change its discrete state (a meniscus mode)."""
+
     def accepted(self, step: Step) -> Stop | None:
         """The run has advanced by ``step``; return a :class:`Stop` to end it here."""
         return None
@@ -63,21 +67,21 @@ class PathRecorder(Observer):
         self.recorder.state(step.t, step.y)
 
 
-class ProfileRecorder(Observer):
-    """Keeps the wall profile at each of the requested ``times`` the run passes."""
+class ProfileKeeper(Observer):
+    """Offers every recorded state to a :class:`~bendoframe.solver.profile_record.ProfileRecord`,
+    which keeps profiles spread evenly over the run (its end is not known in advance)."""
 
-    def __init__(self, recorder: Recorder, times: Sequence[float]) -> None:
-        self.recorder = recorder
-        self.wanted = sorted(times)
+    def __init__(self, record: ProfileRecord) -> None:
+        self.record = record
 
     def started(self, t: float, y: np.ndarray) -> None:
-        while self.wanted and self.wanted[0] <= t:
-            self.recorder.profile(self.wanted.pop(0), y)
+        self.record.step(t, y)
+
+    def changing(self) -> None:
+        self.record.flush()  # a profile may depend on the modes about to change
 
     def accepted(self, step: Step) -> None:
-        while self.wanted and self.wanted[0] <= step.t:
-            t = self.wanted.pop(0)
-            self.recorder.profile(t, step.dense(t))
+        self.record.step(step.t, step.y)
 
 
 class VolumeGuard(Observer):
@@ -134,11 +138,11 @@ class WallClock(Observer):
 
 
 class Progress(Observer):
-    """Calls ``report(t)`` after every accepted step (progress bars)."""
+    """Calls ``report(t, y)`` after every accepted step (progress bars, watchdogs)."""
 
-    def __init__(self, report: Callable[[float], None]) -> None:
+    def __init__(self, report: Callable[[float, np.ndarray], None]) -> None:
         self.report = report
 
     def accepted(self, step: Step) -> None:
         if not step.restart:
-            self.report(step.t)
+            self.report(step.t, step.y)

@@ -53,13 +53,10 @@ _PATH = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x")
 
 @dataclass
 class Recorder:
-    """Collects :class:`RunArrays` while a run goes on."""
+    """Collects the path of :class:`RunArrays` while a run goes on."""
 
     system: SemiDiscreteSystem
-    profile_x: np.ndarray
     columns: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in _PATH})
-    profile_t: list[float] = field(default_factory=list)
-    profile_h: list[np.ndarray] = field(default_factory=list)
 
     def state(self, t: float, y: np.ndarray) -> None:
         """Record the state ``y`` at ``t``."""
@@ -70,19 +67,12 @@ class Recorder:
                                        system.volume(y), gap, where)):
             c[name].append(value)
 
-    def profile(self, t: float, y: np.ndarray) -> None:
-        """Record the wall profile of ``y`` at ``t``."""
-        self.profile_t.append(float(t))
-        self.profile_h.append(self.system.profile(y, self.profile_x))
-
     @property
     def steps(self) -> int:
         """States recorded after the initial one."""
         return len(self.columns["t"]) - 1
 
-    def arrays(self) -> RunArrays:
-        """The recorded arrays."""
-        profile_x = self.profile_x if self.profile_t else np.empty(0)
-        profile_h = np.array(self.profile_h).reshape(len(self.profile_t), profile_x.size)
+    def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray) -> RunArrays:
+        """The recorded path, with the wall profiles kept beside it."""
         return RunArrays(**{name: np.array(v) for name, v in self.columns.items()},
-                         profile_t=np.array(self.profile_t), profile_x=profile_x, profile_h=profile_h)
+                         profile_t=profile_t, profile_x=profile_x, profile_h=profile_h)

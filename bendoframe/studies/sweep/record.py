@@ -20,8 +20,8 @@ from bendoframe.host.blame import culprit
 from bendoframe.host.manager import load_plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.result import Result
 from bendoframe.scenes.runner import run_scene
+from bendoframe.scenes.result import Result
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.studies.sweep.cases import Case
 
@@ -149,6 +149,8 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
         record.update(
             {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.drop.x_plus}
         )
+        # a record keeps no wall profiles, so the run computes none
+        scene = scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
         result = run_scene(scene, on_step=_watchdog(case.max_wall_s))
         outcome = _outcome(result, case.t_X)
     except SceneError as exc:
