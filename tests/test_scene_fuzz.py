@@ -15,12 +15,12 @@ import json
 import math
 from typing import Any
 
-import bendoframe.scenes.runner as run_module
 import pytest
 from hypothesis import given, note, settings
 from hypothesis import strategies as st
 
 import bendoframe as bf
+import bendoframe.scenes.runner as run_module
 from bendoframe.host.manager import default_plugins
 
 # -- valid scenes -----------------------------------------------------------------------

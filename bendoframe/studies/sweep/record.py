@@ -20,8 +20,8 @@ from bendoframe.host.blame import culprit
 from bendoframe.host.manager import load_plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.result import Result
+from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.studies.sweep.cases import Case
 
