@@ -215,7 +215,7 @@ def test_quantities_parse_and_refuse_bad_specs():
 
 def test_quantity_undefined_is_recorded_not_raised():
     # the run stops at t_end = 0.05, long before x_+ reaches 1: t_0.7 has no value
-    table = study(bf.load_scene(REFERENCE, ["run.t_end=0.05"]), cells=[10], progress=False)
+    table = study(bf.load_scene(REFERENCE, ["run.t_end=0.05"]), cells=[10], rtols=[1e-6], progress=False)
     (row,) = table.rows
     assert row.status == "undefined"
     assert "t_0.7 is undefined" in row.message and "t_end" in row.message
