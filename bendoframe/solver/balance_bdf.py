@@ -17,8 +17,9 @@ A mass matrix that is singular or badly scaled (pressures whose masses are four-
 integrals) is harmless here, where an explicit ODE dy/dt = Phi'^-1 F would be hopelessly
 stiff and ill-conditioned.
 
-The solver looks like one of scipy's ``OdeSolver`` objects to :func:`bendoframe.solver.controller.integrate`:
-``step()``, ``t``, ``y``, ``status``, ``dense_output()``, ``nfev``, ``njev``, ``nlu``.
+An ODE dy/dt = f is the special case Phi = y, G = 0, F = f (:mod:`bendoframe.solver.ode_form`):
+the same formulas (:mod:`bendoframe.solver.ndf`), Newton rules and step-size control. The
+algorithm and its sources are described in docs/integrator.md.
 """
 
 from __future__ import annotations
@@ -29,7 +30,15 @@ import numpy as np
 from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
-from bendoframe.solver.ndf import ALPHA, ERROR_CONST, GAMMA, MAX_ORDER, NDFDenseOutput, rescale_matrix, unit_rescale
+from bendoframe.solver.ndf import (
+    ALPHA,
+    ERROR_CONST,
+    GAMMA,
+    MAX_ORDER,
+    NDFDenseOutput,
+    rescale_matrix,
+    unit_rescale,
+)
 
 NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
