@@ -46,7 +46,7 @@ _COMPLEX_STEP = 1e-30
 _NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
 _RESTORE_MAXITER = 10  # volume corrections along a stale slope, while the defect shrinks
 _FIRST_TOL = 0.1  # stricter when only the last rate vouches for one iteration (ode15s)
-_STALL_RATE = 0.5  # a fresh Jacobian's Newton contracts far faster unless it sees round-off
+_STALL_RATE = 0.9  # ode15s's 'too slow'; a fresh Jacobian's Newton contracts far faster unless it sees round-off
 _ROUNDOFF_TOL = 0.5  # ode15s's Newton tolerance (errit <= 0.5 rtol), for round-off-limited corrections
 
 
@@ -56,6 +56,10 @@ def _rms(x: np.ndarray) -> float:
 
 class BalanceBDF:
     """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
+
+    #: A first correction is accepted when the last contraction rate seen with this matrix
+    #: puts the remaining error below this fraction of ``newton_tol`` (ode15s).
+    first_tol = _FIRST_TOL
 
     def __init__(self, system: BalanceSystem, t0: float, y0: np.ndarray, t_bound: float,
                  rtol: float = 1e-6, atol: float = 1e-9) -> None:
@@ -266,7 +270,7 @@ class BalanceBDF:
             if dy_norm < _NOISE_FLOOR * self.newton_tol:
                 return True, y, force
             if dy_norm_old is None:  # the rate last seen with this matrix may vouch for one iteration
-                if self._rate is not None and self._rate / (1.0 - self._rate) * dy_norm < _FIRST_TOL * self.newton_tol:
+                if self._rate is not None and self._rate / (1.0 - self._rate) * dy_norm < self.first_tol * self.newton_tol:
                     return True, y, force
             else:
                 rate = dy_norm / dy_norm_old

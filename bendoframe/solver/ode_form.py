@@ -56,6 +56,12 @@ class OdeBDF(BalanceBDF):
         dense array.
     """
 
+    #: No first correction is accepted on an earlier rate: a moving-mesh Jacobian goes stale
+    #: within a step (the finite-volume meniscus columns change by factors 100-1000 between
+    #: the predictor and the solution), and one-iteration steps made the temporal error of
+    #: the finite-volume reference at rtol 1e-6 150 rtol instead of ~30.
+    first_tol = 0.0
+
     def __init__(self, fun: Callable, jac: Callable, t0: float, y0: np.ndarray, t_bound: float,
                  rtol: float = 1e-6, atol: float = 1e-9) -> None:
         self.fun, self.jac = fun, jac
