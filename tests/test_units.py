@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bendoframe as bf
-from bendoframe import units
+from bendoframe.scenes import units
 
 # The supplement's SLIPS / pre-wetting channel, as numbers in each field's own unit...
 SI = {
