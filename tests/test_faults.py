@@ -22,7 +22,7 @@ import pytest
 from cli_process import exec_cli, start_cli
 
 import bendoframe as bf
-from bendoframe.sweep import load_results
+from bendoframe.sweep import load_results, load_sweep, run_sweep
 from bendoframe.sweep.lock import DirectoryLock
 
 ROOT = Path(__file__).parent.parent
@@ -172,21 +172,24 @@ def parts(directory: Path) -> list[dict]:
     return [json.loads(p.read_text()) for p in sorted((directory / "parts").glob("*.json"))]
 
 
-def test_a_corrupt_part_is_set_aside_and_its_case_run_again(tmp_path):
+def test_a_corrupt_part_is_set_aside_and_its_case_run_again(tmp_path, monkeypatch):
+    # in this process (the store is the same code whichever process runs it): four
+    # interpreter starts would cost more than the cases
+    monkeypatch.chdir(tmp_path)
     sweep_file(tmp_path)
-    assert exec_cli(["sweep", "w.toml", "-j", "1", "--no-progress"], tmp_path).status == 0
+    first = run_sweep(load_sweep("w.toml"), jobs=1, progress=False)
+    assert first.ran == 4
     files = sorted((tmp_path / "out" / "parts").glob("*.json"))
     files[0].write_text("")  # empty
     files[1].write_text(files[1].read_text()[:40])  # truncated
     files[2].write_text("{}")  # valid JSON, not a record
-    again = exec_cli(["sweep", "w.toml", "-j", "1", "--no-progress"], tmp_path)
-    assert again.status == 0 and "3 run, 1 already done" in again.stdout, again.stderr
+    again = run_sweep(load_sweep("w.toml"), jobs=1, progress=False)
+    assert (again.ran, again.skipped) == (3, 1)
     assert len(list((tmp_path / "out" / "parts" / "invalid").iterdir())) == 3  # kept for inspection
     table = load_results(tmp_path / "out")
     assert sorted(table["drop.volume"]) == [0.2, 0.25, 0.3, 0.35]  # each case exactly once
     assert set(table["status"]) == {"reached_end"}
-    retry = exec_cli(["sweep", "w.toml", "-j", "1", "--no-progress", "--retry-failed"], tmp_path)
-    assert retry.status == 0 and "0 run" in retry.stdout
+    assert run_sweep(load_sweep("w.toml"), jobs=1, progress=False, retry_failed=True).ran == 0
 
 
 @pytest.mark.parametrize("signum, status", [pytest.param(signal.SIGINT, 130, marks=pytest.mark.slow),
