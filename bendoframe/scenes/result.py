@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.optimize import brentq
 
-from bendoframe.scenes import result_view
 from bendoframe.interfaces.status import Status
+from bendoframe.scenes import result_view
 from bendoframe.scenes.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 
