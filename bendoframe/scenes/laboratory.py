@@ -6,10 +6,10 @@
     tau_c = mu L^2 / (|gamma cos(theta)| H0)     capillary time
 
 Each field is a number in its own unit or a string with units (``"27 mm"``, read by pint:
-:mod:`bendoframe.units`). The drop is given by its pipetted volume, by its measured length
+:mod:`bendoframe.scenes.units`). The drop is given by its pipetted volume, by its measured length
 in the channel (``drop_length``: V_hat = drop_length / L), or by ``drop.volume`` (V_hat
 itself). A channel whose nu or V_hat is far outside any experiment is refused with a
-guess at the unit mistake (:mod:`bendoframe.lab_plausibility`).
+guess at the unit mistake (:mod:`bendoframe.scenes.lab_plausibility`).
 """
 
 from __future__ import annotations

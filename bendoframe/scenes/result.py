@@ -141,7 +141,7 @@ class Result(Trajectory):
             derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
         )
 
-    # -- looking at the run (bendoframe.scenes.result_view, bendoframe.plots) --------------------
+    # -- looking at the run (bendoframe.scenes.result_view, bendoframe.scenes.plots) --------------------
 
     def wall(self, t: float) -> result_view.Wall:
         """The strips (at +-h(x)) and the drop (x_- to x_+) at time t: :func:`.result_view.wall`."""
@@ -156,7 +156,7 @@ class Result(Trajectory):
         return result_view.to_dataframe(self)
 
     def plot(self, path: str | Path | None = None, snapshots: int = 4) -> Figure:
-        """The run in one figure (needs matplotlib): :func:`bendoframe.plots.run_figure.draw`."""
-        from bendoframe.plots.run_figure import draw
+        """The run in one figure (needs matplotlib): :func:`bendoframe.scenes.plots.run_figure.draw`."""
+        from bendoframe.scenes.plots.run_figure import draw
 
         return draw(self, path, snapshots=snapshots)
