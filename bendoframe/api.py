@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from bendoframe.host.manager import Plugins
+from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.scenes.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
@@ -83,7 +83,7 @@ def run(
     >>> result.t_X(0.7), result.wall(1.0).h.min()                     # doctest: +SKIP
     """
     data = with_overrides(scene_mapping(scene), overrides, keywords)
-    return run_scene(validate(data, plugins), plugins)
+    return run_scene(validate(data, default_plugins() if plugins is None else plugins))
 
 
 def sweep(

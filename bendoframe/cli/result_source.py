@@ -29,7 +29,7 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
         scene = load_scene(path, args.overrides, plugins)
         progress = FrontProgress(scene.drop.x_plus, scene.run.t_end)
         try:
-            return run_scene(scene, plugins, on_front=progress)
+            return run_scene(scene, on_front=progress)
         finally:
             progress.close()
     if args.overrides:
