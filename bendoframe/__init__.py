@@ -6,12 +6,12 @@ Phys. Rev. Lett. 123, 074503 (2019), and its supplement.
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
 from bendoframe.api import run, sweep
 from bendoframe.host.manager import Plugins, default_plugins
+from bendoframe.host.provenance import package_version
 from bendoframe.interfaces.status import Status
 from bendoframe.scenes import runner, scene_io
 from bendoframe.scenes.result import Result
@@ -19,10 +19,7 @@ from bendoframe.scenes.runner import build_model, run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError
 
-try:
-    __version__ = version("bendoframe")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
+__version__ = package_version()
 
 
 

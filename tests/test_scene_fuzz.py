@@ -36,6 +36,7 @@ def valid_scenes(draw) -> dict[str, Any]:
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": draw(st.floats(-50.0, 50.0)), "wetting": "equal-angles"},
         "numerics": {
+            "discretiser": "finite-volume",
             "cells": draw(st.integers(8, 400)),
             "method": draw(st.sampled_from(["BDF", "Radau"])),
             "rtol": draw(st.floats(1e-10, 1e-3)),

@@ -16,7 +16,6 @@ import traceback
 
 from pydantic import ValidationError
 
-from bendoframe import __version__
 from bendoframe.cli import (
     animate,
     convergence,
@@ -31,6 +30,7 @@ from bendoframe.cli import (
 )
 from bendoframe.host.blame import culprit
 from bendoframe.host.manager import PluginImportError, Plugins, load_plugins
+from bendoframe.host.provenance import package_version
 from bendoframe.host.registry import DuplicatePluginError, UnknownPluginError
 from bendoframe.scenes.atomic_file import OutputPathError
 from bendoframe.scenes.scene_io import SceneError, format_errors, one_line
@@ -51,7 +51,7 @@ class _Parser(argparse.ArgumentParser):
 
 def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="bendoframe", description="Simulate bendotaxis (Bradley et al., PRL 2019).")
-    p.add_argument("--version", action="version", version=f"bendoframe {__version__}")
+    p.add_argument("--version", action="version", version=f"bendoframe {package_version()}")
     p.add_argument("-p", "--plugin", action="append", default=[], metavar="MODULE",
                    help="also load this plugin module (dotted name or .py file); repeatable")
     sub = p.add_subparsers(dest="command", required=True)

@@ -25,6 +25,11 @@ def _library_versions() -> dict[str, str | None]:
     return versions
 
 
+def package_version() -> str:
+    """bendoframe's installed version (``0+unknown`` in a source tree never installed)."""
+    return _library_versions()["bendoframe"] or "0+unknown"
+
+
 def provenance(plugins: Plugins) -> dict:
     """Versions of Python, the libraries and every loaded plugin, and the time of the run."""
     return {
