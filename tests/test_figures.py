@@ -157,8 +157,9 @@ def test_figure_runs_its_sweeps_with_the_plugins_given_by_p(monkeypatch, tmp_pat
 
     from bendoframe.studies.figures import common
 
-    class Seen(Exception):
-        """Stops the figure once its first sweep is asked for."""
+    class Seen(BaseException):
+        """Stops the figure once its first sweep is asked for (past the command line's
+        report of internal errors, which catches Exception)."""
 
     def record(spec, **options):
         raise Seen(options)

@@ -46,7 +46,8 @@ def not_blank(image) -> None:
 
 def test_wall_at_the_start_is_the_flat_channel(result):
     # finite volumes start exactly flat: h(x, 0) = h0 = 1, the parallel channel at rest
-    fv = bf.run(SCENE, numerics={"cells": 16, "rtol": 1e-5, "atol": 1e-8}, run__t_end=1e-3)
+    fv = bf.run(SCENE, numerics={"discretiser": "finite-volume", "cells": 16, "rtol": 1e-5, "atol": 1e-8},
+                run__t_end=1e-3)
     np.testing.assert_allclose(fv.wall(0.0).h, 1.0, rtol=0, atol=1e-14)  # round-off only
     # the spectral scheme starts as flat as a polynomial pressure allows (its
     # initial_state module): the misfit is its t = 0+ boundary layer, measured 1.3e-6
