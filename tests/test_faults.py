@@ -26,9 +26,9 @@ from bendoframe.studies.sweep import load_results, load_sweep, run_sweep
 from bendoframe.studies.sweep.lock import DirectoryLock
 
 ROOT = Path(__file__).parent.parent
-#: A run that takes minutes (200 cells at rtol 1e-10) - it is always interrupted.
-LONG = ["--set", "numerics.cells=200", "--set", "numerics.rtol=1e-10", "--set", "numerics.atol=1e-13"]
-QUICK = ["--set", "numerics.cells=16", "--set", "numerics.rtol=1e-5", "--set", "numerics.atol=1e-8"]
+#: A run that takes minutes (finite volume, 200 cells at rtol 1e-10) - it is always interrupted.
+LONG = ["--set", "numerics.discretiser=finite-volume", "--set", "numerics.cells=200", "--set", "numerics.rtol=1e-10", "--set", "numerics.atol=1e-13"]
+QUICK = ["--set", "numerics.discretiser=finite-volume", "--set", "numerics.cells=16", "--set", "numerics.rtol=1e-5", "--set", "numerics.atol=1e-8"]
 
 
 def wait_for(condition, timeout: float, what: str) -> None:

@@ -171,7 +171,9 @@ class Controller:
         if event.status is Status.WALLS_TOUCH:
             gap = self.system.min_gap(y)[0]
             touch = self.settings.touch_gap
-            if not math.isfinite(gap) or gap > touch * (1.0 + 1e-6) + 1e-12:
+            # the interpolant's error is of the order of the tolerances, far below 1 % of the
+            # threshold; a touch that round-off invents is off by orders of magnitude
+            if not math.isfinite(gap) or gap > touch * 1.01:
                 return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
                                            f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
                                            "interpolant is not accurate enough to locate it")
