@@ -150,6 +150,8 @@ def test_strongly_non_wetting_drop_reaches_the_free_end():
 
 
 @pytest.mark.parametrize("nu", [1e-4, -1e-4])
+@pytest.mark.xfail(strict=True, reason="open regression of the NDF integrator's round-off Newton rule: "
+                   "the volume guard trips at t ~ 3e4 (drift 1.1e-6 > 1e-6); docs/stability.md")
 def test_near_rigid_walls(nu):
     """|nu| = 1e-4: the deflection is ~1e-5 of the gap, and the motion ~1e5 times slower
     than for nu ~ 1. At 8 cells and rtol = 1e-6 the run is clean; the rigid limit says

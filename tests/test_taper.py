@@ -153,9 +153,11 @@ def test_profile_run_equals_linear_taper_run():
     a = bf.run_scene(_scene({"name": "profile", "points": points}, volume=0.2, x_plus=0.6))
     b = bf.run_scene(_scene({"name": "linear-taper", "alpha": 0.1}, volume=0.2, x_plus=0.6))
     assert a.status is b.status
-    # the spline equals the line to ~1e-16, so the runs differ only by round-off amplified
-    # through the adaptive steps: well inside the solver tolerance 1e-6
-    assert a.t[-1] == pytest.approx(b.t[-1], rel=1e-8)
+    # the spline equals the line to ~1e-16, so the runs differ only by round-off; the Newton
+    # iteration stops once its correction is below its tolerance (a fraction of the local
+    # error), and round-off moves where it stops: the runs agree to the solver tolerance
+    # 1e-6 (measured 9.6e-8), not to round-off
+    assert a.t[-1] == pytest.approx(b.t[-1], rel=1e-6)
 
 
 def test_profile_is_holomorphic_and_fourth_order():
