@@ -7,7 +7,7 @@ import math
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, load_or_run
+from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
 from bendoframe.host.manager import Plugins
 
 
@@ -45,8 +45,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         return 2
 
     result = load_or_run(args, plugins)
-    if result.profile_t.size == 0:
-        print("bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to animate", file=sys.stderr)
+    if without_profiles(result, "animate"):
         return 2
     try:
         animate(result, out, fps=args.fps, duration=args.duration)

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, load_or_run
+from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
 from bendoframe.host.manager import Plugins
 
 
@@ -32,8 +32,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         print(f"bendoframe: --snapshots must lie in 2 <= N <= 12 (got {args.snapshots})", file=sys.stderr)
         return 2
     result = load_or_run(args, plugins)
-    if result.profile_t.size == 0:
-        print("bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to draw", file=sys.stderr)
+    if without_profiles(result, "draw"):
         return 2
     try:
         out.parent.mkdir(parents=True, exist_ok=True)

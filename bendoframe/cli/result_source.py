@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import zipfile
 from pathlib import Path
 
@@ -40,3 +41,11 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
         return Result.load(path)
     except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
         raise SceneError(f"{path.name}: not a bendoframe result file ({type(exc).__name__})") from None
+
+
+def without_profiles(result: Result, task: str) -> bool:
+    """True, having said so on stderr, when ``result`` kept no wall profiles to ``task``."""
+    if result.profile_t.size:
+        return False
+    print(f"bendoframe: this run kept no wall profiles (run.profiles = 0): nothing to {task}", file=sys.stderr)
+    return True
