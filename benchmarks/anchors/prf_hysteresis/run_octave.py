@@ -17,7 +17,7 @@ Every variant also replaces their progress message (MATLAB string functions ``jo
 string arrays that Octave lacks) by a plain ``fprintf``; ``deval.m`` here stands in for
 MATLAB's ``deval``.
 
-Usage (2 workers; each case 10-120 s)::
+Usage (2 workers; each case a few minutes with ``--jacobian fd``, the default)::
 
     python benchmarks/anchors/prf_hysteresis/run_octave.py \
         --mirror /work/.mirror/alextbradley+Contact-angle-hysteresis-PRF/repo \
@@ -112,9 +112,10 @@ def commit_of(mirror: Path) -> str:
 
 def run_case(code: Path, case: dict, scratch: Path, timeout: float) -> dict:
     out = scratch / f"{case['variant']}_{case['x_plus0']}_{case['lambda']}.txt"
+    ad = "true" if case["jacobian"] == "ad" else "false"
     call = (
         f"prf_case('{code}', {case['nu']}, {case['lambda']}, {case['V']}, {case['x_plus0']}, "
-        f"{case['N']}, {case['t_end']}, '{out}', true)"
+        f"{case['N']}, {case['t_end']}, '{out}', {ad})"
     )
     start = time.perf_counter()
     try:
@@ -160,6 +161,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cells", type=int, default=50)
     ap.add_argument("--t-end", type=float, default=10.0)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument(
+        "--jacobian",
+        choices=("fd", "ad"),
+        default="fd",
+        help="ode15s's difference quotients (fd, ~3 min a case) or their PMAD Jacobian (ad, "
+        "over 15 min a case under Octave); the same solution to the tolerances",
+    )
     ap.add_argument("--timeout", type=float, default=1800.0)
     args = ap.parse_args(argv)
     if shutil.which("octave-cli") is None:
@@ -175,6 +183,7 @@ def main(argv: list[str] | None = None) -> int:
             V=args.volume,
             N=args.cells,
             t_end=args.t_end,
+            jacobian=args.jacobian,
         )
         for v, lam, x in itertools.product(args.variants, args.lambdas, args.x_plus0)
     ]
@@ -209,6 +218,7 @@ def write(args: argparse.Namespace, rows: list[dict]) -> None:
         "V",
         "N",
         "t_end",
+        "jacobian",
         "outcome",
         "istouch",
         "t_final",
