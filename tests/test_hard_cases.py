@@ -150,16 +150,14 @@ def test_strongly_non_wetting_drop_reaches_the_free_end():
 
 
 @pytest.mark.parametrize("nu", [1e-4, -1e-4])
-@pytest.mark.xfail(strict=True, reason="open regression of the NDF integrator's round-off Newton rule: "
-                   "the volume guard trips at t ~ 3e4 (drift 1.1e-6 > 1e-6); docs/stability.md")
 def test_near_rigid_walls(nu):
     """|nu| = 1e-4: the deflection is ~1e-5 of the gap, and the motion ~1e5 times slower
     than for nu ~ 1. At 8 cells and rtol = 1e-6 the run is clean; the rigid limit says
     |nu| t_0.7 -> 12.84 for V = 0.3 (tests/test_properties.py measures the limit from
     nu = 1e-1 .. 1e-3, converging linearly in nu, so nu = 1e-4 must sit within ~1e-3)."""
     result = run(scene(nu=nu, cells=8, rtol=1e-6))
-    # scipy's BDF with the complex-step Jacobian reached the end here (612-904 steps);
-    # see docs/stability.md, "Near-rigid walls", for the open regression
+    # the steps reach ~1e3 here, and the volume is kept only because the integrator
+    # restores it after each step (docs/stability.md, "Near-rigid walls")
     assert result.status == bf.Status.REACHED_END, f"{result.status.value}: {result.message}"
     limit = {True: 12.8413, False: 12.8436}[nu > 0]  # |nu| t_0.7 at nu = +-1e-3, 8 cells
     # the nu -> 0 correction is ~0.1 per unit nu (12.73 at 0.1, 12.83 at 0.01) and the
@@ -273,11 +271,15 @@ def test_the_two_models_meet_where_both_are_resolved():
 
 
 def test_the_volume_guard_keeps_only_the_trusted_path():
-    """V = 0.005 at 8 cells trips numerics.max_volume_drift: every state kept, the profiles
-    included, is within the bound, and the message names the setting to change."""
+    """V = 0.005 at 8 cells, its volume kept only by the solves, trips
+    numerics.max_volume_drift: every state kept, the profiles included, is within the
+    bound, and the message names the setting to change."""
     data = scene(volume=0.005, cells=8, t_end=50.0)
     system = (default_plugins()["discretiser"].create("finite-volume")
               .build(bf.build_model(bf.validate(data)), 8))
+    # A scheme that declares its volume linear has it restored after every step, and its
+    # drift never grows; the guard watches the schemes that do not.
+    system.volume_weights = None
     traj = integrate(system, t_end=50.0, rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000,
                      max_volume_drift=DRIFT, profiles=ProfileRecord(system, 200, np.linspace(0.0, 1.0, 5), 50.0))
     assert traj.status == bf.Status.FAILED

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, note, settings
 from hypothesis import strategies as st
-from scipy.interpolate import CubicHermiteSpline
+from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
@@ -154,9 +154,6 @@ def _support_registered(name: str) -> bool:
                     reason="the clamped-clamped support (plugins/clamped_clamped.py) is not registered yet")
 @SIMULATIONS
 @given(nu=signed_nu, volume=st.floats(0.15, 0.4), offset=st.floats(0.05, 0.3), cells=st.integers(20, 30))
-@pytest.mark.xfail(strict=True, reason="open regression of the NDF integrator's round-off Newton rule: "
-                   "mirror-image finite-volume runs differ by up to 9e-4 (nu = -16.6, V = 0.21), "
-                   "beyond their tolerance; docs/stability.md")
 def test_clamped_clamped_runs_from_mirror_positions_are_mirror_images(nu, volume, offset, cells):
     """Both ends clamped: the problem is symmetric under x -> 1 - x, so a drop started at
     x_+(0) = a and one started with x_-(0) = 1 - a move as mirror images,
@@ -172,14 +169,17 @@ def test_clamped_clamped_runs_from_mirror_positions_are_mirror_images(nu, volume
         assert result.status in {bf.Status.T_END, bf.Status.EQUILIBRIUM}, result.message
         assert_finite(result)
     t_common = min(right.t[-1], left.t[-1])
-    spline = CubicHermiteSpline(right.t, right.x_plus, right.dx_plus)
+    # through the positions alone: the recorded speeds of these slow drifts (~1e-4) are
+    # fifth differences of the cells and carry their round-off, up to ~1e-3 at 20-30 cells
+    # (docs/stability.md), which a Hermite spline would turn into errors of 1e-3 in x
+    spline = CubicSpline(right.t, right.x_plus)
     keep = left.t <= t_common
     mirrored = 1.0 - left.x_minus[keep]
     # two independent runs, each with error ~ rtol (1e-5) relative on positions ~0.5-1; the
     # dynamics contract toward the centre, so errors do not grow, but each run's Newton
-    # iterations stop at their own tolerance (half the local error, as in ode15s), so the
-    # two errors are independent and add: measured up to 1.9e-4 (nu = 1, V = 0.15, 20
-    # cells); 5e-4 is 50 rtol
+    # iterations stop at their own tolerance, so the two errors are independent and add:
+    # measured up to 4e-5 (nu = -16.6, V = 0.21, 30 cells; each run within 4e-5 of an
+    # rtol 1e-9 reference, and those two mirror each other to 1e-6); 5e-4 is 50 rtol
     np.testing.assert_allclose(spline(left.t[keep]), mirrored, atol=5e-4, rtol=0,
                                err_msg="the mirror-image runs differ")
     # the drift is toward the centre and never past it (the sign of f_c, supplement); the

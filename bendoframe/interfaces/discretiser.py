@@ -35,6 +35,11 @@ class SemiDiscreteSystem(ABC):
     #: True when the semi-discrete system keeps the drop volume exactly (a linear invariant):
     #: any drift is then round-off, and the integrator may stop a run whose drift grows.
     conserves_volume: bool = False
+    #: The weights w of a volume that is linear in the state, V = w @ y (``None``: not
+    #: linear). The integrator then puts V where its formulas put it after each step, by
+    #: the smallest change that does, along w: Newton's solves keep it only to their
+    #: round-off, which grows with the step's stiffness.
+    volume_weights: np.ndarray | None = None
     #: Where x_- and x_+ sit in the state vector (for the meniscus speed).
     menisci_index: tuple[int, int] = (-2, -1)
     #: How the system is written, which decides the integrator that advances it: ``"ode"``

@@ -33,7 +33,10 @@ class _AsBalance:
     measured = ()
     volume_rows = None
     volume_coordinate = None
-    conserves_volume = True
+    #: The volume row of the formulas gives each step's volume, w @ (y_pred - psi) + c w @ f,
+    #: conserving or not: f's rows sum to zero or to the losses, so one rule serves both,
+    #: and an effect of zero strength leaves every bit of the run as it was.
+    conserves_volume = False
     complex_step = False
 
     def __init__(self, size: int) -> None:
@@ -54,6 +57,15 @@ class OdeBDF(BalanceBDF):
     jac
         df/dy: a sparse matrix (any format; CSC with sorted indices is used as it is) or a
         dense array.
+    invariant
+        Weights w of a linear functional w @ y, a drop volume, or ``None``. The formulas
+        advance it exactly (kept, or following the losses that f's rows sum to), but each
+        Newton solve only to its round-off, which grows with c |J| (the near-rigid
+        finite-volume runs drifted by 1e-6 at steps of 1e3): after each step y is moved
+        along w to where the formulas put it.
+    conserves
+        True when w @ y is invariant: an interpolated state is then moved onto its initial
+        value too.
     """
 
     #: No first correction is accepted on an earlier rate: a moving-mesh Jacobian goes stale
@@ -63,8 +75,11 @@ class OdeBDF(BalanceBDF):
     first_tol = 0.0
 
     def __init__(self, fun: Callable, jac: Callable, t0: float, y0: np.ndarray, t_bound: float,
-                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
+                 rtol: float = 1e-6, atol: float = 1e-9, invariant: np.ndarray | None = None,
+                 conserves: bool = False) -> None:
         self.fun, self.jac = fun, jac
+        self.invariant = None if invariant is None else np.asarray(invariant, dtype=float)
+        self.conserves = conserves and invariant is not None
         self._diagonal: tuple[np.ndarray, np.ndarray] | None = None  # (indices, slots)
         super().__init__(_AsBalance(np.size(y0)), t0, y0, t_bound, rtol=rtol, atol=atol)
 
@@ -80,6 +95,20 @@ class OdeBDF(BalanceBDF):
                 J.sort_indices()
             return J
         return np.asarray(J, dtype=float)
+
+    def _volume_of(self, phi: np.ndarray) -> float:
+        return 0.0 if self.invariant is None else float(self.invariant @ phi)
+
+    def _restore_volume(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray]:
+        """y moved along the invariant's weights w by the least change that puts w @ y at ``volume``."""
+        w = self.invariant
+        if w is None:
+            return y, y
+        y = y + (volume - w @ y) / (w @ w) * w
+        return y, y
+
+    def project(self, y: np.ndarray) -> np.ndarray:
+        return self._restore_volume(self.t, y, self._volume)[0] if self.conserves else y
 
     def _mass_matrix(self, frame) -> None:
         return None

@@ -122,7 +122,9 @@ def _jacobian(system: SemiDiscreteSystem) -> tuple[Callable, GroupedJacobian | N
 
 def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
     jac, grouped = _jacobian(system)
-    return NDFStepper(OdeBDF(system.rhs, jac, t0, y0, t_end, rtol=rtol, atol=atol), grouped)
+    solver = OdeBDF(system.rhs, jac, t0, y0, t_end, rtol=rtol, atol=atol,
+                    invariant=system.volume_weights, conserves=system.conserves_volume)
+    return NDFStepper(solver, grouped)
 
 
 def _radau(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:

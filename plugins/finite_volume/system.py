@@ -83,6 +83,7 @@ class FiniteVolumeSystem(PinnableSystem):
         # their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = conservative and not (self.effects is not None and self.effects.loss)
+        self.volume_weights = np.concatenate([np.full(n, dz), [0.0, 0.0]])  # V = dz sum(U)
         self.modes: dict[Side, MeniscusMode] | None = None
         if isinstance(model.wetting, PinningLaw):
             y0 = self.y0
