@@ -155,9 +155,11 @@ def test_profile_run_equals_linear_taper_run():
     assert a.status is b.status
     # the spline equals the line to ~1e-16, so the runs differ only by round-off; the Newton
     # iteration stops once its correction is below its tolerance (a fraction of the local
-    # error), and round-off moves where it stops: the runs agree to the solver tolerance
-    # 1e-6 (measured 9.6e-8), not to round-off
-    assert a.t[-1] == pytest.approx(b.t[-1], rel=1e-6)
+    # error, up to half of it where the corrections are noise), and round-off moves where it
+    # stops: the runs agree to the integrator's own error, not to round-off. Measured 1.7e-6;
+    # the temporal error of a finite-volume run at rtol 1e-6 is ~3e-5 (the reference's
+    # t_0.7 against its time-converged value), and 1e-5 is a third of that
+    assert a.t[-1] == pytest.approx(b.t[-1], rel=1e-5)
 
 
 def test_profile_is_holomorphic_and_fourth_order():

@@ -286,10 +286,23 @@ class BalanceBDF:
                 if error < self.newton_tol:
                     return True, y, force
                 if error * rate ** (NEWTON_MAXITER - 1 - iteration) > self.newton_tol:
-                    return False, y, force  # too slow to converge in the iterations left
+                    return self._at_noise_floor(dy_norm), y, force  # too slow in the iterations left
             phi, frame, force = self._balance(t_new, y)
             dy_norm_old = dy_norm
-        return False, y, force
+        return self._at_noise_floor(dy_norm), y, force
+
+    def _at_noise_floor(self, dy_norm: float) -> bool:
+        """Whether an iteration that cannot meet ``newton_tol`` ends on an acceptable iterate.
+
+        With a Jacobian of this step Newton contracts fast unless the residual is noise;
+        under noise the ratio of successive corrections is itself noise, anywhere from 0.3
+        to 2, so a stall (rate >= 1) and a slow contraction are one case: the iterate is
+        accepted when its last correction is below ode15s's Newton tolerance. (The
+        finite-volume runs at nu = -1, V_hat = 0.2, where one ulp of the cells moves the
+        meniscus speed by 20-70 %, failed their Newton iterations 1.7 times a step when only
+        a stall was accepted.) With an older Jacobian the matrix is refreshed instead.
+        """
+        return self._fresh and dy_norm < _ROUNDOFF_TOL
 
     # -- the pieces of the Newton iteration that depend on the form of the system ---------
 
