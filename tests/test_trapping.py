@@ -3,8 +3,6 @@ checked against the end states of full runs (bendoframe.studies.trapping.quasi_s
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -12,6 +10,8 @@ from scipy.integrate import quad
 import bendoframe as bf
 from bendoframe.scenes.runner import build_model
 from bendoframe.studies.trapping import (
+    authors_law,
+    authors_scene,
     front_can_rest,
     front_edge_state,
     largest_resting_front,
@@ -23,33 +23,10 @@ from bendoframe.studies.trapping import (
 NU, VOLUME = 2.0, 0.2
 
 
-def law(lam: float) -> dict:
-    """The authors' hysteresis: p_a = -nu / h, p_r = -nu (1 + lambda) / h (theta_r = 0)."""
-    theta = math.degrees(math.acos(1.0 / (1.0 + lam)))
-    return {
-        "name": "hysteresis",
-        "theta_advancing": theta,
-        "theta_receding": 0.0,
-        "theta_ref": theta,
-    }
-
-
 def scene(x_plus: float, lam: float = 0.02, t_end: float = 10.0) -> bf.Scene:
-    # The spectral-pressure scheme at N = 12, rtol 1e-6: its trapped position agrees with
-    # finite volumes at 100 cells to 1e-6 (docs/trapping.md), a second per run.
-    return bf.validate(
-        {
-            "drop": {"volume": VOLUME, "x_plus": x_plus},
-            "physics": {"bendability": NU, "wetting": law(lam)},
-            "numerics": {
-                "discretiser": "spectral-pressure",
-                "cells": 12,
-                "rtol": 1e-6,
-                "atol": 1e-9,
-            },
-            "run": {"t_end": t_end},
-        }
-    )
+    """The authors' drop and law (p_a = -nu / h, p_r = -nu (1 + lambda) / h) at the anchor
+    setting, spectral-pressure N = 12, rtol 1e-6."""
+    return bf.validate(authors_scene(x_plus, NU, lam, t_end))
 
 
 @pytest.fixture(scope="module")
@@ -107,7 +84,7 @@ def test_the_drop_at_the_clamp_is_the_authors_closed_form(model):
         bf.validate(
             {
                 "drop": {"volume": VOLUME, "x_plus": 0.7},
-                "physics": {"bendability": nu, "wetting": law(lam)},
+                "physics": {"bendability": nu, "wetting": authors_law(lam)},
             }
         )
     )

@@ -26,17 +26,13 @@ from pathlib import Path
 
 import bendoframe as bf
 from bendoframe.scenes.runner import build_model
-from bendoframe.studies.figures.trapping import VOLUME, authors_law, escape_position
-from bendoframe.studies.trapping import rest_state
+from bendoframe.studies.figures.trapping import escape_position
+from bendoframe.studies.trapping import VOLUME, rest_state
+from bendoframe.studies.trapping.authors import NUMERICS, authors_scene
 
 NU = 2.0
 SCHEMES = {
-    "spectral-pressure": {
-        "discretiser": "spectral-pressure",
-        "cells": 12,
-        "rtol": 1e-6,
-        "atol": 1e-9,
-    },
+    "spectral-pressure": NUMERICS,
     "finite-volume": {"discretiser": "finite-volume", "cells": 50, "rtol": 1e-8, "atol": 1e-10},
 }
 
@@ -51,14 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     for lam in args.lambdas:
         star = escape_position(NU, lam, 1e-5)
         for scheme, x0 in itertools.product(args.schemes, (0.7, 0.77, 0.8, 0.85, 0.9)):
-            scene = bf.validate(
-                {
-                    "drop": {"volume": VOLUME, "x_plus": x0},
-                    "physics": {"bendability": NU, "wetting": authors_law(lam)},
-                    "numerics": SCHEMES[scheme],
-                    "run": {"t_end": 10.0},
-                }
-            )
+            scene = bf.validate(authors_scene(x0, NU, lam, 10.0, SCHEMES[scheme]))
             start = time.perf_counter()
             r = bf.run_scene(scene)
             wall = time.perf_counter() - start

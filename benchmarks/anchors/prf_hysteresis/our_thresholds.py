@@ -19,7 +19,8 @@ import sys
 from pathlib import Path
 
 import bendoframe as bf
-from bendoframe.studies.figures.trapping import VOLUME, authors_law, escape_position
+from bendoframe.studies.figures.trapping import escape_position
+from bendoframe.studies.trapping import VOLUME, authors_scene
 
 #: (lambda, nu, their escape x_+(0) from Data/numerics_comparison_data.mat)
 CASES = (
@@ -33,21 +34,7 @@ CASES = (
 
 
 def reaches_end(lam: float, nu: float, x0: float, t_end: float) -> bool:
-    r = bf.run_scene(
-        bf.validate(
-            {
-                "drop": {"volume": VOLUME, "x_plus": x0},
-                "physics": {"bendability": nu, "wetting": authors_law(lam)},
-                "numerics": {
-                    "discretiser": "spectral-pressure",
-                    "cells": 12,
-                    "rtol": 1e-6,
-                    "atol": 1e-9,
-                },
-                "run": {"t_end": t_end},
-            }
-        )
-    )
+    r = bf.run_scene(bf.validate(authors_scene(x0, nu, lam, t_end)))
     return r.status is bf.Status.REACHED_END
 
 

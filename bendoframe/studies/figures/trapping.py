@@ -30,8 +30,8 @@ from bendoframe.scenes.scene_io import validate
 from bendoframe.studies.figures.common import FigureData, Settings, finish
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.trapping import largest_resting_front
+from bendoframe.studies.trapping.authors import NUMERICS, VOLUME, authors_law, authors_scene
 
-VOLUME = 0.2
 NU = 2.0  # the lambda map's bendability
 LAMBDA = 0.02  # the nu map's hysteresis
 T_END = 100.0
@@ -45,30 +45,10 @@ FULL = {
 QUICK = {"x_plus0": [0.7, 0.85], "nus": [2.0], "lambdas": [0.02], "t_end": 10.0, "xtol": 1e-3}
 
 
-def authors_law(lam: float) -> dict:
-    """The ``hysteresis`` plugin's parameters for the authors' hysteresis parameter lambda."""
-    theta = math.degrees(math.acos(1.0 / (1.0 + lam)))
-    return {
-        "name": "hysteresis",
-        "theta_advancing": theta,
-        "theta_receding": 0.0,
-        "theta_ref": theta,
-    }
-
-
 def _scene(settings: Settings, t_end: float) -> dict:
-    rtol = settings.rtol or 1e-6
-    return {
-        "drop": {"x_plus": 0.7, "volume": VOLUME},
-        "physics": {"bendability": NU, "wetting": authors_law(LAMBDA)},
-        "numerics": {
-            "discretiser": "spectral-pressure",
-            "cells": settings.cells or 12,
-            "rtol": rtol,
-            "atol": rtol * 1e-3,
-        },
-        "run": {"t_end": t_end},
-    }
+    rtol = settings.rtol or NUMERICS["rtol"]
+    numerics = {**NUMERICS, "cells": settings.cells or NUMERICS["cells"], "rtol": rtol, "atol": rtol * 1e-3}
+    return authors_scene(0.7, NU, LAMBDA, t_end, numerics)
 
 
 def _sweep(
