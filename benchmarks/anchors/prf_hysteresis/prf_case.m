@@ -30,6 +30,9 @@ while ~istouch && tnow < tend
   if ~jacobian
     opts = odeset(opts, 'Jacobian', []);  % the solver's own difference quotients
   end
+  % A progress line every 0.1 time units, so that a run stopped by the driver's timeout
+  % still says how far it got.
+  opts = odeset(opts, 'OutputFcn', @(t, v, flag) progress(t, v, flag, N, is_pinned));
   sol = ode15s(f, [tnow tend], IC, opts);
   modes{end+1} = sprintf('%d%d', is_pinned);
   if isfield(sol, 'ie') && ~isempty(sol.ie)
@@ -59,6 +62,18 @@ fprintf(fid, 'modes %s\n', strjoin(modes, ','));
 fprintf(fid, 'final_modes %d%d\n', is_pinned);
 fprintf(fid, 'times %s\n', sprintf('%.8g,', times));
 fclose(fid);
+end
+
+function stop = progress(t, v, flag, N, is_pinned)
+persistent last
+stop = false;
+if strcmp(flag, 'init')
+  last = -inf;
+elseif isempty(flag) && ~isempty(t) && t(end) >= last + 0.1
+  last = t(end);
+  printf('progress t = %.6g, modes %d%d, x = %.6f %.6f\n', t(end), is_pinned, v(N+1, end), v(N+2, end));
+  fflush(stdout);
+end
 end
 
 function k = ie_or_0(sol)

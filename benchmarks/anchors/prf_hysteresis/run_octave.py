@@ -127,8 +127,10 @@ def run_case(code: Path, case: dict, scratch: Path, timeout: float) -> dict:
             check=False,
         )
         ok, log = proc.returncode == 0 and out.exists(), proc.stdout + proc.stderr
-    except subprocess.TimeoutExpired:
-        ok, log = False, f"timed out after {timeout} s"
+    except subprocess.TimeoutExpired as exc:
+        partial = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+        reached = [line for line in partial.splitlines() if line.startswith("progress ")]
+        ok, log = False, f"timed out after {timeout} s" + (f"; last {reached[-1]}" if reached else "")
     row = dict(case, wall_s=round(time.perf_counter() - start, 1))
     if not ok:
         row.update(istouch="", outcome="failed", message=(log.strip().splitlines() or [""])[-1])
