@@ -12,6 +12,10 @@ that copy, and runs ``prf_case.m`` on each case. Variants:
 ``speed0-index-u16``  as ``speed0-index``, and the front's gap in their pinned-front events
                   is extrapolated with the stencil's 1/16 (their ``uxu`` omits it, so the
                   contact angle they test at a pinned front is 16 times too large in cos).
+``speed0-index-u16-margin0``  as ``speed0-index-u16``, and a pinned meniscus unpins when
+                  its cos(theta) reaches cos(theta_a) or cos(theta_r), without their 1e-3
+                  margin (``cosd(theta_a) - tol``, ``cosd(theta_r) + tol``): every rule of
+                  our law.
 
 Every variant also replaces their progress message (MATLAB string functions ``join`` and
 string arrays that Octave lacks) by a plain ``fprintf``; ``deval.m`` here stands in for
@@ -42,7 +46,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 X_PLUS0 = (0.7, 0.77, 0.8, 0.85, 0.9)
 LAMBDAS = (0.01, 0.02, 0.05)
-VARIANTS = ("as-is", "speed0-index", "speed0-index-u16")
+VARIANTS = ("as-is", "speed0-index", "speed0-index-u16", "speed0-index-u16-margin0")
 
 _MESSAGE = re.compile(r"txt = join\(.*?fprintf\(txt\)", re.DOTALL)
 
@@ -66,13 +70,16 @@ def patch(code: Path, variant: str) -> None:
         return
     events = code / "EventsFcn.m"
     text = _sub(events.read_text(), "position(3) = xu_dot + tol;", "position(3) = xu_dot;", 1)
-    if variant == "speed0-index-u16":
+    if variant.startswith("speed0-index-u16"):
         text = _sub(
             text,
             "uxu = (35*v(n) - 35*v(n-1) + 21*v(n-2) - 5*v(n-3));",
             "uxu = (35*v(n) - 35*v(n-1) + 21*v(n-2) - 5*v(n-3))/16;",
             1,
         )
+    if variant == "speed0-index-u16-margin0":
+        text = _sub(text, "(cosd(theta_a) - tol)", "cosd(theta_a)", 2)
+        text = _sub(text, "(cosd(theta_r) + tol)", "cosd(theta_r)", 2)
     events.write_text(text)
     table = code / "update_pinning_conditions.m"
     text = re.sub(
