@@ -38,7 +38,8 @@ def register(subparsers) -> None:
                    help="residual size where a robust loss starts to discount (units of sigma, or of length)")
     p.add_argument("--starts", type=int, default=2, help="trust-region fits from the best coarse-grid points")
     p.add_argument("-j", "--jobs", type=int, default=None,
-                   help="worker processes for starts, profiles and walkers (default: all CPUs; 1: here)")
+                   help="worker processes for the grid, starts, Jacobians, profiles and walkers (default: "
+                        "this machine's cores, at most the independent runs a fit has at once; 1: here)")
     p.add_argument("--no-profile", action="store_true", help="skip the profile-likelihood intervals")
     p.add_argument("--plot", metavar="PNG", help="draw the data, the best fit and the residuals here")
     p.add_argument("--posterior", action="store_true", help="also sample the posterior with emcee (fit extra)")
@@ -48,6 +49,18 @@ def register(subparsers) -> None:
     p.add_argument("--corner", metavar="PNG", help="posterior: draw a corner plot here")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     p.set_defaults(func=main)
+
+
+def default_jobs(starts: int, n_free: int, walkers: int = 0) -> int:
+    """The cores this process may use, capped at the independent pieces of one fit.
+
+    At any time a fit has at most max(starts, 2 k) runs that do not wait for each other
+    (the starts, the 2 k perturbed runs of the covariance's Jacobian, the 2 k sides of
+    the profiles; the grid has more but is brief), or ``walkers`` with a posterior: more
+    workers than that would only start and idle.
+    """
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return max(1, min(cores, max(starts, 2 * n_free, walkers)))
 
 
 def _positive(name: str, value: float | None, minimum: float) -> None:
@@ -76,7 +89,8 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     tracks = read_tracks(args.track)
     models = [make_model(t, mapping, free, plugins, tuple(args.plugin)) for t in tracks]
     reports, fits = [], []
-    with Workers(args.jobs or os.cpu_count() or 1) as workers:
+    walkers = (args.walkers or max(8, 4 * len(free))) if args.posterior else 0
+    with Workers(args.jobs or default_jobs(args.starts, len(free), walkers)) as workers:
         for model in models:
             fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
                                starts=args.starts, profile=not args.no_profile)

@@ -22,9 +22,9 @@ from bendoframe.studies.fit.uncertainty import Uncertainty, uncertainty
 from bendoframe.studies.fit.workers import Workers
 
 #: A correlation this close to +/-1 says two parameters are determined only as a combination.
-#: An exactly degenerate pair (E and b, which enter only as E b^3) measures 0.99999 here:
-#: the finite differences of the two differ by their truncation error, ~1e-3 (the steps
-#: change E b^3 by 1 % and 3 %), and that alone keeps the correlation off -1.
+#: An exactly degenerate pair (E and b, which enter only as E b^3) measures 0.99995 here:
+#: the finite differences of the two (steps that change E b^3 by 0.2 % and 0.6 %) differ
+#: by the runs' noise and truncation error, and that alone keeps the correlation off -1.
 DEGENERATE_CORRELATION = 0.999
 
 
@@ -161,9 +161,9 @@ def fit_track(
 ) -> TrackFit:
     """Fit one track: multi-start least squares, covariance, profiles and reach."""
     best, fits = fit(model, workers, loss=loss, f_scale=f_scale, starts=starts)
-    prediction = model.predict(best.x)
+    prediction = best.prediction if best.prediction is not None else model.predict(best.x)
     r = model.residuals_of(prediction)
-    J = jacobian(model, best.x)
+    J = jacobian(model, best.x, workers=workers)  # central: 2 k runs, side by side
     unc = uncertainty(J, r, np.array([p.scale for p in model.free]))
     prof = []
     if profile:

@@ -7,8 +7,8 @@ its parameters near the fit, and differs from it when it is not, which is the po
 computing it: a parameter the track does not determine has a profile that stays flat,
 and its interval is unbounded on that side.
 
-Each side is walked outward from the best fit in steps of one standard error (or of a
-quarter of the parameter's size where the standard error is larger or infinite), each
+Each side is walked outward from the best fit in steps of ``STEP_SE`` standard errors
+(or of a quarter of the parameter's size where the standard error is larger or infinite), each
 re-fit of the others starting where the covariance predicts their conditional optimum,
 until the rise passes the threshold, a bound is met, the scene becomes invalid, or
 ``STEPS`` steps are taken.
@@ -25,7 +25,12 @@ from bendoframe.studies.fit.least_squares import _Task, solve
 from bendoframe.studies.fit.model_track import ModelTrack
 from bendoframe.studies.fit.workers import Workers
 
-STEPS = 4  # steps per side: 4 standard errors, or one parameter size where undetermined
+STEPS = 4  # steps per side: 4.8 standard errors, or one parameter size where undetermined
+#: Step of the walk in standard errors. Where the model is linear the rise at one SE is
+#: exactly the threshold, so a step of 1 SE crosses it or not by the runs' noise and often
+#: needs a second re-fit; at 1.2 SE a near-linear profile crosses at the first (rise 1.44)
+#: and the interpolation in sqrt(rise), exact for a parabola, places the crossing.
+STEP_SE = 1.2
 _UNDETERMINED_STEP = 0.25  # of the parameter's size
 
 
@@ -116,7 +121,7 @@ def profiles(
     for k, p in enumerate(model.free):
         se = standard_errors[k]
         determined = math.isfinite(se) and 0.0 < se < _UNDETERMINED_STEP * 4 * p.scale
-        step = se if determined else _UNDETERMINED_STEP * p.scale
+        step = STEP_SE * se if determined else _UNDETERMINED_STEP * p.scale
         slope = np.zeros(model.n_free)
         if determined and covariance[k, k] > 0:
             slope = covariance[:, k] / covariance[k, k]
