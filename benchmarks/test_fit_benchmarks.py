@@ -9,7 +9,9 @@ coarse grid, two trust-region starts, covariance and profiles, on the reference 
 nu = 5, V_hat = 0.3 from x_+(0) = 0.6 with the fit's fast scheme (spectral-pressure,
 degree 8, rtol 1e-6). Every fit is timed with ``jobs`` = 1 (in this process) and 2 (a
 pool of two workers, started inside each round as ``bendoframe fit -j 2`` would: the
-pool's start-up is part of the time); the test id names which. ``extra_info`` keeps the
+pool's start-up, ~0.3 s, is part of the time; the fork server the pools fork from starts
+once per process, ~2-5 s, before the timings, see ``_fork_server``); the test id names
+which. ``extra_info`` keeps the
 fitted values and their standard errors, the starts' evaluations, the median CPU time
 of the rounds (this process plus the pool's workers), and the machine's load average (on
 a shared machine the wall time varies with it; the CPU time much less).
@@ -46,6 +48,13 @@ def _start(**physics):
 
 CPU_S: list[float] = []
 JOBS = [pytest.param(1, id="jobs1"), pytest.param(2, id="jobs2")]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fork_server():
+    """Start the pools' fork server (bendoframe preloaded) once, outside the timed rounds."""
+    with Workers(2) as workers:
+        workers.map(abs, [1, 2])
 
 
 def _fit(model, jobs):

@@ -4,6 +4,7 @@
 - :mod:`~bendoframe.studies.fit.parameters` - free keys, bounds and the time offset t0
 - :mod:`~bendoframe.studies.fit.model_track` - the model at the track's times, runs remembered
 - :mod:`~bendoframe.studies.fit.least_squares` - coarse multi-start and trust-region fits
+- :mod:`~bendoframe.studies.fit.derivatives` - finite-difference Jacobians, the search's coordinates
 - :mod:`~bendoframe.studies.fit.uncertainty` - standard errors, correlations, degeneracies
 - :mod:`~bendoframe.studies.fit.profile` - profile-likelihood intervals
 - :mod:`~bendoframe.studies.fit.fit_track` - one track's whole analysis, and the repetitions' spread

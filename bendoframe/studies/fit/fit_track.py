@@ -13,7 +13,8 @@ from typing import Any
 import numpy as np
 
 from bendoframe.host.manager import Plugins
-from bendoframe.studies.fit.least_squares import LocalFit, fit, jacobian
+from bendoframe.studies.fit.derivatives import jacobian
+from bendoframe.studies.fit.least_squares import LocalFit, fit
 from bendoframe.studies.fit.model_track import ModelTrack, Prediction
 from bendoframe.studies.fit.parameters import free_parameters
 from bendoframe.studies.fit.profile import Profile, profiles

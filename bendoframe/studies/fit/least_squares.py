@@ -3,7 +3,7 @@
 The search minimises ``sum(((x_model - x_data) / sigma)^2)`` (sigma = 1 without given
 uncertainties) with :func:`scipy.optimize.least_squares` (``trf``: bounds, and a robust
 ``loss`` when outliers are expected). Each parameter is searched in units of its own size
-(:attr:`FreeParameter.scale`), so one finite-difference step (``JACOBIAN_STEP`` of that
+(:attr:`FreeParameter.scale`), so one finite-difference step (a fixed fraction of that
 size) suits viscosities in Pa s and offsets in seconds alike.
 
 The search's Jacobian is :func:`jacobian` with forward differences (one run per
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from bendoframe.studies.fit.derivatives import jacobian, search_coordinates
 from bendoframe.studies.fit.model_track import ModelTrack, Prediction
-from bendoframe.studies.fit.parameters import T0
 from bendoframe.studies.fit.workers import Workers
 
 #: Step of the search's forward differences, as a fraction of each parameter's size. Their
@@ -35,26 +35,22 @@ from bendoframe.studies.fit.workers import Workers
 #: the central differences' minimum. Central differences there cost 2 runs a column for
 #: ~the same number of iterations (one parameter: 47 runs for the two starts, 33 forward).
 DIFF_STEP = 1e-3
-#: Step of the covariance's central differences, as a fraction of each parameter's size.
-#: Truncation error falls as step^2 and the runs' own noise (a
-#: run at rtol 1e-6 moves the positions by ~1e-6 between neighbouring parameter values, a
-#: different step sequence) grows as rtol / step. Measured on the benchmark's (nu, V_hat)
-#: fit, whose columns are nearly parallel (correlation -0.9996): the small singular value
-#: of the scaled Jacobian is 167 at a step of 1e-2 (standard errors 5.6 times too small,
-#: profiles flat over 4 of them), and 29.0, 29.8, 29.5 at 3e-3, 1e-3, 3e-4, where the
-#: profile likelihood agrees. Noise sets the other end: the exactly degenerate pair (E, b)
-#: of the tests keeps a correlation of 0.99995 at 2e-3 and 0.99985 at 1e-3, against the
-#: 0.999 that reports it. 2e-3 is inside the plateau and keeps that margin.
-JACOBIAN_STEP = 2e-3
-#: Stop when a step moves the parameters by less than this fraction of their size (well
-#: below a typical standard error of ~1e-2 of it) or the cost by less than FTOL of itself.
-#: The cost is chi^2 / 2 ~ (n - k) s^2 / 2 and its one-sigma rise s^2 / 2, so FTOL = 1e-6
-#: stops when a step gains under 1e-4 of that rise for n - k < 100: the parameters are then
-#: within ~1e-2 of a standard error of the minimum (checked: the benchmark fits' values and
-#: errors moved by < 1e-2 SE against FTOL = 1e-8, which took 2-3 more iterations a start).
-#: scipy's gradient test is absolute, meaningless for residuals in metres, and is off.
-XTOL = 1e-6
+#: Stop when a step moves the parameters by less than XTOL of their size (1e-2 of a typical
+#: standard error of ~1e-2 of it) or the cost by less than FTOL of itself. A search's last
+#: steps are trial steps rejected while the trust region shrinks; XTOL = 1e-4 ends that
+#: tail sooner than 1e-6 did (benchmark (nu, V_hat): 105 runs against 116) with the same
+#: best fits, errors and intervals to 1e-8. The cost is chi^2 / 2 ~ (n - k) s^2 / 2 and its
+#: one-sigma rise s^2 / 2, so FTOL = 1e-6 stops when a step gains under 1e-4 of that rise
+#: for n - k < 100 (against FTOL = 1e-8: the same best fits to 1e-8, 3 runs fewer in the
+#: profiles' re-fits). scipy's gradient test is absolute, meaningless for residuals in
+#: metres, and is off.
+XTOL = 1e-4
 FTOL = 1e-6
+#: A start whose search comes within this rise of chi^2 (in units of sigma^2, by the
+#: linear model of its last Jacobian) of where an earlier start ended has found the same
+#: minimum: 0.1 of a standard error in every direction, so the best fit and the report
+#: do not change, and the rest of that search is not run.
+JOIN = 0.01
 #: Unbounded parameters: the coarse grid tries their start and start -/+ this many sizes.
 _GRID_REACH = 0.5
 #: A positive range wider than this ratio is gridded evenly in its logarithm.
@@ -94,11 +90,23 @@ def _bounds(model: ModelTrack) -> tuple[np.ndarray, np.ndarray]:
     return np.array([p.lower for p in model.free]), np.array([p.upper for p in model.free])
 
 
-def solve(task: _Task, workers: Workers | None = None) -> LocalFit:
+class _Joined(Exception):
+    """A search has reached the minimum an earlier start ended at (raised from its Jacobian)."""
+
+
+def _near(J_u: np.ndarray, du: np.ndarray, s2: float) -> bool:
+    """Whether the linear model puts ``du`` within ``JOIN`` of a sigma^2 rise of chi^2."""
+    step = J_u @ du
+    return bool(step @ step < JOIN * s2)
+
+
+def solve(task: _Task, workers: Workers | None = None, known: tuple[LocalFit, ...] = ()) -> LocalFit:
     """Minimise over the parameters not in ``task.fixed`` from ``task.start``.
 
-    The search works in coordinates u of each parameter's size (:func:`_coordinates`);
-    ``workers`` (optional) run each Jacobian's perturbed runs.
+    The search works in coordinates u of each parameter's size (:func:`.derivatives.search_coordinates`);
+    ``workers`` (optional) run each Jacobian's perturbed runs. A search that comes within
+    ``JOIN`` of a fit in ``known`` (all parameters free) stops there: it has found the
+    same minimum, and its further runs would only repeat that fit's.
     """
     model = task.model
     fixed = dict(task.fixed)
@@ -111,7 +119,7 @@ def solve(task: _Task, workers: Workers | None = None) -> LocalFit:
         r = model.residuals_of(prediction)
         return LocalFit(base, 0.5 * float(r @ r), 1, base, "nothing free", prediction.ok, prediction)
     lower, upper = (b[free] for b in _bounds(model))
-    to_p, to_u, dp_du = _coordinates(model, free)
+    to_p, to_u, dp_du = search_coordinates(model, free)
 
     def values(u: np.ndarray) -> np.ndarray:
         full = base.copy()
@@ -123,48 +131,37 @@ def solve(task: _Task, workers: Workers | None = None) -> LocalFit:
     inset = np.where(np.isfinite(u_upper - u_lower), 1e-10 * (u_upper - u_lower), 0.0)
     u0 = np.clip(to_u(np.clip(base[free], lower, upper)), u_lower + inset, u_upper - inset)
 
+    dof = max(model.data().size - len(free), 1)
+    minima = [(to_u(f.x[free]), 2.0 * f.cost / dof) for f in known if not fixed and f.ok]
+    last: dict[str, np.ndarray] = {}
+    evaluations = [0]
+
+    def residuals(u: np.ndarray) -> np.ndarray:
+        evaluations[0] += 1
+        return model.residuals(values(u))
+
     def jac(u: np.ndarray, *_: object) -> np.ndarray:
+        # the previous step's Jacobian decides, before this one's runs are spent
+        if "J" in last and any(_near(last["J"], u - m, s2) for m, s2 in minima):
+            raise _Joined(u)
         x = values(u)
         J = jacobian(model, x, DIFF_STEP, workers, columns=free, central=False)
-        return J[:, free] * dp_du(x[free])
+        last["J"] = J[:, free] * dp_du(x[free])
+        return last["J"]
 
-    sol = least_squares(
-        lambda u: model.residuals(values(u)), u0, jac=jac, bounds=(u_lower, u_upper), method="trf",
-        loss=task.loss, f_scale=task.f_scale, x_scale=1.0,
-        max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=None,  # gtol is absolute: off
-    )
-    prediction = model.predict(values(sol.x))  # remembered: no new run
+    try:
+        sol = least_squares(
+            residuals, u0, jac=jac, bounds=(u_lower, u_upper), method="trf",
+            loss=task.loss, f_scale=task.f_scale, x_scale=1.0,
+            max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=None,  # gtol is absolute: off
+        )
+        u_end, message = sol.x, sol.message
+    except _Joined as joined:
+        u_end, message = joined.args[0], "reached the minimum of an earlier start"
+    prediction = model.predict(values(u_end))  # remembered: no new run
     r = model.residuals_of(prediction)
-    return LocalFit(values(sol.x), 0.5 * float(r @ r), int(sol.nfev), base, sol.message, prediction.ok,
+    return LocalFit(values(u_end), 0.5 * float(r @ r), evaluations[0], base, message, prediction.ok,
                     prediction)
-
-
-def _coordinates(model: ModelTrack, free: list[int]):
-    """The search's coordinates u of the ``free`` parameters: maps u -> p, p -> u, dp/du.
-
-    u = p / scale, or u = 1 + ln(p / scale) for a parameter bounded below by a positive
-    number. Both are 1 at p = scale with du = dp / scale there, so scipy's relative
-    ``xtol`` is a fraction of each parameter's size. The logarithm straightens the valley
-    of parameters that enter as a product: a small drop's speed depends on nu V_hat alone
-    (t_X = 6 (1 - X) / (nu V_hat X)), so the cost of a (nu, V_hat) fit is low along the
-    hyperbola nu V_hat = const, a line in (ln nu, ln V_hat) that Gauss-Newton steps follow
-    instead of stepping off it (the benchmark's fit from its worse start: 76 runs in p / scale, 36 here).
-    """
-    scale = _scales(model)[free]
-    lower = _bounds(model)[0][free]
-    log = lower > 0.0
-
-    def to_p(u: np.ndarray) -> np.ndarray:
-        return np.where(log, scale * np.exp(np.where(log, u - 1.0, 0.0)), u * scale)
-
-    def to_u(p: np.ndarray) -> np.ndarray:
-        with np.errstate(divide="ignore"):
-            return np.where(log, 1.0 + np.log(np.where(log, p, scale) / scale), p / scale)
-
-    def dp_du(p: np.ndarray) -> np.ndarray:
-        return np.where(log, p, scale)
-
-    return to_p, to_u, dp_du
 
 
 def _cost(item: tuple[ModelTrack, np.ndarray]) -> float:
@@ -224,46 +221,11 @@ def fit(
         if len(chosen) == starts:
             break
     tasks = [_Task(model, c, loss=loss, f_scale=f_scale) for c in chosen]
-    if len(tasks) >= workers.jobs:  # the starts fill the workers: one start each
+    if workers.jobs > 1 and len(tasks) >= workers.jobs:  # the starts fill the workers: one each
         fits = workers.map(solve, tasks)
-    else:  # fewer starts than workers: one after the other, each Jacobian's runs in parallel
-        fits = [solve(t, workers) for t in tasks]
+    else:  # one after the other (each stops where an earlier one ended), Jacobians in parallel
+        fits = []
+        for task in tasks:
+            fits.append(solve(task, workers if workers.jobs > 1 else None, tuple(fits)))
     best = min(fits, key=lambda f: f.cost)
     return best, fits
-
-
-def jacobian(
-    model: ModelTrack,
-    x: np.ndarray,
-    step: float = JACOBIAN_STEP,
-    workers: Workers | None = None,
-    columns: list[int] | None = None,
-    central: bool = True,
-) -> np.ndarray:
-    """d(residuals)/d(parameters) at ``x`` by central differences (one-sided at a bound).
-
-    ``central=False``: forward differences from ``x`` (backward at the upper bound), one
-    run per column where central ones take two. Only ``columns`` (default: all) are
-    computed; the others are zero. The perturbed runs go through ``workers`` when given,
-    except for the time offset t0, whose perturbations re-read a run this process
-    remembers, and ``x`` itself.
-    """
-    J = np.zeros((model.data().size, model.n_free))
-    pairs = []
-    for k in range(model.n_free) if columns is None else columns:
-        p = model.free[k]
-        h = step * p.scale
-        up, down = x.copy(), x.copy()
-        up[k] = min(x[k] + h, p.upper)
-        down[k] = max(x[k] - h, p.lower)
-        if not central:
-            up, down = (up, x) if up[k] > x[k] else (x, down)
-        pairs.append((k, up, down))
-    away = [v for k, up, down in pairs if model.free[k].key != T0 for v in (up, down) if v is not x]
-    runs = workers.map(model.residuals, away) if workers is not None else [model.residuals(v) for v in away]
-    found = iter(runs)
-    for k, up, down in pairs:
-        r_up, r_down = (next(found) if v is not x and model.free[k].key != T0 else model.residuals(v)
-                        for v in (up, down))
-        J[:, k] = (r_up - r_down) / (up[k] - down[k])
-    return J

@@ -9,8 +9,10 @@ and its interval is unbounded on that side.
 
 Each side is walked outward from the best fit in steps of ``STEP_SE`` standard errors
 (or of a quarter of the parameter's size where the standard error is larger or infinite), each
-re-fit of the others starting where the covariance predicts their conditional optimum,
-until the rise passes the threshold, a bound is met, the scene becomes invalid, or
+re-fit of the others starting where the covariance predicts their conditional optimum
+(linearly in the search's coordinates, where the valley of a product such as nu V_hat is
+straight: the re-fits start with a rise of ~1.5 thresholds, not ~4 as on a line in the
+parameters themselves), until the rise passes the threshold, a bound is met, the scene becomes invalid, or
 ``STEPS`` steps are taken.
 """
 
@@ -21,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bendoframe.studies.fit.derivatives import search_coordinates
 from bendoframe.studies.fit.least_squares import _Task, solve
 from bendoframe.studies.fit.model_track import ModelTrack
 from bendoframe.studies.fit.workers import Workers
@@ -66,19 +69,24 @@ class _Side:
     limit: float  # the bound on this side
     cost_min: float
     threshold: float
-    slope: np.ndarray  # d(conditional optimum)/d(p_k), from the covariance
+    slope: np.ndarray  # d(conditional optimum)/d(u_k) in the search's coordinates u
 
 
 def _walk(side: _Side) -> tuple[list[tuple[float, float]], str]:
     """(value, chi^2 rise) outward from the best fit on one side, and why it stopped."""
     out: list[tuple[float, float]] = []
     x = side.best.copy()
+    to_p, to_u, _ = search_coordinates(side.model, list(range(side.model.n_free)))
     for i in range(1, STEPS + 1):
         value = side.best[side.k] + i * side.step
         at_bound = (value - side.limit) * np.sign(side.step) >= 0.0
         if at_bound:
             value = side.limit
-        start = x + side.slope * (value - x[side.k])
+        moved = x.copy()
+        moved[side.k] = value
+        u = to_u(x)
+        start = to_p(u + side.slope * (to_u(moved)[side.k] - u[side.k]))
+        start[side.k] = value
         fit = solve(_Task(side.model, start, fixed=((side.k, float(value)),)))
         if not fit.ok:
             return out, "invalid"
@@ -118,13 +126,14 @@ def profiles(
     """The profile of every free parameter (all sides in parallel)."""
     threshold = residual_variance  # a rise of chi^2 by s^2: one standard deviation
     sides = []
+    dp_du = search_coordinates(model, list(range(model.n_free)))[2](best)
     for k, p in enumerate(model.free):
         se = standard_errors[k]
         determined = math.isfinite(se) and 0.0 < se < _UNDETERMINED_STEP * 4 * p.scale
         step = STEP_SE * se if determined else _UNDETERMINED_STEP * p.scale
         slope = np.zeros(model.n_free)
         if determined and covariance[k, k] > 0:
-            slope = covariance[:, k] / covariance[k, k]
+            slope = covariance[:, k] / covariance[k, k] * dp_du[k] / dp_du
         for sign, limit in ((-1.0, p.lower), (1.0, p.upper)):
             sides.append(_Side(model, best, k, sign * step, limit, cost_min, threshold, slope))
     walks = workers.map(_walk, sides)

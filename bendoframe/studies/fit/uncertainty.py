@@ -22,7 +22,7 @@ import numpy as np
 #: Singular values below this fraction of the largest are taken as exact degeneracies.
 #: Below 1e-3 the weak direction's error is over 1000 times the strong one's: unless the
 #: strong one is determined to 0.1 %, the weak one is not determined at all. The
-#: covariance's Jacobian (central differences, see ``least_squares.JACOBIAN_STEP``) carries
+#: covariance's Jacobian (central differences, see ``derivatives.JACOBIAN_STEP``) carries
 #: the runs' noise, so an exactly degenerate pair shows a small but finite ratio (the
 #: tests' E and b: 3e-3) and is reported by its correlation
 #: (``fit_track.DEGENERATE_CORRELATION``); this test catches what is flatter still.
