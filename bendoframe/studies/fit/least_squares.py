@@ -82,10 +82,6 @@ class _Task:
     max_nfev: int | None = None
 
 
-def _scales(model: ModelTrack) -> np.ndarray:
-    return np.array([p.scale for p in model.free])
-
-
 def _bounds(model: ModelTrack) -> tuple[np.ndarray, np.ndarray]:
     return np.array([p.lower for p in model.free]), np.array([p.upper for p in model.free])
 
@@ -103,10 +99,11 @@ def _near(J_u: np.ndarray, du: np.ndarray, s2: float) -> bool:
 def solve(task: _Task, workers: Workers | None = None, known: tuple[LocalFit, ...] = ()) -> LocalFit:
     """Minimise over the parameters not in ``task.fixed`` from ``task.start``.
 
-    The search works in coordinates u of each parameter's size (:func:`.derivatives.search_coordinates`);
-    ``workers`` (optional) run each Jacobian's perturbed runs. A search that comes within
-    ``JOIN`` of a fit in ``known`` (all parameters free) stops there: it has found the
-    same minimum, and its further runs would only repeat that fit's.
+    The search works in coordinates u of each parameter's size
+    (:func:`.derivatives.search_coordinates`); ``workers`` (optional) run each Jacobian's
+    perturbed runs. A search that comes within ``JOIN`` of a fit in ``known`` (all
+    parameters free) stops there: it has found the same minimum, and its further runs
+    would only repeat that fit's.
     """
     model = task.model
     fixed = dict(task.fixed)

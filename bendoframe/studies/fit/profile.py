@@ -8,11 +8,12 @@ computing it: a parameter the track does not determine has a profile that stays 
 and its interval is unbounded on that side.
 
 Each side is walked outward from the best fit in steps of ``STEP_SE`` standard errors
-(or of a quarter of the parameter's size where the standard error is larger or infinite), each
-re-fit of the others starting where the covariance predicts their conditional optimum
-(linearly in the search's coordinates, where the valley of a product such as nu V_hat is
-straight: the re-fits start with a rise of ~1.5 thresholds, not ~4 as on a line in the
-parameters themselves), until the rise passes the threshold, a bound is met, the scene becomes invalid, or
+(or of a quarter of the parameter's size where the standard error is larger or
+infinite), each re-fit of the others starting where the covariance predicts their
+conditional optimum (linearly in the search's coordinates, where the valley of a product
+such as nu V_hat is straight: the benchmark's re-fits start at a rise of ~2 thresholds,
+not ~4 as on a line in the parameters themselves), until the rise passes the threshold,
+a bound is met, the scene becomes invalid, or
 ``STEPS`` steps are taken.
 """
 
