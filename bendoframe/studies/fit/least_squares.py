@@ -3,8 +3,13 @@
 The search minimises ``sum(((x_model - x_data) / sigma)^2)`` (sigma = 1 without given
 uncertainties) with :func:`scipy.optimize.least_squares` (``trf``: bounds, and a robust
 ``loss`` when outliers are expected). Each parameter is searched in units of its own size
-(:attr:`FreeParameter.scale`), so one finite-difference step (``DIFF_STEP`` of that size)
-suits viscosities in Pa s and offsets in seconds alike.
+(:attr:`FreeParameter.scale`), so one finite-difference step (a fixed fraction of that
+size) suits viscosities in Pa s and offsets in seconds alike.
+
+The search's Jacobian is :func:`jacobian` with forward differences (one run per
+parameter); the covariance's takes central ones at the best fit (two). Their perturbed
+runs are independent and go through :class:`Workers` when the starts alone would not
+fill them.
 
 A least-squares cost over a simulated path can have several minima (an offset t0 trades
 against a slower or faster drop), so a coarse grid of parameter vectors is evaluated
@@ -20,19 +25,32 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from bendoframe.studies.fit.model_track import ModelTrack
+from bendoframe.studies.fit.derivatives import jacobian, search_coordinates
+from bendoframe.studies.fit.model_track import ModelTrack, Prediction
 from bendoframe.studies.fit.workers import Workers
 
-#: Finite-difference step, as a fraction of each parameter's size. A run at rtol 1e-6 moves
-#: the positions by ~1e-6 between neighbouring parameter values for numerical reasons alone
-#: (a different step sequence); a step of 1e-3 keeps that noise at ~1e-3 of the derivative.
+#: Step of the search's forward differences, as a fraction of each parameter's size. Their
+#: O(step) truncation error moves the point where the search stops, not the minimum: by
+#: 0.002 (nu) and 0.004 (nu, V_hat) of a standard error in the benchmark's fits, against
+#: the central differences' minimum. Central differences there cost 2 runs a column for
+#: ~the same number of iterations (one parameter: 47 runs for the two starts, 33 forward).
 DIFF_STEP = 1e-3
-#: Stop when a step moves the parameters by less than this fraction of their size (well
-#: below a typical standard error of ~1e-2 of it) or the cost by less than FTOL of itself
-#: (a change of chi^2 far below its one-sigma rise of chi^2 / (n - k)). scipy's gradient test
-#: is absolute, meaningless for residuals in metres, and is turned off.
-XTOL = 1e-6
-FTOL = 1e-8
+#: Stop when a step moves the parameters by less than XTOL of their size (1e-2 of a typical
+#: standard error of ~1e-2 of it) or the cost by less than FTOL of itself. A search's last
+#: steps are trial steps rejected while the trust region shrinks; XTOL = 1e-4 ends that
+#: tail sooner than 1e-6 did (benchmark (nu, V_hat): 105 runs against 116) with the same
+#: best fits, errors and intervals to 1e-8. The cost is chi^2 / 2 ~ (n - k) s^2 / 2 and its
+#: one-sigma rise s^2 / 2, so FTOL = 1e-6 stops when a step gains under 1e-4 of that rise
+#: for n - k < 100 (against FTOL = 1e-8: the same best fits to 1e-8, 3 runs fewer in the
+#: profiles' re-fits). scipy's gradient test is absolute, meaningless for residuals in
+#: metres, and is off.
+XTOL = 1e-4
+FTOL = 1e-6
+#: A start whose search comes within this rise of chi^2 (in units of sigma^2, by the
+#: linear model of its last Jacobian) of where an earlier start ended has found the same
+#: minimum: 0.1 of a standard error in every direction, so the best fit and the report
+#: do not change, and the rest of that search is not run.
+JOIN = 0.01
 #: Unbounded parameters: the coarse grid tries their start and start -/+ this many sizes.
 _GRID_REACH = 0.5
 #: A positive range wider than this ratio is gridded evenly in its logarithm.
@@ -50,6 +68,8 @@ class LocalFit:
     start: np.ndarray
     message: str
     ok: bool = True  # false if the fit ended on a failed run or an invalid scene
+    #: the model at ``x`` (kept, so a fit run in a pool worker is not run again here)
+    prediction: Prediction | None = None
 
 
 @dataclass(frozen=True)
@@ -62,47 +82,83 @@ class _Task:
     max_nfev: int | None = None
 
 
-def _scales(model: ModelTrack) -> np.ndarray:
-    return np.array([p.scale for p in model.free])
-
-
 def _bounds(model: ModelTrack) -> tuple[np.ndarray, np.ndarray]:
     return np.array([p.lower for p in model.free]), np.array([p.upper for p in model.free])
 
 
-def solve(task: _Task) -> LocalFit:
-    """Minimise over the parameters not in ``task.fixed`` from ``task.start``."""
+class _Joined(Exception):
+    """A search has reached the minimum an earlier start ended at (raised from its Jacobian)."""
+
+
+def _near(J_u: np.ndarray, du: np.ndarray, s2: float) -> bool:
+    """Whether the linear model puts ``du`` within ``JOIN`` of a sigma^2 rise of chi^2."""
+    step = J_u @ du
+    return bool(step @ step < JOIN * s2)
+
+
+def solve(task: _Task, workers: Workers | None = None, known: tuple[LocalFit, ...] = ()) -> LocalFit:
+    """Minimise over the parameters not in ``task.fixed`` from ``task.start``.
+
+    The search works in coordinates u of each parameter's size
+    (:func:`.derivatives.search_coordinates`); ``workers`` (optional) run each Jacobian's
+    perturbed runs. A search that comes within ``JOIN`` of a fit in ``known`` (all
+    parameters free) stops there: it has found the same minimum, and its further runs
+    would only repeat that fit's.
+    """
     model = task.model
     fixed = dict(task.fixed)
     free = [k for k in range(model.n_free) if k not in fixed]
-    scale = _scales(model)[free]
-    lower, upper = (b[free] for b in _bounds(model))
     base = np.array(task.start, dtype=float)
     for k, v in fixed.items():
         base[k] = v
-    x0 = np.clip(base[free], lower, upper)
-    centre = x0.copy()
-
-    def values(u: np.ndarray) -> np.ndarray:
-        full = base.copy()
-        full[free] = np.clip(centre + u * scale, lower, upper)
-        return full
-
     if not free:
         prediction = model.predict(base)
         r = model.residuals_of(prediction)
-        return LocalFit(base, 0.5 * float(r @ r), 1, base, "nothing free", prediction.ok)
-    u_lower, u_upper = (lower - centre) / scale, (upper - centre) / scale
+        return LocalFit(base, 0.5 * float(r @ r), 1, base, "nothing free", prediction.ok, prediction)
+    lower, upper = (b[free] for b in _bounds(model))
+    to_p, to_u, dp_du = search_coordinates(model, free)
+
+    def values(u: np.ndarray) -> np.ndarray:
+        full = base.copy()
+        full[free] = np.clip(to_p(u), lower, upper)
+        return full
+
+    u_lower, u_upper = to_u(lower), to_u(upper)
     # a start on a bound: least_squares needs it strictly inside
-    u0 = np.clip(np.zeros(len(free)), u_lower + 1e-10 * (u_upper - u_lower), u_upper - 1e-10 * (u_upper - u_lower))
-    sol = least_squares(
-        lambda u: model.residuals(values(u)), u0, bounds=(u_lower, u_upper), method="trf",
-        loss=task.loss, f_scale=task.f_scale, diff_step=DIFF_STEP, x_scale=1.0,
-        max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=None,  # gtol is absolute: off
-    )
-    prediction = model.predict(values(sol.x))  # remembered: no new run
+    inset = np.where(np.isfinite(u_upper - u_lower), 1e-10 * (u_upper - u_lower), 0.0)
+    u0 = np.clip(to_u(np.clip(base[free], lower, upper)), u_lower + inset, u_upper - inset)
+
+    dof = max(model.data().size - len(free), 1)
+    minima = [(to_u(f.x[free]), 2.0 * f.cost / dof) for f in known if not fixed and f.ok]
+    last: dict[str, np.ndarray] = {}
+    evaluations = [0]
+
+    def residuals(u: np.ndarray) -> np.ndarray:
+        evaluations[0] += 1
+        return model.residuals(values(u))
+
+    def jac(u: np.ndarray, *_: object) -> np.ndarray:
+        # the previous step's Jacobian decides, before this one's runs are spent
+        if "J" in last and any(_near(last["J"], u - m, s2) for m, s2 in minima):
+            raise _Joined(u)
+        x = values(u)
+        J = jacobian(model, x, DIFF_STEP, workers, columns=free, central=False)
+        last["J"] = J[:, free] * dp_du(x[free])
+        return last["J"]
+
+    try:
+        sol = least_squares(
+            residuals, u0, jac=jac, bounds=(u_lower, u_upper), method="trf",
+            loss=task.loss, f_scale=task.f_scale, x_scale=1.0,
+            max_nfev=task.max_nfev, xtol=XTOL, ftol=FTOL, gtol=None,  # gtol is absolute: off
+        )
+        u_end, message = sol.x, sol.message
+    except _Joined as joined:
+        u_end, message = joined.args[0], "reached the minimum of an earlier start"
+    prediction = model.predict(values(u_end))  # remembered: no new run
     r = model.residuals_of(prediction)
-    return LocalFit(values(sol.x), 0.5 * float(r @ r), int(sol.nfev), base, sol.message, prediction.ok)
+    return LocalFit(values(u_end), 0.5 * float(r @ r), evaluations[0], base, message, prediction.ok,
+                    prediction)
 
 
 def _cost(item: tuple[ModelTrack, np.ndarray]) -> float:
@@ -161,24 +217,12 @@ def fit(
             chosen.append(candidates[i])
         if len(chosen) == starts:
             break
-    fits = workers.map(solve, [_Task(model, c, loss=loss, f_scale=f_scale) for c in chosen])
+    tasks = [_Task(model, c, loss=loss, f_scale=f_scale) for c in chosen]
+    if workers.jobs > 1 and len(tasks) >= workers.jobs:  # the starts fill the workers: one each
+        fits = workers.map(solve, tasks)
+    else:  # one after the other (each stops where an earlier one ended), Jacobians in parallel
+        fits = []
+        for task in tasks:
+            fits.append(solve(task, workers if workers.jobs > 1 else None, tuple(fits)))
     best = min(fits, key=lambda f: f.cost)
     return best, fits
-
-
-#: Step of the central differences for the covariance, as a fraction of each parameter's
-#: size: truncation error ~ step^2 = 1e-4 and noise ~ rtol / step = 1e-4 of the derivative
-#: balance here (a smaller step would make an exact degeneracy look like a weak one).
-JACOBIAN_STEP = 1e-2
-
-
-def jacobian(model: ModelTrack, x: np.ndarray, step: float = JACOBIAN_STEP) -> np.ndarray:
-    """d(residuals)/d(parameters) at ``x`` by central differences (one-sided at a bound)."""
-    cols = []
-    for k, p in enumerate(model.free):
-        h = step * p.scale
-        up, down = x.copy(), x.copy()
-        up[k] = min(x[k] + h, p.upper)
-        down[k] = max(x[k] - h, p.lower)
-        cols.append((model.residuals(up) - model.residuals(down)) / (up[k] - down[k]))
-    return np.column_stack(cols)
