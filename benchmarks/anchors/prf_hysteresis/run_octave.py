@@ -14,8 +14,12 @@ that copy, and runs ``prf_case.m`` on each case. Variants:
                   contact angle they test at a pinned front is 16 times too large in cos).
 ``speed0-index-u16-margin0``  as ``speed0-index-u16``, and a pinned meniscus unpins when
                   its cos(theta) reaches cos(theta_a) or cos(theta_r), without their 1e-3
-                  margin (``cosd(theta_a) - tol``, ``cosd(theta_r) + tol``): every rule of
-                  our law.
+                  margin (``cosd(theta_a) - tol``, ``cosd(theta_r) + tol``). Their pinned
+                  tests fire in either direction, so a meniscus that has just pinned on
+                  an edge of its window unpins at once: the margin is what stops that.
+``speed0-index-u16-exact``  as ``speed0-index-u16-margin0``, with each pinned test firing
+                  only as cos(theta) leaves the window (below cos(theta_a), above
+                  cos(theta_r)): every rule of our law.
 
 Every variant also replaces their progress message (MATLAB string functions ``join`` and
 string arrays that Octave lacks) by a plain ``fprintf``; ``deval.m`` here stands in for
@@ -46,7 +50,13 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 X_PLUS0 = (0.7, 0.77, 0.8, 0.85, 0.9)
 LAMBDAS = (0.01, 0.02, 0.05)
-VARIANTS = ("as-is", "speed0-index", "speed0-index-u16", "speed0-index-u16-margin0")
+VARIANTS = (
+    "as-is",
+    "speed0-index",
+    "speed0-index-u16",
+    "speed0-index-u16-margin0",
+    "speed0-index-u16-exact",
+)
 
 _MESSAGE = re.compile(r"txt = join\(.*?fprintf\(txt\)", re.DOTALL)
 
@@ -77,9 +87,12 @@ def patch(code: Path, variant: str) -> None:
             "uxu = (35*v(n) - 35*v(n-1) + 21*v(n-2) - 5*v(n-3))/16;",
             1,
         )
-    if variant == "speed0-index-u16-margin0":
+    if variant in ("speed0-index-u16-margin0", "speed0-index-u16-exact"):
         text = _sub(text, "(cosd(theta_a) - tol)", "cosd(theta_a)", 2)
         text = _sub(text, "(cosd(theta_r) + tol)", "cosd(theta_r)", 2)
+    if variant == "speed0-index-u16-exact":  # out of the window only: theta_a up, theta_r down
+        for k, sign in ((1, -1), (2, 1), (3, -1), (4, 1)):
+            text = _sub(text, f"direction({k}) = 0;", f"direction({k}) = {sign};", 1)
     events.write_text(text)
     table = code / "update_pinning_conditions.m"
     text = re.sub(
