@@ -147,13 +147,15 @@ def run_case(code: Path, case: dict, scratch: Path, timeout: float) -> dict:
             check=False,
         )
         ok, log = proc.returncode == 0 and out.exists(), proc.stdout + proc.stderr
+        outcome = "failed"
     except subprocess.TimeoutExpired as exc:
+        outcome = "timed out"
         partial = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
         reached = [line for line in partial.splitlines() if line.startswith("progress ")]
         ok, log = False, f"timed out after {timeout} s" + (f"; last {reached[-1]}" if reached else "")
     row = dict(case, wall_s=round(time.perf_counter() - start, 1))
     if not ok:
-        row.update(istouch="", outcome="failed", message=(log.strip().splitlines() or [""])[-1])
+        row.update(istouch="", outcome=outcome, message=(log.strip().splitlines() or [""])[-1])
         return row
     values = dict(line.split(" ", 1) for line in out.read_text().splitlines())
     row.update({k: v.strip().rstrip(",") for k, v in values.items()})
