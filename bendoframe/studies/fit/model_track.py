@@ -189,7 +189,9 @@ class ModelTrack:
         if len(_RUNS) >= _MEMO:
             _RUNS.pop(next(iter(_RUNS)))
         t_end = t_needed * _T_END_MARGIN
-        scene = scene.model_copy(update={"run": scene.run.model_copy(update={"t_end": t_end})})
+        # A fit reads the meniscus paths only: no wall profiles (~10 % of a run's cost)
+        run = scene.run.model_copy(update={"t_end": t_end, "profiles": 0})
+        scene = scene.model_copy(update={"run": run})
         try:
             outcome: Result | str = run_scene(scene)
         except SceneError as exc:  # e.g. a discretiser that refuses this model
