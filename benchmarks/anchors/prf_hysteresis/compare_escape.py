@@ -20,14 +20,13 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import io
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import scipy.io
+from table import write_table  # this folder's helper (the scripts run from here)
 
 from bendoframe.studies.figures.trapping import VOLUME, escape_position
 
@@ -72,13 +71,7 @@ def main(argv: list[str] | None = None) -> int:
             )
             print(rows[-1], flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with args.out.open("w", newline="") as fh:
-        fh.write(
-            f"# python {' '.join(sys.argv)}  (inf: their bisection found no escape below 0.95)\n"
-        )
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_table(args.out, rows, "inf: their bisection found no escape below 0.95")
     return 0
 
 

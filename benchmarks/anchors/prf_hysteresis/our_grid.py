@@ -18,11 +18,11 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
 import itertools
-import sys
 import time
 from pathlib import Path
+
+from table import write_table  # this folder's helper (the scripts run from here)
 
 import bendoframe as bf
 from bendoframe.scenes.runner import build_model
@@ -70,11 +70,7 @@ def main(argv: list[str] | None = None) -> int:
                 }
             )
             print(rows[-1], flush=True)
-    with args.out.open("w", newline="") as fh:
-        fh.write(f"# python {' '.join(sys.argv)}\n")
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_table(args.out, rows)
     return 0
 
 

@@ -14,9 +14,9 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import csv
-import sys
 from pathlib import Path
+
+from table import write_table  # this folder's helper (the scripts run from here)
 
 import bendoframe as bf
 from bendoframe.studies.figures.trapping import escape_position
@@ -67,11 +67,7 @@ def main(argv: list[str] | None = None) -> int:
             }
         )
         print(rows[-1], flush=True)
-    with args.out.open("w", newline="") as fh:
-        fh.write(f"# python {' '.join(sys.argv)}\n")
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_table(args.out, rows)
     return 0
 
 
