@@ -168,6 +168,18 @@ def sweep_file(directory: Path, volumes=(0.2, 0.25, 0.3, 0.35), cells: int = 16)
     return path
 
 
+def slow_sweep_file(directory: Path) -> Path:
+    """Finite volume at 16 and 250 cells for V = 0.25, 0.3: the two 16-cell cases end in a
+    second, the two at 250 cells take ~10 s each (inside the scheme's round-off floor, so
+    they run): long enough to be interrupted while they run."""
+    path = sweep_file(directory, volumes=(0.25, 0.3))
+    base = directory / "base.toml"
+    base.write_text(base.read_text().replace("[numerics]\n", '[numerics]\ndiscretiser = "finite-volume"\n'))
+    path.write_text(path.read_text().replace(
+        '"drop.volume" = [0.25, 0.3]', '"drop.volume" = [0.25, 0.3]\n"numerics.cells" = [16, 250]'))
+    return path
+
+
 def parts(directory: Path) -> list[dict]:
     return [json.loads(p.read_text()) for p in sorted((directory / "parts").glob("*.json"))]
 
@@ -195,10 +207,8 @@ def test_a_corrupt_part_is_set_aside_and_its_case_run_again(tmp_path, monkeypatc
 @pytest.mark.parametrize("signum, status", [pytest.param(signal.SIGINT, 130, marks=pytest.mark.slow),
                                             (signal.SIGTERM, 143)])
 def test_an_interrupted_sweep_writes_its_table_stops_its_workers_and_resumes(tmp_path, signum, status):
-    # two quick cases, two that run for minutes: the interrupt comes while those run
-    sweep_file(tmp_path, volumes=(0.2, 0.3))
-    (tmp_path / "w.toml").write_text((tmp_path / "w.toml").read_text().replace(
-        '"drop.volume" = [0.2, 0.3]', '"drop.volume" = [0.2, 0.3]\n"numerics.cells" = [16, 300]'))
+    # three quick cases and one that runs for minutes: the interrupt comes while it runs
+    slow_sweep_file(tmp_path)
     sweep = start_cli(["sweep", "w.toml", "-j", "2", "--no-progress"], tmp_path)
     wait_for(lambda: len(list((tmp_path / "out" / "parts").glob("*.json"))) >= 2 if (tmp_path / "out" / "parts").exists()
              else False, 120, "the quick cases")
@@ -216,9 +226,7 @@ def test_an_interrupted_sweep_writes_its_table_stops_its_workers_and_resumes(tmp
 
 @pytest.mark.slow  # a fresh interpreter per step: tens of seconds
 def test_kill_9_of_a_sweep_leaves_finished_parts_and_its_workers_exit(tmp_path):
-    sweep_file(tmp_path, volumes=(0.2, 0.3))
-    (tmp_path / "w.toml").write_text((tmp_path / "w.toml").read_text().replace(
-        '"drop.volume" = [0.2, 0.3]', '"drop.volume" = [0.2, 0.3]\n"numerics.cells" = [16, 300]'))
+    slow_sweep_file(tmp_path)
     sweep = start_cli(["sweep", "w.toml", "-j", "2", "--no-progress"], tmp_path)
     wait_for(lambda: (tmp_path / "out" / "parts").exists()
              and len(list((tmp_path / "out" / "parts").glob("*.json"))) >= 2, 120, "the quick cases")
