@@ -79,6 +79,7 @@ class OdeBDF(BalanceBDF):
                  conserves: bool = False) -> None:
         self.fun, self.jac = fun, jac
         self.invariant = None if invariant is None else np.asarray(invariant, dtype=float)
+        self._invariant_norm2 = None if invariant is None else float(self.invariant @ self.invariant)
         self.conserves = conserves and invariant is not None
         self._diagonal: tuple[np.ndarray, np.ndarray] | None = None  # (indices, slots)
         super().__init__(_AsBalance(np.size(y0)), t0, y0, t_bound, rtol=rtol, atol=atol)
@@ -104,7 +105,7 @@ class OdeBDF(BalanceBDF):
         w = self.invariant
         if w is None:
             return y, y
-        y = y + (volume - w @ y) / (w @ w) * w
+        y = y + (volume - w @ y) / self._invariant_norm2 * w
         return y, y
 
     def project(self, y: np.ndarray) -> np.ndarray:
