@@ -4,12 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 from pydantic import Field, field_validator
-from scipy.interpolate import CubicSpline
 
 from bendoframe.interfaces import Geometry, PluginParams
 from bendoframe.interfaces.hookspecs import hookimpl
 
 _CHECK_POINTS = 2049  # samples of 0 <= x <= 1 on which the interpolant must stay positive
+
+
+def _spline(x: np.ndarray, h: np.ndarray):
+    """The not-a-knot cubic spline through (x, h). scipy.interpolate is imported here, for
+    the scenes that use a profile, not by every run that loads the plugins."""
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline(x, h)
 
 
 class ProfileParams(PluginParams):
@@ -43,7 +50,7 @@ class ProfileParams(PluginParams):
             raise ValueError(f"points: x must cover 0 <= x <= 1 (got {x[0]:g} .. {x[-1]:g})")
         if np.any(h <= 0.0):
             raise ValueError("points: h0 must be > 0 at every point")
-        sample = CubicSpline(x, h)(np.linspace(0.0, 1.0, _CHECK_POINTS))
+        sample = _spline(x, h)(np.linspace(0.0, 1.0, _CHECK_POINTS))
         if np.min(sample) <= 0.0:
             raise ValueError("points: the interpolated h0 falls to <= 0 between the points")
         return points
@@ -69,7 +76,7 @@ class Profile(Geometry):
     def __init__(self, params: ProfileParams | None = None) -> None:
         super().__init__(params)
         table = np.array(self.params.points, dtype=float)
-        spline = CubicSpline(table[:, 0], table[:, 1])
+        spline = _spline(table[:, 0], table[:, 1])
         self._breaks = spline.x
         # coefficients of each derivative, highest power first, shape (4 - d, intervals)
         self._coefficients = [spline.c] + [spline.derivative(d).c for d in (1, 2, 3)]

@@ -5,7 +5,8 @@ into layers) from the scenes stored beside them: the reference run in both schem
 clamped/clamped, hysteresis, evaporation and point-force.
 
 The balance-form runs (spectral-pressure: reference, hysteresis, evaporation) are advanced by
-the same integrator as then and must agree to 1e-10. The ODE systems (finite-volume: reference,
+the same integrator as then and must agree to 1e-10 (hysteresis, restarted at each switch
+its events locate, to its rtol: ``RESTARTED``). The ODE systems (finite-volume: reference,
 taper, clamped/clamped; point-force) are now advanced by the NDF integrator of
 bendoframe.solver.ode_form instead of scipy's BDF, a different integrator: they are checked
 against independent values at the accuracy of their setting instead (see ``CHECKS``).
@@ -22,6 +23,12 @@ RECORDED = json.loads((Path(__file__).parent / "data" / "pre_redesign.json").rea
 #: Moving code changes no floating-point operation: only round-off in the order of summation
 #: could differ, far below this.
 RELATIVE = 1e-10
+#: Events are now located by bendoframe.toolkit.roots instead of scipy's brentq: the same
+#: roots to ~1e-16, but a pinning drop restarts the integrator at each located switch, and a
+#: restart from a time 1e-16 away takes other steps, within the scene's tolerance (the pinned
+#: front's time moved by 1.8e-9 relative, its position by 1e-16). Such runs are compared at
+#: their rtol.
+RESTARTED = {"hysteresis": 1e-6}
 #: The continuum t_0.7 of the reference case (spectral-pressure N = 12, 16 at rtol 1e-10,
 #: confirmed by extrapolated finite-volume values; docs/accuracy.md).
 CONTINUUM_T07 = 0.9720733
@@ -36,11 +43,12 @@ def test_same_numbers_as_before_the_redesign(name):
     before = RECORDED[name]
     summary = bf.run_scene(bf.validate(before["scene"])).summary()
     assert summary["status"] == before["status"]
+    relative = RESTARTED.get(name, RELATIVE)
     for key in ("t", "t_07", "x_minus", "x_plus"):
         if before[key] is None:
             assert summary[key] is None, key
         else:
-            assert summary[key] == pytest.approx(before[key], rel=RELATIVE, abs=0.0), key
+            assert summary[key] == pytest.approx(before[key], rel=relative, abs=0.0), key
     # The drift is round-off (1e-16 .. 1e-10) or an evaporation budget (0.03): compared
     # absolutely, at the same level.
     assert summary["volume_drift"] == pytest.approx(before["volume_drift"], rel=0.0, abs=RELATIVE)

@@ -13,13 +13,6 @@ import numpy as np
 
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import SceneError, apply_overrides, read_mapping, validate
-from bendoframe.studies.fit.errors import FitInputError
-from bendoframe.studies.fit.fit_track import fit_track, make_model, spread
-from bendoframe.studies.fit.model_track import fit_mapping
-from bendoframe.studies.fit.parameters import parse_free
-from bendoframe.studies.fit.report import spread_text, text, track_report
-from bendoframe.studies.fit.track import read_tracks
-from bendoframe.studies.fit.workers import Workers
 
 
 def register(subparsers) -> None:
@@ -63,12 +56,11 @@ def default_jobs(starts: int, n_free: int, walkers: int = 0) -> int:
     return max(1, min(cores, max(starts, 2 * n_free, walkers)))
 
 
-def _positive(name: str, value: float | None, minimum: float) -> None:
-    if value is not None and not value >= minimum:
-        raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
-
-
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
+    # The fitting machinery (scipy.optimize, scipy.interpolate) loads only when a fit runs:
+    # every other command starts sooner.
+    from bendoframe.studies.fit.errors import FitInputError
+
     try:
         return _run(args, plugins)
     except (FitInputError, SceneError) as exc:
@@ -77,10 +69,18 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
 
 
 def _run(args: argparse.Namespace, plugins: Plugins) -> int:
-    _positive("--jobs", args.jobs, 1)
-    _positive("--starts", args.starts, 1)
-    _positive("--steps", args.steps, 2)
-    _positive("--f-scale", args.f_scale, 1e-300)
+    from bendoframe.studies.fit.errors import FitInputError
+    from bendoframe.studies.fit.fit_track import fit_track, make_model, spread
+    from bendoframe.studies.fit.model_track import fit_mapping
+    from bendoframe.studies.fit.parameters import parse_free
+    from bendoframe.studies.fit.report import spread_text, text, track_report
+    from bendoframe.studies.fit.track import read_tracks
+    from bendoframe.studies.fit.workers import Workers
+
+    for name, value, minimum in (("--jobs", args.jobs, 1), ("--starts", args.starts, 1),
+                                 ("--steps", args.steps, 2), ("--f-scale", args.f_scale, 1e-300)):
+        if value is not None and not value >= minimum:
+            raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
     if args.posterior and importlib.util.find_spec("emcee") is None:
         raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
     raw = apply_overrides(read_mapping(args.scene), list(args.overrides))

@@ -11,10 +11,8 @@ from types import ModuleType
 
 import pluggy
 
-from bendoframe.host.registry import Provider, Registry
+from bendoframe.host.registry import ENTRY_POINT_GROUP, Provider, Registry
 from bendoframe.interfaces import BeamSupport, Discretiser, Effect, Geometry, WettingLaw, hookspecs
-
-ENTRY_POINT_GROUP = "bendoframe"
 
 #: kind -> (hook that fills it, base class)
 KINDS = {

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib.metadata
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache, lru_cache
 from typing import Any, Generic, TypeVar
 
 from bendoframe.interfaces import Plugin
@@ -26,20 +26,40 @@ class Provider:
         return f"{self.module} ({self.distribution} {self.version})"
 
 
+#: The entry-point group through which installed packages register plugins.
+ENTRY_POINT_GROUP = "bendoframe"
+
+
+@cache
+def _distribution_of(top: str) -> str | None:
+    """The installed distribution holding the top-level package ``top``, or ``None``.
+
+    Asked first of the distributions that declare bendoframe entry points (their
+    ``entry_points.txt`` name the modules), then of one named like the package; only a
+    package neither knows (a ``-p`` module) costs the scan of every distribution's file
+    list, ~0.5 s, as long as the rest of a short run."""
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        if ep.module.split(".")[0] == top and ep.dist is not None:
+            return ep.dist.name
+    try:
+        return importlib.metadata.distribution(top).name
+    except importlib.metadata.PackageNotFoundError:
+        return _all_distributions().get(top, [None])[0]
+
+
 @lru_cache(maxsize=1)
-def _distributions() -> dict[str, list[str]]:
-    """Top-level package -> distributions (scanning them all is slow: once per process)."""
+def _all_distributions() -> dict[str, list[str]]:
+    """Top-level package -> distributions, from every distribution's files."""
     return importlib.metadata.packages_distributions()
 
 
 def provider_of(cls: type) -> Provider:
     """The module that defines ``cls`` and the installed distribution holding it."""
     module = cls.__module__
-    top = module.split(".")[0]
-    dists = _distributions().get(top, [])
-    if not dists:
+    dist = _distribution_of(module.split(".")[0])
+    if dist is None:
         return Provider(module, None, None)
-    return Provider(module, dists[0], importlib.metadata.version(dists[0]))
+    return Provider(module, dist, importlib.metadata.version(dist))
 
 
 class DuplicatePluginError(ValueError):

@@ -13,12 +13,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from bendoframe.interfaces.status import Status
 from bendoframe.scenes import result_view
 from bendoframe.scenes.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
+from bendoframe.toolkit.roots import bracketed_root
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -65,8 +65,8 @@ class Result(Trajectory):
             return None
         k = int(below[-1])
         t0, t1 = self.t[k], self.t[k + 1]
-        t_cross = brentq(lambda s: _hermite(s, t0, t1, xp[k], xp[k + 1], self.dx_plus[k], self.dx_plus[k + 1]) - X,
-                         t0, t1, xtol=1e-15)
+        t_cross = bracketed_root(lambda s: _hermite(s, t0, t1, xp[k], xp[k + 1], self.dx_plus[k], self.dx_plus[k + 1]) - X,
+                                 t0, t1, xtol=1e-15)
         return t_end - t_cross
 
     @property

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.status import Status
+from bendoframe.toolkit.roots import bracketed_root
 
 
 def standard_events(system: SemiDiscreteSystem, touch_gap: float) -> list[Event]:
@@ -36,7 +36,7 @@ def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new
         elif g(t_new) > 0.0:  # the accepted state crosses, its interpolant does not: at the end
             t = t_new
         else:
-            t = brentq(g, t_old, t_new, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+            t = bracketed_root(g, t_old, t_new, xtol=1e-14)
         if found is None or t < found[1]:
             found = (event, t)
     return found

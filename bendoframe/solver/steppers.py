@@ -10,14 +10,17 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import OdeSolver, Radau
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.solver.balance_bdf import BalanceBDF
 from bendoframe.solver.ode_form import OdeBDF
 from bendoframe.toolkit.jacobian import GroupedJacobian
+
+if TYPE_CHECKING:
+    from scipy.integrate import OdeSolver
 
 Dense = Callable[[float], np.ndarray]
 
@@ -128,6 +131,8 @@ def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
 
 
 def _radau(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+    from scipy.integrate import Radau  # scipy.integrate loads only for the scenes that ask for it
+
     jac, grouped = _jacobian(system)
     return ScipyStepper(Radau(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol, jac=jac), grouped)
 

@@ -11,10 +11,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-import numpy as np
-from scipy.optimize import brentq
-
 from bendoframe.interfaces.events import Switch
+from bendoframe.toolkit.roots import bracketed_root
 
 #: More state changes than this at one instant is chattering: the run fails, loudly.
 MAX_SWITCHES_AT_ONE_TIME = 8
@@ -71,7 +69,7 @@ class Switching:
                 continue
             if sw.g(t_from, y_from) > 0.0:
                 g = lambda s, sw=sw: sw.g(s, dense(s))
-                t = brentq(g, t_from, t_to, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+                t = bracketed_root(g, t_from, t_to, xtol=1e-14)
             elif not self.armed[i] and self.age > SETTLE_STEPS and t_to > self.since:
                 t = t_to
             else:

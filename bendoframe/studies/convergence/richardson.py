@@ -24,7 +24,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
+
+from bendoframe.toolkit.roots import bracketed_root
 
 Value = float | np.ndarray
 
@@ -112,7 +113,7 @@ def observed_order(h: Sequence[float], q: Sequence[Value]) -> float:
         )
     if mismatch(hi) <= 0.0:
         raise ValueError(f"differences {d12:.3g} then {d23:.3g}: observed order above {hi:g}")
-    return float(brentq(mismatch, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps))
+    return bracketed_root(mismatch, lo, hi, xtol=1e-13)
 
 
 def extrapolate(h2: float, h3: float, q2: Value, q3: Value, order: float) -> Value:
