@@ -101,7 +101,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         self.volume_rows = np.arange(N + 1)  # the tested masses: the L_j sum to one
         # Contact-angle hysteresis: None unless the wetting law pins.
         self.modes: dict[Side, MeniscusMode] | None = None
-        self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
+        self._last_gap: tuple[bytes, tuple[float, float]] | None = None
         self._last_gaps: tuple[bytes, float, Gaps] | None = None
         if isinstance(model.wetting, PinningLaw):
             self.y0 = self.start_pinning(self._initial_state)
@@ -352,8 +352,9 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The narrowest gap (:mod:`.narrowest_gap`). Cached: the integrator asks twice per step."""
-        if self._last_gap is None or not np.array_equal(self._last_gap[0], y):
-            self._last_gap = (np.array(y, copy=True), narrowest_gap(self, y))
+        key = np.asarray(y, dtype=float).tobytes()  # cheaper than comparing arrays
+        if self._last_gap is None or self._last_gap[0] != key:
+            self._last_gap = (key, narrowest_gap(self, y))
         return self._last_gap[1]
 
     def extra_events(self) -> list[Event]:
