@@ -23,6 +23,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import BinaryIO
 
+from bendoframe.scenes.held_interrupts import interrupts_held
+
 _PREFIX_CHARS = 100  # of the target's name in a temporary's name: NAME_MAX is 255 bytes
 
 
@@ -104,9 +106,14 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
     """Write ``path`` by calling ``write(fh)`` on a temporary, then rename it over ``path``.
 
     The file gets the permissions the umask allows (a result is not private). On any
-    failure the temporary is removed and the old file, if any, is untouched.
+    failure the temporary is removed and the old file, if any, is untouched; Ctrl-C and
+    SIGTERM wait until the file is in place (:mod:`.held_interrupts`).
     """
-    path = Path(path)
+    with interrupts_held():
+        return _write_atomic(Path(path), write)
+
+
+def _write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> Path:
     if os.path.lexists(path) and not stat.S_ISREG(os.stat(path).st_mode if path.exists() else 0):
         raise OutputPathError(f"{path} is not a regular file; only regular files are replaced")
     path.parent.mkdir(parents=True, exist_ok=True)

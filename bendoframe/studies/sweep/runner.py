@@ -20,6 +20,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from bendoframe.scenes.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import expand
 from bendoframe.studies.sweep.distributed import connect, run_dask
 from bendoframe.studies.sweep.local import run_processes
@@ -127,7 +128,10 @@ def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, 
             run_processes(todo, plugin_modules, finished, jobs or os.cpu_count() or 1)
     finally:
         bar.close()
-        table = store.consolidate(cases, {"spec": spec.model_dump(mode="json")})
+        # the table of what finished is written whatever ended the loop, and a second
+        # Ctrl-C (or a SIGTERM) while it is gathered waits for it
+        with interrupts_held():
+            table = store.consolidate(cases, {"spec": spec.model_dump(mode="json")})
     return SweepOutcome(
         store.directory,
         table,
