@@ -31,20 +31,25 @@ ENTRY_POINT_GROUP = "bendoframe"
 
 
 @cache
-def _distribution_of(top: str) -> str | None:
-    """The installed distribution holding the top-level package ``top``, or ``None``.
+def _distribution_of(top: str) -> tuple[str, str] | None:
+    """The installed distribution holding the top-level package ``top`` and its version,
+    or ``None``.
 
     Asked first of the distributions that declare bendoframe entry points (their
     ``entry_points.txt`` name the modules), then of one named like the package; only a
     package neither knows (a ``-p`` module) costs the scan of every distribution's file
     list, ~0.5 s, as long as the rest of a short run."""
+    name = None
     for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
         if ep.module.split(".")[0] == top and ep.dist is not None:
-            return ep.dist.name
-    try:
-        return importlib.metadata.distribution(top).name
-    except importlib.metadata.PackageNotFoundError:
-        return _all_distributions().get(top, [None])[0]
+            name = ep.dist.name
+            break
+    else:
+        try:
+            name = importlib.metadata.distribution(top).name
+        except importlib.metadata.PackageNotFoundError:
+            name = _all_distributions().get(top, [None])[0]
+    return None if name is None else (name, importlib.metadata.version(name))
 
 
 @lru_cache(maxsize=1)
@@ -56,10 +61,8 @@ def _all_distributions() -> dict[str, list[str]]:
 def provider_of(cls: type) -> Provider:
     """The module that defines ``cls`` and the installed distribution holding it."""
     module = cls.__module__
-    dist = _distribution_of(module.split(".")[0])
-    if dist is None:
-        return Provider(module, None, None)
-    return Provider(module, dist, importlib.metadata.version(dist))
+    found = _distribution_of(module.split(".")[0])
+    return Provider(module, None, None) if found is None else Provider(module, *found)
 
 
 class DuplicatePluginError(ValueError):
