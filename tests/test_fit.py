@@ -17,6 +17,7 @@ import json
 import math
 import subprocess
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -24,7 +25,7 @@ import pytest
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.fit.errors import FitInputError
-from bendoframe.studies.fit.fit_track import fit_track, make_model
+from bendoframe.studies.fit.fit_track import DEGENERATE_CORRELATION, TrackFit, fit_track, make_model
 from bendoframe.studies.fit.model_track import fit_mapping
 from bendoframe.studies.fit.synthetic import synthetic_track, write_track
 from bendoframe.studies.fit.track import read_tracks
@@ -301,3 +302,44 @@ def test_the_profile_of_a_degenerate_pair_is_flat(rng) -> None:
     for profile in fitted.profiles:
         assert not profile.bounded, profile
         assert max(profile.rise) < 1.0  # never rises by one sigma: flat
+    assert not any(fitted.determined.values())
+    assert any("determines a combination of them, not each" in w for w in fitted.warnings)
+
+
+@pytest.mark.slow
+def test_a_strongly_correlated_pair_with_bounded_profiles_is_determined(rng) -> None:
+    # nu and V_hat of one track are correlated by ~ -0.9996 (a faster drop can be a stiffer
+    # one or a longer one), beyond DEGENERATE_CORRELATION, yet each is pinned: the profiles
+    # rise by one sigma on both sides within a few per cent of the truth.
+    # (The fit benchmark's track: 50 points from x_+ = 0.6 to ~0.95, sigma = 0.002.)
+    raw = {"drop": {"volume": 0.3, "x_plus": 0.6}, "physics": {"bendability": 5.0}}
+    track = synthetic_track(fit_mapping(raw, bf.validate(raw)), np.linspace(0.05, 2.4, 50), noise=0.002,
+                            rng=rng, with_sigma=True)
+    start = {"drop": {"volume": 0.25, "x_plus": 0.6}, "physics": {"bendability": 4.0}}
+    free = [("physics.bendability", 1.0, 20.0), ("drop.volume", 0.1, 0.55)]
+    fitted = fit_track(make_model(track, fit_mapping(start, bf.validate(start)), free, PLUGINS), Workers(2))
+    assert abs(fitted.uncertainty.correlation[0, 1]) > DEGENERATE_CORRELATION
+    assert all(p.bounded for p in fitted.profiles)
+    assert fitted.determined == {"physics.bendability": True, "drop.volume": True}
+    assert any("each is determined" in w for w in fitted.warnings)
+
+
+def _judged(correlation: float, se: tuple[float, float], bounded: tuple[bool, bool] | None) -> dict:
+    """``TrackFit.determined`` for two parameters of size 1 with these errors, correlation and
+    profiles (``None``: none computed)."""
+    corr = np.array([[1.0, correlation], [correlation, 1.0]])
+    fit = TrackFit(
+        track=None, model=SimpleNamespace(free=[SimpleNamespace(key="a", scale=1.0), SimpleNamespace(key="b", scale=1.0)]),
+        best=None, starts=[], prediction=None, residuals=np.zeros(3),
+        uncertainty=SimpleNamespace(correlation=corr, standard_errors=np.array(se)),
+        profiles=[] if bounded is None else [SimpleNamespace(bounded=b) for b in bounded], reach=None)
+    return fit.determined
+
+
+def test_profiles_not_the_correlation_decide_whether_a_correlated_pair_is_determined() -> None:
+    strong = -0.9996
+    assert _judged(strong, (0.02, 0.02), None) == {"a": False, "b": False}  # no profiles: correlation
+    assert _judged(strong, (0.02, 0.02), (True, True)) == {"a": True, "b": True}
+    assert _judged(strong, (0.02, 0.02), (True, False)) == {"a": True, "b": False}
+    assert _judged(0.5, (0.02, 0.02), None) == {"a": True, "b": True}
+    assert _judged(0.5, (2.0, 0.02), (True, True)) == {"a": False, "b": True}  # error above its size

@@ -22,7 +22,8 @@ from bendoframe.studies.fit.track import Track, check_enough_points, check_in_ch
 from bendoframe.studies.fit.uncertainty import Uncertainty, uncertainty
 from bendoframe.studies.fit.workers import Workers
 
-#: A correlation this close to +/-1 says two parameters are determined only as a combination.
+#: Without profiles, a correlation this close to +/-1 is taken to say that two parameters are
+#: determined only as a combination (with profiles, their profiles decide: ``TrackFit.determined``).
 #: An exactly degenerate pair (E and b, which enter only as E b^3) measures 0.99995 here:
 #: the finite differences of the two (steps that change E b^3 by 0.2 % and 0.6 %) differ
 #: by the runs' noise and truncation error, and that alone keeps the correlation off -1.
@@ -78,18 +79,27 @@ class TrackFit:
         """Whether the track determines each parameter.
 
         Determined: its standard error is finite and smaller than the parameter's size
-        (its start's magnitude; a tenth of the track's duration for t0), it is not
-        correlated with another by more than ``DEGENERATE_CORRELATION``, and, where
-        profiles were computed, its profile rises by the one-sigma threshold on both sides.
+        (its start's magnitude; a tenth of the track's duration for t0), and, where
+        profiles were computed, its profile rises by the one-sigma threshold on both sides;
+        without profiles, it is also not correlated with another by more than
+        ``DEGENERATE_CORRELATION``.
+
+        The linearised errors cannot tell a strong correlation from a degeneracy: the
+        finite-difference noise gives an exactly degenerate pair (E, b) errors of 2-7 %,
+        as small as those of the well-determined (nu, V_hat) at correlation -0.9996. The
+        profile, which re-fits the others at each value, can: it stays flat along a
+        degeneracy and rises on both sides of a determined value.
         """
         out = {}
         corr = np.abs(np.nan_to_num(self.uncertainty.correlation, nan=1.0))
         np.fill_diagonal(corr, 0.0)
         for k, p in enumerate(self.model.free):
             se = self.uncertainty.standard_errors[k]
-            profile_ok = self.profiles[k].bounded if self.profiles else True
-            alone = not np.any(corr[k] > DEGENERATE_CORRELATION)
-            out[p.key] = bool(math.isfinite(se) and se < p.scale and profile_ok and alone)
+            if self.profiles:
+                separate = self.profiles[k].bounded
+            else:
+                separate = not np.any(corr[k] > DEGENERATE_CORRELATION)
+            out[p.key] = bool(math.isfinite(se) and se < p.scale and separate)
         return out
 
 
@@ -111,15 +121,20 @@ def _warnings(fitted: TrackFit) -> list[str]:
     out = []
     keys = fitted.model.keys
     corr = fitted.uncertainty.correlation
+    determined = fitted.determined
     for i in range(len(keys)):
         for j in range(i + 1, len(keys)):
             if abs(corr[i, j]) > DEGENERATE_CORRELATION:
-                out.append(f"{keys[i]} and {keys[j]} are correlated by {corr[i, j]:+.4f}: the track "
-                           "determines a combination of them, not each")
+                if determined[keys[i]] and determined[keys[j]]:  # their profiles are bounded
+                    out.append(f"{keys[i]} and {keys[j]} are correlated by {corr[i, j]:+.4f}: each is "
+                               "determined (bounded profiles), but their errors are not independent")
+                else:
+                    out.append(f"{keys[i]} and {keys[j]} are correlated by {corr[i, j]:+.4f}: the track "
+                               "determines a combination of them, not each")
     for direction in fitted.uncertainty.degenerate:
         names = [k for k, w in zip(keys, direction) if abs(w) > 0.1]
         out.append(f"{', '.join(names)} enter the track only through one combination (degenerate)")
-    for key, ok in fitted.determined.items():
+    for key, ok in determined.items():
         if not ok:
             out.append(f"{key} is not determined by the track (standard error above its size, a "
                        "degenerate partner, or a profile that does not rise on both sides)")
