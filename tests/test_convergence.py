@@ -164,16 +164,18 @@ def test_extrapolation_predicts_a_finer_run(reference_study):
 
 def test_roundoff_in_the_front_speed_grows_like_a_high_power_of_the_cells():
     # docs/accuracy.md: rounding the state at machine precision changes dx_+/dt by an
-    # amount that grows like n^6, the ceiling on the useful cell count
+    # amount that grows like n^5, the fifth difference's response to the cells' own
+    # rounding, the ceiling on the useful cell count
     spec = importlib.util.spec_from_file_location("roundoff_noise", DOCS_FIGURES / "roundoff_noise.py")
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
     rng = np.random.default_rng(7)
     noise = [script.front_speed_noise(n, rng)["noise"] for n in (20, 40, 80)]
     growth = np.log2(np.array(noise[1:]) / np.array(noise[:-1]))
-    # at least the fifth power (the flux's fifth difference), at most the seventh; the
-    # spread of a 20-sample noise estimate moves each exponent by ~0.3 (measured 6.0-6.3)
-    assert np.all((growth > 5.0) & (growth < 7.0)), growth
+    # the fifth power (the flux's fifth difference); the spread of a 20-sample noise
+    # estimate moves each exponent by ~0.3 (measured 4.8 and 5.3). An evaluation that adds
+    # rounding of its own grows faster: the weighted-sum fifth difference measured 6.0-6.3.
+    assert np.all((growth > 4.4) & (growth < 5.7)), growth
 
 
 @pytest.mark.parametrize(

@@ -23,8 +23,8 @@ def _system(volume: float, cells: int):
 
 
 def test_a_crossed_initial_state_is_failed_not_a_touch():
-    """V_hat = 1e-6 on 50 cells: the initial dry cubics cross the walls (min gap ~ -1e4)."""
-    traj = integrate(_system(1e-6, 50), t_end=1.0, max_wall_s=60.0)
+    """V_hat = 1e-8 on 50 cells: the initial dry cubics cross the walls (min gap ~ -3e4)."""
+    traj = integrate(_system(1e-8, 50), t_end=1.0, max_wall_s=60.0)
     assert traj.status is Status.FAILED
     assert "initial state" in traj.message and traj.min_gap[0] < 0.0
 

@@ -53,7 +53,7 @@ class FiniteVolume(Discretiser):
     def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
         """Tolerances double precision resolves, and the round-off floor of :mod:`.roundoff`."""
         return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL) or refusal(cells, model.volume, model.bendability, model.x_plus0)
-    # Round-off in the fifth difference of the flux grows like n^6 (docs/accuracy.md): from
+    # Round-off in the fifth difference of the flux grows like n^5 (docs/accuracy.md): from
     # about 140 cells it outweighs what refinement gains, and at 1600 the runs of
     # tests/test_hard_cases.py still finish. 2000 leaves that study room and refuses the
     # 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).

@@ -30,7 +30,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.differences import fifth_difference
 from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
+from bendoframe_plugins.finite_volume.transport import separated
 
 from bendoframe.interfaces import MeniscusState, Side
 
@@ -100,7 +102,8 @@ class AnalyticJacobian:
         n, w4 = self.n, s.w4
         length = xp - xm
         S = s.stencil4 * (length ** -np.arange(1.0, 5.0))[:, None]
-        (Rm, _), (Rp, _) = s._transport(xm, xp)  # = bendoframe.toolkit.matching.meniscus_conditions
+        (Rm, rm), (Rp, rp) = s._transport(xm, xp)  # = bendoframe.toolkit.matching.meniscus_conditions
+        Rm, Rp = separated(Rm, rm)[0], separated(Rp, rp)[0]  # as the residual solves them
         l5 = length**5
 
         C = Rm @ S
@@ -147,7 +150,7 @@ class AnalyticJacobian:
         length = xp - xm
         D, H, _, _ = s.boundary(t, y)
         G_minus, G_plus = self._ghost_blocks(t, xm, xp, D)
-        D5 = np.convolve(D, s.w5[::-1], mode="valid")  # the fifth difference at every face
+        D5 = fifth_difference(D, dz)  # at every face
         k8 = s.mobility / length**8
         grad = k8 * D5
         dgrad = k8 * self._fifth_difference_rows(G_minus, G_plus)  # (n+1) x 6 band

@@ -28,9 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.differences import fifth_difference
 from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
 from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
-from bendoframe_plugins.finite_volume.transport import TransportedConditions
+from bendoframe_plugins.finite_volume.transport import TransportedConditions, separated
 
 from bendoframe.interfaces import (
     DropState,
@@ -117,6 +118,7 @@ class FiniteVolumeSystem(PinnableSystem):
         (Rm, rm), (Rp, rp) = self._transport(xm, xp)
         if self.effects is not None and self.effects.shear:
             rm, rp = jumped_conditions(Rm, rm, Rp, rp, *self.effects.jumps(self._drop_state(t, y)))
+        (Rm, rm), (Rp, rp) = separated(Rm, rm), separated(Rp, rp)
         # x_-: the unknowns are D[1], D[2]; then D[0] from the pressure condition.
         C = Rm @ S
         D[1:3] = solve_2x2(C[:, :2], rm - C[:, 2:] @ D[3:5])
@@ -159,7 +161,7 @@ class FiniteVolumeSystem(PinnableSystem):
         U, xm, xp = y[:n], y[n], y[n + 1]
         length = xp - xm
         D, H, _, _ = self.boundary(t, y)
-        D5 = np.convolve(D, self.w5[::-1], mode="valid")  # sum_k w5[k] D[f + k] at faces f = 0..n
+        D5 = fifth_difference(D, dz)
         grad = self.mobility * D5 / length**8  # (U^2 D_5z / (3|nu| l^8)) / U^2
         if self.effects is not None and self.effects.body:  # q = -h^3 (p_x - G) / (3|nu|)
             G = self.effects.body_force(self._drop_state(t, y), xm + length * self.z_faces)
