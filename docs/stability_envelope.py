@@ -27,7 +27,8 @@ def scene(nu=5.0, volume=0.3, x_plus=0.7, cells=30, rtol=1e-5, t_end=1e7, suppor
         "channel": {"support": support},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"cells": cells, "rtol": rtol, "atol": 1e-9, "max_steps": max_steps},
+        "numerics": {"discretiser": "finite-volume", "cells": cells, "rtol": rtol, "atol": 1e-9,
+                     "max_steps": max_steps},
         "run": {"t_end": t_end},
     }
 

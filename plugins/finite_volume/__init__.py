@@ -23,9 +23,8 @@ class FiniteVolumeParams(PluginParams):
     )
 
 
-#: The tightest tolerance accepted. At the paper's 100 cells the round-off floor of t_0.7 is
-#: already 1.5e-5 and rtol 1e-8 takes thousands of steps (docs/performance.md): tighter
-#: tolerances buy steps, not digits.
+#: The tightest tolerance accepted: below it the fifth differences' round-off (docs/stability.md,
+#: "Limit 1") outweighs what the tolerance asks for, and a tighter one buys steps, not digits.
 MIN_RTOL = 1e-10
 
 

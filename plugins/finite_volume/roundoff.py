@@ -8,9 +8,11 @@ nu = 5 by
 
 (measured within a factor 1.5 from 8 to 1600 cells and V_hat = 0.3 to 0.005, docs/stability.md
 "Limit 1") while the drop moves at about 5 V_hat x_+(0)^2 / 6. Their ratio is the relative
-round-off of the motion. Once it passes one the computed speed is noise: the Newton
-iterations stall, the steps collapse and the run grinds on or drifts in volume (400 cells
-at V_hat = 0.3, ratio 2; V_hat = 0.01 at 8 cells, ratio 5; both measured to fail). The
+round-off of the motion. Once it passes one the computed speed is noise: 400 cells at
+V_hat = 0.3 (ratio 2) reach the end off by -8e-5 in t_0.7, more than 140 cells are, in four
+times the steps of 280 (ratio 0.35, within 9e-6); at 1600 cells the steps collapse. On
+coarse grids the law is conservative: V_hat = 0.01 at 8 cells (ratio 5) and 0.03 at 30
+(5.4) reach the end within 1.4e-4 and 6.5e-5 of spectral-pressure, and are refused. The
 law is applied at the nu it was measured at: scaled naively with nu (noise ~ 1/|nu|, speed
 ~ |nu|) it would refuse near-rigid walls (|nu| = 1e-4 at 8 cells), which run cleanly, the
 fast modes damping the noise faster there. The paper's settings pass (100 cells: ratio
