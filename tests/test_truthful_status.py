@@ -6,6 +6,9 @@ represent. They are built directly, past the scene-level refusals, so that what 
 is the controller's report, not the refusal.
 """
 
+import math
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -30,12 +33,31 @@ def test_a_crossed_initial_state_is_failed_not_a_touch():
 
 
 @pytest.mark.parametrize(("volume", "cells", "rtol"), [(1e-3, 400, 1e-6), (1e-3, 100, 1e-6)])
-def test_a_touch_the_state_does_not_bear_out_is_failed(volume, cells, rtol):
-    """Round-off makes the interpolant dip through touch_gap while the state stays open."""
-    traj = integrate(_system(volume, cells), t_end=1.0, rtol=rtol, atol=rtol * 1e-3, max_wall_s=60.0)
+def test_a_drop_past_the_round_off_floor_never_reports_a_touch_its_state_lacks(volume, cells, rtol):
+    """Far past the finite-volume round-off floor (the scheme refuses these scenes; the system
+    is run directly). While the evaluation added rounding of its own, the interpolant dipped
+    through touch_gap at t = 1e-15 with the state open; now the steps grind. Either way the
+    run must not end ``walls_touch`` with an open gap: within the wall-clock limit it is
+    ``failed``, saying why."""
+    traj = integrate(_system(volume, cells), t_end=1.0, rtol=rtol, atol=rtol * 1e-3, max_wall_s=5.0)
     assert traj.status is not Status.WALLS_TOUCH or traj.min_gap[-1] <= 1e-3
     if traj.status is Status.FAILED:
         assert traj.message
+
+
+@pytest.mark.parametrize(("gap", "status"), [(0.5, Status.FAILED), (1e-3, Status.WALLS_TOUCH),
+                                             (1.005e-3, Status.WALLS_TOUCH), (math.nan, Status.FAILED)])
+def test_a_located_touch_stands_only_if_the_state_there_has_the_gap(gap, status):
+    """The controller's check of a located walls_touch against the state where it was
+    located: within 1 % of touch_gap (the interpolant's error) it stands, else failed."""
+    from bendoframe.solver.controller import Controller
+
+    fake = SimpleNamespace(system=SimpleNamespace(min_gap=lambda y: (gap, 1.0)),
+                           settings=SimpleNamespace(touch_gap=1e-3))
+    stop = Controller._terminal(fake, Event(Status.WALLS_TOUCH, lambda t, y: 0.0), 0.5, np.zeros(3))
+    assert stop.status is status
+    if status is Status.FAILED:
+        assert "walls_touch located at t=0.5" in stop.message and "run.touch_gap" in stop.message
 
 
 def test_an_event_without_a_sign_change_in_its_bracket_is_not_located_by_root_finding():
