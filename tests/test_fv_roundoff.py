@@ -12,8 +12,13 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
-from bendoframe_plugins.finite_volume.differences import fifth_difference
+from bendoframe_plugins.finite_volume.differences import (
+    fifth_difference,
+    ghost_for_fifth_difference,
+)
 from bendoframe_plugins.finite_volume.transport import separated
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.ode_form import OdeBDF
@@ -80,3 +85,17 @@ def test_meniscus_speeds_carry_only_the_noise_of_the_cells(rng):
     # 40 samples estimate a standard deviation to ~15 %; the closure solved from the
     # unseparated conditions made the spread at x_- 9 times the linear response.
     assert np.all(spread < 1.5 * linear), (spread, linear)
+
+
+@settings(max_examples=200, deadline=None)
+@given(level=st.floats(1e-4, 1.0), slope=st.floats(-1e-2, 1e-2), target=st.floats(-1e-3, 1e-3),
+       at_end=st.booleans())
+def test_a_pinned_ghost_gives_its_fifth_difference_to_an_ulp_of_itself(level, slope, target, at_end):
+    # The ghost is one float: its own rounding moves the fifth difference by up to half an
+    # ulp of it / dz^5; the differences undone on the way are smaller than the values and
+    # round below that (1 % allowed for them); the weighted sum added ~10 ulps of the cells.
+    dz = 1.0 / CELLS
+    known = level * (1.0 + slope * np.arange(5.0) + 1e-7 * np.arange(5.0) ** 2)  # smooth, as a deflection
+    ghost = ghost_for_fifth_difference(known, target, dz, at_end)
+    D = np.append(known, ghost) if at_end else np.insert(known, 0, ghost)
+    assert abs(fifth_difference(D, dz)[0] - target) <= 0.5 * np.spacing(abs(ghost)) / dz**5 * 1.01

@@ -19,3 +19,21 @@ def fifth_difference(D: np.ndarray, dz: float) -> np.ndarray:
     loses eps sum |w5 D|, ~1e14 times the fifth difference of a smooth deflection.
     """
     return np.diff(D, 5) / dz**5
+
+
+def ghost_for_fifth_difference(known: np.ndarray, target, dz: float, at_end: bool):
+    """The sixth value beside five ``known`` consecutive ones that gives their six-point fifth
+    difference the value ``target`` (a pinned meniscus's flux condition on a ghost point):
+    after the five last values when ``at_end``, before the first otherwise.
+
+    Undoes the successive differences one level at a time, so that :func:`fifth_difference`
+    of the six returns ``target`` to the round-off of the last value alone; solved from the
+    weighted sum instead, the ghost would carry that sum's rounding, ~10 ulps of the cells.
+    Holomorphic: a complex step through the cells and the target passes through."""
+    levels = [np.asarray(known)]
+    for _ in range(4):
+        levels.append(np.diff(levels[-1]))
+    value = target * dz**5  # the new fifth-level difference
+    for level in reversed(levels[1:]):  # the fourth, third, second and first differences
+        value = level[-1] + value if at_end else level[0] - value
+    return levels[0][-1] + value if at_end else levels[0][0] - value

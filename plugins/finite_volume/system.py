@@ -28,7 +28,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from bendoframe_plugins.finite_volume.differences import fifth_difference
+from bendoframe_plugins.finite_volume.differences import (
+    fifth_difference,
+    ghost_for_fifth_difference,
+)
 from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
 from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
 from bendoframe_plugins.finite_volume.transport import TransportedConditions, separated
@@ -124,7 +127,7 @@ class FiniteVolumeSystem(PinnableSystem):
         D[1:3] = solve_2x2(C[:, :2], rm - C[:, 2:] @ D[3:5])
         c_minus = S @ D[1:5]
         if self.modes is not None and self.modes[Side.MINUS] is MeniscusMode.PINNED:
-            D[0] = (self._pinned_d5(Side.MINUS, t, y) - self.w5[1:] @ D[1:6]) / self.w5[0]
+            D[0] = ghost_for_fifth_difference(D[1:6], self._pinned_d5(Side.MINUS, t, y), self.dz, at_end=False)
         else:
             p = self._pressure(Side.MINUS, t, xm, c_minus)
             D[0] = (p * length**5 - self.w4[1:] @ D[1:6]) / self.w4[0]
@@ -133,7 +136,7 @@ class FiniteVolumeSystem(PinnableSystem):
         D[n + 3 : n + 5] = solve_2x2(C[:, 2:], rp - C[:, :2] @ D[n + 1 : n + 3])
         c_plus = S @ D[n + 1 : n + 5]
         if self.modes is not None and self.modes[Side.PLUS] is MeniscusMode.PINNED:
-            D[n + 5] = (self._pinned_d5(Side.PLUS, t, y) - self.w5[:5] @ D[n : n + 5]) / self.w5[5]
+            D[n + 5] = ghost_for_fifth_difference(D[n : n + 5], self._pinned_d5(Side.PLUS, t, y), self.dz, at_end=True)
         else:
             p = self._pressure(Side.PLUS, t, xp, c_plus)
             D[n + 5] = (p * length**5 - self.w4[:5] @ D[n : n + 5]) / self.w4[5]
