@@ -92,6 +92,27 @@ def test_volume_is_kept_to_round_off():
         assert drift < 1e-12, f"V = {volume}: drift {drift:.2e}"  # round-off, not the tolerance
 
 
+@pytest.mark.parametrize("geometry", ["parallel", {"name": "linear-taper", "alpha": 0.1}])
+def test_holding_puts_the_volume_back_exactly_and_its_gaps_are_the_state_s(geometry):
+    """The integrator's volume correction (a uniform pressure shift, affine in h at fixed
+    menisci): one shift puts the volume where it is asked to round-off, and the gaps it
+    keeps for the new state are those a fresh evaluation gives."""
+    s = scene(channel={"geometry": geometry})
+    system = s.numerics.discretiser.create().build(bf.scenes.runner.build_model(s), 10)
+    rng = np.random.default_rng(1)
+    y = system.y0 + 1e-3 * rng.normal(size=system.y0.size)
+    target = system.volume(y) * (1.0 + 1e-6)  # a Newton iteration leaves ~1e-8; far more here
+    moved, phi = system.holding(0.0, y, target)
+    assert np.array_equal(moved[system.N + 1 :], y[system.N + 1 :])  # the menisci stay put
+    assert phi[system.volume_rows].sum() == pytest.approx(target, rel=1e-15)
+    kept = system.gaps(moved)
+    system._last_gaps = None
+    fresh = system.gaps(moved)
+    for name in ("h", "ends", "c", "p_z"):  # round-off relative to the gap (h ~ 1) or the field if larger
+        scale = max(1.0, np.max(np.abs(getattr(fresh, name))))
+        assert np.max(np.abs(getattr(kept, name) - getattr(fresh, name))) < 1e-14 * scale, name
+
+
 def test_both_signs_reach_the_free_end_and_rigid_walls_stay_put():
     for nu in (5.0, -5.0):
         assert bf.run_scene(scene(nu=nu, rtol=1e-6)).status is bf.Status.REACHED_END

@@ -42,6 +42,12 @@ class BalanceSystem(SemiDiscreteSystem):
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(dPhi/dy, dF/dy)`` as dense arrays."""
 
+    def holding(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(y', Phi(y'))``: ``y`` moved to hold ``volume`` exactly, for a system that can do
+        so in closed form (``y`` is off by the Newton tolerance, so the move is tiny), or
+        ``None`` (the default): the integrator then moves ``volume_coordinate``."""
+        return None
+
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
         """``Phi(y)`` alone (override when it is cheaper than the whole balance)."""
         return self.balance(t, y)[0]

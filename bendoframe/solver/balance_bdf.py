@@ -178,12 +178,16 @@ class BalanceBDF:
         return float(phi[~self.algebraic].sum() if rows is None else phi[rows].sum())
 
     def _restore_volume(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray]:
-        """The formulas keep the volume only to the Newton tolerance: put it at ``volume`` by
-        moving ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
+        """The formulas keep the volume only to the Newton tolerance: put it at ``volume``, by
+        the system's own closed form (:meth:`BalanceSystem.holding`) or by moving
+        ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
         at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
         d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
         Jacobian's slope is used, repeated while the defect shrinks."""
         system = self.system
+        held = system.holding(t, y, volume)
+        if held is not None:
+            return held
         k = system.volume_coordinate
         if k is None:
             return y, system.masses(t, y)
@@ -212,7 +216,7 @@ class BalanceBDF:
     def project(self, y: np.ndarray) -> np.ndarray:
         """``y`` (an interpolated state, whose volume is off by the interpolation error,
         ~1e-6) moved onto the initial volume, if nothing leaves."""
-        if self.system.volume_coordinate is None or not self.system.conserves_volume:
+        if not self.system.conserves_volume:
             return y
         for _ in range(3):
             y, _ = self._restore_volume(self.t, y, self._volume)

@@ -88,17 +88,19 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         self.Dq, self.I4q = maps.D, maps.I4
         self.test, self.test_z, self.h_tests = maps.test, maps.test_z, maps.h_tests
         self.p_maps, self.c_maps = maps.p_maps, maps.c_maps
+        self.powers = maps.c_maps[: self.zq.size]  # the cubic's coefficients -> its values at z_q
         nu = model.bendability
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.parallel = model.geometry.is_parallel()
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
-        self._h0_ends = np.array([self._h0_value, 0.0, self._h0_value, 0.0])
         self.support = SupportRows(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
         # Effects: None for the paper's model, which then runs none of their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = not (self.effects is not None and self.effects.loss)
         self.volume_rows = np.arange(N + 1)  # the tested masses: the L_j sum to one
+        self._volume_weights = self.test.sum(axis=1)  # V = l h @ these: the masses' sum, as the integrator takes it
+        self._unit_shift = self.p_maps.sum(axis=1)  # what p -> p + 1 adds to each map
         # Contact-angle hysteresis: None unless the wetting law pins.
         self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[bytes, tuple[float, float]] | None = None
@@ -153,14 +155,18 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         Q = self.zq.size
         l4 = length**4
         c = _solve(system, rhs)
-        cubic = self.c_maps @ c
-        h = l4 * mapped[:Q] + cubic[:Q]
-        ends = (cubic[Q:] + l4 * mapped[2 * Q : 2 * Q + 4]) * _z_to_x(length)
+        h = l4 * mapped[:Q] + self.powers @ c
+        # (w, w_x) at z = 0 and z = 1 in scalars: the drop's own deflection vanishes at z = 0
+        c0, c1, c2, c3 = c.tolist()
+        i4, i4_z = mapped[2 * Q + 2 : 2 * Q + 4].tolist()
+        inv = 1.0 / length
+        w_plus, w_x_plus = c0 + c1 + c2 + c3 + l4 * i4, (c1 + 2.0 * c2 + 3.0 * c3 + l4 * i4_z) * inv
         if self.parallel:
-            return h + self._h0_value, ends + self._h0_ends, c
+            h0 = self._h0_value
+            return h + h0, np.array([c0 + h0, c1 * inv, w_plus + h0, w_x_plus]), c
         at = np.array([xm, xm + length])
         h = h + self._h0(xm + length * self.zq)
-        ends = ends + np.stack([self._h0(at), self._h0(at, 1)], axis=1).ravel()
+        ends = np.array([c0, c1 * inv, w_plus, w_x_plus]) + np.stack([self._h0(at), self._h0(at, 1)], axis=1).ravel()
         return h, ends, c
 
     def shape(self, xm, xp) -> Shape:
@@ -187,10 +193,38 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         mask[self.N + 2] = not self.is_pinned(Side.PLUS)
         return mask
 
+    def holding(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray] | None:
+        """``y`` with its pressures shifted by one constant so that the drop holds ``volume``.
+
+        At fixed menisci h is affine in p (unless a shear jump, which depends on the drop,
+        enters the dry cubics: then ``None``, and x_- moves instead), so one shift is exact
+        and the new state's gaps are the old ones plus the shift's response, kept for the
+        events and the record that ask for them next. The menisci do not move: an event
+        located at x_+ = 1 stays there."""
+        if self.effects is not None and self.effects.shear:
+            return None
+        N, Q = self.N, self.zq.size
+        g = self.gaps(y, t)
+        xm, xp = y[N + 1 :].tolist()
+        length, system, drop = self.support(xm, xp)
+        l4 = length**4
+        shift = self._unit_shift
+        c = _solve(system, -l4 * (drop @ shift[2 * Q + 2 :]))
+        cubic = self.c_maps @ c
+        h = l4 * shift[:Q] + cubic[:Q]
+        delta = (volume - length * (g.h @ self._volume_weights)) / (length * (h @ self._volume_weights))
+        ends = (cubic[Q:] + l4 * shift[2 * Q : 2 * Q + 4]) * _z_to_x(length)
+        y = y.copy()
+        y[: N + 1] += delta
+        moved = Gaps(length, g.h + delta * h, g.ends + delta * ends, g.c + delta * c, g.p_z + delta * shift[Q : 2 * Q], g.jumps)
+        self._last_gaps = (y.tobytes(), t if self.effects is not None else 0.0, moved)
+        return y, self.masses(t, y)
+
     @property
     def volume_coordinate(self) -> int | None:
-        """x_- takes the volume's round-off correction (an event at x_+ = 1 then stays there),
-        x_+ if x_- is pinned; none if both are pinned."""
+        """Where :meth:`holding` cannot shift the pressures: x_- takes the volume's round-off
+        correction (an event at x_+ = 1 then stays there), x_+ if x_- is pinned; none if both
+        are pinned."""
         if self.modes is None:
             return self.N + 1
         free = [i for i, side in ((self.N + 1, Side.MINUS), (self.N + 2, Side.PLUS)) if not self.is_pinned(side)]
@@ -346,7 +380,8 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
         h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
         z = (x[inside] - xm) * inv
-        cubic = np.vstack([z**k for k in range(4)]).T @ c
+        c0, c1, c2, c3 = c.tolist()
+        cubic = c0 + z * (c1 + z * (c2 + z * c3))
         h[inside] = h0(x[inside]) + length**4 * self.cheb.int4_of(p, z) + cubic
         return h
 
