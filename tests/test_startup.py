@@ -14,9 +14,11 @@ from pathlib import Path
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
-#: scipy packages that no step of a default run needs (fits, Radau, profile tables and the
-#: trapping analysis import them when used).
-NOT_FOR_A_RUN = ("scipy.optimize", "scipy.interpolate", "scipy.integrate", "bendoframe.studies.fit")
+#: Packages that no step of a default run needs: fits, Radau, profile tables and the trapping
+#: analysis import them when used, ODE systems (finite volume, point force) scipy.sparse when
+#: built, and YAML scenes PyYAML when read.
+NOT_FOR_A_RUN = ("scipy.optimize", "scipy.interpolate", "scipy.integrate", "scipy.sparse", "yaml",
+                 "bendoframe.studies.fit")
 
 _PROBE = """
 import importlib.metadata, json, sys

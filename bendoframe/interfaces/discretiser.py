@@ -8,13 +8,14 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
 
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.params import Plugin
 from bendoframe.interfaces.wetting import MeniscusMode, Side
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from bendoframe.interfaces.model import Model
 
 

@@ -19,7 +19,6 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
 from bendoframe.host.manager import Plugins
@@ -80,18 +79,6 @@ def read_text(path: str | Path, what: str = "scene") -> str:
         raise SceneError(f"{path.name}: not UTF-8 text (byte {exc.start}: {data[exc.start:exc.start + 1]!r})") from None
 
 
-class _NoAliasLoader(yaml.SafeLoader):
-    """PyYAML's safe loader without aliases: ``*name`` is refused where it appears."""
-
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            raise yaml.composer.ComposerError(
-                None, None, "aliases (*name) are not allowed in a scene: write the value out",
-                event.start_mark)
-        return super().compose_node(parent, index)
-
-
 def depth(value: Any, limit: int = MAX_DEPTH) -> int:
     """How deep tables and arrays nest in ``value`` (0 for a scalar; counting stops past ``limit``)."""
     level, frontier = 0, [value]
@@ -116,12 +103,27 @@ def _check_numbers(text: str, where: str) -> None:
         raise SceneError(f"{where}: a number of {len(long.group())} digits{line}; at most {MAX_DIGITS}")
 
 
-def _parse_error(exc: Exception) -> str:
-    """A parser's complaint on one line, with the line and column where it has them."""
-    if isinstance(exc, yaml.MarkedYAMLError) and exc.problem_mark is not None:
-        mark = exc.problem_mark
-        return f"{exc.problem} (line {mark.line + 1}, column {mark.column + 1})"
-    return one_line(exc)
+def _parse(text: str, suffix: str, name: str) -> Any:
+    """The value in a TOML, JSON or YAML text, or a :class:`SceneError` with the parser's
+    complaint on one line (and the line and column where it has them)."""
+    def invalid(complaint: str) -> SceneError:
+        return SceneError(f"{name} is not valid {suffix[1:].upper()}: {complaint}")
+    if suffix == ".toml":
+        try:
+            return tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise invalid(one_line(exc)) from None
+    if suffix == ".json":
+        try:
+            return json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise invalid(one_line(exc)) from None
+    from bendoframe.scenes import yaml_text  # PyYAML loads only for YAML scenes
+
+    try:
+        return yaml_text.load(text)
+    except yaml_text.YAMLError as exc:
+        raise invalid(yaml_text.where(exc) or one_line(exc)) from None
 
 
 def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
@@ -132,14 +134,7 @@ def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
     text = read_text(path, what)
     _check_numbers(text, path.name)
     try:
-        if path.suffix == ".toml":
-            data = tomllib.loads(text)
-        elif path.suffix == ".json":
-            data = json.loads(text)
-        else:
-            data = yaml.load(text, Loader=_NoAliasLoader)  # PyYAML's safe loader, minus aliases
-    except (tomllib.TOMLDecodeError, json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise SceneError(f"{path.name} is not valid {path.suffix[1:].upper()}: {_parse_error(exc)}") from None
+        data = _parse(text, path.suffix, path.name)
     except RecursionError:
         raise SceneError(f"{path.name}: tables or arrays nested too deeply (at most {MAX_DEPTH} levels)") from None
     if not isinstance(data, dict):

@@ -16,11 +16,10 @@ import numpy as np
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.solver.balance_bdf import BalanceBDF
-from bendoframe.solver.ode_form import OdeBDF
-from bendoframe.toolkit.jacobian import GroupedJacobian
-
 if TYPE_CHECKING:
     from scipy.integrate import OdeSolver
+
+    from bendoframe.toolkit.jacobian import GroupedJacobian
 
 Dense = Callable[[float], np.ndarray]
 
@@ -119,11 +118,15 @@ def _jacobian(system: SemiDiscreteSystem) -> tuple[Callable, GroupedJacobian | N
     """The system's analytic Jacobian, or complex-step / central differences on its sparsity."""
     if system.has_jacobian:
         return system.jacobian, None
+    from bendoframe.toolkit.jacobian import GroupedJacobian  # scipy.sparse: only for ODE systems
+
     grouped = GroupedJacobian(system.rhs, system.jac_sparsity, system.complex_step)
     return grouped, grouped
 
 
 def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+    from bendoframe.solver.ode_form import OdeBDF  # sparse LU: only for ODE systems
+
     jac, grouped = _jacobian(system)
     solver = OdeBDF(system.rhs, jac, t0, y0, t_end, rtol=rtol, atol=atol,
                     invariant=system.volume_weights, conserves=system.conserves_volume)

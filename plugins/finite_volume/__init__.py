@@ -1,9 +1,10 @@
 """The supplement's finite-volume discretiser (built-in plugin ``finite-volume``)."""
 
-from typing import Literal
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
 
 from bendoframe_plugins.finite_volume.roundoff import refusal
-from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 from pydantic import Field
 
 from bendoframe.interfaces import Discretiser, PluginParams
@@ -11,6 +12,9 @@ from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
+
+if TYPE_CHECKING:
+    from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 
 
 class FiniteVolumeParams(PluginParams):
@@ -59,6 +63,8 @@ class FiniteVolume(Discretiser):
     max_cells = 2000
 
     def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
+        from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem  # scipy.sparse: only when built
+
         return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")
 
 

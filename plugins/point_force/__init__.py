@@ -1,9 +1,14 @@
 """The small-drop (point-force) model as a discretiser (built-in plugin ``point-force``)."""
 
-from bendoframe_plugins.point_force.system import PointForceSystem
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from bendoframe.interfaces import Discretiser, Model, hookimpl
 from bendoframe.interfaces.capabilities import Capabilities
+
+if TYPE_CHECKING:
+    from bendoframe_plugins.point_force.system import PointForceSystem
 
 
 class PointForce(Discretiser):
@@ -24,6 +29,8 @@ class PointForce(Discretiser):
     capabilities = Capabilities(wetting_laws=frozenset({"equal-angles"}))
 
     def build(self, model: Model, cells: int) -> PointForceSystem:
+        from bendoframe_plugins.point_force.system import PointForceSystem  # scipy.sparse: only when built
+
         return PointForceSystem(model)
 
 
