@@ -93,6 +93,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.parallel = model.geometry.is_parallel()
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
+        self._h0_ends = np.array([self._h0_value, 0.0, self._h0_value, 0.0])
         self.support = SupportRows(model.conditions)
         self.menisci_index = self.measured = (N + 1, N + 2)
         # Effects: None for the paper's model, which then runs none of their code.
@@ -152,22 +153,25 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
 
     def _strip(self, xm, length, system, rhs, mapped):
         """h at the quadrature points, (h, h_x) at both menisci and the cubic, given the support's rhs."""
+        w, ends, c = self._deflection(length, system, rhs, mapped)
+        if self.parallel:
+            return w + self._h0_value, ends + self._h0_ends, c
+        at = np.array([xm, xm + length])
+        h = w + self._h0(xm + length * self.zq)
+        return h, ends + np.stack([self._h0(at), self._h0(at, 1)], axis=1).ravel(), c
+
+    def _deflection(self, length, system, rhs, mapped):
+        """w = l^4 I4[p] + the cubic c that solves the support's conditions (eq. S16) with this
+        rhs: w at the quadrature points, (w, w_x) at x_- and at x_+, and c."""
         Q = self.zq.size
         l4 = length**4
         c = _solve(system, rhs)
-        h = l4 * mapped[:Q] + self.powers @ c
         # (w, w_x) at z = 0 and z = 1 in scalars: the drop's own deflection vanishes at z = 0
         c0, c1, c2, c3 = c.tolist()
         i4, i4_z = mapped[2 * Q + 2 : 2 * Q + 4].tolist()
         inv = 1.0 / length
-        w_plus, w_x_plus = c0 + c1 + c2 + c3 + l4 * i4, (c1 + 2.0 * c2 + 3.0 * c3 + l4 * i4_z) * inv
-        if self.parallel:
-            h0 = self._h0_value
-            return h + h0, np.array([c0 + h0, c1 * inv, w_plus + h0, w_x_plus]), c
-        at = np.array([xm, xm + length])
-        h = h + self._h0(xm + length * self.zq)
-        ends = np.array([c0, c1 * inv, w_plus, w_x_plus]) + np.stack([self._h0(at), self._h0(at, 1)], axis=1).ravel()
-        return h, ends, c
+        ends = np.array([c0, c1 * inv, c0 + c1 + c2 + c3 + l4 * i4, (c1 + 2.0 * c2 + 3.0 * c3 + l4 * i4_z) * inv])
+        return l4 * mapped[:Q] + self.powers @ c, ends, c
 
     def shape(self, xm, xp) -> Shape:
         """The linear map from pressures to gaps at fixed menisci (for the Jacobian)."""
@@ -207,13 +211,9 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         g = self.gaps(y, t)
         xm, xp = y[N + 1 :].tolist()
         length, system, drop = self.support(xm, xp)
-        l4 = length**4
         shift = self._unit_shift
-        c = _solve(system, -l4 * (drop @ shift[2 * Q + 2 :]))
-        cubic = self.c_maps @ c
-        h = l4 * shift[:Q] + cubic[:Q]
+        h, ends, c = self._deflection(length, system, -length**4 * (drop @ shift[2 * Q + 2 :]), shift)
         delta = (volume - length * (g.h @ self._volume_weights)) / (length * (h @ self._volume_weights))
-        ends = (cubic[Q:] + l4 * shift[2 * Q : 2 * Q + 4]) * _z_to_x(length)
         y = y.copy()
         y[: N + 1] += delta
         moved = Gaps(length, g.h + delta * h, g.ends + delta * ends, g.c + delta * c, g.p_z + delta * shift[Q : 2 * Q], g.jumps)
