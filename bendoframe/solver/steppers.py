@@ -16,6 +16,7 @@ import numpy as np
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.solver.balance_bdf import BalanceBDF
+
 if TYPE_CHECKING:
     from scipy.integrate import OdeSolver
 
