@@ -104,7 +104,7 @@ def test_holding_puts_the_volume_back_exactly_and_its_gaps_are_the_state_s(geome
     target = system.volume(y) * (1.0 + 1e-6)  # a Newton iteration leaves ~1e-8; far more here
     moved, phi = system.holding(0.0, y, target)
     assert np.array_equal(moved[system.N + 1 :], y[system.N + 1 :])  # the menisci stay put
-    assert phi[system.volume_rows].sum() == pytest.approx(target, rel=1e-15)
+    assert phi[system.volume_rows].sum() == pytest.approx(target, rel=1e-15)  # one exact shift: the sum's rounding
     kept = system.gaps(moved)
     system._last_gaps = None
     fresh = system.gaps(moved)
