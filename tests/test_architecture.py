@@ -24,7 +24,6 @@ LONG_MODULES = {
     # the scheme's right-hand side, ghosts, profile and pinning hooks: one state layout
     "plugins/finite_volume/system.py": "one scheme's system, its parts share the ghost layout",
     "plugins/spectral_pressure/system.py": "one scheme's system, its parts share the Galerkin maps",
-    "bendoframe/solver/balance_bdf.py": "one integrator: NDF formulas, Newton and step control",
     "bendoframe/studies/convergence/studies.py": "the study driver and its skip/timeout rules",
     "bendoframe/studies/trapping/quasi_static.py": "the rest states of a pinned drop: one linear problem and its scans",
 }

@@ -20,15 +20,16 @@ def test_a_scene_without_numerics_runs_spectral_pressure_at_its_own_defaults():
     scene = bf.load_scene(ROOT / "examples" / "reference.toml")
     scheme = default_plugins()["discretiser"].get("spectral-pressure")
     assert scene.numerics.discretiser.name == "spectral-pressure"
-    assert (scene.numerics.cells, scene.numerics.rtol, scene.numerics.atol) == \
-        (scheme.default_cells, scheme.default_rtol, scheme.default_atol)
+    assert (scene.numerics.cells, scene.numerics.method, scene.numerics.rtol, scene.numerics.atol) == \
+        (scheme.default_cells, scheme.default_method, scheme.default_rtol, scheme.default_atol)
+    assert scene.numerics.method == "Radau"
 
 
 def test_the_default_gives_five_significant_digits_of_the_reference_t07():
     result = bf.run_scene(bf.load_scene(ROOT / "examples" / "reference.toml"))
     assert result.status is bf.Status.REACHED_END
     # 5 digits: an error of at most half a unit in the fifth digit, 5e-6 of 0.97. The
-    # default was chosen with a digit to spare (6.0 measured), so this holds across
+    # default was chosen with a digit to spare (6.6 measured), so this holds across
     # platforms' round-off; the reference value is independent of the default setting.
     error = abs(result.t_X(0.7) - CONTINUUM_T07)
     assert error <= 5e-6, error
@@ -39,6 +40,7 @@ def test_naming_finite_volume_gets_its_own_defaults():
     scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "numerics": {"discretiser": "finite-volume"}})
     assert scene.numerics.cells == default_plugins()["discretiser"].get("finite-volume").default_cells == 100
+    assert scene.numerics.method == "BDF"  # the paper's integrator (ode15s) for the paper's scheme
 
 
 def _scene(numerics=None, **drop_physics):

@@ -18,7 +18,6 @@ from test_properties import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.scenes.scene_io import SceneError
 from bendoframe.solver.integrate import integrate
 from bendoframe.studies.convergence.richardson import significant_digits
 from bendoframe.toolkit.matching import taylor_matrix
@@ -136,9 +135,13 @@ def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
         assert spectral.t[-1] == pytest.approx(fv.t[-1], rel=2.5e-3)
 
 
-def test_refuses_another_integrator():
-    with pytest.raises(SceneError, match="numerics.method"):
-        bf.run_scene(scene(numerics={"method": "Radau"}))
+def test_both_integrators_reach_the_continuum_value():
+    """Radau IIA (the default) and the NDF/BDF, at tight tolerances, both give the reference's
+    t_0.7 to the spatial error of degree 12 (measured 2.1e-8 and 2.7e-8 relative against the
+    continuum 0.9720733, whose own rounding is 5e-8)."""
+    for method in ("Radau", "BDF"):
+        run = bf.run_scene(scene(rtol=1e-9, numerics={"cells": 12, "method": method, "atol": 1e-12}))
+        assert run.t_X(0.7) == pytest.approx(0.9720733, rel=1e-7), method
 
 
 def hysteresis(advancing: float, receding: float) -> dict:

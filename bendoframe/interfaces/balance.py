@@ -10,7 +10,8 @@ from bendoframe.interfaces.discretiser import SemiDiscreteSystem
 
 
 class BalanceSystem(SemiDiscreteSystem):
-    """A semi-discrete system in balance form, advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`.
+    """A semi-discrete system in balance form, advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`
+    or :class:`bendoframe.solver.balance_radau.BalanceRadau`.
 
     ``Phi`` holds the conserved quantities (masses); rows flagged in ``algebraic`` are
     constraints ``F(y) = 0`` with ``Phi = 0``. A linear combination of the ``Phi`` rows
@@ -37,6 +38,13 @@ class BalanceSystem(SemiDiscreteSystem):
     def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(Phi(y), G(y), F(y))``: one entry of Phi and F per row, and the frame matrix G
         of the terms linear in dy/dt that are not d Phi/dt (``G @ dy/dt``; zeros if none)."""
+
+    def balances(self, t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`balance` at several states at once (``t[k]``, ``y[k]``: the stages of an
+        implicit Runge-Kutta step), stacked: ``(Phi[k], G[k], F[k])``. Override where one
+        vectorised evaluation is cheaper than the loop."""
+        rows = [self.balance(float(tk), yk) for tk, yk in zip(t, y)]
+        return tuple(np.array(part) for part in zip(*rows))
 
     @abstractmethod
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -97,7 +97,8 @@ class Discretiser(Plugin):
     """Builds a :class:`SemiDiscreteSystem` for a model at a given resolution.
 
     Besides :meth:`build`, a scheme declares what a scene gets when its ``[numerics]``
-    leaves a setting out (``default_cells``, ``default_rtol``, ``default_atol``), the
+    leaves a setting out (``default_cells``, ``default_method``, ``default_rtol``,
+    ``default_atol``: a tolerance means what it means for one integrator), the
     resolutions and tolerances a convergence study climbs (``ladder_cells``,
     ``ladder_rtols``), and, in :meth:`check_settings`, the settings it cannot meet in
     double precision, refused before any integration starts.
@@ -107,6 +108,9 @@ class Discretiser(Plugin):
     min_cells: int = 1
     #: ``numerics.cells`` when a scene does not give it.
     default_cells: int = 50
+    #: ``numerics.method`` when a scene does not give it: the integrator the default
+    #: tolerances are chosen for.
+    default_method: str = "BDF"
     #: ``numerics.rtol`` and ``numerics.atol`` when a scene does not give them.
     default_rtol: float = 1e-6
     default_atol: float = 1e-9

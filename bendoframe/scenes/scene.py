@@ -135,10 +135,10 @@ class Physics(_Strict):
 class Numerics(_Strict):
     """How the model is discretised and integrated.
 
-    ``cells``, ``rtol`` and ``atol`` left out are the discretiser's own defaults
+    ``cells``, ``method``, ``rtol`` and ``atol`` left out are the discretiser's own defaults
     (:attr:`~bendoframe.interfaces.Discretiser.default_cells` ...): for the default
-    ``spectral-pressure`` the degree and tolerances that give the reference scene five
-    significant digits of t_0.7 (docs/performance.md).
+    ``spectral-pressure`` the degree, integrator and tolerances that give the reference
+    scene six significant digits of t_0.7 (docs/performance.md).
     """
 
     discretiser: PluginSpec = Field(default="spectral-pressure", description="spatial scheme")
@@ -146,7 +146,9 @@ class Numerics(_Strict):
         default=None, ge=1, le=100_000,
         description="cells in the drop (the polynomial degree for spectral-pressure); default: the discretiser's",
     )
-    method: Literal["BDF", "Radau"] = Field(default="BDF", description="stiff integrator")
+    method: Literal["BDF", "Radau"] | None = Field(
+        default=None, description="stiff integrator; default: the discretiser's",
+    )
     rtol: float | None = Field(default=None, gt=0.0, lt=1.0, description="relative tolerance; default: the discretiser's")
     atol: float | None = Field(default=None, gt=0.0, lt=1.0, description="absolute tolerance; default: the discretiser's")
     max_steps: int = Field(
@@ -175,6 +177,8 @@ class Numerics(_Strict):
         scheme = numerics.discretiser.plugin_class
         if numerics.cells is None:
             numerics.cells = scheme.default_cells
+        if numerics.method is None:
+            numerics.method = scheme.default_method
         if numerics.rtol is None:
             numerics.rtol = scheme.default_rtol
         if numerics.atol is None:

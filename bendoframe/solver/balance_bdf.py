@@ -30,6 +30,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.solver.balance_norms import BalanceNorms
 from bendoframe.solver.ndf import (
     ALPHA,
     ERROR_CONST,
@@ -39,22 +40,17 @@ from bendoframe.solver.ndf import (
     rescale_matrix,
     unit_rescale,
 )
+from bendoframe.solver.volume_hold import HoldsVolume
 
 NEWTON_MAXITER = 4
 MIN_FACTOR, MAX_FACTOR, SAFETY = 0.2, 10.0, 0.9
-_COMPLEX_STEP = 1e-30
 _NOISE_FLOOR = 1e-2  # a first Newton correction this far below the tolerance has converged
-_RESTORE_MAXITER = 10  # volume corrections along a stale slope, while the defect shrinks
 _FIRST_TOL = 0.1  # stricter when only the last rate vouches for one iteration (ode15s)
 _STALL_RATE = 0.9  # ode15s's 'too slow'; a fresh Jacobian's Newton contracts far faster unless it sees round-off
 _ROUNDOFF_TOL = 0.5  # ode15s's Newton tolerance (errit <= 0.5 rtol), for round-off-limited corrections
 
 
-def _rms(x: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(x * x)))
-
-
-class BalanceBDF:
+class BalanceBDF(BalanceNorms, HoldsVolume):
     """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
 
     #: A first correction is accepted when the last contraction rate seen with this matrix
@@ -83,6 +79,8 @@ class BalanceBDF:
         n = self.y.size
         self.order = 1
         self.n_equal_steps = 0
+        # one tolerance unit of change: the first step is backward Euler with y0 as the
+        # predictor, so its error estimate is ERROR_CONST[1] (0.3) of that, and steps grow
         self.h = self._first_step()
         # Backward differences of y (columns :n, ``D``) and of Phi(y) (columns n:, ``E``),
         # one table so that each update is one numpy operation.
@@ -103,24 +101,6 @@ class BalanceBDF:
     def _balance(self, t: float, y: np.ndarray):
         self.nfev += 1
         return self.system.balance(t, y)
-
-    def _scale(self, y: np.ndarray) -> np.ndarray:
-        return self.atol + self.rtol * np.abs(y)
-
-    def _mass_scale(self, phi: np.ndarray) -> float:
-        """One scale for all balanced rows, relative to their mean size: the masses near a
-        meniscus are small (short quadrature weights) but not less important."""
-        return self.atol + self.rtol * float(np.abs(phi[self._rows]).sum()) / self._n_rows
-
-    def _first_step(self) -> float:
-        """The step over which the initial balance would change Phi by one unit of its
-        tolerance. The first step is backward Euler with y0 as the predictor, so its error
-        estimate is ERROR_CONST[1] (0.3) times that change: within the tolerance, and the
-        steps grow from there."""
-        phi, _, force = self._balance(self.t, self.y)
-        rate = _rms(force[~self.algebraic] / self._mass_scale(phi))
-        span = abs(self.t_bound - self.t)
-        return span if rate == 0.0 else min(span, 1.0 / rate)
 
     def _change_step(self, factor: float) -> None:
         k = self.order
@@ -173,55 +153,6 @@ class BalanceBDF:
         self._accept(t_new, y_new, y_new - y_pred, phi_new - phi_pred, error_norm)
         return None
 
-    def _volume_of(self, phi: np.ndarray) -> float:
-        rows = self.system.volume_rows
-        return float(phi[~self.algebraic].sum() if rows is None else phi[rows].sum())
-
-    def _restore_volume(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray]:
-        """The formulas keep the volume only to the Newton tolerance: put it at ``volume``, by
-        the system's own closed form (:meth:`BalanceSystem.holding`) or by moving
-        ``system.volume_coordinate``. Where the system allows a complex step, one evaluation
-        at y + i eps e_k gives Phi(y) (its real part, exact to round-off) and the slope
-        d Phi/dy_k, and one Newton step is exact (the defect is ~1e-10); else the latest
-        Jacobian's slope is used, repeated while the defect shrinks."""
-        system = self.system
-        held = system.holding(t, y, volume)
-        if held is not None:
-            return held
-        k = system.volume_coordinate
-        if k is None:
-            return y, system.masses(t, y)
-        y = y.copy()
-        if system.complex_step:
-            yc = y.astype(complex)
-            yc[k] += 1j * _COMPLEX_STEP
-            both = system.masses(t, yc)
-            phi, column = both.real, both.imag / _COMPLEX_STEP
-            delta = (volume - self._volume_of(phi)) / self._volume_of(column)
-            y[k] += delta
-            return y, phi + column * delta
-        slope = self._volume_of(self._jacobian[0][:, k])
-        phi = system.masses(t, y)
-        defect = volume - self._volume_of(phi)
-        for _ in range(_RESTORE_MAXITER):
-            trial = y.copy()
-            trial[k] += defect / slope
-            phi_trial = system.masses(t, trial)
-            defect_trial = volume - self._volume_of(phi_trial)
-            if abs(defect_trial) >= abs(defect):
-                break
-            y, phi, defect = trial, phi_trial, defect_trial
-        return y, phi
-
-    def project(self, y: np.ndarray) -> np.ndarray:
-        """``y`` (an interpolated state, whose volume is off by the interpolation error,
-        ~1e-6) moved onto the initial volume, if nothing leaves."""
-        if not self.system.conserves_volume:
-            return y
-        for _ in range(3):
-            y, _ = self._restore_volume(self.t, y, self._volume)
-        return y
-
     def _error_norm(self, d_phi, d_y, phi_new, y_new, k: int) -> float:
         """The local error, measured on the balanced quantities and on ``system.measured`` of y.
 
@@ -231,12 +162,6 @@ class BalanceBDF:
         m = self.measured
         y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
         return ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
-
-    def _norm(self, masses: np.ndarray, y: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
-        """RMS of the balanced rows of ``masses`` over the mass scale and of the measured
-        entries of ``y`` over theirs (``scales``)."""
-        m, v = masses[self._rows], y[self.measured] / scales[1]
-        return math.sqrt((m @ m / scales[0] ** 2 + v @ v) / self._norm_size)
 
     def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):
         """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.

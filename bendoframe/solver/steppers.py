@@ -16,6 +16,7 @@ import numpy as np
 
 from bendoframe.interfaces import SemiDiscreteSystem
 from bendoframe.solver.balance_bdf import BalanceBDF
+from bendoframe.solver.balance_radau import BalanceRadau
 
 if TYPE_CHECKING:
     from scipy.integrate import OdeSolver
@@ -87,6 +88,10 @@ def _balance(system, t0, y0, t_end, rtol, atol) -> Stepper:
     return NDFStepper(BalanceBDF(system, t0, y0, t_end, rtol=rtol, atol=atol))
 
 
+def _balance_radau(system, t0, y0, t_end, rtol, atol) -> Stepper:
+    return NDFStepper(BalanceRadau(system, t0, y0, t_end, rtol=rtol, atol=atol))
+
+
 class ScipyStepper(Stepper):
     """One of scipy's ``OdeSolver`` objects on an ODE system dy/dt = f(t, y)."""
 
@@ -146,6 +151,7 @@ STEPPERS: dict[tuple[str, str], Callable[..., Stepper]] = {
     ("ode", "BDF"): _ode_bdf,
     ("ode", "Radau"): _radau,
     ("balance", "BDF"): _balance,
+    ("balance", "Radau"): _balance_radau,
 }
 
 

@@ -21,11 +21,12 @@ class SpectralPressure(Discretiser):
     ``numerics.cells`` is the degree N of the pressure polynomial (N + 1 unknowns plus the
     two menisci). The flux is a first derivative of the unknowns rather than a fifth
     difference of the state, so drops of any length run in double precision and the error
-    falls geometrically with N (N = 16 at rtol 5e-8, the default, gives six digits of t_0.7
-    for the reference scene and resolves the pressure layer at a front whose gap closes
-    as it leaves, across the paper's map; docs/performance.md, docs/stability.md).
-    The system is an index-1 DAE advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`
-    (``numerics.method = "BDF"``). Effects enter as in the finite-volume scheme (body force
+    falls geometrically with N (N = 16 with Radau IIA at rtol 1e-5, the default, gives six
+    digits of t_0.7 for the reference scene and resolves the pressure layer at a front whose
+    gap closes as it leaves, across the paper's map; docs/performance.md, docs/stability.md).
+    The system is an index-1 DAE advanced by :class:`bendoframe.solver.balance_radau.BalanceRadau`
+    (``numerics.method = "Radau"``, the default) or :class:`bendoframe.solver.balance_bdf.BalanceBDF`
+    (``"BDF"``). Effects enter as in the finite-volume scheme (body force
     in the flux, losses through the menisci, shear jumps in the dry cubics); a pinned
     meniscus (contact-angle hysteresis) holds its position while its pressure is free.
     """
@@ -33,7 +34,8 @@ class SpectralPressure(Discretiser):
     name = "spectral-pressure"
     min_cells = 4
     default_cells = 16
-    default_rtol, default_atol = 5e-8, 5e-11
+    default_method = "Radau"
+    default_rtol, default_atol = 1e-5, 1e-8
     ladder_cells = (4, 6, 8, 10, 12, 14, 16)
     quick_cells = (4, 6, 8, 10, 12)
     ladder_rtols = (1e-10, 1e-7)

@@ -20,6 +20,7 @@ from bendoframe.toolkit.matching import transport_polynomial
 #: Values and z-derivatives of (1, z, z^2, z^3) at z = 1: (w, w_z, w_zz, w_zzz) of the cubic there.
 TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
 _DERIVATIVES_AT_0 = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j = j! at z = 0
+_EXPONENTS = np.arange(4)
 
 
 class SupportRows:
@@ -52,6 +53,14 @@ class SupportRows:
         monomials = dry[:, :, None] * np.array([1.0, inv, inv * inv, inv * inv * inv])
         out = monomials.reshape(32) @ self._table
         return length, out[:16].reshape(4, 4), out[16:].reshape(4, 4)
+
+    def many(self, x_minus: np.ndarray, x_plus: np.ndarray):
+        """:meth:`__call__` for several pairs of menisci at once: ``(l[k], system[k], drop[k])``."""
+        length = x_plus - x_minus
+        dry = np.stack([-x_minus, 1.0 - x_plus], axis=1)[:, :, None] ** _EXPONENTS  # (k, end, d^j)
+        monomials = dry[:, :, :, None] * ((1.0 / length)[:, None] ** _EXPONENTS)[:, None, None, :]
+        out = monomials.reshape(-1, 32) @ self._table
+        return length, out[:, :16].reshape(-1, 4, 4), out[:, 16:].reshape(-1, 4, 4)
 
     def shear_columns(self, x_minus, x_plus) -> tuple[np.ndarray, np.ndarray]:
         """The rows' coefficients on w_xxx at each meniscus, (rows 0-1, rows 2-3): how a jump

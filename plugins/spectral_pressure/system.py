@@ -291,6 +291,44 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         frame[: N + 1, N + 1 :] = frame_tested.reshape(2, N + 1).T
         return phi, frame, force
 
+    def balances(self, t: np.ndarray, y: np.ndarray):
+        """:meth:`balance` at several states in one vectorised evaluation (the stages of a
+        Radau step); with effects, the loop over :meth:`balance`."""
+        if self.effects is not None:
+            return super().balances(t, y)
+        N, Q, K = self.N, self.zq.size, y.shape[0]
+        xm, xp = y[:, N + 1], y[:, N + 2]
+        length, systems, drops = self.support.many(xm, xp)
+        l4 = length**4
+        mapped = y[:, : N + 1] @ self.p_maps.T
+        rhs = self.support.rhs - l4[:, None] * (drops @ mapped[:, 2 * Q + 2 :, None])[:, :, 0]
+        c = np.array([_solve(systems[k], rhs[k]) for k in range(K)])  # gesv: cheaper than a stacked solve for 4 x 4
+        h = l4[:, None] * mapped[:, :Q] + c @ self.powers.T
+        ends = c @ _CUBIC_ENDS.T
+        ends[:, 2:] += l4[:, None] * mapped[:, 2 * Q + 2 : 2 * Q + 4]
+        ends[:, 1::2] /= length[:, None]
+        if self.parallel:
+            h, ends = h + self._h0_value, ends + self._h0_ends
+        else:
+            at = np.stack([xm, xp], axis=1)
+            h = h + np.array([self._h0(xm[k] + length[k] * self.zq) for k in range(K)])
+            ends = ends + np.stack([self._h0(at), self._h0(at, 1)], axis=2).reshape(K, 4)
+        tested = h @ self.h_tests
+        phi = np.zeros((K, N + 3))
+        force = np.zeros((K, N + 3))
+        phi[:, : N + 1] = length[:, None] * tested[:, : N + 1]
+        minus_flux = (self.mobility / length)[:, None] * (h * h * h * mapped[:, Q : 2 * Q])
+        force[:, : N + 1] = -(minus_flux @ self.test_z)
+        for row, side, j, e in ((N + 1, Side.MINUS, 0, 0), (N + 2, Side.PLUS, N, 2)):
+            if self.is_pinned(side):
+                phi[:, row] = y[:, row]
+            else:
+                at = zip(t.tolist(), y[:, row].tolist(), ends[:, e].tolist(), ends[:, e + 1].tolist())
+                force[:, row] = y[:, j] - [self._pressure(side, *state) for state in at]
+        frame = np.zeros((K, N + 3, N + 3))
+        frame[:, : N + 1, N + 1 :] = tested[:, N + 1 :].reshape(K, 2, N + 1).transpose(0, 2, 1)
+        return phi, frame, force
+
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """d Phi/dy and dF/dy: pressure columns from the affine map, menisci by complex step."""
         N = self.N
@@ -399,6 +437,10 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             events += [Event(ev.status, lambda t, y, ev=ev: float(np.real(ev.g(self.effect_state(t, y)))))
                        for ev in self.effects.events]
         return events + super().extra_events()
+
+
+#: (w, w_z) at z = 0 and z = 1 of the cubic c0 + c1 z + c2 z^2 + c3 z^3, from (c0 .. c3).
+_CUBIC_ENDS = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0]])
 
 
 def _z_to_x(length):

@@ -1,0 +1,278 @@
+"""Radau IIA (order 5) for systems in balance form, d Phi(y)/dt + G(y) dy/dt = F(y), some
+rows algebraic (0 = F(y)).
+
+The collocation conditions are applied to the balanced quantities, as
+:mod:`bendoframe.solver.balance_bdf` applies its formulas: with the stages Y_i = y_n + Z_i
+at t_n + c_i h (:mod:`bendoframe.solver.radau_iia`),
+
+    sum_j (A^-1)_ij (Phi(Y_j) - Phi(y_n)) + G(Y_i) sum_j (A^-1)_ij Z_j = h F(Y_i),  i = 1, 2, 3,
+
+on the differential rows and F(Y_i) = 0 on the algebraic ones; y_{n+1} = Y_3. The left side
+is linear in the Phi differences and A^-1 is invertible, so a volume whose F rows sum to
+zero is kept by every stage (to the Newton tolerance, then put back to round-off as in
+BalanceBDF); with losses it follows the budget h sum_j B_j (sum of F(Y_j)).
+
+Newton is simplified (Hairer & Wanner's RADAU5): one matrix pair M = dPhi/dy + G and
+J = dF/dy, evaluated at the predicted middle of a step (the walls' response changes by tens
+of percent over a step of the relaxation, and the middle halves the mismatch), serves the
+three stages and is kept while Newton contracts fast; the 3n system splits through the
+eigenvectors of A^-1 into one real and one complex n x n system, gamma M - h J and
+lambda M - h J. The local error is Hairer's estimate, (gamma M - h J)^-1 (h F(y_n) +
+sum_i E_i (Phi(Y_i) - Phi(y_n) + G(y_n) Z_i)), measured like BalanceBDF's on the masses and
+``system.measured``; the step size follows Gustafsson's predictive controller.
+
+Against the variable-order BDF: every step is of order 5 and L-stable, so the flat walls'
+start-up and the relaxation are crossed in a few dozen steps rather than a few hundred,
+and the per-step overhead of a Python integrator (events, record, volume) is paid that
+many fewer times (docs/integrator.md, docs/performance.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import lapack
+
+from bendoframe.interfaces.balance import BalanceSystem
+from bendoframe.solver.balance_norms import BalanceNorms
+from bendoframe.solver.radau_iia import A_INV, B, C, E, GAMMA, LAMBDA, V, V_INV, CollocationDense
+from bendoframe.solver.volume_hold import HoldsVolume
+
+NEWTON_MAXITER = 6
+MIN_FACTOR, MAX_FACTOR = 0.2, 10.0
+_KEEP_STEP = 1.2  # a step growth below this keeps the factorised matrices (RADAU5's quot2)
+_SLOW_RATE = 1e-3  # a Newton that needed more than two iterations at a rate above this refreshes J
+_NOISE_FLOOR = 1e-2  # a Newton correction this far below the tolerance has converged
+_ROUNDOFF_TOL = 0.5  # with a fresh J, a stalled Newton is accepted below this (ode15s's tolerance)
+
+
+class BalanceRadau(BalanceNorms, HoldsVolume):
+    """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
+
+    def __init__(self, system: BalanceSystem, t0: float, y0: np.ndarray, t_bound: float,
+                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
+        self.system = system
+        self.t, self.y = float(t0), np.array(y0, dtype=float)
+        self.t_bound = float(t_bound)
+        self.rtol, self.atol = rtol, atol
+        self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self._rows = np.flatnonzero(~self.algebraic)
+        self.measured = np.asarray(system.measured, dtype=int)
+        self._n_rows = self._rows.size
+        self._norm_size = self._n_rows + self.measured.size
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+        self.rejected_steps = self.newton_failures = self.newton_iterations = 0
+        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
+        self.phi, self.frame, self.force = self._balance(self.t, self.y)
+        self._volume = self._volume_of(self.phi)
+        self.h = self._first_step()
+        self._jacobian = self._matrices = self._lu = None
+        self._fresh = False  # the matrices were evaluated for this step
+        self._rate: float | None = None  # Newton's last contraction rate with these matrices
+        self._last: CollocationDense | None = None
+        self._h_old = self._error_old = None
+
+    def _balance(self, t: float, y: np.ndarray):
+        self.nfev += 1
+        return self.system.balance(t, y)
+
+    # -- one step -------------------------------------------------------------------------
+
+    def step(self) -> str | None:
+        """One accepted step, or status ``failed`` with the reason."""
+        t, y = self.t, self.y
+        spacing = 10.0 * math.ulp(t)
+        if self.h > self.t_bound - t:
+            self.h, self._lu = self.t_bound - t, None
+        while True:
+            h = self.h
+            if h < spacing:
+                self.status = "failed"
+                return "Required step size is less than spacing between numbers."
+            Z0 = np.zeros((3, y.size)) if self._last is None else self._last.increments(t, t + h * C)
+            if self._jacobian is None:
+                self._evaluate_matrices(t, y, h)
+            converged, Z, dphi, forces, n_iter = self._solve_stages(t, y, h, Z0)
+            if not converged:
+                self.h, self._lu = 0.5 * h, None
+                continue
+            t_new = t + h
+            if self.t_bound - t_new < spacing:
+                t_new = self.t_bound
+            volume = (self._volume if self.system.conserves_volume
+                      else self._volume + h * float(B @ [self._volume_of(f) for f in forces]))
+            y_new, phi_new = self._restore_volume(t_new, y + Z[2], volume)
+            error = self._error_norm(h, Z, dphi, phi_new, y, y_new)
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+            if error > 1.0:
+                self.rejected_steps += 1
+                self.h, self._lu = h * max(MIN_FACTOR, safety * self._predicted_factor(h, error)), None
+                continue
+            break
+        self._accept(t, h, t_new, y, y_new, volume, Z, error, safety, n_iter)
+        return None
+
+    def _accept(self, t, h, t_new, y, y_new, volume, Z, error, safety, n_iter) -> None:
+        self._last = CollocationDense(t, h, y, Z)
+        self.t, self.y, self._volume = t_new, y_new, volume
+        self.phi, self.frame, self.force = self._balance(t_new, y_new)
+        self._fresh = False
+        if self.t >= self.t_bound:
+            self.status = "finished"
+            return
+        refresh = n_iter > 2 and self._rate is not None and self._rate > _SLOW_RATE
+        factor = min(MAX_FACTOR, safety * self._predicted_factor(h, error))
+        self._h_old, self._error_old = h, error
+        if refresh:
+            self._jacobian = None
+        if refresh or factor >= _KEEP_STEP:
+            self.h, self._lu = h * factor, None
+
+    def _predicted_factor(self, h: float, error: float) -> float:
+        """Gustafsson's predictive controller (RADAU5, scipy's Radau): error^(-1/4), and no more
+        than the last two errors and steps extrapolate to."""
+        if error == 0.0:
+            return MAX_FACTOR
+        multiplier = 1.0 if self._error_old is None else h / self._h_old * (self._error_old / error) ** 0.25
+        return min(1.0, multiplier) * error ** -0.25
+
+    # -- Newton --------------------------------------------------------------------------
+
+    def _evaluate_matrices(self, t: float, y: np.ndarray, h: float, Z: np.ndarray | None = None) -> None:
+        """M = dPhi/dy + G and J = dF/dy in the middle of the step: given a Newton iterate
+        ``Z``, at the middle of its collocation polynomial; else at the step's start with
+        the measured entries (the positions) moved to where the last step's polynomial puts
+        them at mid-step (the others, pressures whose fast modes that extrapolation cannot
+        follow, stay at the start). At the first step, at the start."""
+        if Z is not None:
+            t_at = t + 0.5 * h
+            y_at = CollocationDense(t, h, y, Z)(t_at)
+            frame = self._balance(t_at, y_at)[1]
+        elif self._last is not None and self.measured.size:
+            t_at, y_at = t + 0.5 * h, y.copy()
+            y_at[self.measured] += self._last.increments(t, np.array([t_at]))[0, self.measured]
+            frame = self._balance(t_at, y_at)[1]
+        else:
+            t_at, y_at, frame = t, y, self.frame
+        self._jacobian = self.system.balance_jacobian(t_at, y_at)
+        self.njev += 1
+        phi_y, force_y = self._jacobian
+        self._matrices = (phi_y + frame, force_y)
+        self._fresh, self._lu, self._rate = True, None, None
+
+    def _factorise(self, h: float):
+        """LU of gamma M - h J and lambda M - h J (-h J on the algebraic rows)."""
+        mass, force_y = self._matrices
+        alg = self.algebraic[:, None]
+        real = np.where(alg, -h * force_y, GAMMA * mass - h * force_y)
+        cplx = np.where(alg, -h * force_y + 0j, LAMBDA * mass - h * force_y)
+        self.nlu += 2
+        lu_r, piv_r, info_r = lapack.dgetrf(real)
+        lu_c, piv_c, info_c = lapack.zgetrf(cplx)
+        if info_r < 0 or info_c < 0:
+            raise ValueError(f"LAPACK getrf: argument {-min(info_r, info_c)} is invalid")
+        return (lu_r, piv_r), (lu_c, piv_c)
+
+    def _stage_balances(self, t: float, h: float, Y: np.ndarray):
+        self.nfev += 3
+        return self.system.balances(t + h * C, Y)
+
+    def _solve_stages(self, t: float, y: np.ndarray, h: float, Z0: np.ndarray):
+        """Newton from the predictor ``Z0``, with the matrices kept from earlier steps; if it
+        fails, again with the matrices of the step's start; if that fails, once more from
+        its last iterate with the matrices evaluated in the middle of that iterate's step:
+        where the walls' response changes fast (a front near the free end) the start's
+        matrices contract too slowly however small the step, and the middle halves their
+        mismatch. ``(converged, Z, Phi(Y) - Phi(y_n), F(Y), iterations)``."""
+        iterations, Z, in_the_middle = 0, Z0, False
+        while True:
+            if self._lu is None or self._lu[0] != h:  # the contraction rate seen belongs to the old h
+                self._lu, self._rate = (h, *self._factorise(h)), None
+            converged, Z_new, dphi, forces, n_iter = self._newton(t, y, h, Z)
+            iterations += n_iter
+            if converged:
+                return True, Z_new, dphi, forces, iterations
+            self.newton_failures += 1
+            if not self._fresh:
+                self._evaluate_matrices(t, y, h)
+            elif not in_the_middle and np.all(np.isfinite(Z_new)):
+                self._evaluate_matrices(t, y, h, Z_new)
+                Z, in_the_middle = Z_new, True
+            else:
+                return False, Z_new, dphi, forces, iterations
+
+    def _newton(self, t: float, y: np.ndarray, h: float, Z: np.ndarray):
+        """Solve the stage equations from the predictor ``Z``: ``(converged, Z, Phi(Y) -
+        Phi(y_n), F(Y), iterations)``, the last two at the last iterate but one.
+
+        Convergence is judged on the stages' change of masses, M dZ, and of the measured
+        entries (pressure modes that carry no mass are ill-determined while they relax);
+        as in RADAU5 the rate last seen with these matrices may vouch for one iteration,
+        and an iteration that cannot converge within ``NEWTON_MAXITER`` is abandoned early.
+        """
+        _, (lu_r, piv_r), (lu_c, piv_c) = self._lu
+        mass, _ = self._matrices
+        alg = self.algebraic
+        scales = (self._mass_scale(self.phi), self._scale(y[self.measured]))
+        norm_old = None
+        for iteration in range(NEWTON_MAXITER):
+            self.newton_iterations += 1
+            phis, frames, forces = self._stage_balances(t, h, y + Z)
+            dphi = phis - self.phi
+            residual = A_INV @ dphi + np.einsum("ijk,ik->ij", frames, A_INV @ Z) - h * forces
+            residual[:, alg] = -h * forces[:, alg]
+            transformed = V_INV @ residual
+            w_real = lapack.dgetrs(lu_r, piv_r, -transformed[0].real)[0]
+            w_cplx = lapack.zgetrs(lu_c, piv_c, -transformed[1])[0]
+            dZ = np.outer(V[:, 0].real, w_real) + 2.0 * (np.outer(V[:, 1], w_cplx)).real
+            norm = self._stages_norm(mass @ dZ.T, dZ, scales)
+            if not math.isfinite(norm):  # F was not finite
+                return False, Z, dphi, forces, iteration + 1
+            Z = Z + dZ
+            if norm < _NOISE_FLOOR * self.newton_tol:
+                return True, Z, dphi, forces, iteration + 1
+            if norm_old is None:
+                if self._rate is not None and self._rate / (1.0 - self._rate) * norm < self.newton_tol:
+                    return True, Z, dphi, forces, iteration + 1
+            else:
+                rate = norm / norm_old
+                if rate >= 1.0:  # corrections that stop shrinking: round-off, if they are this small
+                    return self._fresh and norm < _ROUNDOFF_TOL, Z, dphi, forces, iteration + 1
+                self._rate = rate if self._rate is None else max(0.9 * self._rate, rate)
+                if rate / (1.0 - rate) * norm < self.newton_tol:
+                    return True, Z, dphi, forces, iteration + 1
+                if rate ** (NEWTON_MAXITER - 1 - iteration) / (1.0 - rate) * norm > self.newton_tol:
+                    return False, Z, dphi, forces, iteration + 1  # too slow in the iterations left
+            norm_old = norm
+        return False, Z, dphi, forces, NEWTON_MAXITER
+
+    def _stages_norm(self, moved: np.ndarray, dZ: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
+        """RMS over the three stages of :meth:`_norm` (``moved`` holds M dZ_i in its columns)."""
+        m, v = moved[self._rows], dZ[:, self.measured] / scales[1]
+        with np.errstate(over="ignore"):  # a diverging iterate: an infinite norm, which fails the iteration
+            return math.sqrt((float(np.sum(m * m)) / scales[0] ** 2 + float(np.sum(v * v))) / (3 * self._norm_size))
+
+    def _error_norm(self, h, Z, dphi, phi_new, y, y_new) -> float:
+        """Hairer's estimate of the local error, filtered through gamma M - h J (so that stiff
+        components do not inflate it), measured on the masses and the measured entries."""
+        _, (lu_r, piv_r), _ = self._lu
+        mass, _ = self._matrices
+        rhs = h * self.force + E @ (dphi + Z @ self.frame.T)
+        rhs[self.algebraic] = h * self.force[self.algebraic]
+        error = lapack.dgetrs(lu_r, piv_r, rhs)[0]
+        m = self.measured
+        y_scale = self.atol + self.rtol * np.maximum(np.abs(y[m]), np.abs(y_new[m]))
+        return self._norm(mass @ error, error, (self._mass_scale(phi_new), y_scale))
+
+    # -- what the stepper shows ------------------------------------------------------------
+
+    def dense_output(self) -> CollocationDense:
+        return self._last
+
+    def counts(self) -> dict[str, int]:
+        """The work done so far."""
+        return {"rhs_evaluations": self.nfev, "jacobian_evaluations": self.njev,
+                "lu_decompositions": self.nlu, "newton_iterations": self.newton_iterations,
+                "newton_failures": self.newton_failures, "rejected_steps": self.rejected_steps}
