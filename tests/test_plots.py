@@ -86,6 +86,51 @@ def test_profiles_are_spread_over_the_run_not_over_t_end():
     assert np.max(np.diff(t)) <= 0.5 * t[-1]  # no gap over half the run
 
 
+def test_profiles_are_even_when_the_steps_are_long():
+    """Radau's steps span many slots late in a run: the slots it skips are filled from its
+    interpolant, so the kept profiles are between half the budget and the budget, and the
+    widest gap between them is two slot widths at most (at most 1/16 of the run at 32)."""
+    run = bf.run(SCENE, numerics__method="Radau", numerics__rtol=1e-4, numerics__atol=1e-7)
+    assert run.stats["steps"] < 40  # long steps: the case this is about
+    t = run.profile_t
+    assert 17 <= t.size <= 33
+    assert np.max(np.diff(t)) <= run.t[-1] / 16
+
+
+def test_wall_menisci_between_steps_follow_the_model_not_a_chord():
+    """Between two recorded states the menisci follow the cubic of their recorded speeds
+    (the model's, eq. S18): in the longest step of a Radau run (rtol 1e-5, h = 0.12) they
+    agree with a BDF run at rtol 1e-10 (526 steps) to 1e-5 (measured 7e-7 and 2.5e-6, the
+    interpolant's h^4 |x''''| / 384), where the chord between the two states is off by
+    7e-5 and 2e-4; and the recorded back speed is the fine run's x_-(t) differenced (at the
+    default degree 16: at degree 8 the pointwise speed q / h and the path's slope part by
+    1e-2 late in the run; at degree 16 they agree to 8e-5, the difference's own error)."""
+    coarse = bf.run(SCENE, numerics__method="Radau", numerics__rtol=1e-5, numerics__atol=1e-8, numerics__cells=16)
+    fine = bf.run(SCENE, numerics__method="BDF", numerics__rtol=1e-10, numerics__atol=1e-13, numerics__cells=16)
+    k = int(np.argmax(np.diff(coarse.t)))
+    t = 0.5 * (coarse.t[k] + coarse.t[k + 1])
+    for side in ("x_minus", "x_plus"):
+        reference = np.interp(t, fine.t, getattr(fine, side))
+        assert getattr(coarse.wall(t), side) == pytest.approx(reference, abs=1e-5), side
+        chord = np.interp(t, coarse.t, getattr(coarse, side))
+        assert abs(chord - reference) > 10 * abs(getattr(coarse.wall(t), side) - reference)
+    late = slice(int(np.searchsorted(coarse.t, 0.1 * coarse.t[-1])), -1)  # past the start-up
+    differenced = np.interp(coarse.t[late], fine.t, np.gradient(fine.x_minus, fine.t))
+    assert np.max(np.abs(coarse.dx_minus[late] - differenced)) < 1e-3
+
+
+def test_a_result_file_without_the_back_speed_reads_back_with_it_differenced(result, tmp_path):
+    """Files written before dx_-/dt was recorded: the centred difference of x_-(t) on the
+    steps, within its own error (~2 % late in a run at rtol 1e-6) of the recorded speed."""
+    data = dict(np.load(result.save(tmp_path / "r.npz")))
+    del data["dx_minus"]
+    np.savez(tmp_path / "old.npz", **data)
+    old = bf.Result.load(tmp_path / "old.npz")
+    late = slice(int(np.searchsorted(result.t, 0.1 * result.t[-1])), -2)  # centred, past the start-up
+    back = result.dx_minus[late]
+    assert np.max(np.abs(old.dx_minus[late] - back)) < 3e-2 * np.max(np.abs(back))
+
+
 def test_speeds_and_table(result):
     back, front = result.speeds()
     assert front.shape == back.shape == result.t.shape

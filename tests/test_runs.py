@@ -71,7 +71,7 @@ def test_t_X_from_a_crossing_matches_a_closed_form_path():
     x = 6 * x0 / (6 - a * x0 * t)
     dx = a * x**2 / 6
     zeros = np.zeros_like(t)
-    result = Result(t=t, x_minus=x - 0.1, x_plus=x, dx_plus=dx, volume=1 + zeros, min_gap=1 + zeros,
+    result = Result(t=t, x_minus=x - 0.1, x_plus=x, dx_minus=dx, dx_plus=dx, volume=1 + zeros, min_gap=1 + zeros,
                     min_gap_x=zeros, profile_t=np.empty(0), profile_x=np.empty(0),
                     profile_h=np.empty((0, 0)), status=bf.Status.REACHED_END)
     exact = 6 * (1 - 0.7) / (a * 0.7)

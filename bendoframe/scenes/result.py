@@ -27,14 +27,6 @@ if TYPE_CHECKING:
 _START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
 
 
-def _hermite(t, t0, t1, x0, x1, v0, v1) -> float:
-    """The cubic through (t0, x0) and (t1, x1) with slopes v0 and v1, at t."""
-    dt = t1 - t0
-    s = (t - t0) / dt
-    return ((2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * dt * v0
-            + (-2 * s**3 + 3 * s**2) * x1 + (s**3 - s**2) * dt * v1)
-
-
 @dataclass
 class Result(Trajectory):
     """One run: its arrays and end (:class:`~bendoframe.solver.record.Trajectory`), with the
@@ -65,7 +57,8 @@ class Result(Trajectory):
             return None
         k = int(below[-1])
         t0, t1 = self.t[k], self.t[k + 1]
-        t_cross = bracketed_root(lambda s: _hermite(s, t0, t1, xp[k], xp[k + 1], self.dx_plus[k], self.dx_plus[k + 1]) - X,
+        v0, v1 = self.dx_plus[k], self.dx_plus[k + 1]
+        t_cross = bracketed_root(lambda s: result_view.hermite(s, t0, t1, xp[k], xp[k + 1], v0, v1) - X,
                                  t0, t1, xtol=1e-15)
         return t_end - t_cross
 
@@ -132,7 +125,9 @@ class Result(Trajectory):
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
-            arrays = {name: data[name] for name in RunArrays.names()}
+            arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
+        if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
+            arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
         if meta.get("format") != "bendoframe-result/1":
             raise ValueError(f"{path}: not a bendoframe result file")
         return cls(

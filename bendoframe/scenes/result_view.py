@@ -4,8 +4,9 @@ A :class:`~bendoframe.scenes.result.Result` keeps the meniscus paths at every ac
 the wall h(x) at up to ``run.profiles`` times evenly spaced over the run plus its end
 (:mod:`bendoframe.solver.profile_record`). :func:`wall` draws the channel at any time from them:
 the profile is interpolated linearly in time between the two kept profiles around t
-(exact at those times, at t = 0 and at the end), the menisci linearly between the two
-accepted steps around t.
+(exact at those times, at t = 0 and at the end), the menisci by the cubic through the two
+recorded states around t with their recorded speeds (the model's, eq. S18), accurate to
+the fourth power of the step.
 
 Why profiles and not states: a state means nothing without the discretised system that
 made it, and a result read from file would have to rebuild that system from its scene
@@ -72,26 +73,41 @@ def wall(result: Result, t: float) -> Wall:
         t=float(t),
         x=result.profile_x,
         h=h,
-        x_minus=float(np.interp(t, t_run, result.x_minus)),
-        x_plus=float(np.interp(t, t_run, result.x_plus)),
+        x_minus=on_path(t, t_run, result.x_minus, result.dx_minus),
+        x_plus=on_path(t, t_run, result.x_plus, result.dx_plus),
     )
 
 
-def speeds(result: Result) -> tuple[np.ndarray, np.ndarray]:
-    """(dx_-/dt, dx_+/dt) at every accepted step.
+def hermite(t, t0, t1, x0, x1, v0, v1) -> float:
+    """The cubic through (t0, x0) and (t1, x1) with slopes v0 and v1, at t."""
+    dt = t1 - t0
+    s = (t - t0) / dt
+    return ((2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * dt * v0
+            + (-2 * s**3 + 3 * s**2) * x1 + (s**3 - s**2) * dt * v1)
 
-    dx_+/dt is the model's own meniscus speed (the kinematic condition, eq. S18, E:KBC,
-    recorded by the integrator);
-    dx_-/dt is the second-order finite difference of x_-(t) on the step times.
-    """
-    t, xm = result.t, result.x_minus
+
+def on_path(t: float, times: np.ndarray, x: np.ndarray, v: np.ndarray) -> float:
+    """A recorded position at ``t``: the Hermite cubic of the two recorded states around it."""
+    k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, times.size - 2))
+    if times[k + 1] <= times[k]:  # a state change recorded twice at one time
+        return float(x[k + 1])
+    return float(hermite(t, times[k], times[k + 1], x[k], x[k + 1], v[k], v[k + 1]))
+
+
+def speeds(result: Result) -> tuple[np.ndarray, np.ndarray]:
+    """(dx_-/dt, dx_+/dt) at every accepted step: the model's own meniscus speeds (the
+    kinematic condition, eq. S18, E:KBC), recorded by the integrator."""
+    return np.asarray(result.dx_minus, dtype=float), np.asarray(result.dx_plus, dtype=float)
+
+
+def differenced(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """dx/dt as the second-order finite difference of x(t) on the step times (for result
+    files written before the back meniscus's speed was recorded)."""
     keep = np.concatenate([[True], np.diff(t) > 0.0])  # a state change on a step end repeats a time
     if keep.sum() < 2:
-        back = np.zeros_like(t)
-    else:
-        order = 2 if keep.sum() >= 3 else 1
-        back = np.interp(t, t[keep], np.gradient(xm[keep], t[keep], edge_order=order))
-    return back, np.asarray(result.dx_plus, dtype=float)
+        return np.zeros_like(t)
+    order = 2 if keep.sum() >= 3 else 1
+    return np.interp(t, t[keep], np.gradient(x[keep], t[keep], edge_order=order))
 
 
 def to_dataframe(result: Result) -> pd.DataFrame:

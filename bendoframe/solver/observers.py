@@ -81,7 +81,7 @@ class ProfileKeeper(Observer):
         self.record.flush()  # a profile may depend on the modes about to change
 
     def accepted(self, step: Step) -> None:
-        self.record.step(step.t, step.y)
+        self.record.span(step.t_old, step.t, step.y, step.dense)
 
 
 class VolumeGuard(Observer):

@@ -4,17 +4,18 @@ A run stops at an event (the drop reaches the end, the walls touch) long before 
 as often as not, so profiles cannot be spaced over ``t_end``. :class:`ProfileRecord`
 divides time into slots of width s and keeps the first accepted state in each slot; when
 more than ``budget`` are held it doubles s, merging slots pairwise and keeping the earlier
-state of each pair. However long the run, between ``budget / 2`` and ``budget`` states are
-kept, roughly evenly spaced in time (each lies at the first accepted step after a
-multiple of s), plus the final state. Every kept profile is an accepted state of the
-integrator, not an interpolant, and keeping costs a copy per step: h(x) is evaluated
-once per kept state, at the end (or before the system changes its discrete state, since
-a profile may depend on it).
+state of each pair. A step that spans whole slots (a high-order integrator's steps are
+long) fills them from its interpolant at their start. However long the run, between
+``budget / 2`` and ``budget`` states are kept, evenly spaced in time (each at a multiple
+of s or at the first accepted step after one), plus the final state. Keeping costs a copy
+per step: h(x) is evaluated once per kept state, at the end (or before the system
+changes its discrete state, since a profile may depend on it).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -47,6 +48,21 @@ class ProfileRecord:
         self._profiles: dict[int, tuple[float, np.ndarray]] = {}
         self.t: list[float] = []
         self.h: list[np.ndarray] = []
+
+    def span(self, t_old: float, t: float, y: np.ndarray, dense: Callable[[float], np.ndarray]) -> None:
+        """Offer the step from ``t_old`` to the accepted state ``y`` at ``t``: the slots it spans
+        whole are kept at their start from the step's interpolant ``dense``, then ``y``."""
+        if not self.budget:
+            return
+        while True:
+            first, last = math.floor(t_old / self.width) + 1, math.floor(t / self.width)
+            if last - first + len(self._states) + len(self._profiles) <= self.budget:
+                break
+            self._merge()
+        for slot in range(first, last):
+            if slot not in self._states and slot not in self._profiles:
+                self._states[slot] = (slot * self.width, np.array(dense(slot * self.width), dtype=float))
+        self.step(t, y)
 
     def step(self, t: float, y: np.ndarray) -> None:
         """Offer the accepted state ``y`` at time ``t``; kept if it opens a new slot."""

@@ -17,6 +17,7 @@ class RunArrays:
     t: np.ndarray
     x_minus: np.ndarray
     x_plus: np.ndarray
+    dx_minus: np.ndarray
     dx_plus: np.ndarray
     volume: np.ndarray
     min_gap: np.ndarray
@@ -48,7 +49,7 @@ class Trajectory(RunArrays):
     y_final: np.ndarray | None = None
 
 
-_PATH = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_gap_x")
+_PATH = ("t", "x_minus", "x_plus", "dx_minus", "dx_plus", "volume", "min_gap", "min_gap_x")
 
 
 @dataclass
@@ -63,8 +64,8 @@ class Recorder:
         system, c = self.system, self.columns
         xm, xp = system.menisci(y)
         gap, where = system.min_gap(y)
-        for name, value in zip(_PATH, (float(t), xm, xp, float(np.real(system.meniscus_speeds(t, y)[1])),
-                                       system.volume(y), gap, where)):
+        back, front = (float(np.real(v)) for v in system.meniscus_speeds(t, y))
+        for name, value in zip(_PATH, (float(t), xm, xp, back, front, system.volume(y), gap, where)):
             c[name].append(value)
 
     @property
