@@ -29,7 +29,7 @@ def test_the_default_gives_five_significant_digits_of_the_reference_t07():
     result = bf.run_scene(bf.load_scene(ROOT / "examples" / "reference.toml"))
     assert result.status is bf.Status.REACHED_END
     # 5 digits: an error of at most half a unit in the fifth digit, 5e-6 of 0.97. The
-    # default was chosen with a digit to spare (6.6 measured), so this holds across
+    # default was chosen with a digit to spare (6.5 measured), so this holds across
     # platforms' round-off; the reference value is independent of the default setting.
     error = abs(result.t_X(0.7) - CONTINUUM_T07)
     assert error <= 5e-6, error
