@@ -1,7 +1,7 @@
 """Time the reference run in two or more installs alternately: the code, not the machine.
 
     python benchmarks/installs.py --pythons /venv/old/bin/python /venv/new/bin/python \\
-        --settings 8:1e-6 12:1e-8 16:5e-8 --rounds 5 --repeats 9
+        --settings 8:1e-6:BDF 12:1e-8:BDF 8:1e-3:Radau 16:1e-5:Radau --rounds 5 --repeats 9
 
 This machine's speed drifts (and was 3-4 times slower in one month than in the one before),
 so a timing is comparable only with another taken beside it. Each install (a virtual
@@ -12,7 +12,9 @@ settings, so a slow spell falls on all alike. Each process runs the scene once u
 median of those over the rounds, with the steps and t_0.7 of each install.
 
 The scene is the paper's reference (nu = 5, V_hat = 0.3, x_+(0) = 0.7) with
-``spectral-pressure`` at degree N and the given rtol (atol = 1e-3 rtol).
+``spectral-pressure`` at degree N and the given rtol (atol = 1e-3 rtol), advanced by the
+given ``numerics.method`` (left out: the install's default). An install that cannot run a
+setting (an older commit without Radau for balance systems) shows a dash there.
 """
 
 from __future__ import annotations
@@ -26,11 +28,13 @@ import sys
 _PROBE = """
 import json, statistics, sys, time
 import bendoframe as bf
-cells, rtol, repeats = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3])
+cells, rtol, repeats, method = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+numerics = {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3}
+if method:
+    numerics["method"] = method
 def scene():
     return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
-                        "numerics": {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol,
-                                     "atol": rtol * 1e-3}, "run": {"t_end": 100.0}})
+                        "numerics": numerics, "run": {"t_end": 100.0}})
 bf.run_scene(scene())
 cpus = []
 for _ in range(repeats):
@@ -42,33 +46,40 @@ print(json.dumps({"cpu_s": statistics.median(cpus), "steps": result.stats["steps
 """
 
 
-def measure(python: str, cells: int, rtol: float, repeats: int) -> dict:
-    out = subprocess.run([python, "-c", _PROBE, str(cells), str(rtol), str(repeats)],
-                         capture_output=True, text=True, check=True, cwd="/")
+def measure(python: str, cells: int, rtol: float, method: str, repeats: int) -> dict | None:
+    """One process's median, or ``None`` if the install refuses the setting."""
+    out = subprocess.run([python, "-c", _PROBE, str(cells), str(rtol), str(repeats), method],
+                         capture_output=True, text=True, check=False, cwd="/")
+    if out.returncode != 0:
+        return None
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--pythons", nargs="+", required=True, help="each install's interpreter")
-    p.add_argument("--settings", nargs="+", default=["8:1e-6", "12:1e-8", "16:5e-8"], metavar="N:RTOL")
+    p.add_argument("--settings", nargs="+", default=["8:1e-6:BDF", "12:1e-8:BDF", "8:1e-3:Radau", "16:1e-5:Radau"],
+                   metavar="N:RTOL[:METHOD]")
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--repeats", type=int, default=9)
     args = p.parse_args(argv)
-    settings = [(int(n), float(r)) for n, r in (item.split(":") for item in args.settings)]
+    settings = [(int(n), float(r), (m or [""])[0]) for n, r, *m in (item.split(":") for item in args.settings)]
     runs: dict[tuple, list[dict]] = {(python, s): [] for python in args.pythons for s in settings}
     for _ in range(args.rounds):
         for setting in settings:
             for python in args.pythons:
                 runs[(python, setting)].append(measure(python, *setting, args.repeats))
     print(f"# {' '.join(sys.argv)}")
-    print("N      rtol  steps  t_0.7        CPU ms (median of rounds)  install")
+    print("N      rtol  method  steps  t_0.7        CPU ms (median of rounds)  install")
     for setting in settings:
         for python in args.pythons:
-            rows = runs[(python, setting)]
+            rows = [row for row in runs[(python, setting)] if row is not None]
+            head = f"{setting[0]:<3} {setting[1]:8.0e}  {setting[2] or 'default':<7}"
+            if not rows:
+                print(f"{head} {'-':>5}  {'-':<11}  {'-':>8}                  {python}")
+                continue
             cpu = statistics.median(row["cpu_s"] for row in rows) * 1e3
-            print(f"{setting[0]:<3} {setting[1]:8.0e}  {rows[-1]['steps']:5d}  {rows[-1]['t07']:.9f}  {cpu:8.1f}"
-                  f"                  {python}")
+            print(f"{head} {rows[-1]['steps']:5d}  {rows[-1]['t07']:.9f}  {cpu:8.1f}                  {python}")
     return 0
 
 

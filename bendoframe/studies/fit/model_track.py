@@ -36,8 +36,12 @@ from bendoframe.studies.fit.track import LENGTH_UNITS, TIME_UNITS, Track, resolv
 
 #: The scheme each evaluation uses unless the scene names its discretiser: the
 #: pressure-unknown Chebyshev scheme at degree 8, four digits of t_0.7 in ~40 ms
-#: (docs/performance.md), far below the scatter of a tracked meniscus.
-FAST_NUMERICS = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6}
+#: (docs/performance.md), far below the scatter of a tracked meniscus. The BDF's short
+#: steps, not the default Radau's: the track is read off the path between steps by the
+#: recorded speeds, which at degree 8 part from the path's slope by 1e-2 late in a run,
+#: and over Radau's long steps that made the covariance's difference quotients see the
+#: step sequence (the exactly degenerate (E, b) pair measured a correlation of -0.9987).
+FAST_NUMERICS = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "method": "BDF"}
 #: The run is asked to last this much longer than the track's last time needs, so that a
 #: later t0 a little earlier can use the same run.
 _T_END_MARGIN = 1.25
