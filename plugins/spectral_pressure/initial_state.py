@@ -26,9 +26,9 @@ def flattest_state(system) -> np.ndarray:
     ends = [row for row in (N + 1, N + 2) if system.algebraic[row]]
     previous = np.inf
     for _ in range(_ITERATIONS):
-        phi, force, *_ = system._rows(0.0, y)
-        _, force_y = system.balance_jacobian(0.0, y)
-        hard = np.vstack([force_y[ends, : N + 1], masses.sum(axis=0)])
+        phi, force, _, _, gaps_at_ends, _ = system._rows(0.0, y)
+        rows = system.pressure_rows(0.0, y, s, gaps_at_ends)  # the menisci stay: only dF/dp
+        hard = np.vstack([rows[row] for row in ends] + [masses.sum(axis=0)])
         target = -np.concatenate([force[ends], [phi[: N + 1].sum() - flat.sum()]])
         step = constrained_lstsq(masses, flat - phi[: N + 1], hard, target)
         y[: N + 1] += step

@@ -332,21 +332,15 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """d Phi/dy and dF/dy: pressure columns from the affine map, menisci by complex step."""
         N = self.N
-        xm, xp = float(y[N + 1]), float(y[N + 2])
-        s = self.shape(xm, xp)
+        s = self.shape(float(y[N + 1]), float(y[N + 2]))
         _, _, h, p_z, ends, _ = self._rows(t, y)
         phi_y = np.zeros((N + 3, N + 3))
         force_y = np.zeros((N + 3, N + 3))
         phi_y[: N + 1, : N + 1] = s.length * (self.test.T @ s.h_p)
         flux_p = (3.0 * h**2 * p_z)[:, None] * s.h_p + (h**3)[:, None] * self.Dq
         force_y[: N + 1, : N + 1] = -(self.mobility / s.length) * (self.test_z.T @ flux_p)
-        for row, side, k, x in ((N + 1, Side.MINUS, 0, xm), (N + 2, Side.PLUS, 2, xp)):
-            if self.is_pinned(side):  # Phi = x, F = 0
-                continue
-            dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
-                       for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
-            force_y[row, : N + 1] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
-            force_y[row, 0 if side is Side.MINUS else N] += 1.0
+        for row, pressure_row in self.pressure_rows(t, y, s, ends).items():
+            force_y[row, : N + 1] = pressure_row
         for col in (N + 1, N + 2):
             yc = y.astype(complex)
             yc[col] += 1j * _STEP
@@ -354,6 +348,22 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             phi_y[:, col] = phi_c.imag / _STEP
             force_y[:, col] = force_c.imag / _STEP
         return phi_y, force_y
+
+    def pressure_rows(self, t: float, y: np.ndarray, s: Shape, ends: np.ndarray) -> dict[int, np.ndarray]:
+        """dF/dp of each free meniscus's row, p_end - p_law(h, h_x) (the wetting law's slopes
+        by complex step, the gaps' response to p from the shape ``s``); ``ends`` is (h, h_x)
+        at x_- and x_+ in the state ``y``."""
+        N = self.N
+        rows = {}
+        for row, side, k in ((N + 1, Side.MINUS, 0), (N + 2, Side.PLUS, 2)):
+            if self.is_pinned(side):  # Phi = x, F = 0
+                continue
+            x = float(y[row])
+            dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
+                       for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
+            rows[row] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
+            rows[row][0 if side is Side.MINUS else N] += 1.0
+        return rows
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """dy/dt on the constraint manifold: (Phi' + G) dy/dt = F, the pressure rows differentiated."""
