@@ -287,6 +287,10 @@ class _Echo:
     def profile(y, x):
         return np.array(y, dtype=float)
 
+    @staticmethod
+    def profiles(states, x):
+        return np.array(states, dtype=float)
+
 
 @pytest.mark.parametrize("flush_every", [0, 97])  # 97: a state change now and then
 def test_profile_record_keeps_between_half_and_all_of_its_budget_evenly(flush_every):

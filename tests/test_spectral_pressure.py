@@ -232,6 +232,26 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
     assert system.min_gap(y)[0] == pytest.approx(np.min(system.profile(y, np.linspace(0, 1, 4001))), abs=1e-6)
 
 
+@pytest.mark.parametrize("geometry", ["parallel", {"name": "linear-taper", "alpha": 0.1}])
+def test_profiles_of_several_states_are_the_strip_of_each(geometry):
+    """The kept wall profiles are evaluated together: on the drop they are the strip the
+    balances use (h at the quadrature points, by the nodal maps rather than the series),
+    at the menisci its end values, and each row is that state's own profile."""
+    s = scene(channel={"geometry": geometry})
+    system = s.numerics.discretiser.create().build(bf.scenes.runner.build_model(s), 10)
+    states = np.array([system.y0] + [integrate(system, t_end=t, rtol=1e-6, atol=1e-9).y_final for t in (0.01, 0.1, 0.5)])
+    x = np.linspace(0.0, 1.0, 201)
+    together = system.profiles(states, x)
+    for y, h in zip(states, together):
+        assert np.max(np.abs(h - system.profile(y, x))) < 1e-15  # the same arithmetic, one state at a time
+        g = system.gaps(y)
+        xm, xp = system.menisci(y)
+        on_drop = system.profiles(y[None, :], xm + g.length * system.zq)[0]
+        assert np.max(np.abs(on_drop - g.h)) < 1e-13  # series vs nodal maps: round-off on h ~ 1
+        ends = system.profiles(y[None, :], np.array([xm, xp]))[0]
+        assert np.max(np.abs(ends - g.ends[[0, 2]])) < 1e-13
+
+
 @given(support=supports, x_minus=st.floats(0.0, 0.9), length=st.floats(0.01, 1.0))
 def test_support_rows_are_the_taylor_transported_conditions_on_the_cubic(support, x_minus, length):
     """SupportRows tabulates the conditions as monomials d^k l^-j; built independently, they

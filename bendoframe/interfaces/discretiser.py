@@ -88,6 +88,11 @@ class SemiDiscreteSystem(ABC):
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
         """The half-gap h at positions ``x`` on the whole strip 0 <= x <= 1."""
 
+    def profiles(self, states: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """:meth:`profile` of each row of ``states``: (states, len(x)). A system may evaluate
+        them together (a run's kept wall profiles are evaluated at its end)."""
+        return np.array([self.profile(y, x) for y in states]).reshape(len(states), np.size(x))
+
     @abstractmethod
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The smallest half-gap anywhere on 0 <= x <= 1, and where it is."""

@@ -36,7 +36,7 @@ from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.solver.balance_norms import BalanceNorms
-from bendoframe.solver.radau_iia import A_INV, B, C, E, GAMMA, LAMBDA, V, V_INV, CollocationDense
+from bendoframe.solver.radau_iia import A_INV, B, C, E, FROM_EIGEN, GAMMA, LAMBDA, TO_EIGEN, CollocationDense
 from bendoframe.solver.volume_hold import HoldsVolume
 
 NEWTON_MAXITER = 6
@@ -58,6 +58,7 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self.rtol, self.atol = rtol, atol
         self.algebraic = np.asarray(system.algebraic, dtype=bool)
         self._rows = np.flatnonzero(~self.algebraic)
+        self._differential = (~self.algebraic).astype(float)  # 0 on the algebraic rows
         self.measured = np.asarray(system.measured, dtype=int)
         self._n_rows = self._rows.size
         self._norm_size = self._n_rows + self.measured.size
@@ -159,7 +160,9 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self._jacobian = self.system.balance_jacobian(t_at, y_at)
         self.njev += 1
         phi_y, force_y = self._jacobian
-        self._matrices = (phi_y + frame, force_y)
+        mass = phi_y + frame
+        self._matrices = (mass, force_y)
+        self._mass_rows = mass[self._rows]  # M on the balanced rows, which the norms measure
         self._fresh, self._lu, self._rate = True, None, None
 
     def _factorise(self, h: float):
@@ -213,21 +216,21 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         and an iteration that cannot converge within ``NEWTON_MAXITER`` is abandoned early.
         """
         _, (lu_r, piv_r), (lu_c, piv_c) = self._lu
-        mass, _ = self._matrices
-        alg = self.algebraic
+        n = y.size
         scales = (self._mass_scale(self.phi), self._scale(y[self.measured]))
         norm_old = None
         for iteration in range(NEWTON_MAXITER):
             self.newton_iterations += 1
             phis, frames, forces = self._stage_balances(t, h, y + Z)
             dphi = phis - self.phi
-            residual = A_INV @ dphi + np.einsum("ijk,ik->ij", frames, A_INV @ Z) - h * forces
-            residual[:, alg] = -h * forces[:, alg]
-            transformed = V_INV @ residual
-            w_real = lapack.dgetrs(lu_r, piv_r, -transformed[0].real)[0]
-            w_cplx = lapack.zgetrs(lu_c, piv_c, -transformed[1])[0]
-            dZ = np.outer(V[:, 0].real, w_real) + 2.0 * (np.outer(V[:, 1], w_cplx)).real
-            norm = self._stages_norm(mass @ dZ.T, dZ, scales)
+            change = A_INV @ dphi + np.matmul(frames, (A_INV @ Z)[:, :, None])[:, :, 0]
+            transformed = TO_EIGEN @ (change * self._differential - h * forces)
+            w = np.empty((3, n))
+            w[0] = lapack.dgetrs(lu_r, piv_r, -transformed[0])[0]
+            w_cplx = lapack.zgetrs(lu_c, piv_c, -(transformed[1] + 1j * transformed[2]))[0]
+            w[1], w[2] = w_cplx.real, w_cplx.imag
+            dZ = FROM_EIGEN @ w
+            norm = self._stages_norm(self._mass_rows @ dZ.T, dZ, scales)
             if not math.isfinite(norm):  # F was not finite
                 return False, Z, dphi, forces, iteration + 1
             Z = Z + dZ
@@ -249,10 +252,11 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         return False, Z, dphi, forces, NEWTON_MAXITER
 
     def _stages_norm(self, moved: np.ndarray, dZ: np.ndarray, scales: tuple[float, np.ndarray]) -> float:
-        """RMS over the three stages of :meth:`_norm` (``moved`` holds M dZ_i in its columns)."""
-        m, v = moved[self._rows], dZ[:, self.measured] / scales[1]
-        with np.errstate(over="ignore"):  # a diverging iterate: an infinite norm, which fails the iteration
-            return math.sqrt((float(np.sum(m * m)) / scales[0] ** 2 + float(np.sum(v * v))) / (3 * self._norm_size))
+        """RMS over the three stages of :meth:`_norm` (``moved`` holds M dZ_i of the balanced
+        rows in its columns). The sums of squares are BLAS dot products: a diverging iterate
+        gives an infinite norm, which fails the iteration, without an overflow warning."""
+        v = dZ[:, self.measured] / scales[1]
+        return math.sqrt((float(np.vdot(moved, moved)) / scales[0] ** 2 + float(np.vdot(v, v))) / (3 * self._norm_size))
 
     def _error_norm(self, h, Z, dphi, phi_new, y, y_new) -> float:
         """Hairer's estimate of the local error, filtered through gamma M - h J (so that stiff

@@ -77,8 +77,12 @@ class ProfileRecord:
 
     def flush(self) -> None:
         """Turn the held states into profiles now (the system is about to change its modes)."""
-        for slot, (t, y) in self._states.items():
-            self._profiles[slot] = (t, self.system.profile(y, self.x))
+        if not self._states:
+            return
+        slots = list(self._states)
+        profiles = self.system.profiles(np.array([self._states[slot][1] for slot in slots]), self.x)
+        for slot, h in zip(slots, profiles):
+            self._profiles[slot] = (self._states[slot][0], h)
         self._states.clear()
 
     def finish(self, t_final: float, y_final: np.ndarray) -> None:

@@ -44,6 +44,13 @@ EIGENVALUES, V, V_INV = _eigen()
 #: The real eigenvalue of A^-1, 3 + 3^(2/3) - 3^(1/3), and the complex one with Im > 0.
 GAMMA, LAMBDA = float(EIGENVALUES[0].real), complex(EIGENVALUES[1])
 
+#: V^-1 on a real residual in real arithmetic: rows (Re, Re, Im) of V^-1's first two rows,
+#: the real system's right side and the complex one's real and imaginary parts.
+TO_EIGEN = np.vstack([V_INV[0].real, V_INV[1].real, V_INV[1].imag])
+#: Back from (w_real, Re w, Im w) to the stages: V's columns for gamma, lambda and conj lambda
+#: summed, V_0 w_real + 2 Re(V_1 w).
+FROM_EIGEN = np.column_stack([V[:, 0].real, 2.0 * V[:, 1].real, -2.0 * V[:, 1].imag])
+
 #: The embedded error estimate's weights: err = (gamma M - h J)^-1 (h f(y_n) + sum_i E_i M Z_i).
 E = np.array([-13.0 - 7.0 * _S6, -13.0 + 7.0 * _S6, -1.0]) / 3.0
 

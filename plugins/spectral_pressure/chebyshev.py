@@ -46,6 +46,11 @@ class ChebyshevMaps:
         one series summed, rather than the map of every nodal value."""
         return C.chebval(2.0 * np.asarray(z, dtype=float) - 1.0, self._i4 @ p)
 
+    def int4_of_many(self, p: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """:meth:`int4_of` for several polynomials at once: row k of ``p`` (nodal values) at
+        the points in row k of ``z``, in one recurrence."""
+        return C.chebval(2.0 * z.T - 1.0, self._i4 @ p.T, tensor=False).T
+
 
 @functools.lru_cache(maxsize=32)
 def maps_of_degree(n: int) -> ChebyshevMaps:

@@ -47,7 +47,6 @@ from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.model import Model
 from bendoframe.toolkit.effect_terms import EffectTerms, dry_side
-from bendoframe.toolkit.matching import dry_cubic
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 
@@ -415,23 +414,26 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         return c_minus, c_plus
 
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        N = self.N
         x = np.asarray(x, dtype=float)
-        p, (xm, xp) = y[: N + 1], self.menisci(y)
-        length, _, _, c, _, _ = self.gaps(y)
-        c_minus, c_plus = self._dry_values(y)
-        inv = 1.0 / length
-        h = np.empty_like(x)
-        left, right = x < xm, x > xp
-        inside = ~(left | right)
-        h0 = self.model.geometry.h0
-        h[left] = h0(x[left]) + dry_cubic(c_minus, xm, x[left])
-        h[right] = h0(x[right]) + dry_cubic(c_plus, xp, x[right])
-        z = (x[inside] - xm) * inv
-        c0, c1, c2, c3 = c.tolist()
-        cubic = c0 + z * (c1 + z * (c2 + z * c3))
-        h[inside] = h0(x[inside]) + length**4 * self.cheb.int4_of(p, z) + cubic
-        return h
+        return self.profiles(np.asarray(y)[None, :], x.ravel())[0].reshape(x.shape)
+
+    def profiles(self, states: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """h = h0 + w on the strip for each state: l^4 I4[p] + the cubic on the drop, the dry
+        cubics (eq. S16) beyond it; all states in one pass."""
+        N = self.N
+        states, x = np.asarray(states, dtype=float), np.asarray(x, dtype=float)
+        if states.shape[0] == 0:
+            return np.empty((0, x.size))
+        strips = [self.gaps(y) for y in states]
+        dry = np.array([np.concatenate(self._dry_values(y)) for y in states])  # (K, 8)
+        length = np.array([g.length for g in strips])[:, None]
+        cubic = np.array([g.c for g in strips])
+        xm, xp = states[:, N + 1 : N + 2], states[:, N + 2 : N + 3]
+        z = np.clip((x - xm) / length, 0.0, 1.0)  # beyond the drop: its ends, then discarded
+        on_drop = length**4 * self.cheb.int4_of_many(states[:, : N + 1], z) + _cubic_at(cubic, z)
+        left = _cubic_at(dry[:, :4] / _FACTORIALS, x - xm)
+        right = _cubic_at(dry[:, 4:] / _FACTORIALS, x - xp)
+        return self.model.geometry.h0(x) + np.where(x < xm, left, np.where(x > xp, right, on_drop))
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The narrowest gap (:mod:`.narrowest_gap`). Cached: the integrator asks twice per step."""
@@ -451,6 +453,15 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
 
 #: (w, w_z) at z = 0 and z = 1 of the cubic c0 + c1 z + c2 z^2 + c3 z^3, from (c0 .. c3).
 _CUBIC_ENDS = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0]])
+
+
+_FACTORIALS = np.array([1.0, 1.0, 2.0, 6.0])
+
+
+def _cubic_at(c: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Row k of ``c`` (c0 .. c3) as c0 + c1 d + c2 d^2 + c3 d^3 at row k of ``d``."""
+    c0, c1, c2, c3 = (c[:, j : j + 1] for j in range(4))
+    return c0 + d * (c1 + d * (c2 + d * c3))
 
 
 def _z_to_x(length):
