@@ -1,5 +1,7 @@
 """The paper's wetting law: the same, constant contact angle at both menisci."""
 
+import numpy as np
+
 from bendoframe.interfaces import MeniscusState, WettingLaw
 from bendoframe.interfaces.hookspecs import hookimpl
 
@@ -11,6 +13,9 @@ class EqualAngles(WettingLaw):
 
     def pressure(self, state: MeniscusState) -> float:
         return -state.bendability / state.h
+
+    def pressures(self, side, t, x, h, h_x, bendability, mode=None) -> np.ndarray:
+        return -bendability / np.asarray(h)
 
 
 @hookimpl

@@ -11,6 +11,7 @@ must have the same sign (nu is defined with it).
 
 from __future__ import annotations
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from bendoframe.interfaces import MeniscusState, PluginParams, Side, WettingLaw
@@ -49,6 +50,9 @@ class UnequalAngles(WettingLaw):
 
     def pressure(self, state: MeniscusState) -> float:
         return -state.bendability * self.ratio[state.side] / state.h
+
+    def pressures(self, side, t, x, h, h_x, bendability, mode=None) -> np.ndarray:
+        return -bendability * self.ratio[side] / np.asarray(h)
 
 
 @hookimpl

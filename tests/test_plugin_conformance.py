@@ -173,6 +173,26 @@ def test_rejects_a_wetting_law_that_is_not_holomorphic() -> None:
         testing.check_plugin("wetting", AbsLaw)
 
 
+def test_rejects_a_wetting_law_whose_array_form_is_another_law() -> None:
+    import numpy as np
+
+    from bendoframe.interfaces import WettingLaw
+
+    class Hasty(WettingLaw):
+        """-nu / h state by state, but its array form forgot the sign."""
+
+        name = "hasty"
+
+        def pressure(self, state):
+            return -state.bendability / state.h
+
+        def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+            return bendability / np.asarray(h)
+
+    with pytest.raises(AssertionError, match="on arrays differs"):
+        testing.check_plugin("wetting", Hasty)
+
+
 def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
     import numpy as np
 

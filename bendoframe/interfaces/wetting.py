@@ -6,6 +6,8 @@ from abc import abstractmethod
 from dataclasses import dataclass
 from enum import Enum
 
+import numpy as np
+
 from bendoframe.interfaces.params import Plugin
 
 
@@ -51,3 +53,14 @@ class WettingLaw(Plugin):
         Pressures are scaled with B H0 / L^4, so equal, constant contact angles give
         ``-state.bendability / state.h``.
         """
+
+    def pressures(self, side: Side, t: np.ndarray, x: np.ndarray, h: np.ndarray, h_x: np.ndarray,
+                  bendability: float, mode: MeniscusMode | None = None) -> np.ndarray:
+        """:meth:`pressure` at several states of one meniscus (the stages of a Radau step, a
+        Jacobian's complex steps): ``t``, ``x``, ``h``, ``h_x`` are arrays of one length, real
+        or complex. The default builds each :class:`MeniscusState`; a law that is a formula
+        in them may evaluate it on the arrays."""
+        rows = zip(*(np.asarray(a).tolist() for a in (t, x, h, h_x)))  # Python scalars: faster laws
+        return np.array([self.pressure(MeniscusState(side=side, x=xk, h=hk, h_x=sk, t=tk,
+                                                     bendability=bendability, mode=mode))
+                         for tk, xk, hk, sk in rows])

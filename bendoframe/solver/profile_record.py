@@ -43,15 +43,17 @@ class ProfileRecord:
     def __init__(self, system: SemiDiscreteSystem, budget: int, x: np.ndarray, t_end: float) -> None:
         self.system, self.budget, self.x = system, budget, x
         self.width = t_end / 2.0**_FIRST_LEVEL
-        # slot index -> (t, state) before evaluation, or (t, profile) after a flush
-        self._states: dict[int, tuple[float, np.ndarray]] = {}
+        # slot index -> (t, the state or the step's interpolant that gives it) before
+        # evaluation, or (t, profile) after a flush
+        self._states: dict[int, tuple[float, np.ndarray | Callable[[float], np.ndarray]]] = {}
         self._profiles: dict[int, tuple[float, np.ndarray]] = {}
         self.t: list[float] = []
         self.h: list[np.ndarray] = []
 
     def span(self, t_old: float, t: float, y: np.ndarray, dense: Callable[[float], np.ndarray]) -> None:
         """Offer the step from ``t_old`` to the accepted state ``y`` at ``t``: the slots it spans
-        whole are kept at their start from the step's interpolant ``dense``, then ``y``."""
+        whole are kept at their start from the step's interpolant ``dense`` (held, and read
+        only for the slots that survive the merges), then ``y``."""
         if not self.budget:
             return
         while True:
@@ -61,7 +63,7 @@ class ProfileRecord:
             self._merge()
         for slot in range(first, last):
             if slot not in self._states and slot not in self._profiles:
-                self._states[slot] = (slot * self.width, np.array(dense(slot * self.width), dtype=float))
+                self._states[slot] = (slot * self.width, dense)
         self.step(t, y)
 
     def step(self, t: float, y: np.ndarray) -> None:
@@ -80,7 +82,8 @@ class ProfileRecord:
         if not self._states:
             return
         slots = list(self._states)
-        profiles = self.system.profiles(np.array([self._states[slot][1] for slot in slots]), self.x)
+        states = [held if isinstance(held, np.ndarray) else held(t) for t, held in (self._states[slot] for slot in slots)]
+        profiles = self.system.profiles(np.array(states, dtype=float), self.x)
         for slot, h in zip(slots, profiles):
             self._profiles[slot] = (self._states[slot][0], h)
         self._states.clear()

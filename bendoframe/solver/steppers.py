@@ -43,7 +43,8 @@ class Stepper(ABC):
 
     @abstractmethod
     def dense_output(self) -> Dense:
-        """The last step's interpolant, ``y(t)`` for t in that step."""
+        """The last step's interpolant, ``y(t)`` for t in that step; it stays valid after
+        later steps (the profile record reads it at the end of a run)."""
 
     def project(self, y: np.ndarray) -> np.ndarray:
         """``y`` moved onto the invariants the stepper keeps (an interpolated state keeps them

@@ -57,11 +57,29 @@ def check_wetting_law(cls: type[WettingLaw], params: dict[str, Any] | None = Non
             f"{cls.name}: pressure is not holomorphic in h (complex step {complex_step:.6g}, "
             f"central difference {central:.6g}); avoid abs, float() and branches on h"
         )
+    _check_pressures_together(cls, law, eps)
     if isinstance(law, PinningLaw):
         # A law with angles ties the sign of nu to cos(theta_ref); examples are wetting.
         for state in (s for s in _meniscus_states(law) if s.bendability > 0.0):
             p_r, p_a = law.window(state)
             assert p_r.real <= p_a.real, f"{cls.name}: window (p_r, p_a) must have p_r <= p_a"
+
+
+def _check_pressures_together(cls: type[WettingLaw], law: WettingLaw, eps: float) -> None:
+    """``pressures`` on arrays (a law's own, or the default loop) is ``pressure`` state by
+    state, in its value and in its complex-step slope."""
+    states = _meniscus_states(law)
+    for key in dict.fromkeys((s.side, s.mode, s.bendability) for s in states):
+        group = [s for s in states if (s.side, s.mode, s.bendability) == key]
+        t, x, h, h_x = (np.array([getattr(s, name) for s in group]) for name in ("t", "x", "h", "h_x"))
+        side, mode, nu = key
+        together = np.asarray(law.pressures(side, t, x, h + 1j * eps, h_x, nu, mode), dtype=complex)
+        alone = np.array([complex(law.pressure(_with_h(s, s.h + 1j * eps))) for s in group])
+        for part, scale in ((np.real, 1.0), (np.imag, 1.0 / eps)):  # the value, then dp/dh
+            a, b = part(together) * scale, part(alone) * scale
+            assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
+                f"{cls.name}: pressures({side.value}, ...) on arrays differs from pressure() state by state"
+            )
 
 
 def _with_h(state: MeniscusState, h: complex) -> MeniscusState:

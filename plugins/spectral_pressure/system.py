@@ -49,6 +49,7 @@ from bendoframe.interfaces.model import Model
 from bendoframe.toolkit.effect_terms import EffectTerms, dry_side
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
+_STEPS = (np.array([1j * _STEP, 0.0]), np.array([0.0, 1j * _STEP]))  # in h, then in h_x (two states)
 
 
 class Gaps(NamedTuple):
@@ -188,6 +189,11 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability, mode=mode)
         return self.model.wetting.pressure(state)
 
+    def _pressures(self, side: Side, t: np.ndarray, x: np.ndarray, h: np.ndarray, h_x: np.ndarray) -> np.ndarray:
+        """:meth:`_pressure` at several states of one meniscus (the law's ``pressures``)."""
+        mode = None if self.modes is None else self.modes[side]
+        return self.model.wetting.pressures(side, t, x, h, h_x, self.model.bendability, mode)
+
     @property
     def algebraic(self) -> np.ndarray:
         """The end rows are algebraic (the wetting law's pressure) unless their meniscus is pinned."""
@@ -322,8 +328,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             if self.is_pinned(side):
                 phi[:, row] = y[:, row]
             else:
-                at = zip(t.tolist(), y[:, row].tolist(), ends[:, e].tolist(), ends[:, e + 1].tolist())
-                force[:, row] = y[:, j] - [self._pressure(side, *state) for state in at]
+                force[:, row] = y[:, j] - self._pressures(side, t, y[:, row], ends[:, e], ends[:, e + 1])
         frame = np.zeros((K, N + 3, N + 3))
         frame[:, : N + 1, N + 1 :] = tested[:, N + 1 :].reshape(K, 2, N + 1).transpose(0, 2, 1)
         return phi, frame, force
@@ -358,8 +363,8 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             if self.is_pinned(side):  # Phi = x, F = 0
                 continue
             x = float(y[row])
-            dh, dhx = (self._pressure(side, t, x, ends[k] + d[0], ends[k + 1] + d[1]).imag / _STEP
-                       for d in ((1j * _STEP, 0.0), (0.0, 1j * _STEP)))
+            dh, dhx = self._pressures(side, np.array([t, t]), np.array([x, x]), ends[k] + _STEPS[0],
+                                      ends[k + 1] + _STEPS[1]).imag / _STEP
             rows[row] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
             rows[row][0 if side is Side.MINUS else N] += 1.0
         return rows
@@ -400,11 +405,11 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         g = self.gaps(y)
         return float(g.length * (g.h @ self.wq))
 
-    def _dry_values(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _dry_values(self, y: np.ndarray, g: Gaps | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(w, w_x, w_xx, w_xxx) at x_- and at x_+ where the dry cubics start (eq. S16; past
-        a shear jump if an effect has one)."""
+        a shear jump if an effect has one); ``g`` is the strip of ``y`` where it is at hand."""
         p = y[: self.N + 1]
-        g = self.gaps(y)
+        g = g if g is not None else self.gaps(y)
         inv = 1.0 / g.length
         plus = TAYLOR_AT_1 @ g.c + g.length**4 * (self.cheb.int4_end @ p)
         c_minus = g.c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
@@ -425,7 +430,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         if states.shape[0] == 0:
             return np.empty((0, x.size))
         strips = [self.gaps(y) for y in states]
-        dry = np.array([np.concatenate(self._dry_values(y)) for y in states])  # (K, 8)
+        dry = np.array([np.concatenate(self._dry_values(y, g)) for y, g in zip(states, strips)])  # (K, 8)
         length = np.array([g.length for g in strips])[:, None]
         cubic = np.array([g.c for g in strips])
         xm, xp = states[:, N + 1 : N + 2], states[:, N + 2 : N + 3]
