@@ -46,12 +46,15 @@ class SupportRows:
 
     def __call__(self, x_minus, x_plus):
         length = x_plus - x_minus
-        inv = 1.0 / length
-        d_minus, d_plus = -x_minus, 1.0 - x_plus
-        dry = np.array([[1.0, d_minus, d_minus * d_minus, d_minus * d_minus * d_minus],
-                        [1.0, d_plus, d_plus * d_plus, d_plus * d_plus * d_plus]])
-        monomials = dry[:, :, None] * np.array([1.0, inv, inv * inv, inv * inv * inv])
-        out = monomials.reshape(32) @ self._table
+        i1 = 1.0 / length
+        i2 = i1 * i1
+        i3 = i2 * i1
+        monomials = []  # d^k l^-j in scalar arithmetic (Python floats or complex), end by end
+        for d in (-x_minus, 1.0 - x_plus):
+            d2 = d * d
+            for dk in (1.0, d, d2, d2 * d):
+                monomials += (dk, dk * i1, dk * i2, dk * i3)
+        out = np.array(monomials) @ self._table
         return length, out[:16].reshape(4, 4), out[16:].reshape(4, 4)
 
     def many(self, x_minus: np.ndarray, x_plus: np.ndarray):
