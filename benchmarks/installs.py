@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
     for setting in settings:
         for python in args.pythons:
             rows = [row for row in runs[(python, setting)] if row is not None]
-            head = f"{setting[0]:<3} {setting[1]:8.0e}  {setting[2] or 'default':<7}"
+            head = f"{setting[0]:<3} {setting[1]:8.2g}  {setting[2] or 'default':<7}"
             if not rows:
                 print(f"{head} {'-':>5}  {'-':<11}  {'-':>8}                  {python}")
                 continue

@@ -161,16 +161,17 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self.njev += 1
         phi_y, force_y = self._jacobian
         mass = phi_y + frame
+        mass[self.algebraic] = 0.0  # those rows are F = 0 alone
         self._matrices = (mass, force_y)
         self._mass_rows = mass[self._rows]  # M on the balanced rows, which the norms measure
         self._fresh, self._lu, self._rate = True, None, None
 
     def _factorise(self, h: float):
-        """LU of gamma M - h J and lambda M - h J (-h J on the algebraic rows)."""
+        """LU of gamma M - h J and lambda M - h J (-h J on the algebraic rows, where M is zero)."""
         mass, force_y = self._matrices
-        alg = self.algebraic[:, None]
-        real = np.where(alg, -h * force_y, GAMMA * mass - h * force_y)
-        cplx = np.where(alg, -h * force_y + 0j, LAMBDA * mass - h * force_y)
+        stiff = h * force_y
+        real = GAMMA * mass - stiff
+        cplx = LAMBDA * mass - stiff
         self.nlu += 2
         lu_r, piv_r, info_r = lapack.dgetrf(real)
         lu_c, piv_c, info_c = lapack.zgetrf(cplx)

@@ -74,5 +74,10 @@ class CollocationDense:
 
     def increments(self, t: float, times: np.ndarray) -> np.ndarray:
         """y(times) - y(t), extrapolated past the step: the next step's predicted stages."""
-        s = (times - self.t_old) / self.h
-        return np.stack([s, s * s, s * s * s], axis=1) @ self.powers + (self.y_old - self(t))
+        s = (np.asarray(times) - self.t_old) / self.h
+        s0 = (t - self.t_old) / self.h
+        powers = np.empty((s.size, 3))
+        powers[:, 0] = s - s0
+        powers[:, 1] = s * s - s0 * s0
+        powers[:, 2] = s * s * s - s0 * s0 * s0
+        return powers @ self.powers

@@ -39,7 +39,7 @@ from bendoframe_plugins.spectral_pressure.galerkin import galerkin_maps
 from bendoframe_plugins.spectral_pressure.hysteresis import PinnedMenisci
 from bendoframe_plugins.spectral_pressure.initial_state import flattest_state
 from bendoframe_plugins.spectral_pressure.narrowest_gap import narrowest_gap
-from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
+from bendoframe_plugins.spectral_pressure.support_rows import SupportRows
 from scipy.linalg import lapack
 
 from bendoframe.interfaces import MeniscusMode, MeniscusState, PinningLaw, Side
@@ -388,17 +388,19 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         """dx/dt = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18), less the
         volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+)."""
         g = self.gaps(y, t)
-        h_minus, h_plus = g.ends[0], g.ends[2]
-        p_x = self.cheb.diff_end @ y[: self.N + 1] / g.length
-        q = -self.mobility * np.array([h_minus, h_plus]) ** 3 * p_x
+        ends = g.ends.tolist()  # Python scalars for the arithmetic of two numbers
+        h = (ends[0], ends[2])
+        p_x = (self.cheb.diff_end @ y[: self.N + 1] / g.length).tolist()
+        q = [-self.mobility * hk**3 * pk for hk, pk in zip(h, p_x)]
         losses = (0.0, 0.0)
         if self.effects is not None:
             state = self.effect_state(t, y, g)
             if self.effects.body:
-                q = q + self.mobility * np.array([h_minus, h_plus]) ** 3 * self.effects.body_force(state, y[self.N + 1 :])
+                body = np.asarray(self.effects.body_force(state, y[self.N + 1 :])).tolist()
+                q = [qk + self.mobility * hk**3 * bk for qk, hk, bk in zip(q, h, body)]
             if self.effects.loss:
                 losses = self.effects.losses(state)
-        speeds = (float((q[0] + losses[0]) / h_minus), float((q[1] - losses[1]) / h_plus))
+        speeds = (float((q[0] + losses[0]) / h[0]), float((q[1] - losses[1]) / h[1]))
         return tuple(0.0 if self.is_pinned(side) else v for side, v in zip(Side, speeds))
 
     def volume(self, y: np.ndarray) -> float:
@@ -408,12 +410,15 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
     def _dry_values(self, y: np.ndarray, g: Gaps | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(w, w_x, w_xx, w_xxx) at x_- and at x_+ where the dry cubics start (eq. S16; past
         a shear jump if an effect has one); ``g`` is the strip of ``y`` where it is at hand."""
-        p = y[: self.N + 1]
         g = g if g is not None else self.gaps(y)
-        inv = 1.0 / g.length
-        plus = TAYLOR_AT_1 @ g.c + g.length**4 * (self.cheb.int4_end @ p)
-        c_minus = g.c * np.array([1.0, inv, 2.0 * inv**2, 6.0 * inv**3])
-        c_plus = plus * np.array([1.0, inv, inv**2, inv**3])
+        c0, c1, c2, c3 = g.c.tolist()  # the cubic in z; at z = 1 it adds to l^4 I4's derivatives
+        e0, e1, e2, e3 = (g.length**4 * (self.cheb.int4_end @ y[: self.N + 1])).tolist()
+        i1 = 1.0 / g.length
+        i2 = i1 * i1
+        i3 = i2 * i1
+        c_minus = np.array([c0, c1 * i1, 2.0 * c2 * i2, 6.0 * c3 * i3])
+        c_plus = np.array([c0 + c1 + c2 + c3 + e0, (c1 + 2.0 * c2 + 3.0 * c3 + e1) * i1,
+                           (2.0 * c2 + 6.0 * c3 + e2) * i2, (6.0 * c3 + e3) * i3])
         if g.jumps != (0.0, 0.0):
             c_minus, c_plus = dry_side(c_minus, c_plus, *g.jumps)
         return c_minus, c_plus
