@@ -68,7 +68,7 @@ def test_reference_scene_matches_the_finite_volume_continuum_limit():
 def test_the_four_digit_example_scene_has_four_digits():
     """examples/reference_4_digits.toml, the setting docs/performance.md times: its t_0.7 is
     within half a unit of the fourth digit (5e-5) of every value of the finite-volume
-    continuum interval 0.972072 .. 0.972077, measured 3.8e-6 .. 8.8e-6 off."""
+    continuum interval 0.972072 .. 0.972077, measured 5.8e-6 .. 1.1e-5 off."""
     result = bf.run_file(Path(__file__).parents[1] / "examples" / "reference_4_digits.toml")
     assert result.status is bf.Status.REACHED_END
     for continuum in (0.972072, 0.972077):
