@@ -36,7 +36,17 @@ from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.solver.balance_norms import BalanceNorms
-from bendoframe.solver.radau_iia import A_INV, B, C, E, FROM_EIGEN, GAMMA, LAMBDA, TO_EIGEN, CollocationDense
+from bendoframe.solver.radau_iia import (
+    A_INV,
+    FROM_EIGEN,
+    GAMMA,
+    LAMBDA,
+    TO_EIGEN,
+    B,
+    C,
+    CollocationDense,
+    E,
+)
 from bendoframe.solver.volume_hold import HoldsVolume
 
 NEWTON_MAXITER = 6
