@@ -16,6 +16,15 @@ class BalanceNorms:
     """Scales and norms for an integrator with ``rtol``, ``atol``, ``algebraic``, the
     differential rows ``_rows``, ``measured`` and ``_norm_size`` (their count together)."""
 
+    def _measure_on(self, system, rtol: float, atol: float) -> None:
+        """Take the tolerances and the rows the norms read from ``system``."""
+        self.rtol, self.atol = rtol, atol
+        self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self._rows = np.flatnonzero(~self.algebraic)
+        self.measured = np.asarray(system.measured, dtype=int)
+        self._n_rows = self._rows.size
+        self._norm_size = self._n_rows + self.measured.size
+
     def _scale(self, y: np.ndarray) -> np.ndarray:
         return self.atol + self.rtol * np.abs(y)
 

@@ -65,13 +65,8 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self.system = system
         self.t, self.y = float(t0), np.array(y0, dtype=float)
         self.t_bound = float(t_bound)
-        self.rtol, self.atol = rtol, atol
-        self.algebraic = np.asarray(system.algebraic, dtype=bool)
-        self._rows = np.flatnonzero(~self.algebraic)
+        self._measure_on(system, rtol, atol)
         self._differential = (~self.algebraic).astype(float)  # 0 on the algebraic rows
-        self.measured = np.asarray(system.measured, dtype=int)
-        self._n_rows = self._rows.size
-        self._norm_size = self._n_rows + self.measured.size
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
         self.rejected_steps = self.newton_failures = self.newton_iterations = 0
