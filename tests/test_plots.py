@@ -221,9 +221,14 @@ def test_animate_refuses_a_format_it_cannot_write(saved, capsys):
 # -- the progress bar ---------------------------------------------------------------------
 
 
+# A run long enough (~500 steps, ~0.4 s) for tqdm to redraw the bar after its first frame
+# (it redraws at most every 0.1 s); at SCENE's setting the run can end before that.
+PROGRESS_SCENE = {**SCENE, "numerics": {"rtol": 1e-9, "atol": 1e-12}}
+
+
 def _run_cli(stderr_is_terminal: bool, tmp_path: Path) -> str:
     scene = tmp_path / "s.json"
-    scene.write_text(__import__("json").dumps(SCENE))
+    scene.write_text(__import__("json").dumps(PROGRESS_SCENE))
     # the bar waits a second before it draws (progress.DELAY_S); here it draws at once
     env = {**os.environ, "BENDOFRAME_PROGRESS_DELAY": "0"}
     command = [sys.executable, "-m", "bendoframe.cli", "run", str(scene), "--no-save"]
