@@ -37,6 +37,7 @@ DOCS_FIGURES = Path(__file__).parents[1] / "docs" / "figures"
 # every face derivative and a second-order one-sided U in the kinematic condition
 # (section "Numerical solution"). That is the order every refinement below must show.
 FORMAL_ORDER = 2.0
+CONTINUUM_T07 = 0.9720733  # the reference's t_0.7: spectral-pressure, converged in degree and tolerance
 
 
 # -- Richardson extrapolation: exact on sequences of known order --------------------------
@@ -152,14 +153,18 @@ def test_rtol_1e6_does_not_pollute_the_spatial_error(reference_study):
 
 
 @pytest.mark.slow
-def test_extrapolation_predicts_a_finer_run(reference_study):
-    # with q = q* + C h^2, the error at 100 cells is (80/100)^2 of the error at 80 cells.
+def test_the_error_at_finer_cells_falls_at_the_formal_order():
+    # with q = q* + C h^2 the error at 100 cells is (80/100)^2 of the error at 80 cells, both
+    # against the continuum limit (spectral-pressure, independent of this scheme): the
+    # three-level limit of 20/40/80 cells is itself ~1e-4 low, pulled by the n^-3 and n^-4
+    # terms those coarse levels still carry (docs/accuracy.md), so it cannot serve here.
     # (Not much finer: from ~140 cells round-off spoils t_0.7, see docs/accuracy.md.)
-    finer = study(bf.load_scene(REFERENCE), cells=[100], rtols=[1e-6], progress=False,
-                  reference=reference_study.reference.limit)
-    predicted = reference_study.rows[-1].error * (80 / 100) ** FORMAL_ORDER
-    # each run carries a temporal error of up to ~3e-5 (see the rtol test above)
-    assert finer.rows[0].error == pytest.approx(predicted, abs=4e-5)
+    finer = study(bf.load_scene(REFERENCE), cells=[80, 100], rtols=[1e-6], progress=False,
+                  reference=CONTINUUM_T07)
+    at_80, at_100 = (row.error for row in finer.rows)
+    # each run carries a temporal error of up to ~3e-5 (see the rtol test above); the n^-3
+    # term moves the ratio by ~1e-5 (measured 1.10e-4 against the predicted 0.99e-4)
+    assert at_100 == pytest.approx(at_80 * (80 / 100) ** FORMAL_ORDER, abs=4e-5)
 
 
 def test_roundoff_in_the_front_speed_grows_like_a_high_power_of_the_cells():

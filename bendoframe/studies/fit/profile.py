@@ -36,6 +36,7 @@ STEPS = 4  # steps per side: 4.8 standard errors, or one parameter size where un
 #: and the interpolation in sqrt(rise), exact for a parabola, places the crossing.
 STEP_SE = 1.2
 _UNDETERMINED_STEP = 0.25  # of the parameter's size
+_AT_BOUND = 1e-6  # relative: a re-fitted parameter this close to a bound is held by it
 
 
 @dataclass
@@ -45,7 +46,8 @@ class Profile:
 
     ``lower``/``upper`` are ``None`` where the profile never rose by the threshold on
     that side within the values tried (the data do not bound the parameter there);
-    ``stopped`` says why each side ended: ``"crossed"``, ``"bound"``, ``"invalid"``
+    ``stopped`` says why each side ended: ``"crossed"``, ``"bound"`` (this parameter's, or
+    another's that the re-fit ran into before the rise crossed), ``"invalid"``
     (the scene or its run failed beyond) or ``"flat"`` (every step taken, no crossing).
     """
 
@@ -92,12 +94,24 @@ def _walk(side: _Side) -> tuple[list[tuple[float, float]], str]:
         if not fit.ok:
             return out, "invalid"
         x = fit.x
-        out.append((float(value), 2.0 * (fit.cost - side.cost_min)))
+        rise = 2.0 * (fit.cost - side.cost_min)
+        if rise >= side.threshold and _partner_at_bound(side.model, x, side.k):
+            return out, "bound"  # another parameter's bound, not the data, raised the profile
+        out.append((float(value), rise))
         if out[-1][1] >= side.threshold:
             return out, "crossed"
         if at_bound:
             return out, "bound"
     return out, "flat"
+
+
+def _partner_at_bound(model: ModelTrack, x: np.ndarray, k: int) -> bool:
+    """True when a parameter other than ``k`` sits on one of its bounds in ``x``."""
+    for j, p in enumerate(model.free):
+        if j != k and any(math.isfinite(b) and abs(x[j] - b) <= _AT_BOUND * max(abs(b), p.scale)
+                          for b in (p.lower, p.upper)):
+            return True
+    return False
 
 
 def _crossing(points: list[tuple[float, float]], centre: float, threshold: float) -> float | None:
@@ -133,7 +147,10 @@ def profiles(
         determined = math.isfinite(se) and 0.0 < se < _UNDETERMINED_STEP * 4 * p.scale
         step = STEP_SE * se if determined else _UNDETERMINED_STEP * p.scale
         slope = np.zeros(model.n_free)
-        if determined and covariance[k, k] > 0:
+        # The covariance's column points along the valley also where the parameter is not
+        # determined: for a pair that enters only in combination (E b^3) the others must
+        # follow the step, or a re-fit starts where the walls touch and cannot get back.
+        if covariance[k, k] > 0 and np.all(np.isfinite(covariance[:, k])):
             slope = covariance[:, k] / covariance[k, k] * dp_du[k] / dp_du
         for sign, limit in ((-1.0, p.lower), (1.0, p.upper)):
             sides.append(_Side(model, best, k, sign * step, limit, cost_min, threshold, slope))
