@@ -30,12 +30,11 @@ def sigterm_raises():
 
 def test_a_signal_inside_the_block_arrives_when_it_ends():
     reached_end = False
-    with pytest.raises(KeyboardInterrupt):
-        with interrupts_held():
-            os.kill(os.getpid(), signal.SIGINT)
-            for _ in range(1000):  # Python checks for signals between bytecodes: many chances
-                pass
-            reached_end = True
+    with pytest.raises(KeyboardInterrupt), interrupts_held():
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):  # Python checks for signals between bytecodes: many chances
+            pass
+        reached_end = True
     assert reached_end
     # the handlers are the ones from before the block
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

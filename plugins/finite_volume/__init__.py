@@ -63,7 +63,8 @@ class FiniteVolume(Discretiser):
     max_cells = 2000
 
     def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
-        from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem  # scipy.sparse: only when built
+        # scipy.sparse: only when built
+        from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 
         return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")
 

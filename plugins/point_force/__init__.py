@@ -29,7 +29,8 @@ class PointForce(Discretiser):
     capabilities = Capabilities(wetting_laws=frozenset({"equal-angles"}))
 
     def build(self, model: Model, cells: int) -> PointForceSystem:
-        from bendoframe_plugins.point_force.system import PointForceSystem  # scipy.sparse: only when built
+        # scipy.sparse: only when built
+        from bendoframe_plugins.point_force.system import PointForceSystem
 
         return PointForceSystem(model)
 
