@@ -68,8 +68,10 @@ def meniscus_conditions(
     return transported(support.at_0, 0.0, x_minus), transported(support.at_1, 1.0, x_plus)
 
 
-def dry_cubic(c: np.ndarray, meniscus_x: float, x: np.ndarray) -> np.ndarray:
-    """The dry-region deflection at ``x`` from the meniscus values ``c = (w, w', w'', w''')``."""
+def dry_cubic(c: np.ndarray, meniscus_x: float | np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The dry-region deflection at ``x`` from the meniscus values ``c = (w, w', w'', w''')``
+    (the last axis of ``c``; its leading axes broadcast against ``meniscus_x`` and ``x``)."""
+    c = np.asarray(c)
     d = np.asarray(x, dtype=float) - meniscus_x
-    return c[0] + d * (c[1] + d * (c[2] / 2.0 + d * c[3] / 6.0))
+    return c[..., 0] + d * (c[..., 1] + d * (c[..., 2] / 2.0 + d * c[..., 3] / 6.0))
 

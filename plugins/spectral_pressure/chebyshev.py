@@ -41,14 +41,9 @@ class ChebyshevMaps:
         """The maps from nodal values to p, p_z and I4 at the points ``z``."""
         return self._values(self._coeffs, z), self._values(self._d1, z), self._values(self._i4, z)
 
-    def int4_of(self, p: np.ndarray, z) -> np.ndarray:
-        """I4 of the polynomial with nodal values ``p`` at the points ``z`` (wall profiles):
-        one series summed, rather than the map of every nodal value."""
-        return C.chebval(2.0 * np.asarray(z, dtype=float) - 1.0, self._i4 @ p)
-
     def int4_of_many(self, p: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """:meth:`int4_of` for several polynomials at once: row k of ``p`` (nodal values) at
-        the points in row k of ``z``, in one recurrence."""
+        """I4 of several polynomials (wall profiles): row k of ``p`` (nodal values) at the
+        points in row k of ``z``, one series each, summed in one recurrence."""
         return C.chebval(2.0 * z.T - 1.0, self._i4 @ p.T, tensor=False).T
 
 

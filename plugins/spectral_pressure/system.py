@@ -47,6 +47,7 @@ from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.model import Model
 from bendoframe.toolkit.effect_terms import EffectTerms, dry_side
+from bendoframe.toolkit.matching import dry_cubic
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 _STEPS = (np.array([1j * _STEP, 0.0]), np.array([0.0, 1j * _STEP]))  # in h, then in h_x (two states)
@@ -441,8 +442,7 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         xm, xp = states[:, N + 1 : N + 2], states[:, N + 2 : N + 3]
         z = np.clip((x - xm) / length, 0.0, 1.0)  # beyond the drop: its ends, then discarded
         on_drop = length**4 * self.cheb.int4_of_many(states[:, : N + 1], z) + _cubic_at(cubic, z)
-        left = _cubic_at(dry[:, :4] / _FACTORIALS, x - xm)
-        right = _cubic_at(dry[:, 4:] / _FACTORIALS, x - xp)
+        left, right = dry_cubic(dry[:, None, :4], xm, x), dry_cubic(dry[:, None, 4:], xp, x)
         return self.model.geometry.h0(x) + np.where(x < xm, left, np.where(x > xp, right, on_drop))
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
@@ -465,13 +465,10 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
 _CUBIC_ENDS = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0]])
 
 
-_FACTORIALS = np.array([1.0, 1.0, 2.0, 6.0])
-
-
-def _cubic_at(c: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Row k of ``c`` (c0 .. c3) as c0 + c1 d + c2 d^2 + c3 d^3 at row k of ``d``."""
+def _cubic_at(c: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Row k of ``c`` (c0 .. c3) as c0 + c1 z + c2 z^2 + c3 z^3 at row k of ``z``: the drop's cubic."""
     c0, c1, c2, c3 = (c[:, j : j + 1] for j in range(4))
-    return c0 + d * (c1 + d * (c2 + d * c3))
+    return c0 + z * (c1 + z * (c2 + z * c3))
 
 
 def _z_to_x(length):
