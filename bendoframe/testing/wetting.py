@@ -77,6 +77,7 @@ def _check_pressures_together(cls: type[WettingLaw], law: WettingLaw, eps: float
         alone = np.array([complex(law.pressure(_with_h(s, s.h + 1j * eps))) for s in group])
         for part, scale in ((np.real, 1.0), (np.imag, 1.0 / eps)):  # the value, then dp/dh
             a, b = part(together) * scale, part(alone) * scale
+            # the same formula evaluated on arrays: they differ by rounding only, ~1e-16 relative
             assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
                 f"{cls.name}: pressures({side.value}, ...) on arrays differs from pressure() state by state"
             )
