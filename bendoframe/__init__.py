@@ -2,45 +2,53 @@
 
 Bradley, Box, Hewitt & Vella, "Wettability-independent droplet transport by bendotaxis",
 Phys. Rev. Lett. 123, 074503 (2019), and its supplement.
+
+The names below load on first use: ``import bendoframe`` (or any layer of it, such as
+``bendoframe.interfaces``) costs nothing until a run, a scene or a result is asked for.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
+import importlib
+from typing import TYPE_CHECKING, Any
 
-from bendoframe.api import run, sweep
-from bendoframe.host.manager import Plugins, default_plugins
-from bendoframe.host.provenance import package_version
-from bendoframe.interfaces.status import Status
-from bendoframe.scenes import runner, scene_io
-from bendoframe.scenes.result import Result
-from bendoframe.scenes.runner import build_model, run_scene
-from bendoframe.scenes.scene import Scene
-from bendoframe.scenes.scene_io import SceneError
+if TYPE_CHECKING:
+    from bendoframe.api import load_scene, run, run_file, sweep, validate
+    from bendoframe.interfaces.status import Status
+    from bendoframe.results.result import Result
+    from bendoframe.scenes.runner import build_model, run_scene
+    from bendoframe.scenes.scene import Scene
+    from bendoframe.scenes.scene_io import SceneError
 
-__version__ = package_version()
+#: The public API: each name and the module that defines it.
+_API = {
+    "run": "bendoframe.api",
+    "sweep": "bendoframe.api",
+    "load_scene": "bendoframe.api",
+    "run_file": "bendoframe.api",
+    "validate": "bendoframe.api",
+    "build_model": "bendoframe.scenes.runner",
+    "run_scene": "bendoframe.scenes.runner",
+    "Scene": "bendoframe.scenes.scene",
+    "SceneError": "bendoframe.scenes.scene_io",
+    "Result": "bendoframe.results.result",
+    "Status": "bendoframe.interfaces.status",
+}
 
-
-
-def validate(data: dict[str, Any], plugins: Plugins | None = None) -> Scene:
-    """A :class:`Scene` from a mapping, validated against ``plugins`` (default: the
-    installed ones), or :class:`SceneError` naming the fields."""
-    return scene_io.validate(data, default_plugins() if plugins is None else plugins)
-
-
-def load_scene(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Scene:
-    """Read a scene file, apply ``--set``-style ``overrides`` and validate it against
-    ``plugins`` (default: the installed ones)."""
-    return scene_io.load_scene(path, list(overrides), default_plugins() if plugins is None else plugins)
-
-
-def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Result:
-    """Load, validate and run a scene file (``plugins`` default: the installed ones)."""
-    return runner.run_file(path, list(overrides), default_plugins() if plugins is None else plugins)
+__all__ = sorted([*_API, "__version__"])
 
 
-__all__ = [
-    "Result", "Scene", "SceneError", "Status", "__version__",
-    "build_model", "load_scene", "run", "run_file", "run_scene", "sweep", "validate",
-]
+def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        from bendoframe.host.provenance import package_version
+
+        return package_version()
+    if name in _API:
+        value = getattr(importlib.import_module(_API[name]), name)
+        globals()[name] = value  # later lookups do not come here
+        return value
+    raise AttributeError(f"module 'bendoframe' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return __all__

@@ -16,15 +16,33 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from bendoframe.host.manager import Plugins, default_plugins
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
+from bendoframe.scenes import runner, scene_io
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
-from bendoframe.scenes.scene_io import SceneError, read_mapping, validate
+from bendoframe.scenes.scene_io import SceneError, read_mapping
 
 if TYPE_CHECKING:
     import pandas as pd
 
 SceneLike = Scene | str | Path | Mapping[str, Any]
+
+
+def validate(data: dict[str, Any], plugins: Plugins | None = None) -> Scene:
+    """A :class:`Scene` from a mapping, validated against ``plugins`` (default: the
+    installed ones), or :class:`SceneError` naming the fields."""
+    return scene_io.validate(data, default_plugins() if plugins is None else plugins)
+
+
+def load_scene(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Scene:
+    """Read a scene file (or ``example:NAME``), apply ``--set``-style ``overrides`` and
+    validate it against ``plugins`` (default: the installed ones)."""
+    return scene_io.load_scene(path, list(overrides), default_plugins() if plugins is None else plugins)
+
+
+def run_file(path: str | Path, overrides: list[str] = (), plugins: Plugins | None = None) -> Result:
+    """Load, validate and run a scene file (``plugins`` default: the installed ones)."""
+    return runner.run_file(path, list(overrides), default_plugins() if plugins is None else plugins)
 
 
 def scene_mapping(scene: SceneLike) -> dict[str, Any]:
@@ -59,7 +77,7 @@ def run(
     plugins: Plugins | None = None,
     **keywords: Any,
 ) -> Result:
-    """Run a scene and return its :class:`~bendoframe.scenes.result.Result`.
+    """Run a scene and return its :class:`~bendoframe.results.result.Result`.
 
     Parameters
     ----------
@@ -79,11 +97,11 @@ def run(
 
     Examples
     --------
-    >>> result = run("examples/reference.toml", numerics__cells=24)  # doctest: +SKIP
+    >>> result = run("example:reference", numerics__cells=24)  # doctest: +SKIP
     >>> result.t_X(0.7), result.wall(1.0).h.min()                     # doctest: +SKIP
     """
     data = with_overrides(scene_mapping(scene), overrides, keywords)
-    return run_scene(validate(data, default_plugins() if plugins is None else plugins))
+    return run_scene(validate(data, plugins))
 
 
 def sweep(

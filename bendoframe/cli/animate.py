@@ -39,7 +39,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
     try:  # matplotlib loads only for this command
-        from bendoframe.scenes.plots.animation import animate
+        from bendoframe.results.plots.animation import animate
     except ImportError as exc:
         print(f"bendoframe: animate needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
         return 2

@@ -19,6 +19,7 @@ from pydantic import ValidationError
 from bendoframe.cli import (
     animate,
     convergence,
+    examples,
     figure,
     fit,
     interrupts,
@@ -32,11 +33,11 @@ from bendoframe.host.blame import culprit
 from bendoframe.host.manager import PluginImportError, Plugins, load_plugins
 from bendoframe.host.provenance import package_version
 from bendoframe.host.registry import DuplicatePluginError, UnknownPluginError
-from bendoframe.scenes.atomic_file import OutputPathError
-from bendoframe.scenes.scene_io import SceneError, format_errors, one_line
+from bendoframe.results.atomic_file import OutputPathError
+from bendoframe.scenes.scene_io import SceneError, format_errors, one_line, scene_file
 
 #: Each module adds its parser with ``register(subparsers)``; its handler is ``set_defaults(func=...)``.
-MODULES = [run, plot, animate, plugins, sweep, figure, convergence, fit, new_plugin]
+MODULES = [run, plot, animate, plugins, examples, sweep, figure, convergence, fit, new_plugin]
 
 #: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
 BROKEN_PIPE = 141
@@ -78,6 +79,9 @@ def main(argv: list[str] | None = None) -> int:
     interrupts.install()
     plugins = None
     try:
+        for name in ("scene", "result"):  # a packaged example, example:NAME, is its file from here on
+            if isinstance(getattr(args, name, None), str):
+                setattr(args, name, str(scene_file(getattr(args, name))))
         plugins = load_plugins(tuple(args.plugin))
         status = args.func(args, plugins)
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below

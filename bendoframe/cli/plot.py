@@ -20,7 +20,7 @@ def register(subparsers) -> None:
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     try:  # matplotlib loads only for this command
-        from bendoframe.scenes.plots.run_figure import FORMATS, draw
+        from bendoframe.results.plots.run_figure import FORMATS, draw
     except ImportError as exc:
         print(f"bendoframe: plot needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
         return 2

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
 

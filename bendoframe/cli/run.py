@@ -1,6 +1,6 @@
 """``bendoframe run SCENE``: run one scene, print a summary, write the result.
 
-The output path is checked before the run starts (:func:`~bendoframe.scenes.atomic_file.check_output`).
+The output path is checked before the run starts (:func:`~bendoframe.results.atomic_file.check_output`).
 A scene's ``run.output`` is relative to the scene file's directory and must stay inside
 it (a scene from elsewhere cannot write over your files); ``-o`` may name any path. If
 saving still fails after the run (a full disk), the result is written to a fallback
@@ -22,8 +22,8 @@ from bendoframe.cli import interrupts
 from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.atomic_file import OutputPathError, check_output
-from bendoframe.scenes.result import Result
+from bendoframe.results.atomic_file import OutputPathError, check_output
+from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import load_scene
 

@@ -1,1 +1,1 @@
-"""Scenes and results: a validated description of one run, the run itself, and what it computed."""
+"""Scenes: the validated description of one run, read from TOML, JSON or YAML, and the run itself."""

@@ -16,7 +16,7 @@ from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces import PluginConfigError
 from bendoframe.interfaces.model import Model
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
 from bendoframe.solver.events import equilibrium_event

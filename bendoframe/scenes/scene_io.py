@@ -22,6 +22,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from bendoframe.host.manager import Plugins
+from bendoframe.scenes import examples
 from bendoframe.scenes.scene import Scene
 
 #: A scene or sweep file larger than this is refused (the largest example is ~2 KB; a
@@ -126,9 +127,18 @@ def _parse(text: str, suffix: str, name: str) -> Any:
         raise invalid(yaml_text.where(exc) or one_line(exc)) from None
 
 
+def scene_file(path: str | Path) -> Path:
+    """The file a scene argument names: ``path``, or a packaged ``example:NAME``
+    (:mod:`bendoframe.scenes.examples`), else :class:`SceneError` listing the examples."""
+    try:
+        return examples.scene_path(path)
+    except ValueError as exc:
+        raise SceneError(str(exc)) from None
+
+
 def read_mapping(path: str | Path, what: str = "scene") -> dict[str, Any]:
-    """The raw mapping in a ``.toml``, ``.json``, ``.yaml`` or ``.yml`` file."""
-    path = Path(path)
+    """The raw mapping in a ``.toml``, ``.json``, ``.yaml`` or ``.yml`` file (or ``example:NAME``)."""
+    path = scene_file(path)
     if path.suffix not in (".toml", ".json", ".yaml", ".yml"):
         raise SceneError(f"{shorten(path.name)}: a {what} is .toml, .json, .yaml or .yml")
     text = read_text(path, what)

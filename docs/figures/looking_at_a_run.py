@@ -1,6 +1,6 @@
 """Figures of docs/looking-at-a-run.md: the plot of the reference run and one animation frame.
 
-The paper's reference scene (nu = 5, V_hat = 0.3, x_+(0) = 0.7; examples/reference.toml)
+The paper's reference scene (nu = 5, V_hat = 0.3, x_+(0) = 0.7; example:reference)
 on the spectral pressure scheme at degree 8, a run of well under a second. Run from the
 repository root::
 
@@ -18,15 +18,15 @@ from pathlib import Path
 from PIL import Image
 
 import bendoframe as bf
-from bendoframe.scenes.plots.animation import frame_times, frames
-from bendoframe.scenes.plots.run_figure import draw
+from bendoframe.results.plots.animation import frame_times, frames
+from bendoframe.results.plots.run_figure import draw
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 
 
 def main() -> None:
-    result = bf.run(ROOT / "examples" / "reference.toml",
+    result = bf.run("example:reference",
                     numerics__discretiser="spectral-pressure", numerics__cells=8)
     draw(result, HERE / "looking_at_a_run.png")
     times = frame_times(result, fps=10, duration=5)  # the animate command's defaults

@@ -1,11 +1,11 @@
-"""Work-precision and cost-per-step plots of the reference run, from benchmarks/run.py's JSON.
+"""Work-precision and cost-per-step plots of the reference run, from tests/benchmarks/run.py's JSON.
 
-    python benchmarks/run.py --json benchmarks/results/reference.json
-    python docs/figures/performance.py benchmarks/results/reference.json [more.json ...]
+    python tests/benchmarks/run.py --json tests/benchmarks/results/reference.json
+    python docs/figures/performance.py tests/benchmarks/results/reference.json [more.json ...]
 
 writes ``docs/figures/performance.png``: significant digits of t_0.7 against CPU time
 (one line per discretiser and resolution, one point per rtol; digits against
-``benchmarks/run.py``'s REFERENCE_T07, whatever reference a file was measured with), and
+``tests/benchmarks/run.py``'s REFERENCE_T07, whatever reference a file was measured with), and
 CPU time per step against the finite-volume cell count.
 """
 
@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 HERE = Path(__file__).parent
-sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+sys.path.insert(0, str(HERE.parents[1] / "tests" / "benchmarks"))
 from run import REFERENCE_T07
 
 from bendoframe.studies.convergence.richardson import significant_digits
@@ -64,6 +64,6 @@ def plot(measurements: dict, out: Path) -> None:
 
 
 if __name__ == "__main__":
-    sources = [Path(a) for a in sys.argv[1:]] or [HERE.parents[1] / "benchmarks/results/reference.json"]
+    sources = [Path(a) for a in sys.argv[1:]] or [HERE.parents[1] / "tests/benchmarks/results/reference.json"]
     runs = [run for source in sources for run in json.loads(source.read_text())["runs"]]
     plot({"runs": runs}, HERE / "performance.png")

@@ -24,7 +24,7 @@ from bendoframe.scenes.runner import build_model
 from bendoframe.solver.integrate import integrate
 
 HERE = Path(__file__).resolve().parent
-SCENE = HERE.parents[1] / "examples" / "reference_finite_volume.toml"
+SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"
 CELLS = (20, 40, 80, 160, 320)
 T = 0.02  # early in the run, before the finest meshes fail (160 cells fail near t = 0.06)
 SAMPLES = 20

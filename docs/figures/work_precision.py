@@ -22,7 +22,7 @@ import bendoframe as bf
 from bendoframe.studies.convergence import richardson, significant_digits, study, work_precision
 
 HERE = Path(__file__).resolve().parent
-SCENE = HERE.parents[1] / "examples" / "reference_finite_volume.toml"
+SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"
 DIGITS = (3, 4, 6)
 FULL = {"cells": [25, 35, 50, 70, 100, 140, 200], "rtols": [1e-4, 1e-5, 1e-6, 1e-7],
         "methods": ["BDF", "Radau"],

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
 
 SPECS = "t_X:X (0 < X < 1), x_plus_final, touch_time or wall_shape:T (T > 0)"
 _AT_T = 1e-12  # a profile recorded within this of T (relative) is the profile at T

@@ -27,7 +27,7 @@ from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from bendoframe.host.manager import Plugins, load_plugins
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate

@@ -20,7 +20,7 @@ from bendoframe.host.blame import culprit
 from bendoframe.host.manager import load_plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.status import Status
-from bendoframe.scenes.result import Result
+from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.studies.sweep.cases import Case

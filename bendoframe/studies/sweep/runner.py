@@ -20,7 +20,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from bendoframe.scenes.held_interrupts import interrupts_held
+from bendoframe.results.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import expand
 from bendoframe.studies.sweep.distributed import connect, run_dask
 from bendoframe.studies.sweep.local import run_processes

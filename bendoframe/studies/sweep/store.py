@@ -33,7 +33,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from bendoframe.scenes.atomic_file import write_bytes_atomic
+from bendoframe.results.atomic_file import write_bytes_atomic
 from bendoframe.studies.sweep.cases import Case
 from bendoframe.studies.sweep.record import ERROR, FLOAT_FIELDS
 

@@ -1,0 +1,112 @@
+"""An animation of a run: both strips, the drop between them and a clock.
+
+Frames are evenly spaced in time over the whole run (``fps * duration`` of them, the
+first at t = 0 and the last at the run's end), each drawn by :func:`.run_figure.draw_channel`
+from :meth:`Result.wall`. A GIF is written by pillow (matplotlib's own dependency); an MP4
+by the ffmpeg binary that the imageio-ffmpeg package ships (the ``video`` extra).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from bendoframe.results.plots.run_figure import draw_channel
+from bendoframe.results.plots.units import axes_for
+from bendoframe.results.result import Result
+
+FORMATS = (".gif", ".mp4")
+#: Frames of 800 x 320 pixels: even sides, as H.264 in yuv420p needs.
+SIZE_IN, DPI = (8.0, 3.2), 100
+
+
+def frame_times(result: Result, fps: float, duration: float) -> np.ndarray:
+    """The times of ``round(fps * duration)`` frames (at least two) evenly spaced over the run."""
+    count = max(2, round(fps * duration))
+    return np.linspace(float(result.t[0]), float(result.t[-1]), count)
+
+
+def frames(result: Result, times: np.ndarray):
+    """Each frame as an (height, width, 3) uint8 array: one figure, its artists updated."""
+    units = axes_for(result)
+    gmax = float(np.max(result.profile_h)) * units.gap * 1.08
+    fig = Figure(figsize=SIZE_IN, dpi=DPI)
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.16, top=0.96)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.set(xlim=(0.0, units.length), ylim=(-gmax, gmax), xlabel=units.length_label, ylabel=units.gap_label)
+    clock = ax.text(0.02, 0.92, "", transform=ax.transAxes, fontsize=12, family="monospace", va="top")
+    for t in times:
+        drawn = len(ax.lines), len(ax.collections)
+        draw_channel(ax, result.wall(float(t)), units)
+        clock.set_text(units.clock(float(t)))
+        canvas.draw()
+        yield np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
+        for artist in ax.lines[drawn[0]:] + ax.collections[drawn[1]:]:
+            artist.remove()
+
+
+def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float = 5.0) -> Path:
+    """Write the animation of ``result`` to ``path`` (``.gif`` or ``.mp4``); returns the path.
+
+    The file is written next to ``path`` under a temporary name and renamed into place,
+    so a reader never sees a half-written animation.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in FORMATS:
+        raise ValueError(f"{path}: an animation is .gif or .mp4 (by suffix)")
+    if not fps > 0 or not duration > 0:
+        raise ValueError(f"--fps and --duration must be > 0 (got {fps:g}, {duration:g})")
+    if result.profile_t.size == 0:
+        raise ValueError("this run kept no wall profiles (run.profiles = 0): nothing to animate")
+    writer = _write_mp4 if suffix == ".mp4" else _write_gif
+    if suffix == ".mp4":
+        _ffmpeg()  # fail before drawing a frame
+    times = frame_times(result, fps, duration)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    os.close(fd)
+    try:
+        writer(frames(result, times), Path(tmp), fps)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+def _write_gif(images, path: Path, fps: float) -> None:
+    from PIL import Image
+
+    pictures = [Image.fromarray(a) for a in images]
+    # GIF delays are whole hundredths of a second: a frame shows for round(100 / fps) of them
+    delay_ms = 10 * round(100.0 / fps)
+    pictures[0].save(path, format="GIF", save_all=True, append_images=pictures[1:],
+                     duration=delay_ms, loop=0)
+
+
+def _ffmpeg():
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise ImportError("an MP4 needs ffmpeg: pip install 'bendoframe[video]' (or write a .gif)") from None
+    return imageio_ffmpeg
+
+
+def _write_mp4(images, path: Path, fps: float) -> None:
+    writer = None
+    for image in images:
+        if writer is None:
+            height, width = image.shape[:2]
+            writer = _ffmpeg().write_frames(str(path), (width, height), fps=fps, codec="libx264",
+                                            pix_fmt_out="yuv420p", macro_block_size=2,
+                                            output_params=["-f", "mp4"])
+            writer.send(None)
+        writer.send(np.ascontiguousarray(image))
+    writer.close()

@@ -1,0 +1,157 @@
+"""Results: the meniscus paths, volume history, end status and provenance of one run.
+
+Saved as a single ``.npz`` holding the arrays and, under ``meta``, a JSON document with
+the scene, the status, the solver statistics and the package and plugin versions, so a
+file can be understood, and reloaded, without the code or the scene that made it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from bendoframe.interfaces.status import Status
+from bendoframe.results import result_view
+from bendoframe.results.atomic_file import write_atomic
+from bendoframe.solver.record import RunArrays, Trajectory
+from bendoframe.toolkit.roots import bracketed_root
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+_START_TOL = 1e-12  # x_+(0) within this of X counts as "started at X"
+
+
+@dataclass
+class Result(Trajectory):
+    """One run: its arrays and end (:class:`~bendoframe.solver.record.Trajectory`), with the
+    scene that made it and its provenance. Times are in units of tau_c; ``seconds`` converts
+    where the scene was laboratory."""
+
+    scene: dict[str, Any] = field(default_factory=dict)
+    provenance: dict[str, Any] = field(default_factory=dict)
+    derived: dict[str, float] = field(default_factory=dict)
+
+    # -- quantities ----------------------------------------------------------------------
+
+    def t_X(self, X: float) -> float | None:
+        """Time for x_+ to go from X to 1; ``None`` if the drop did not reach the end from X.
+
+        Measured from t = 0 when the run started at x_+ = X (the paper's convention: the
+        initial flat wall is out of equilibrium); otherwise from the last upward crossing
+        of X, located on a cubic Hermite interpolant of x_+(t) and dx_+/dt.
+        """
+        if self.status != Status.REACHED_END or not 0.0 < X < 1.0:
+            return None
+        t_end = float(self.t[-1])
+        xp = self.x_plus
+        if abs(xp[0] - X) <= _START_TOL:
+            return t_end
+        below = np.nonzero((xp[:-1] < X) & (xp[1:] >= X))[0]
+        if below.size == 0:
+            return None
+        k = int(below[-1])
+        t0, t1 = self.t[k], self.t[k + 1]
+        v0, v1 = self.dx_plus[k], self.dx_plus[k + 1]
+        t_cross = bracketed_root(lambda s: result_view.hermite(s, t0, t1, xp[k], xp[k + 1], v0, v1) - X,
+                                 t0, t1, xtol=1e-15)
+        return t_end - t_cross
+
+    @property
+    def volume_drift(self) -> float:
+        """The largest relative change of the drop volume over the run."""
+        return float(np.max(np.abs(self.volume / self.volume[0] - 1.0)))
+
+    def seconds(self, t: float | None) -> float | None:
+        """A dimensionless time in seconds (laboratory scenes only)."""
+        tau = self.derived.get("capillary_time_s")
+        return None if t is None or tau is None else t * tau
+
+    def summary(self) -> dict[str, Any]:
+        """The numbers a researcher reads first (the keys of ``bendoframe run --json``)."""
+        i = int(np.argmin(self.min_gap))
+        out = {
+            "status": self.status.value,
+            "message": self.message,
+            "t": float(self.t[-1]),
+            "x_minus": float(self.x_minus[-1]),
+            "x_plus": float(self.x_plus[-1]),
+            "t_07": self.t_X(0.7),
+            "volume_drift": self.volume_drift,
+            "min_gap": float(self.min_gap[i]),
+            "min_gap_x": float(self.min_gap_x[i]),
+            "min_gap_t": float(self.t[i]),
+            "steps": int(self.stats.get("steps", 0)),
+            "wall_s": self.wall_s,
+        }
+        if self.state_changes:
+            out["state_changes"] = self.state_changes
+        if "capillary_time_s" in self.derived:
+            out.update({"t_s": self.seconds(out["t"]), "t_07_s": self.seconds(out["t_07"]), **self.derived})
+        return out
+
+    # -- files ---------------------------------------------------------------------------
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result atomically: a reader never sees a half-written file.
+
+        Only a regular file is replaced (:func:`~bendoframe.results.atomic_file.write_atomic`); the
+        data are on the disk before the rename.
+        """
+        path = Path(path)
+        meta = {
+            "format": "bendoframe-result/1",
+            "status": self.status.value,
+            "message": self.message,
+            "stats": self.stats,
+            "wall_s": self.wall_s,
+            "scene": self.scene,
+            "provenance": self.provenance,
+            "derived": self.derived,
+            "summary": self.summary(),
+            "state_changes": self.state_changes,
+        }
+        arrays = self.arrays()
+        write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> Result:
+        """Read a file written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
+        if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
+            arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
+        if meta.get("format") != "bendoframe-result/1":
+            raise ValueError(f"{path}: not a bendoframe result file")
+        return cls(
+            status=Status(meta["status"]), message=meta["message"], stats=meta["stats"],
+            wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
+            derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
+        )
+
+    # -- looking at the run (bendoframe.results.result_view, bendoframe.results.plots) --------------------
+
+    def wall(self, t: float) -> result_view.Wall:
+        """The strips (at +-h(x)) and the drop (x_- to x_+) at time t: :func:`.result_view.wall`."""
+        return result_view.wall(self, t)
+
+    def speeds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(dx_-/dt, dx_+/dt) at every accepted step: :func:`.result_view.speeds`."""
+        return result_view.speeds(self)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """The paths, one row per accepted step (needs pandas): :func:`.result_view.to_dataframe`."""
+        return result_view.to_dataframe(self)
+
+    def plot(self, path: str | Path | None = None, snapshots: int = 4) -> Figure:
+        """The run in one figure (needs matplotlib): :func:`bendoframe.results.plots.run_figure.draw`."""
+        from bendoframe.results.plots.run_figure import draw
+
+        return draw(self, path, snapshots=snapshots)
