@@ -35,7 +35,10 @@ _API = {
     "Status": "bendoframe.interfaces.status",
 }
 
-__all__ = sorted([*_API, "__version__"])
+__all__ = [
+    "Result", "Scene", "SceneError", "Status", "__version__", "build_model", "load_scene",
+    "run", "run_file", "run_scene", "sweep", "validate",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.results.result import Result
 from bendoframe.scenes import runner, scene_io
+from bendoframe.scenes.dotted import set_dotted
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, read_mapping
@@ -60,13 +61,10 @@ def with_overrides(data: dict[str, Any], overrides: Mapping[str, Any] | None, ke
     """``data`` with dotted-key ``overrides`` and then ``a__b=value`` ``keywords`` set."""
     items = [*(overrides or {}).items(), *((k.replace("__", "."), v) for k, v in keywords.items())]
     for key, value in items:
-        *parents, leaf = key.split(".")
-        table = data
-        for part in parents:
-            table = table.setdefault(part, {})
-            if not isinstance(table, dict):
-                raise SceneError(f"override {key!r}: {part!r} is not a table")
-        table[leaf] = value
+        try:
+            set_dotted(data, key, value)
+        except SceneError as exc:
+            raise SceneError(f"override {exc}") from None
     return data
 
 
@@ -97,7 +95,7 @@ def run(
 
     Examples
     --------
-    >>> result = run("example:reference", numerics__cells=24)  # doctest: +SKIP
+    >>> result = run("example:reference", numerics__discretiser__degree=24)  # doctest: +SKIP
     >>> result.t_X(0.7), result.wall(1.0).h.min()                     # doctest: +SKIP
     """
     data = with_overrides(scene_mapping(scene), overrides, keywords)

@@ -2,7 +2,7 @@
 
 Before the free ends are released the strips are held at both ends, h = h0 and
 h_x = h0' at x = 0 and x = 1. A drop then drifts to the channel centre and stays there,
-so a run of this support ends with ``equilibrium`` (or ``t_end``), never ``reached_end``.
+so a run of this support ends with ``equilibrium`` (or ``t_end``), never ``reached_x1``.
 """
 
 import numpy as np

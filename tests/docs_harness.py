@@ -6,10 +6,10 @@ earlier ones defined). A MyST comment on the line before a block changes that:
 
 A comment on a ``print(...)`` line states what the line prints, and is checked::
 
-    print(r.status.value, round(r.t_X(0.7), 3))   # reached_end 0.972
+    print(r.status.value, round(r.t_X(0.7), 3))   # reached_x1 0.972
     print(small.t_X(0.7))                         # 51.4285...
     print(f"{r.volume_drift:.1e}")                # < 1e-12: conserved to round-off
-    print(nu, r.status.value)                     # 5.0 reached_clamp; -5.0 reached_end
+    print(nu, r.status.value)                     # 5.0 reached_x0; -5.0 reached_x1
 
 The comment and the printed text are read as words and numbers (punctuation is ignored)
 and compared in order until the printed text runs out, so prose may follow the claim:

@@ -15,7 +15,7 @@ from bendoframe.toolkit.jacobian import GroupedJacobian
 REFERENCE = {
     "drop": {"volume": 0.3, "x_plus": 0.7},
     "physics": {"bendability": 5.0},
-    "numerics": {"discretiser": "finite-volume", "cells": 25, "rtol": 1e-5, "atol": 1e-9},
+    "numerics": {"discretiser": {"name": "finite-volume", "cells": 25}, "rtol": 1e-5, "atol": 1e-9},
 }
 
 

@@ -1,4 +1,5 @@
-"""A progress bar for one run: x_+ from x_+(0) to 1, or t over t_end if that is further.
+"""A progress bar for one run: the way to the nearer end the drop moves toward (x_+ from x_+(0)
+to 1, or x_- from x_-(0) to 0), or t over t_end if that is further.
 
 Drawn by tqdm (the ``plots`` or ``sweep`` extra) on standard error, only when standard
 error is a terminal and only once the run has lasted :data:`DELAY_S` seconds, so quick
@@ -19,10 +20,10 @@ _STEPS = 1000  # the bar's resolution
 
 
 class FrontProgress:
-    """Call with ``(t, x_plus)`` after each step; :meth:`close` at the end."""
+    """Call with ``(t, x_minus, x_plus)`` after each step; :meth:`close` at the end."""
 
-    def __init__(self, x_plus0: float, t_end: float, stream: IO[str] | None = None) -> None:
-        self.x0, self.t_end = x_plus0, t_end
+    def __init__(self, x_minus0: float, x_plus0: float, t_end: float, stream: IO[str] | None = None) -> None:
+        self.x0, self.t_end = (x_minus0, x_plus0), t_end
         self.done = 0
         self.bar = None
         stream = stream or sys.stderr
@@ -41,11 +42,13 @@ class FrontProgress:
                         ncols=min(size.columns or fallback.columns, 100), nrows=size.lines or fallback.lines,
                         bar_format="{l_bar}{bar}| {elapsed}{postfix}")
 
-    def __call__(self, t: float, x_plus: float) -> None:
+    def __call__(self, t: float, x_minus: float, x_plus: float) -> None:
         if self.bar is None:
             return
-        front = (x_plus - self.x0) / (1.0 - self.x0) if self.x0 < 1.0 else 0.0
-        fraction = min(1.0, max(front, t / self.t_end, 0.0))
+        (m0, p0) = self.x0
+        to_1 = (x_plus - p0) / (1.0 - p0) if p0 < 1.0 else 0.0
+        to_0 = (m0 - x_minus) / m0 if m0 > 0.0 else 0.0
+        fraction = min(1.0, max(to_1, to_0, t / self.t_end, 0.0))
         now = round(_STEPS * fraction)
         if now > self.done:
             self.bar.update(now - self.done)

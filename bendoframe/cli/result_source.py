@@ -12,6 +12,7 @@ from bendoframe.host.manager import Plugins
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
+from bendoframe.solver.observers import Progress
 
 SCENE_SUFFIXES = (".toml", ".json", ".yaml", ".yml")
 
@@ -28,9 +29,9 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
     path = Path(args.result)
     if path.suffix.lower() in SCENE_SUFFIXES:
         scene = load_scene(path, args.overrides, plugins)
-        progress = FrontProgress(scene.drop.x_plus, scene.run.t_end)
+        progress = FrontProgress(scene.x_minus0, scene.drop.x_plus, scene.run.t_end)
         try:
-            return run_scene(scene, on_front=progress)
+            return run_scene(scene, watchers=[Progress(progress)] if progress is not None else [])
         finally:
             progress.close()
     if args.overrides:

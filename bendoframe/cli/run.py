@@ -26,6 +26,7 @@ from bendoframe.results.atomic_file import OutputPathError, check_output
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import load_scene
+from bendoframe.solver.observers import Progress
 
 
 def register(subparsers) -> None:
@@ -96,9 +97,9 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
     target = output_path(args, scene.run.output)
     # a bar on a terminal for runs over a second; none with --json or into a pipe
-    progress = None if args.json else FrontProgress(scene.drop.x_plus, scene.run.t_end)
+    progress = None if args.json else FrontProgress(scene.x_minus0, scene.drop.x_plus, scene.run.t_end)
     try:
-        result = run_scene(scene, on_front=progress)
+        result = run_scene(scene, watchers=[Progress(progress)] if progress is not None else [])
     finally:
         if progress is not None:
             progress.close()

@@ -12,7 +12,15 @@ from types import ModuleType
 import pluggy
 
 from bendoframe.host.registry import ENTRY_POINT_GROUP, Provider, Registry
-from bendoframe.interfaces import BeamSupport, Discretiser, Effect, Geometry, WettingLaw, hookspecs
+from bendoframe.interfaces import (
+    BeamSupport,
+    Discretiser,
+    Effect,
+    Geometry,
+    Observer,
+    WettingLaw,
+    hookspecs,
+)
 
 #: kind -> (hook that fills it, base class)
 KINDS = {
@@ -21,6 +29,7 @@ KINDS = {
     "geometry": ("bendoframe_register_geometries", Geometry),
     "discretiser": ("bendoframe_register_discretisers", Discretiser),
     "effect": ("bendoframe_register_effects", Effect),
+    "observer": ("bendoframe_register_observers", Observer),
 }
 
 

@@ -6,15 +6,18 @@ builds on it.
 """
 
 from bendoframe.interfaces.balance import BalanceSystem
-from bendoframe.interfaces.discretiser import Discretiser, SemiDiscreteSystem
+from bendoframe.interfaces.discretiser import Discretiser
 from bendoframe.interfaces.effect import DropState, Effect, EffectEvent
 from bendoframe.interfaces.events import Event, Switch
 from bendoframe.interfaces.geometry import Geometry
 from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
+from bendoframe.interfaces.observer import Observer, Step, Stop
+from bendoframe.interfaces.ode import OdeSystem
 from bendoframe.interfaces.params import Plugin, PluginConfigError, PluginParams
 from bendoframe.interfaces.pinnable import PinnableSystem
 from bendoframe.interfaces.pinning import PinningLaw
+from bendoframe.interfaces.scheme_settings import Ladder, SchemeSettings
 from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.support import (
     DEFLECTION,
@@ -25,6 +28,7 @@ from bendoframe.interfaces.support import (
     EndConditions,
     SupportConditions,
 )
+from bendoframe.interfaces.system import System
 from bendoframe.interfaces.wetting import MeniscusMode, MeniscusState, Side, WettingLaw
 
 __all__ = [
@@ -41,19 +45,25 @@ __all__ = [
     "EndConditions",
     "Event",
     "Geometry",
+    "Ladder",
     "MeniscusMode",
     "MeniscusState",
     "Model",
+    "Observer",
+    "OdeSystem",
     "PinnableSystem",
     "PinningLaw",
     "Plugin",
     "PluginConfigError",
     "PluginParams",
-    "SemiDiscreteSystem",
+    "SchemeSettings",
     "Side",
     "Status",
+    "Step",
+    "Stop",
     "SupportConditions",
     "Switch",
+    "System",
     "WettingLaw",
     "hookimpl",
 ]

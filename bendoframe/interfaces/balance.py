@@ -1,4 +1,5 @@
-"""Systems written as balances, d Phi(y)/dt = F(y), some rows algebraic (0 = F(y))."""
+"""Systems written as balances, d Phi(y)/dt + G dy/dt = F(y), some rows algebraic (0 = F(y)):
+the form of the spectral-pressure scheme, advanced by the balance-form BDF and Radau IIA."""
 
 from __future__ import annotations
 
@@ -6,10 +7,10 @@ from abc import abstractmethod
 
 import numpy as np
 
-from bendoframe.interfaces.discretiser import SemiDiscreteSystem
+from bendoframe.interfaces.system import System
 
 
-class BalanceSystem(SemiDiscreteSystem):
+class BalanceSystem(System):
     """A semi-discrete system in balance form, advanced by :class:`bendoframe.solver.balance_bdf.BalanceBDF`
     or :class:`bendoframe.solver.balance_radau.BalanceRadau`.
 

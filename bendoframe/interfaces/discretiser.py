@@ -1,153 +1,73 @@
-"""Discretisers: turn the moving-boundary problem into an ODE system dy/dt = f(t, y)."""
+"""Discretisers: turn the moving-boundary problem (eqs. S12-S19) into a :class:`System`."""
 
 from __future__ import annotations
 
-from abc import ABC, abstractmethod
-from collections.abc import Mapping
-from types import MappingProxyType
-from typing import TYPE_CHECKING
-
-import numpy as np
+from abc import abstractmethod
+from typing import TYPE_CHECKING, ClassVar
 
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.params import Plugin
-from bendoframe.interfaces.wetting import MeniscusMode, Side
+from bendoframe.interfaces.scheme_settings import SchemeSettings
 
 if TYPE_CHECKING:
-    import scipy.sparse as sp
-
     from bendoframe.interfaces.model import Model
-
-
-class SemiDiscreteSystem(ABC):
-    """An ODE system for one model, plus the maps back to physical quantities.
-
-    The integrator sees only ``y0``, ``rhs``, ``jacobian`` and ``jac_sparsity``; the rest
-    turns a state vector into what a researcher asks for.
-    """
-
-    #: The initial state.
-    y0: np.ndarray
-    #: Which entries of the Jacobian may be non-zero (``None``: treat it as dense).
-    jac_sparsity: sp.spmatrix | None = None
-    #: True when ``rhs`` is holomorphic and accepts complex ``y``: the Jacobian is then
-    #: differentiated by complex step, exact to round-off; otherwise by central differences.
-    complex_step: bool = False
-    #: True when the semi-discrete system keeps the drop volume exactly (a linear invariant):
-    #: any drift is then round-off, and the integrator may stop a run whose drift grows.
-    conserves_volume: bool = False
-    #: The weights w of a volume that is linear in the state, V = w @ y (``None``: not
-    #: linear). The integrator then puts V where its formulas put it after each step, by
-    #: the smallest change that does, along w: Newton's solves keep it only to their
-    #: round-off, which grows with the step's stiffness.
-    volume_weights: np.ndarray | None = None
-    #: Where x_- and x_+ sit in the state vector (for the meniscus speed).
-    menisci_index: tuple[int, int] = (-2, -1)
-    #: How the system is written, which decides the integrator that advances it: ``"ode"``
-    #: (dy/dt = rhs) or ``"balance"`` (:class:`~bendoframe.interfaces.balance.BalanceSystem`).
-    form: str = "ode"
-    #: The meniscus modes at t = 0, which a run records as its first state changes: set by
-    #: :meth:`~bendoframe.interfaces.pinnable.PinnableSystem.start_pinning`, empty otherwise.
-    initial_modes: Mapping[Side, MeniscusMode] = MappingProxyType({})
-
-    @abstractmethod
-    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """dy/dt."""
-
-    def jacobian(self, t: float, y: np.ndarray) -> sp.spmatrix | np.ndarray | None:
-        """The Jacobian df/dy, or ``None`` to let the integrator difference ``rhs``."""
-        return None
-
-    def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
-        """(dx_-/dt, dx_+/dt) in the state ``y``."""
-        f = self.rhs(t, y)
-        return f[self.menisci_index[0]], f[self.menisci_index[1]]
-
-    @property
-    def has_jacobian(self) -> bool:
-        """True when :meth:`jacobian` is analytic."""
-        return type(self).jacobian is not SemiDiscreteSystem.jacobian
-
-    def switches(self) -> list:
-        """Non-terminal events out of the present discrete state (:class:`~bendoframe.interfaces.events.Switch`)."""
-        return []
-
-    def extra_events(self) -> list:
-        """Terminal events the model's effects or wetting law add (:class:`~bendoframe.interfaces.events.Event`)."""
-        return []
-
-    @abstractmethod
-    def menisci(self, y: np.ndarray) -> tuple[float, float]:
-        """The meniscus positions (x_-, x_+)."""
-
-    @abstractmethod
-    def volume(self, y: np.ndarray) -> float:
-        """The drop volume, the integral of h over x_- < x < x_+ (eq. S18 conserves it)."""
-
-    @abstractmethod
-    def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """The half-gap h at positions ``x`` on the whole strip 0 <= x <= 1."""
-
-    def profiles(self, states: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """:meth:`profile` of each row of ``states``: (states, len(x)). A system may evaluate
-        them together (a run's kept wall profiles are evaluated at its end)."""
-        return np.array([self.profile(y, x) for y in states]).reshape(len(states), np.size(x))
-
-    @abstractmethod
-    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
-        """The smallest half-gap anywhere on 0 <= x <= 1, and where it is."""
+    from bendoframe.interfaces.system import System
 
 
 class Discretiser(Plugin):
-    """Builds a :class:`SemiDiscreteSystem` for a model at a given resolution.
+    """Builds a :class:`~bendoframe.interfaces.system.System` for a model.
 
-    Besides :meth:`build`, a scheme declares what a scene gets when its ``[numerics]``
-    leaves a setting out (``default_cells``, ``default_method``, ``default_rtol``,
-    ``default_atol``: a tolerance means what it means for one integrator), the
-    resolutions and tolerances a convergence study climbs (``ladder_cells``,
-    ``ladder_rtols``), and, in :meth:`check_settings`, the settings it cannot meet in
-    double precision, refused before any integration starts.
+    A scheme declares two things besides :meth:`build`: :attr:`capabilities`, the physics its
+    systems carry beyond the paper's model, and :attr:`settings`, its resolution parameter
+    (a field of its ``Params``, so a scene gives it as ``numerics.discretiser.<name>``), the
+    integrator and tolerances a scene gets by default, and the ladder a convergence study
+    climbs. :meth:`check_settings` refuses, before any integration starts, settings the
+    scheme cannot meet in double precision.
     """
 
-    #: The fewest cells (or modes) the scheme accepts.
-    min_cells: int = 1
-    #: ``numerics.cells`` when a scene does not give it.
-    default_cells: int = 50
-    #: ``numerics.method`` when a scene does not give it: the integrator the default
-    #: tolerances are chosen for.
-    default_method: str = "BDF"
-    #: ``numerics.rtol`` and ``numerics.atol`` when a scene does not give them.
-    default_rtol: float = 1e-6
-    default_atol: float = 1e-9
-    #: The resolutions a convergence study runs by default, coarse to fine, and the
-    #: tolerances it runs them at (the tightest first: the reference's), with the subset
-    #: ``--quick`` runs.
-    ladder_cells: tuple[int, ...] = (25, 50, 100)
-    ladder_rtols: tuple[float, ...] = (1e-8, 1e-6)
-    quick_cells: tuple[int, ...] = (25, 50)
-    #: How the error falls with the resolution n: ``"algebraic"`` (error ~ n^-p, the
-    #: observed order p is reported) or ``"geometric"`` (error ~ 10^(-r n), the rate r in
-    #: digits per unit of n is reported).
-    convergence: str = "algebraic"
-    #: The physics the scheme carries besides the paper's model (default: none of it).
-    capabilities: Capabilities = Capabilities()
-    #: The most cells (or modes) the scheme accepts: past it the memory or the round-off
-    #: makes the run useless. Every scheme should say; the default only bounds the memory.
-    max_cells: int = 100_000
+    settings: ClassVar[SchemeSettings] = SchemeSettings()
+    capabilities: ClassVar[Capabilities] = Capabilities()
 
     @abstractmethod
-    def build(self, model: Model, cells: int) -> SemiDiscreteSystem:
-        """The ODE system for ``model`` with ``cells`` degrees of freedom in the drop."""
+    def build(self, model: Model) -> System:
+        """The system for ``model`` at this discretiser's parameters (its resolution among them)."""
 
-    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
-        """Why the scheme cannot meet these settings, or ``None`` when it can.
+    def check_settings(self, model: Model, rtol: float, atol: float) -> str | None:
+        """Why the scheme cannot meet these tolerances at its parameters, or ``None``.
 
-        Called before :meth:`build`; the message becomes a scene error, so it should name
-        the field (``numerics.cells``, ``numerics.rtol``, ``physics.bendability``, ...),
+        The message becomes a scene error, so it names the field
+        (``numerics.discretiser.cells``, ``numerics.rtol``, ``physics.bendability``, ...),
         the limit and the remedy. The default refuses only tolerances below what double
         precision resolves (:func:`tolerance_refusal`).
         """
         return tolerance_refusal(rtol, atol)
+
+    @property
+    def resolution(self) -> int | None:
+        """The value of the resolution parameter (``None`` for a scheme without one)."""
+        name = self.settings.resolution
+        return None if name is None else getattr(self.params, name)
+
+    @classmethod
+    def resolution_range(cls) -> tuple[int, int] | None:
+        """The smallest and largest resolution the ``Params`` field accepts (its ``ge`` and ``le``)."""
+        name = cls.settings.resolution
+        if name is None:
+            return None
+        bounds = {"ge": 1, "le": None}
+        for rule in cls.Params.model_fields[name].metadata:
+            for key in bounds:
+                if hasattr(rule, key):
+                    bounds[key] = getattr(rule, key)
+        return bounds["ge"], bounds["le"]
+
+    def at(self, resolution: int) -> Discretiser:
+        """This discretiser with its resolution parameter set to ``resolution`` (validated
+        by its ``Params``: pydantic's ValidationError outside the declared range)."""
+        name = self.settings.resolution
+        if name is None:
+            raise ValueError(f"{self.name!r} has no resolution to set")
+        return type(self)(self.Params.model_validate({**self.params.model_dump(), name: resolution}))
 
 
 #: The tightest relative tolerance any scheme is asked for by default: 450 units of round-off. Below

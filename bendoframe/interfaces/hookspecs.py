@@ -28,9 +28,14 @@ def bendoframe_register_geometries(registry):
 
 @hookspec
 def bendoframe_register_discretisers(registry):
-    """Add discretisers: schemes that turn the model into an ODE system."""
+    """Add discretisers: schemes that turn the model into a system of ODEs or balances."""
 
 
 @hookspec
 def bendoframe_register_effects(registry):
     """Add effects: extra physics a scene may switch on by name."""
+
+
+@hookspec
+def bendoframe_register_observers(registry):
+    """Add observers: what a scene may ask to be watched on every accepted step and reported."""

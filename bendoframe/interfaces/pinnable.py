@@ -28,11 +28,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bendoframe.interfaces.discretiser import SemiDiscreteSystem
 from bendoframe.interfaces.events import Event, Switch
 from bendoframe.interfaces.params import PluginConfigError
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.status import Status
+from bendoframe.interfaces.system import System
 from bendoframe.interfaces.wetting import MeniscusMode, MeniscusState, Side
 
 if TYPE_CHECKING:
@@ -41,8 +41,8 @@ if TYPE_CHECKING:
 ADVANCING, RECEDING, PINNED = MeniscusMode.ADVANCING, MeniscusMode.RECEDING, MeniscusMode.PINNED
 
 
-class PinnableSystem(SemiDiscreteSystem):
-    """A semi-discrete system that can hold either meniscus pinned.
+class PinnableSystem(System):
+    """A system that can hold either meniscus pinned (a mixin beside the system's form).
 
     Attributes
     ----------

@@ -36,29 +36,42 @@ class Result(Trajectory):
     scene: dict[str, Any] = field(default_factory=dict)
     provenance: dict[str, Any] = field(default_factory=dict)
     derived: dict[str, float] = field(default_factory=dict)
+    #: What each of the scene's observers found (``run.observers``), by name.
+    observers: dict[str, Any] = field(default_factory=dict)
 
     # -- quantities ----------------------------------------------------------------------
 
-    def t_X(self, X: float) -> float | None:
-        """Time for x_+ to go from X to 1; ``None`` if the drop did not reach the end from X.
+    @property
+    def end(self) -> int | None:
+        """The end of the channel the drop reached, 0 or 1 (``None`` if it reached neither)."""
+        return self.status.end
 
-        Measured from t = 0 when the run started at x_+ = X (the paper's convention: the
-        initial flat wall is out of equilibrium); otherwise from the last upward crossing
-        of X, located on a cubic Hermite interpolant of x_+(t) and dx_+/dt.
+    def t_X(self, X: float) -> float | None:
+        """Time for the drop's leading meniscus to go from X to 1 along its way out; ``None``
+        if the drop did not reach an end from X.
+
+        The way out is measured from the end the drop left by: for a drop reaching x = 1 the
+        leading meniscus is x_+ and its progress is x_+; for one reaching x = 0 it is x_- and
+        its progress is 1 - x_- (the mirror image, x -> 1 - x, of the paper's strip). Measured
+        from t = 0 when the run started at progress X (the paper's convention: the initial
+        flat wall is out of equilibrium); otherwise from the last upward crossing of X,
+        located on a cubic Hermite interpolant of the meniscus and its recorded speed.
         """
-        if self.status != Status.REACHED_END or not 0.0 < X < 1.0:
+        if self.end is None or not 0.0 < X < 1.0:
             return None
+        if self.end == 1:
+            s, v = self.x_plus, self.dx_plus
+        else:
+            s, v = 1.0 - self.x_minus, -self.dx_minus
         t_end = float(self.t[-1])
-        xp = self.x_plus
-        if abs(xp[0] - X) <= _START_TOL:
+        if abs(s[0] - X) <= _START_TOL:
             return t_end
-        below = np.nonzero((xp[:-1] < X) & (xp[1:] >= X))[0]
+        below = np.nonzero((s[:-1] < X) & (s[1:] >= X))[0]
         if below.size == 0:
             return None
         k = int(below[-1])
         t0, t1 = self.t[k], self.t[k + 1]
-        v0, v1 = self.dx_plus[k], self.dx_plus[k + 1]
-        t_cross = bracketed_root(lambda s: result_view.hermite(s, t0, t1, xp[k], xp[k + 1], v0, v1) - X,
+        t_cross = bracketed_root(lambda t: result_view.hermite(t, t0, t1, s[k], s[k + 1], v[k], v[k + 1]) - X,
                                  t0, t1, xtol=1e-15)
         return t_end - t_cross
 
@@ -78,6 +91,7 @@ class Result(Trajectory):
         out = {
             "status": self.status.value,
             "message": self.message,
+            "end": self.end,
             "t": float(self.t[-1]),
             "x_minus": float(self.x_minus[-1]),
             "x_plus": float(self.x_plus[-1]),
@@ -91,6 +105,8 @@ class Result(Trajectory):
         }
         if self.state_changes:
             out["state_changes"] = self.state_changes
+        if self.observers:
+            out["observers"] = self.observers
         if "capillary_time_s" in self.derived:
             out.update({"t_s": self.seconds(out["t"]), "t_07_s": self.seconds(out["t_07"]), **self.derived})
         return out
@@ -115,6 +131,7 @@ class Result(Trajectory):
             "derived": self.derived,
             "summary": self.summary(),
             "state_changes": self.state_changes,
+            "observers": self.observers,
         }
         arrays = self.arrays()
         write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
@@ -131,9 +148,10 @@ class Result(Trajectory):
         if meta.get("format") != "bendoframe-result/1":
             raise ValueError(f"{path}: not a bendoframe result file")
         return cls(
-            status=Status(meta["status"]), message=meta["message"], stats=meta["stats"],
+            status=Status.read(meta["status"]), message=meta["message"], stats=meta["stats"],
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
-            derived=meta["derived"], state_changes=meta.get("state_changes", []), **arrays,
+            derived=meta["derived"], state_changes=meta.get("state_changes", []),
+            observers=meta.get("observers", {}), **arrays,
         )
 
     # -- looking at the run (bendoframe.results.result_view, bendoframe.results.plots) --------------------

@@ -7,22 +7,21 @@ that plugin set's versions.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
-from bendoframe.interfaces import PluginConfigError
+from bendoframe.interfaces import Observer, PluginConfigError, System
 from bendoframe.interfaces.model import Model
 from bendoframe.results.result import Result
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
-from bendoframe.solver.events import equilibrium_event
 from bendoframe.solver.integrate import integrate
-from bendoframe.solver.profile_record import ProfileRecord
 from bendoframe.solver.record import Trajectory
+from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import methods_for
 
 
@@ -47,41 +46,54 @@ def build_model(scene: Scene) -> Model:
         raise SceneError(str(exc)) from None
 
 
-def run_scene(scene: Scene, *, on_step: Callable[[float], None] | None = None,
-              on_front: Callable[[float, float], None] | None = None) -> Result:
-    """Run one scene; the result says how it ended and keeps everything computed.
-
-    ``on_step(t)`` and ``on_front(t, x_plus)`` are called after every accepted step.
-    """
-    model = build_model(scene)
-    num, ctl = scene.numerics, scene.run
+def build_system(scene: Scene, model: Model) -> System:
+    """The discretiser's system for ``model``, after the checks that refuse a scene the scheme
+    cannot run: physics it does not carry, settings it cannot meet in double precision, an
+    integrator its form does not take."""
+    num = scene.numerics
     discretiser = num.discretiser.create()
     refusal = discretiser.capabilities.refusal(model, discretiser.name)
     if refusal is not None:
         raise SceneError(f"numerics.discretiser: {refusal}")
-    refusal = discretiser.check_settings(model, num.cells, num.rtol, num.atol)
+    refusal = discretiser.check_settings(model, num.rtol, num.atol)
     if refusal is not None:  # a setting the scheme cannot meet in double precision
         raise SceneError(refusal)
     try:
-        system = discretiser.build(model, num.cells)
+        system = discretiser.build(model)
     except PluginConfigError as exc:  # a discretiser refusing this model is a scene error
         raise SceneError(f"numerics.discretiser: {exc}") from None
     if num.method not in methods_for(system.form):
         raise SceneError(f"numerics.method: {num.discretiser.name} is advanced by "
                          f"{', '.join(methods_for(system.form))}, not {num.method!r}")
-    profile_x = np.linspace(0.0, 1.0, ctl.profile_points) if ctl.profiles else np.empty(0)
-    profiles = ProfileRecord(system, ctl.profiles, profile_x, ctl.t_end)
-    traj = integrate(
-        system, t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol,
-        max_steps=num.max_steps, max_volume_drift=num.max_volume_drift, max_wall_s=ctl.max_wall_s,
-        touch_gap=ctl.touch_gap, profiles=profiles, on_step=on_step, on_front=on_front,
-        # A strip without a free end holds the drop: it settles rather than leaving.
-        extra_events=() if model.support.free_end else [equilibrium_event(system, ctl.equilibrium_speed)],
+    return system
+
+
+def run_settings(scene: Scene) -> RunSettings:
+    """The solver's settings a scene asks for."""
+    num, ctl = scene.numerics, scene.run
+    return RunSettings(
+        t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol, touch_gap=ctl.touch_gap,
+        rest_speed=ctl.equilibrium_speed, max_steps=num.max_steps, max_wall_s=ctl.max_wall_s,
+        max_volume_drift=num.max_volume_drift, profiles=ctl.profiles,
+        profile_x=np.linspace(0.0, 1.0, ctl.profile_points) if ctl.profiles else np.empty(0),
     )
+
+
+def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
+    """Run one scene; the result says how it ended and keeps everything computed.
+
+    ``watchers`` see every accepted step after the scene's own observers (progress bars,
+    watchdogs); they report nothing into the result.
+    """
+    model = build_model(scene)
+    system = build_system(scene, model)
+    named = {spec.name: spec.create() for spec in scene.run.observers}
+    traj = integrate(system, run_settings(scene), observers=[*named.values(), *watchers])
     return Result(
         **{name: getattr(traj, name) for name in Trajectory.names()},
         status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
         state_changes=traj.state_changes, y_final=traj.y_final,
+        observers={name: observer.value() for name, observer in named.items()},
         scene=scene.model_dump(mode="json"),
         provenance=provenance(scene.plugins),
         derived={"relative_volume": scene.volume, **scene.laboratory.derived()} if scene.laboratory else {},

@@ -77,12 +77,25 @@ def _plugins(info: ValidationInfo) -> Plugins:
     return plugins
 
 
+def _named(value: Any, default: str) -> Any:
+    """A plugin table that gives only parameters names the default plugin: ``--set
+    numerics.discretiser.degree=12`` on a scene that names no discretiser sets the default's."""
+    if isinstance(value, dict) and "name" not in value:
+        return {"name": default, **value}
+    return value
+
+
 def _resolve(spec: PluginSpec, kind: str, info: ValidationInfo) -> PluginSpec:
     """Check that ``spec`` names a registered plugin, validate its parameters, keep both."""
     registry = _plugins(info)[kind]
     if spec.name not in registry:
         raise ValueError(f"unknown {kind} {spec.name!r}; registered: {', '.join(registry.names())}")
     cls = registry.get(spec.name)
+    unknown = sorted(set(spec.params) - set(cls.Params.model_fields))
+    if unknown:
+        known = ", ".join(cls.Params.model_fields) or "none"
+        raise ValueError(f"{kind} {spec.name!r} has no parameter {', '.join(map(repr, unknown))}; "
+                         f"its parameters: {known}")
     spec._plugin = (cls, cls.Params.model_validate(spec.params))
     return spec
 
@@ -92,6 +105,16 @@ class Channel(_Strict):
 
     support: PluginSpec = Field(default="clamped-free", description="beam support plugin")
     geometry: PluginSpec = Field(default="parallel", description="undeformed half-gap h0(x)")
+
+    @field_validator("support", mode="before")
+    @classmethod
+    def _default_support(cls, v: Any) -> Any:
+        return _named(v, "clamped-free")
+
+    @field_validator("geometry", mode="before")
+    @classmethod
+    def _default_geometry(cls, v: Any) -> Any:
+        return _named(v, "parallel")
 
     @field_validator("support")
     @classmethod
@@ -118,6 +141,11 @@ class Physics(_Strict):
     wetting: PluginSpec = Field(default="equal-angles", description="meniscus pressure law")
     effects: list[PluginSpec] = Field(default_factory=list, description="extra physics, by name")
 
+    @field_validator("wetting", mode="before")
+    @classmethod
+    def _default_wetting(cls, v: Any) -> Any:
+        return _named(v, "equal-angles")
+
     @field_validator("wetting")
     @classmethod
     def _wetting(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
@@ -135,17 +163,15 @@ class Physics(_Strict):
 class Numerics(_Strict):
     """How the model is discretised and integrated.
 
-    ``cells``, ``method``, ``rtol`` and ``atol`` left out are the discretiser's own defaults
-    (:attr:`~bendoframe.interfaces.Discretiser.default_cells` ...): for the default
-    ``spectral-pressure`` the degree, integrator and tolerances that give the reference
-    scene six significant digits of t_0.7 (docs/performance.md).
+    The scheme's resolution is its own parameter, named for what it is
+    (``numerics.discretiser.degree`` for spectral-pressure, ``.cells`` for finite volume).
+    ``method``, ``rtol`` and ``atol`` left out are the discretiser's declared defaults
+    (:attr:`~bendoframe.interfaces.Discretiser.settings`): for the default ``spectral-pressure``
+    the integrator and tolerances that give the reference scene six significant digits of
+    t_0.7 (docs/performance.md).
     """
 
-    discretiser: PluginSpec = Field(default="spectral-pressure", description="spatial scheme")
-    cells: int | None = Field(
-        default=None, ge=1, le=100_000,
-        description="cells in the drop (the polynomial degree for spectral-pressure); default: the discretiser's",
-    )
+    discretiser: PluginSpec = Field(default="spectral-pressure", description="spatial scheme, with its resolution")
     method: Literal["BDF", "Radau"] | None = Field(
         default=None, description="stiff integrator; default: the discretiser's",
     )
@@ -163,33 +189,40 @@ class Numerics(_Strict):
         ),
     )
 
+    @model_validator(mode="before")
+    @classmethod
+    def _no_cells(cls, data: Any) -> Any:
+        """``numerics.cells`` named the resolution of every scheme; it is the scheme's own now."""
+        if isinstance(data, dict) and "cells" in data:
+            raise ValueError(
+                "numerics.cells: the resolution is the discretiser's own parameter now: "
+                "numerics.discretiser.degree for spectral-pressure, numerics.discretiser.cells for "
+                "finite-volume (e.g. [numerics.discretiser] name = \"spectral-pressure\", degree = 16, "
+                "or --set numerics.discretiser.degree=16)"
+            )
+        return data
+
+    @field_validator("discretiser", mode="before")
+    @classmethod
+    def _default_discretiser(cls, v: Any) -> Any:
+        return _named(v, "spectral-pressure")
+
     @field_validator("discretiser")
     @classmethod
     def _discretiser(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
         return _resolve(v, "discretiser", info)
 
-    @model_validator(mode="wrap")
-    @classmethod
-    def _defaults(cls, data: Any, handler, info: ValidationInfo) -> Numerics:
-        """Fill the settings left out from the discretiser's defaults, then check the cells
-        against the range the discretiser accepts."""
-        numerics = handler(data)
-        scheme = numerics.discretiser.plugin_class
-        if numerics.cells is None:
-            numerics.cells = scheme.default_cells
-        if numerics.method is None:
-            numerics.method = scheme.default_method
-        if numerics.rtol is None:
-            numerics.rtol = scheme.default_rtol
-        if numerics.atol is None:
-            numerics.atol = scheme.default_atol
-        name = numerics.discretiser.name
-        if numerics.cells < scheme.min_cells:
-            raise ValueError(f"numerics.cells: {name!r} needs at least {scheme.min_cells} cells")
-        if numerics.cells > scheme.max_cells:
-            raise ValueError(f"numerics.cells: {name!r} takes at most {scheme.max_cells} cells "
-                             "(beyond, round-off or memory make the run useless)")
-        return numerics
+    @model_validator(mode="after")
+    def _defaults(self) -> Numerics:
+        """Fill the settings left out from the discretiser's declared defaults."""
+        declared = self.discretiser.plugin_class.settings
+        if self.method is None:
+            self.method = declared.method
+        if self.rtol is None:
+            self.rtol = declared.rtol
+        if self.atol is None:
+            self.atol = declared.atol
+        return self
 
 
 class Run(_Strict):
@@ -214,9 +247,21 @@ class Run(_Strict):
     )
     equilibrium_speed: float = Field(
         default=1e-7, gt=0.0, lt=1.0,
-        description="a support without a free end: stop with status equilibrium once both menisci's "
-        "mean speed over the latest half of the run is below this",
+        description="stop with status equilibrium once both menisci's mean speed over the latest "
+        "half of the run is below this (a drop at rest, on any support)",
     )
+    observers: list[PluginSpec] = Field(
+        default_factory=list,
+        description="observer plugins, by name, that watch every step and report in the result",
+    )
+
+    @field_validator("observers")
+    @classmethod
+    def _observers(cls, v: list[PluginSpec], info: ValidationInfo) -> list[PluginSpec]:
+        names = [spec.name for spec in v]
+        if len(set(names)) != len(names):
+            raise ValueError(f"an observer is listed twice: {names}")
+        return [_resolve(spec, "observer", info) for spec in v]
 
 
     @field_validator("output")

@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import stat
-import sys
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -23,36 +21,18 @@ from pydantic import ValidationError
 
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes import examples
+from bendoframe.scenes.dotted import set_dotted
+from bendoframe.scenes.input_limits import (
+    LONG_NUMBER,
+    MAX_DEPTH,
+    MAX_DIGITS,
+    MAX_FILE_BYTES,
+    MAX_LINE,
+    SceneError,
+    one_line,
+    shorten,
+)
 from bendoframe.scenes.scene import Scene
-
-#: A scene or sweep file larger than this is refused (the largest example is ~2 KB; a
-#: sweep listing 100 000 axis values inline is ~2 MB).
-MAX_FILE_BYTES = 4 * 1024 * 1024
-#: Tables and arrays nested deeper than this are refused (a scene needs 4 levels).
-MAX_DEPTH = 32
-#: Characters of an offending value shown in a message.
-MAX_ECHO = 60
-#: Characters of one error line.
-MAX_LINE = 400
-#: Python refuses to convert longer digit strings to int (``sys.get_int_max_str_digits``).
-MAX_DIGITS = sys.get_int_max_str_digits() or 4300
-_LONG_NUMBER = re.compile(rf"\d{{{MAX_DIGITS + 1},}}")
-
-
-class SceneError(ValueError):
-    """A scene that cannot be read or does not validate; the message names each field."""
-
-
-def shorten(text: str, limit: int = MAX_ECHO) -> str:
-    """``text`` cut to ``limit`` characters, saying how much was left out."""
-    if len(text) <= limit:
-        return text
-    return f"{text[:limit]}... ({len(text) - limit} more characters)"
-
-
-def one_line(text: str, limit: int = MAX_LINE) -> str:
-    """A message on one line (its lines joined by ``; ``), at most ``limit`` characters."""
-    return shorten("; ".join(line.strip() for line in str(text).splitlines() if line.strip()), limit)
 
 
 def read_text(path: str | Path, what: str = "scene") -> str:
@@ -98,7 +78,7 @@ def _check_shape(data: Any, where: str) -> None:
 
 
 def _check_numbers(text: str, where: str) -> None:
-    long = _LONG_NUMBER.search(text)
+    long = LONG_NUMBER.search(text)
     if long:
         line = f" (line {text.count(chr(10), 0, long.start()) + 1})" if "\n" in text else ""
         raise SceneError(f"{where}: a number of {len(long.group())} digits{line}; at most {MAX_DIGITS}")
@@ -167,20 +147,16 @@ def parse_value(text: str) -> Any:
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
-    """Set dotted keys: ``["drop.volume=0.1", "numerics.method=Radau"]``."""
+    """Set ``--set`` items, ``KEY=VALUE`` with a dotted key (:mod:`bendoframe.scenes.dotted`)
+    and a TOML value: ``["drop.volume=0.1", "numerics.discretiser.degree=12"]``."""
     for item in overrides:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise SceneError(f"--set {shorten(item)!r}: expected KEY=VALUE, e.g. drop.volume=0.1")
-        *parents, leaf = key.strip().split(".")
-        if len(parents) >= MAX_DEPTH:
-            raise SceneError(f"--set {shorten(key)!r}: more than {MAX_DEPTH} levels")
-        table = data
-        for part in parents:
-            table = table.setdefault(part, {})
-            if not isinstance(table, dict):
-                raise SceneError(f"--set {shorten(item)!r}: {shorten(part)!r} is not a table")
-        table[leaf] = parse_value(value.strip())
+        try:
+            set_dotted(data, key.strip(), parse_value(value.strip()))
+        except SceneError as exc:
+            raise SceneError(f"--set {exc}") from None
     return data
 
 

@@ -15,27 +15,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bendoframe.interfaces import SemiDiscreteSystem, Status
+from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
-from bendoframe.solver.events import first_crossing, standard_events
-from bendoframe.solver.observers import Observer, Step, Stop
+from bendoframe.interfaces.observer import Observer, Step, Stop
+from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import Stepper, make_stepper
 from bendoframe.solver.switching import ChatteringError, Switching
 
 #: What a failed linear solve or an unphysical state raises inside a stepper: numerical
 #: failures, which end the run ``failed``. Anything else is a bug and propagates.
 NUMERICAL_ERRORS = (ArithmeticError, np.linalg.LinAlgError)
-
-
-@dataclass(frozen=True)
-class Settings:
-    """How to advance a system: integrator, tolerances, end time and the touch threshold."""
-
-    t_end: float
-    method: str = "BDF"
-    rtol: float = 1e-6
-    atol: float = 1e-9
-    touch_gap: float = 1e-3
 
 
 @dataclass
@@ -45,6 +35,7 @@ class Outcome:
     status: Status
     message: str
     y_final: np.ndarray
+    system: System
     state_changes: list[dict] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
     wall_s: float = 0.0
@@ -57,18 +48,17 @@ class Controller:
     progress); ``limits`` see it after (a step limit does not hide an event in its last step).
     """
 
-    def __init__(self, system: SemiDiscreteSystem, settings: Settings, *,
-                 observers: Sequence[Observer] = (), limits: Sequence[Observer] = (),
-                 extra_events: Sequence[Event] = ()) -> None:
+    def __init__(self, system: System, settings: RunSettings, *,
+                 observers: Sequence[Observer] = (), limits: Sequence[Observer] = ()) -> None:
         self.system, self.settings = system, settings
         self.observers, self.limits = list(observers), list(limits)
-        self.extra_events = list(extra_events)
         self.switching = Switching(system) if system.switches() else None
+        self.rest = MeanSpeedWatch(system.menisci(system.y0), settings.rest_speed)
         self.retired: list[Stepper] = []
 
     def _events(self) -> list[Event]:
         """The terminal events of the system's present state (its modes may change them)."""
-        return standard_events(self.system, self.settings.touch_gap) + self.extra_events + self.system.extra_events()
+        return standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
 
     def _new_stepper(self, t: float, y: np.ndarray) -> None:
         s = self.settings
@@ -80,8 +70,9 @@ class Controller:
         start = time.perf_counter()
         y0 = self.system.y0
         self._new_stepper(0.0, y0)
+        first = Step(0.0, 0.0, y0, lambda t: y0, self.system)
         for observer in self.observers + self.limits:
-            observer.started(0.0, y0)
+            observer.started(first)
         self.y = y0
         stop = self._initial_check()
         try:
@@ -89,7 +80,7 @@ class Controller:
                 stop = self._advance()
         except KeyboardInterrupt:
             stop = Stop(Status.INTERRUPTED, f"interrupted at t={self.y_time:.6g}")
-        return Outcome(status=stop.status, message=stop.message, y_final=np.asarray(self.y),
+        return Outcome(status=stop.status, message=stop.message, y_final=np.asarray(self.y), system=self.system,
                        state_changes=self._state_changes(), stats=self._stats(),
                        wall_s=time.perf_counter() - start)
 
@@ -133,12 +124,13 @@ class Controller:
                 return Stop(Status.FAILED, str(exc))
             if t_change is not None:  # the right-hand side changed: a new stepper from there
                 self.y = stepper.project(dense(t_change))
-                self._observe(Step(t_old, t_change, self.y, dense, restart=True), self.observers)
+                self._observe(Step(t_old, t_change, self.y, dense, self.system, restart=True), self.observers)
                 self.retired.append(stepper)
                 self._new_stepper(t_change, self.y)
                 return None
         y = stepper.project(dense(t_stop)) if hit else stepper.y
-        stop = self._observe(Step(t_old, t_stop, y, dense), self.observers)
+        step = Step(t_old, t_stop, y, dense, self.system)
+        stop = self._observe(step, self.observers)
         if stop is not None:
             return stop
         self.y = y
@@ -146,7 +138,7 @@ class Controller:
             return self._terminal(hit[0], t_stop, y)
         if stepper.finished:
             return Stop(Status.T_END)
-        return self._observe(Step(t_old, t_stop, y, dense), self.limits)
+        return self._observe(step, self.limits)
 
     def _state_changes_until(self, dense, t_from: float, t_to: float) -> float | None:
         """Apply the state changes in (t_from, t_to]; the time of the first that needs a restart."""

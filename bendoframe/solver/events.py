@@ -2,20 +2,26 @@
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 
-from bendoframe.interfaces import SemiDiscreteSystem
+from bendoframe.interfaces import System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.status import Status
 from bendoframe.toolkit.roots import bracketed_root
 
 
-def standard_events(system: SemiDiscreteSystem, touch_gap: float) -> list[Event]:
-    """``reached_end`` (x_+ = 1), ``reached_clamp`` (x_- = 0), ``walls_touch`` (min h = gap)."""
+def standard_events(system: System, touch_gap: float, rest: MeanSpeedWatch) -> list[Event]:
+    """The ends every run watches for: a meniscus at either end of the channel (``reached_x1``:
+    x_+ = 1; ``reached_x0``: x_- = 0), the walls touching (min h = ``touch_gap``), and the drop
+    at rest (``equilibrium``, by ``rest``). Which of them a run meets is the model's doing, not
+    a property the support declares: the drop leaves by whichever end lets it, or settles."""
     return [
-        Event(Status.REACHED_END, lambda t, y: 1.0 - system.menisci(y)[1]),
-        Event(Status.REACHED_CLAMP, lambda t, y: system.menisci(y)[0]),
+        Event(Status.REACHED_X1, lambda t, y: 1.0 - system.menisci(y)[1]),
+        Event(Status.REACHED_X0, lambda t, y: system.menisci(y)[0]),
         Event(Status.WALLS_TOUCH, lambda t, y: system.min_gap(y)[0] - touch_gap),
+        Event(Status.EQUILIBRIUM, lambda t, y: rest(t, system.menisci(y))),
     ]
 
 
@@ -43,34 +49,37 @@ def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new
 
 
 class MeanSpeedWatch:
-    """``g(t, y)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
+    """``g(t, menisci)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
 
-    For ``equilibrium`` (a support without a free end, where the drop settles instead of
-    leaving). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus, with
+    For ``equilibrium``: a drop that settles instead of leaving (both ends held, or held by an
+    effect). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus, with
     x(t/2) interpolated between the accepted states seen so far: it does not use the
     right-hand side, whose meniscus speeds carry the stiff modes' solver noise, and it
     cannot fire during a fast start, which the secant includes. For a monotone approach
-    to rest the present speed is below the secant, so the test is conservative.
+    to rest the present speed is below the secant, so the test is conservative. The positions
+    are physical, so the history outlives a change of the system that computes them.
     """
 
-    def __init__(self, system: SemiDiscreteSystem, speed: float) -> None:
-        self.system = system
+    def __init__(self, menisci: tuple[float, float], speed: float) -> None:
         self.speed = speed
-        x_minus, x_plus = system.menisci(system.y0)
-        self.history = [(0.0, x_minus, x_plus)]
+        self.times, self.minus, self.plus = [0.0], [menisci[0]], [menisci[1]]
 
-    def __call__(self, t: float, y: np.ndarray) -> float:
-        x_minus, x_plus = self.system.menisci(y)
-        if t > self.history[-1][0]:  # the first call of a step is at its accepted end
-            self.history.append((float(t), x_minus, x_plus))
+    def __call__(self, t: float, menisci: tuple[float, float]) -> float:
+        x_minus, x_plus = menisci
+        if t > self.times[-1]:  # the first call of a step is at its accepted end
+            self.times.append(float(t))
+            self.minus.append(x_minus)
+            self.plus.append(x_plus)
         if t <= 0.0:
             return np.inf
-        times, minus, plus = np.array(self.history).T
         half = 0.5 * t
-        moved = max(abs(x_minus - np.interp(half, times, minus)), abs(x_plus - np.interp(half, times, plus)))
+        moved = max(abs(x_minus - self._at(half, self.minus)), abs(x_plus - self._at(half, self.plus)))
         return moved / half - self.speed
 
-
-def equilibrium_event(system: SemiDiscreteSystem, speed: float) -> Event:
-    """``equilibrium``: both menisci's mean speed over the latest half of the run is below ``speed``."""
-    return Event(Status.EQUILIBRIUM, MeanSpeedWatch(system, speed))
+    def _at(self, t: float, x: list[float]) -> float:
+        """x(t) interpolated linearly between the recorded states (``t`` lies within them)."""
+        k = bisect.bisect_right(self.times, t) - 1
+        if k >= len(self.times) - 1:
+            return x[-1]
+        t0, t1 = self.times[k], self.times[k + 1]
+        return x[k] + (x[k + 1] - x[k]) * (t - t0) / (t1 - t0)

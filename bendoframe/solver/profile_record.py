@@ -19,7 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from bendoframe.interfaces import SemiDiscreteSystem
+from bendoframe.interfaces import System
 
 #: The first slot width is t_end / 2**_FIRST_LEVEL: fine enough for a run that ends early.
 _FIRST_LEVEL = 30
@@ -28,10 +28,11 @@ _FIRST_LEVEL = 30
 class ProfileRecord:
     """The first state in each time slot, slots doubled to stay within a budget.
 
+    Each state is offered with the system whose layout it has (:meth:`System.profiles`
+    gives h(x) from it); the held states are evaluated before that system changes.
+
     Parameters
     ----------
-    system
-        The discretised model; :meth:`SemiDiscreteSystem.profile` gives h(x) from a state.
     budget
         Keep at most this many states before the final one (0: keep nothing).
     x
@@ -40,8 +41,9 @@ class ProfileRecord:
         The run's end time; the first slot width is a power-of-two fraction of it.
     """
 
-    def __init__(self, system: SemiDiscreteSystem, budget: int, x: np.ndarray, t_end: float) -> None:
-        self.system, self.budget, self.x = system, budget, x
+    def __init__(self, budget: int, x: np.ndarray, t_end: float) -> None:
+        self.system: System | None = None
+        self.budget, self.x = budget, x
         self.width = t_end / 2.0**_FIRST_LEVEL
         # slot index -> (t, the state or the step's interpolant that gives it) before
         # evaluation, or (t, profile) after a flush
@@ -50,12 +52,14 @@ class ProfileRecord:
         self.t: list[float] = []
         self.h: list[np.ndarray] = []
 
-    def span(self, t_old: float, t: float, y: np.ndarray, dense: Callable[[float], np.ndarray]) -> None:
+    def span(self, system: System, t_old: float, t: float, y: np.ndarray,
+             dense: Callable[[float], np.ndarray]) -> None:
         """Offer the step from ``t_old`` to the accepted state ``y`` at ``t``: the slots it spans
         whole are kept at their start from the step's interpolant ``dense`` (held, and read
         only for the slots that survive the merges), then ``y``."""
         if not self.budget:
             return
+        self.system = system
         while True:
             first, last = math.floor(t_old / self.width) + 1, math.floor(t / self.width)
             if last - first + len(self._states) + len(self._profiles) <= self.budget:
@@ -64,12 +68,13 @@ class ProfileRecord:
         for slot in range(first, last):
             if slot not in self._states and slot not in self._profiles:
                 self._states[slot] = (slot * self.width, dense)
-        self.step(t, y)
+        self.step(system, t, y)
 
-    def step(self, t: float, y: np.ndarray) -> None:
-        """Offer the accepted state ``y`` at time ``t``; kept if it opens a new slot."""
+    def step(self, system: System, t: float, y: np.ndarray) -> None:
+        """Offer the accepted state ``y`` of ``system`` at time ``t``; kept if it opens a new slot."""
         if not self.budget:
             return
+        self.system = system
         slot = math.floor(t / self.width)
         if slot in self._states or slot in self._profiles:
             return
@@ -78,7 +83,8 @@ class ProfileRecord:
             self._merge()
 
     def flush(self) -> None:
-        """Turn the held states into profiles now (the system is about to change its modes)."""
+        """Turn the held states into profiles now (the system is about to change its modes, or
+        to be replaced by another)."""
         if not self._states:
             return
         slots = list(self._states)
@@ -88,11 +94,12 @@ class ProfileRecord:
             self._profiles[slot] = (self._states[slot][0], h)
         self._states.clear()
 
-    def finish(self, t_final: float, y_final: np.ndarray) -> None:
-        """Evaluate every kept state, and the final one, into :attr:`t` and :attr:`h`."""
+    def finish(self, system: System, t_final: float, y_final: np.ndarray) -> None:
+        """Evaluate every kept state, and the final one of ``system``, into :attr:`t` and :attr:`h`."""
         if not self.budget:
             return
         self.flush()
+        self.system = system
         for slot in sorted(self._profiles):
             t, h = self._profiles[slot]
             if t < t_final:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from bendoframe.interfaces import SemiDiscreteSystem, Status
+from bendoframe.interfaces import Status, System
 
 
 @dataclass
@@ -38,7 +38,7 @@ class RunArrays:
 
 @dataclass
 class Trajectory(RunArrays):
-    """One run's arrays with how it ended: the status, why, the solver's work and the final
+    """One run's arrays with how it ended: the status, why, the solver's work, the final
     state (the state changes of a pinning law in time order, the modes at t = 0 first)."""
 
     status: Status = Status.T_END
@@ -56,12 +56,11 @@ _PATH = ("t", "x_minus", "x_plus", "dx_minus", "dx_plus", "volume", "min_gap", "
 class Recorder:
     """Collects the path of :class:`RunArrays` while a run goes on."""
 
-    system: SemiDiscreteSystem
     columns: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in _PATH})
 
-    def state(self, t: float, y: np.ndarray) -> None:
-        """Record the state ``y`` at ``t``."""
-        system, c = self.system, self.columns
+    def state(self, system: System, t: float, y: np.ndarray) -> None:
+        """Record the state ``y`` of ``system`` at ``t``."""
+        c = self.columns
         xm, xp = system.menisci(y)
         gap, where = system.min_gap(y)
         back, front = (float(np.real(v)) for v in system.meniscus_speeds(t, y))

@@ -3,7 +3,7 @@
 The controller knows only :class:`Stepper`: ``step()``, the state ``(t, y)``, the last step's
 dense output, ``project()`` onto the system's invariant and the work ``counts()``. Which
 integrator advances a system is decided here, once, from the form the system declares
-(``SemiDiscreteSystem.form``: ``"ode"`` or ``"balance"``) and the scene's ``numerics.method``.
+(``System.form``: ``"ode"`` or ``"balance"``) and the scene's ``numerics.method``.
 """
 
 from __future__ import annotations
@@ -14,7 +14,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bendoframe.interfaces import SemiDiscreteSystem
+from bendoframe.interfaces import OdeSystem, System
+from bendoframe.interfaces.observer import Dense
 from bendoframe.solver.balance_bdf import BalanceBDF
 from bendoframe.solver.balance_radau import BalanceRadau
 
@@ -23,7 +24,6 @@ if TYPE_CHECKING:
 
     from bendoframe.toolkit.jacobian import GroupedJacobian
 
-Dense = Callable[[float], np.ndarray]
 
 
 class Stepper(ABC):
@@ -121,7 +121,7 @@ class ScipyStepper(Stepper):
                 "lu_decompositions": s.nlu, "rhs_evaluations_in_jacobians": grouped}
 
 
-def _jacobian(system: SemiDiscreteSystem) -> tuple[Callable, GroupedJacobian | None]:
+def _jacobian(system: OdeSystem) -> tuple[Callable, GroupedJacobian | None]:
     """The system's analytic Jacobian, or complex-step / central differences on its sparsity."""
     if system.has_jacobian:
         return system.jacobian, None
@@ -131,7 +131,7 @@ def _jacobian(system: SemiDiscreteSystem) -> tuple[Callable, GroupedJacobian | N
     return grouped, grouped
 
 
-def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+def _ode_bdf(system: OdeSystem, t0, y0, t_end, rtol, atol) -> Stepper:
     from bendoframe.solver.ode_form import OdeBDF  # sparse LU: only for ODE systems
 
     jac, grouped = _jacobian(system)
@@ -140,7 +140,7 @@ def _ode_bdf(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
     return NDFStepper(solver, grouped)
 
 
-def _radau(system: SemiDiscreteSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+def _radau(system: OdeSystem, t0, y0, t_end, rtol, atol) -> Stepper:
     from scipy.integrate import Radau  # scipy.integrate loads only for the scenes that ask for it
 
     jac, grouped = _jacobian(system)
@@ -161,7 +161,7 @@ def methods_for(form: str) -> list[str]:
     return [method for (f, method) in STEPPERS if f == form]
 
 
-def make_stepper(system: SemiDiscreteSystem, t0: float, y0: np.ndarray, t_end: float, *,
+def make_stepper(system: System, t0: float, y0: np.ndarray, t_end: float, *,
                  method: str, rtol: float, atol: float) -> Stepper:
     """The stepper for ``system`` (by its declared form) and ``method``, started at ``(t0, y0)``."""
     try:

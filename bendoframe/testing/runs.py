@@ -7,10 +7,11 @@ from typing import Any
 import numpy as np
 
 from bendoframe.host.manager import Plugins, default_plugins
-from bendoframe.interfaces import Discretiser, Effect
+from bendoframe.interfaces import Discretiser, Effect, OdeSystem
 from bendoframe.interfaces.effect import TERMS
 from bendoframe.interfaces.model import Model
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 from bendoframe.testing.params import instance
 
 #: The paper's reference case (supplement, "Numerical solution"): nu = 5, V_hat = 0.3, x_+(0) = 0.7.
@@ -33,10 +34,12 @@ def reference_model(
     return Model(**{**REFERENCE, **parts, **changes}, effects=effects)
 
 
-def short_run(discretiser: Discretiser, model: Model, cells: int, rtol: float = 1e-8):
-    """Integrate to :data:`SHORT_T`; returns the trajectory."""
-    system = discretiser.build(model, cells)
-    return integrate(system, t_end=SHORT_T, rtol=rtol, atol=rtol * 1e-3)
+def short_run(discretiser: Discretiser, model: Model, resolution: int | None = None, rtol: float = 1e-8):
+    """Integrate to :data:`SHORT_T` (at ``resolution``, if given); returns the trajectory."""
+    if resolution is not None:
+        discretiser = discretiser.at(resolution)
+    system = discretiser.build(model)
+    return integrate(system, RunSettings(t_end=SHORT_T, rtol=rtol, atol=rtol * 1e-3))
 
 
 def check_discretiser(
@@ -58,8 +61,8 @@ def check_discretiser(
     """
     discretiser = instance(cls, params)
     model = reference_model()
-    cells = max(cls.min_cells, 8)
-    system = discretiser.build(model, cells)
+    cells = None if cls.settings.resolution is None else max(cls.resolution_range()[0], 8)
+    system = (discretiser if cells is None else discretiser.at(cells)).build(model)
     y0 = np.asarray(system.y0)
     assert np.all(np.isfinite(y0)), f"{cls.name}: y0 must be finite"
     x_minus, x_plus = system.menisci(y0)
@@ -78,18 +81,19 @@ def check_discretiser(
     assert np.isclose(profile[0], 1.0, atol=1e-12), (
         f"{cls.name}: profile(y0) must be 1 at the clamp x = 0"
     )
-    f0 = np.asarray(system.rhs(0.0, y0))
-    assert f0.shape == y0.shape and np.all(np.isfinite(f0)), (
-        f"{cls.name}: rhs(0, y0) must be finite"
-    )
-    _check_sparsity(cls.name, system, y0)
+    if isinstance(system, OdeSystem):
+        f0 = np.asarray(system.rhs(0.0, y0))
+        assert f0.shape == y0.shape and np.all(np.isfinite(f0)), (
+            f"{cls.name}: rhs(0, y0) must be finite"
+        )
+        _check_sparsity(cls.name, system, y0)
     traj = short_run(discretiser, model, cells)
     assert traj.status.value != "failed", (
         f"{cls.name}: the short reference run failed: {traj.message}"
     )
     drift = max(abs(v / traj.volume[0] - 1.0) for v in traj.volume)
     assert drift <= volume_rtol, f"{cls.name}: volume changed by {drift:.2e} > {volume_rtol:.0e}"
-    if expected_order is not None:
+    if expected_order is not None and cells is not None:
         order = observed_order(discretiser, model, cells)
         assert order >= expected_order - 0.3, (
             f"{cls.name}: observed order {order:.2f} < {expected_order}"

@@ -32,7 +32,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 import bendoframe as bf
 
 VOLUME, X_PLUS = 0.2, 0.6
-OUTCOMES = ["reached_clamp", "reached_end", "walls_touch", "t_end", "failed"]
+OUTCOMES = ["reached_x0", "reached_x1", "walls_touch", "t_end", "failed"]
 COLOURS = ["#2c7bb6", "#d7191c", "#fdae61", "#bbbbbb", "#000000"]
 HERE = Path(__file__).resolve().parent
 
@@ -83,11 +83,11 @@ def point_force_boundary(nus: np.ndarray) -> list[tuple[float, float]]:
         # the competing side: alpha > 0 for wetting, alpha < 0 for non-wetting drops
         sign = 1.0 if nu > 0 else -1.0
         lo, hi = 0.0, 0.5  # |alpha|: lo goes to the end, hi to the clamp
-        if run(nu, sign * hi, "point-force")["status"] != "reached_clamp":
+        if run(nu, sign * hi, "point-force")["status"] != "reached_x0":
             continue
         for _ in range(20):
             mid = 0.5 * (lo + hi)
-            if run(nu, sign * mid, "point-force")["status"] == "reached_end":
+            if run(nu, sign * mid, "point-force")["status"] == "reached_x1":
                 lo = mid
             else:
                 hi = mid

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Literal
 from bendoframe_plugins.finite_volume.roundoff import refusal
 from pydantic import Field
 
-from bendoframe.interfaces import Discretiser, PluginParams
+from bendoframe.interfaces import Discretiser, Ladder, PluginParams, SchemeSettings
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
@@ -18,6 +18,11 @@ if TYPE_CHECKING:
 
 
 class FiniteVolumeParams(PluginParams):
+    # Round-off in the fifth difference of the flux grows like n^5 (docs/accuracy.md): from
+    # about 140 cells it outweighs what refinement gains, and at 1600 the runs of
+    # tests/physics/test_hard_cases.py still finish. 2000 leaves that study room and refuses the
+    # 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
+    cells: int = Field(100, ge=8, le=2000, description="cells across the drop (the paper's 100)")
     boundary_flux: Literal["conservative", "paper"] = Field(
         "conservative",
         description=(
@@ -37,36 +42,29 @@ class FiniteVolume(Discretiser):
 
     Notes
     -----
-    The supplement's scheme, second order in the cells. Its meniscus speeds are fifth
-    differences of the state, so its round-off floor grows like (cells / V_hat)^5
-    (:mod:`.roundoff`): settings past it are refused before a run.
+    The supplement's scheme, second order in the cells (``numerics.discretiser.cells``). Its
+    meniscus speeds are fifth differences of the state, so its round-off floor grows like
+    (cells / V_hat)^5 (:mod:`.roundoff`): settings past it are refused before a run.
     """
 
     name = "finite-volume"
     Params = FiniteVolumeParams
-    min_cells = 8
-    default_cells = 100  # the paper's
-    default_rtol, default_atol = 1e-6, 1e-9
-    ladder_cells = (25, 35, 50, 70, 100)
-    quick_cells = (25, 35, 50)
-    ladder_rtols = (1e-7, 1e-6)
-    convergence = "algebraic"
+    settings = SchemeSettings(
+        resolution="cells", method="BDF", rtol=1e-6, atol=1e-9,
+        ladder=Ladder(resolutions=(25, 35, 50, 70, 100), rtols=(1e-7, 1e-6), quick=(25, 35, 50)),
+    )
     capabilities = Capabilities.everything()
 
-    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
+    def check_settings(self, model: Model, rtol: float, atol: float) -> str | None:
         """Tolerances double precision resolves, and the round-off floor of :mod:`.roundoff`."""
-        return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL) or refusal(cells, model.volume, model.bendability, model.x_plus0)
-    # Round-off in the fifth difference of the flux grows like n^5 (docs/accuracy.md): from
-    # about 140 cells it outweighs what refinement gains, and at 1600 the runs of
-    # tests/test_hard_cases.py still finish. 2000 leaves that study room and refuses the
-    # 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
-    max_cells = 2000
+        return (tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
+                or refusal(self.params.cells, model.volume, model.bendability, model.x_plus0))
 
-    def build(self, model: Model, cells: int) -> FiniteVolumeSystem:
+    def build(self, model: Model) -> FiniteVolumeSystem:
         # scipy.sparse: only when built
         from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 
-        return FiniteVolumeSystem(model, cells, conservative=self.params.boundary_flux == "conservative")
+        return FiniteVolumeSystem(model, self.params.cells, conservative=self.params.boundary_flux == "conservative")
 
 
 @hookimpl

@@ -53,7 +53,7 @@ def refusal(cells: int, volume: float, bendability: float, x_plus0: float) -> st
         most = finest_cells(volume, x_plus0)
         fix = (f"use at most {most} cells or spectral-pressure" if most >= 8
                else "use spectral-pressure (or point-force for a drop this short)")
-        return (f"numerics.cells = {cells}: at drop.volume = {volume:g} the finite-volume round-off "
+        return (f"numerics.discretiser.cells = {cells}: at drop.volume = {volume:g} the finite-volume round-off "
                 f"in the meniscus speed would be {ratio:.2g} times the speed "
                 f"(limit {MAX_RATIO:g}, it grows like (cells / V_hat)^5); {fix}")
     return None

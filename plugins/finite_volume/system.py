@@ -40,6 +40,7 @@ from bendoframe.interfaces import (
     DropState,
     MeniscusMode,
     MeniscusState,
+    OdeSystem,
     PinnableSystem,
     PinningLaw,
     Side,
@@ -56,7 +57,7 @@ _FACE6 = np.arange(-2.5, 3.0)  # 6 points
 _DRY_SAMPLES = 33  # points per dry region when searching for the narrowest gap
 
 
-class FiniteVolumeSystem(PinnableSystem):
+class FiniteVolumeSystem(PinnableSystem, OdeSystem):
     """State ``y = (U_1 .. U_n, x_-, x_+)``; ``rhs`` accepts complex states (complex step)."""
 
     complex_step = True
@@ -81,7 +82,7 @@ class FiniteVolumeSystem(PinnableSystem):
         self._last_gap: tuple[np.ndarray, tuple[float, float]] | None = None
         length = model.volume
         centres = model.x_minus0 + length * self.z_ext[3:-3]
-        self.y0 = np.concatenate([length * model.geometry.h0(centres), [model.x_minus0, model.x_plus0]])
+        self._y0 = np.concatenate([length * model.geometry.h0(centres), [model.x_minus0, model.x_plus0]])
         self.jac_sparsity = self._sparsity()
         # Effects and pinning: both None for the paper's model, which then runs none of
         # their code.
@@ -90,7 +91,7 @@ class FiniteVolumeSystem(PinnableSystem):
         self.volume_weights = np.concatenate([np.full(n, dz), [0.0, 0.0]])  # V = dz sum(U)
         self.modes: dict[Side, MeniscusMode] | None = None
         if isinstance(model.wetting, PinningLaw):
-            y0 = self.y0
+            y0 = self._y0
             self.start_pinning(lambda: y0)  # the initial state does not depend on the modes
         # The analytic Jacobian covers the paper's model; effects and pinning switch terms
         # on and off, so there the complex-step Jacobian over column groups is exact instead.
@@ -98,6 +99,11 @@ class FiniteVolumeSystem(PinnableSystem):
             self._jacobian = AnalyticJacobian(self)
         else:
             self._jacobian = GroupedJacobian(self.rhs, self.jac_sparsity, complex_step=True)
+
+    @property
+    def y0(self) -> np.ndarray:
+        """U = l h0 at the cell centres and the menisci where the scene puts them (eq. S19)."""
+        return self._y0
 
     # -- the pieces of the right-hand side -------------------------------------------------
 

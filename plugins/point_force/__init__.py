@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from bendoframe.interfaces import Discretiser, Model, hookimpl
+from bendoframe.interfaces import Discretiser, Model, SchemeSettings, hookimpl
 from bendoframe.interfaces.capabilities import Capabilities
 
 if TYPE_CHECKING:
@@ -16,19 +16,17 @@ class PointForce(Discretiser):
 
     Notes
     -----
-    Two unknowns, (x_-, x_+), whatever ``numerics.cells`` says: the wall shape is the
+    Two unknowns, (x_-, x_+), and no resolution to set: the wall shape is the
     point-load beam solution of the scene's support (eqs. S38-S41) and the speed comes from
     the wall slope at the drop (eq. S33). Derived for equal contact angles (eq. S17) and
     no extra effects; a scene with another wetting law or any effect is refused.
     """
 
     name = "point-force"
-    min_cells = 1
-    default_cells = 1  # unused: the model has no resolution
-    ladder_cells = quick_cells = (1,)
+    settings = SchemeSettings(method="BDF", rtol=1e-6, atol=1e-9)
     capabilities = Capabilities(wetting_laws=frozenset({"equal-angles"}))
 
-    def build(self, model: Model, cells: int) -> PointForceSystem:
+    def build(self, model: Model) -> PointForceSystem:
         # scipy.sparse: only when built
         from bendoframe_plugins.point_force.system import PointForceSystem
 

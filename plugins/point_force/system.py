@@ -30,14 +30,14 @@ import numpy as np
 import scipy.sparse as sp
 from bendoframe_plugins.point_force.beam import deflection, point_load
 
-from bendoframe.interfaces import SemiDiscreteSystem
+from bendoframe.interfaces import OdeSystem
 from bendoframe.interfaces.model import Model
 
 _GAUSS = np.polynomial.legendre.leggauss(8)  # volume quadrature on x_- < x < x_+
 _GAP_SAMPLES = 513  # points on 0 <= x <= 1 when searching for the narrowest gap
 
 
-class PointForceSystem(SemiDiscreteSystem):
+class PointForceSystem(OdeSystem):
     """State ``y = (x_-, x_+)``; ``rhs`` is holomorphic in ``y`` (complex-step Jacobian)."""
 
     complex_step = True
@@ -46,8 +46,13 @@ class PointForceSystem(SemiDiscreteSystem):
     def __init__(self, model: Model) -> None:
         self.model = model
         self.sign = float(np.sign(model.bendability))
-        self.y0 = np.array([model.x_minus0, model.x_plus0])
+        self._y0 = np.array([model.x_minus0, model.x_plus0])
         self.jac_sparsity = sp.csr_matrix(np.ones((2, 2)))
+
+    @property
+    def y0(self) -> np.ndarray:
+        """The menisci where the scene puts them; the strip has no state of its own."""
+        return self._y0
 
     def load(self, y: np.ndarray):
         """The point force F on the strip at x_+ (the jump in w''' there)."""

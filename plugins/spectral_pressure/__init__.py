@@ -1,8 +1,9 @@
 """The pressure-unknown Chebyshev scheme (built-in plugin ``spectral-pressure``)."""
 
 from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
+from pydantic import Field
 
-from bendoframe.interfaces import Discretiser
+from bendoframe.interfaces import Discretiser, Ladder, PluginParams, SchemeSettings
 from bendoframe.interfaces.capabilities import Capabilities
 from bendoframe.interfaces.discretiser import tolerance_refusal
 from bendoframe.interfaces.hookspecs import hookimpl
@@ -13,13 +14,20 @@ from bendoframe.interfaces.model import Model
 MIN_RTOL = 1e-13
 
 
+class SpectralPressureParams(PluginParams):
+    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
+    # useful degree. Each step factorises dense (N + 1)-square matrices: 130 KiB at N = 128;
+    # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
+    degree: int = Field(16, ge=4, le=128, description="the degree N of the pressure polynomial on the drop")
+
+
 class SpectralPressure(Discretiser):
     """Pressure at Chebyshev points of the drop, deflection by exact integration, Galerkin mass balances.
 
     Notes
     -----
-    ``numerics.cells`` is the degree N of the pressure polynomial (N + 1 unknowns plus the
-    two menisci). The flux is a first derivative of the unknowns rather than a fifth
+    ``numerics.discretiser.degree`` is the degree N of the pressure polynomial (N + 1
+    unknowns plus the two menisci). The flux is a first derivative of the unknowns rather than a fifth
     difference of the state, so drops of any length run in double precision and the error
     falls geometrically with N (N = 16 with Radau IIA at rtol 1e-5, the default, gives six
     digits of t_0.7 for the reference scene and resolves the pressure layer at a front whose
@@ -32,27 +40,20 @@ class SpectralPressure(Discretiser):
     """
 
     name = "spectral-pressure"
-    min_cells = 4
-    default_cells = 16
-    default_method = "Radau"
-    default_rtol, default_atol = 1e-5, 1e-8
-    ladder_cells = (4, 6, 8, 10, 12, 14, 16)
-    quick_cells = (4, 6, 8, 10, 12)
-    ladder_rtols = (1e-10, 1e-7)
-    convergence = "geometric"
+    Params = SpectralPressureParams
+    settings = SchemeSettings(
+        resolution="degree", method="Radau", rtol=1e-5, atol=1e-8,
+        ladder=Ladder(resolutions=(4, 6, 8, 10, 12, 14, 16), rtols=(1e-10, 1e-7), quick=(4, 6, 8, 10, 12),
+                      convergence="geometric"),
+    )
     capabilities = Capabilities.everything()
 
-    def check_settings(self, model: Model, cells: int, rtol: float, atol: float) -> str | None:
+    def check_settings(self, model: Model, rtol: float, atol: float) -> str | None:
         """Tolerances down to 1e-13 (the reference scene runs there in 1026 steps at N = 12)."""
         return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
-    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
-    # useful degree, yet keeps the default numerics.cells = 100 valid. Each step factorises
-    # dense (N + 1)-square matrices: 130 KiB at N = 128, where N = 10^5 asks for tens of GiB;
-    # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
-    max_cells = 128
 
-    def build(self, model: Model, cells: int) -> SpectralPressureSystem:
-        return SpectralPressureSystem(model, cells)
+    def build(self, model: Model) -> SpectralPressureSystem:
+        return SpectralPressureSystem(model, self.params.degree)
 
 
 @hookimpl

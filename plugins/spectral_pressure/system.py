@@ -108,9 +108,14 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
         self._last_gap: tuple[bytes, tuple[float, float]] | None = None
         self._last_gaps: tuple[bytes, float, Gaps] | None = None
         if isinstance(model.wetting, PinningLaw):
-            self.y0 = self.start_pinning(self._initial_state)
+            self._y0 = self.start_pinning(self._initial_state)
         else:
-            self.y0 = self._initial_state()
+            self._y0 = self._initial_state()
+
+    @property
+    def y0(self) -> np.ndarray:
+        """The flattest state a polynomial pressure allows at t = 0 (:mod:`.initial_state`)."""
+        return self._y0
 
     # -- the strip for given menisci -----------------------------------------------------
 
@@ -369,13 +374,6 @@ class SpectralPressureSystem(PinnedMenisci, BalanceSystem):
             rows[row] = -(dh * s.ends_p[k] + dhx * s.ends_p[k + 1])
             rows[row][0 if side is Side.MINUS else N] += 1.0
         return rows
-
-    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """dy/dt on the constraint manifold: (Phi' + G) dy/dt = F, the pressure rows differentiated."""
-        phi_y, force_y = self.balance_jacobian(t, y)
-        _, frame, force = self.balance(t, y)
-        matrix = np.where(self.algebraic[:, None], force_y, phi_y + frame)
-        return np.linalg.solve(matrix, np.where(self.algebraic, 0.0, force))
 
     def _initial_state(self) -> np.ndarray:
         return flattest_state(self)

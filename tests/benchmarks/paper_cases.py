@@ -88,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{row['wall_s']:7.2f} {row['cpu_s']:6.2f} {theirs[1] or '-':>6} {st.get('rejected_steps', 0):4d} "
               f"{st.get('newton_failures', 0):5d} {st.get('jacobian_evaluations', 0):5d} "
               f"{st.get('lu_decompositions', 0):5d} {orders}", flush=True)
-        if row["status"] != "reached_end":
+        if row["status"] != "reached_x1":
             print(f"      {row['status']}: {row['message']}")
     print(f"load average while measuring: {max(load, default=[0])}")
     if args.json:

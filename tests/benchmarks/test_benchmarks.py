@@ -51,7 +51,7 @@ def run(benchmark, scene, rounds: int = 3, reference: float = REFERENCE_T07):
 @pytest.mark.parametrize("cells", [6, 8, 12])
 def test_spectral_pressure(benchmark, cells, rtol):
     result = run(benchmark, reference_scene("spectral-pressure", cells, rtol), rounds=5)
-    assert result.status is bf.Status.REACHED_END
+    assert result.status is bf.Status.REACHED_X1
 
 
 @pytest.mark.parametrize("cells", [50, 100, 200])
@@ -67,7 +67,7 @@ def test_the_default_setting(benchmark):
     scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "run": {"t_end": 100.0}})
     result = run(benchmark, scene, rounds=5)
-    assert result.status is bf.Status.REACHED_END
+    assert result.status is bf.Status.REACHED_X1
 
 
 def test_point_force(benchmark):

@@ -15,7 +15,7 @@ import pytest
 import bendoframe as bf
 from paths import ROOT, EXAMPLES
 
-FAST = {"numerics": {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "atol": 1e-9}}
+FAST = {"numerics": {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "atol": 1e-9}}
 SCENE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}, **FAST}
 
 
@@ -35,9 +35,9 @@ def test_the_readme_quickstart_runs_and_is_at_most_eight_lines(tmp_path, monkeyp
     namespace: dict = {}
     exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - the README is ours, run as a user would
     result, table = namespace["result"], namespace["table"]
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     assert (tmp_path / "run.png").stat().st_size > 10_000
-    assert list(table["nu"]) == [2.0, 5.0] and set(table["status"]) == {"reached_end"}
+    assert list(table["nu"]) == [2.0, 5.0] and set(table["status"]) == {"reached_x1"}
     # the small-drop law t_X ~ 1/|nu| (eq. 7) orders the two: the stiffer channel is slower
     assert table["t_0.7"].iloc[0] > table["t_0.7"].iloc[1]
 

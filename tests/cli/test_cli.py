@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from paths import EXAMPLES, SUPPORT_PLUGINS
 
-QUICK = ["--set", "numerics.cells=8", "--set", "numerics.rtol=1e-6", "--set", "numerics.atol=1e-9"]  # spectral, 4 digits
+QUICK = ["--set", "numerics.discretiser.degree=8", "--set", "numerics.rtol=1e-6", "--set", "numerics.atol=1e-9"]  # spectral, 4 digits
 
 
 def bendoframe(*args, cwd):
@@ -24,8 +24,8 @@ def test_run_json_summary_and_result_file(tmp_path):
     summary = json.loads(out.stdout)
     for key in ("status", "t", "x_minus", "x_plus", "t_07", "volume_drift", "min_gap", "wall_s"):
         assert key in summary
-    assert summary["status"] == "reached_end"
-    assert summary["x_plus"] == pytest.approx(1.0, abs=1e-9)  # located by the reached_end event
+    assert summary["status"] == "reached_x1"
+    assert summary["x_plus"] == pytest.approx(1.0, abs=1e-9)  # located by the reached_x1 event
     assert summary["t_07"] == pytest.approx(summary["t"])  # started at x_+ = 0.7: measured from t = 0
     assert (tmp_path / "ref.npz").is_file()
     assert not list(tmp_path.glob(".*.tmp"))  # the atomic write left no temporary behind

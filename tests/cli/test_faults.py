@@ -27,8 +27,8 @@ from bendoframe.studies.sweep.lock import DirectoryLock
 from paths import EXAMPLES
 
 #: A run that takes minutes (finite volume, 200 cells at rtol 1e-10) - it is always interrupted.
-LONG = ["--set", "numerics.discretiser=finite-volume", "--set", "numerics.cells=200", "--set", "numerics.rtol=1e-10", "--set", "numerics.atol=1e-13"]
-QUICK = ["--set", "numerics.discretiser=finite-volume", "--set", "numerics.cells=16", "--set", "numerics.rtol=1e-5", "--set", "numerics.atol=1e-8"]
+LONG = ["--set", "numerics.discretiser.name=finite-volume", "--set", "numerics.discretiser.cells=200", "--set", "numerics.rtol=1e-10", "--set", "numerics.atol=1e-13"]
+QUICK = ["--set", "numerics.discretiser.name=finite-volume", "--set", "numerics.discretiser.cells=16", "--set", "numerics.rtol=1e-5", "--set", "numerics.atol=1e-8"]
 
 
 def wait_for(condition, timeout: float, what: str) -> None:
@@ -104,7 +104,7 @@ def test_kill_9_during_a_run_leaves_the_old_result_and_the_next_write_cleans_up(
     run.communicate(timeout=30)
     assert (tmp_path / "r.npz").read_bytes() == old  # the reader sees the old result, whole
     assert exec_cli(["run", scene, *QUICK, "-o", "r.npz"], tmp_path).status == 0
-    assert not stale.exists() and bf.Result.load(tmp_path / "r.npz").status == bf.Status.REACHED_END
+    assert not stale.exists() and bf.Result.load(tmp_path / "r.npz").status == bf.Status.REACHED_X1
 
 
 def test_a_closed_pipe_ends_quietly(tmp_path):
@@ -145,7 +145,7 @@ def test_a_full_disk_saves_the_result_to_a_fallback_and_says_where(tmp_path):
     lines = [line for line in out.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and "No space left" in lines[0] and "saved to" in lines[0]
     fallback = Path(lines[0].rsplit("saved to ", 1)[1].removesuffix(" instead"))
-    assert bf.Result.load(fallback).status == bf.Status.REACHED_END  # nothing computed is lost
+    assert bf.Result.load(fallback).status == bf.Status.REACHED_X1  # nothing computed is lost
 
 
 def test_a_read_only_directory_is_refused_before_the_run(tmp_path):
@@ -200,7 +200,7 @@ def test_a_corrupt_part_is_set_aside_and_its_case_run_again(tmp_path, monkeypatc
     assert len(list((tmp_path / "out" / "parts" / "invalid").iterdir())) == 3  # kept for inspection
     table = load_results(tmp_path / "out")
     assert sorted(table["drop.volume"]) == [0.2, 0.25, 0.3, 0.35]  # each case exactly once
-    assert set(table["status"]) == {"reached_end"}
+    assert set(table["status"]) == {"reached_x1"}
     assert run_sweep(load_sweep("w.toml"), jobs=1, progress=False, retry_failed=True).ran == 0
 
 
@@ -235,7 +235,7 @@ def test_kill_9_of_a_sweep_leaves_finished_parts_and_its_workers_exit(tmp_path):
     sweep.communicate(timeout=30)
     wait_for(lambda: not any(alive(p) for p in workers), 30, "the orphaned workers to exit")
     finished = parts(tmp_path / "out")
-    assert len(finished) >= 2 and {r["status"] for r in finished} == {"reached_end"}
+    assert len(finished) >= 2 and {r["status"] for r in finished} == {"reached_x1"}
     with DirectoryLock(tmp_path / "out"):  # the lock went with the process (flock): never stale
         pass
 
@@ -272,4 +272,4 @@ def test_a_script_without_the_main_guard_poisons_nothing(tmp_path):
                       "    print(run_sweep(load_sweep('w.toml'), jobs=2, progress=False).statuses)\n")
     good = subprocess.run([os.sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
                           timeout=180, check=False)
-    assert "'reached_end': 2" in good.stdout, good.stderr[-3000:]
+    assert "'reached_x1': 2" in good.stdout, good.stderr[-3000:]

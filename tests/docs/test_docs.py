@@ -96,7 +96,7 @@ def test_marker_syntax_is_understood() -> None:
     [
         ("0.97205", "0.97205"),
         ("0.9720549", "0.97205"),  # within half a unit of the last digit shown
-        ("reached_end 0.972", "reached_end 0.972: prose may follow"),
+        ("reached_x1 0.972", "reached_x1 0.972: prose may follow"),
         ("51.42857142857143", "51.4285..."),  # the leading digits
         ("1.3e-15", "< 1e-12: round-off"),
         ("failed volume would drift by 1.1e-06 at t=4.00046, beyond", "failed volume would drift by 1.1e-06 ..."),
@@ -113,9 +113,9 @@ def test_a_true_claim_passes(printed: str, claim: str) -> None:
         ("0.97211", "0.97205"),  # a digit shown is wrong
         ("0.9720551", "0.97205"),  # just past half a unit
         ("51.4286", "51.4285..."),
-        ("pinned 0.72", "reached_end 0.72"),
+        ("pinned 0.72", "reached_x1 0.72"),
         ("2e-12", "< 1e-12"),
-        ("reached_end", "0.97"),  # a number claimed where a word is printed
+        ("reached_x1", "0.97"),  # a number claimed where a word is printed
     ],
 )
 def test_a_false_claim_fails(printed: str, claim: str) -> None:

@@ -58,7 +58,7 @@ def test_test_tree_support_runs_from_a_scene_file(tmp_path):
         "[physics]\nbendability = 5.0\n[numerics]\ncells = 24\nrtol = 1e-5\natol = 1e-8\n[run]\nt_end = 2.0\n"
     )
     result = bf.run_file(scene, plugins=plugins)
-    assert result.status in (bf.Status.T_END, bf.Status.REACHED_CLAMP)
+    assert result.status in (bf.Status.T_END, bf.Status.REACHED_X0)
     # the scene and provenance name the test-tree plugin
     assert result.scene["channel"]["support"]["name"] == "pinned-clamped"
     assert result.provenance["plugins"]["support:pinned-clamped"]["distribution"] is None

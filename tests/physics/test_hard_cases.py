@@ -32,7 +32,7 @@ def scene(nu: float = 5.0, volume: float = 0.3, x_plus: float = 0.7, cells: int 
         "channel": {"support": support},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": "finite-volume", "cells": cells, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells}, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end, **run},
     }
 
@@ -96,7 +96,7 @@ def test_a_drop_starting_against_the_clamp():
     """x_-(0) = 1e-3: the dry-region conditions at x_- carry 1/x_-^2 and 1/x_-^3 (S22).
     The clamp conditions h(0) = 1, h_x(0) = 0 must still hold, and the drop must leave."""
     result = run(scene(x_plus=0.301, t_end=20.0, profiles=5, profile_points=401))
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     assert result.x_minus.min() > 0.0  # never pulled into the clamp
     assert result.x_minus[-1] > result.x_minus[0]
     h, x = result.profile_h, result.profile_x
@@ -140,7 +140,7 @@ def test_the_touch_time_converges_at_second_order(strongly_wetting):
 def test_strongly_non_wetting_drop_reaches_the_free_end():
     """nu = -50: the walls open (h > 1), the drop shortens and still leaves by x = 1."""
     result = run(scene(nu=-50.0))
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     length = result.x_plus - result.x_minus
     assert length.max() <= 0.3 + 1e-12 and length[-1] < 0.3  # volume: h > 1 means l < V
     assert result.x_minus[-1] > result.x_minus[0]
@@ -158,7 +158,7 @@ def test_near_rigid_walls(nu):
     result = run(scene(nu=nu, cells=8, rtol=1e-6))
     # the steps reach ~1e3 here, and the volume is kept only because the integrator
     # restores it after each step (docs/stability.md, "Near-rigid walls")
-    assert result.status == bf.Status.REACHED_END, f"{result.status.value}: {result.message}"
+    assert result.status == bf.Status.REACHED_X1, f"{result.status.value}: {result.message}"
     limit = {True: 12.8413, False: 12.8436}[nu > 0]  # |nu| t_0.7 at nu = +-1e-3, 8 cells
     # the nu -> 0 correction is ~0.1 per unit nu (12.73 at 0.1, 12.83 at 0.01) and the
     # run's own tolerance error ~1e-4 relative: 2e-3 relative covers both with margin
@@ -226,7 +226,7 @@ def test_the_coarsest_grid_runs_and_the_scheme_is_second_order(coarse_grids):
     converges at second order (the supplement's centred differences, O(dz^2))."""
     assert default_plugins()["discretiser"].get("finite-volume").min_cells == 8
     t = {n: r.t_X(0.7) for n, r in coarse_grids.items()}
-    assert all(r.status == bf.Status.REACHED_END for r in coarse_grids.values())
+    assert all(r.status == bf.Status.REACHED_X1 for r in coarse_grids.values())
     order = np.log2((t[8] - t[16]) / (t[16] - t[32]))
     assert 1.6 < order < 2.6, t  # 2 expected; 8 cells is barely asymptotic
 
@@ -255,7 +255,7 @@ def test_tiny_drops_run_with_the_point_force_model(volume):
     data = scene(volume=volume, cells=8, rtol=1e-8)
     data["numerics"]["discretiser"] = "point-force"
     result = run(data)
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     assert result.t_X(0.7) == pytest.approx(6 * 0.3 / (5.0 * volume * 0.7), rel=1e-5)
 
 

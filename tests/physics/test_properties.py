@@ -27,7 +27,7 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 
 RTOL = 1e-5
-ENDS = {bf.Status.REACHED_END, bf.Status.WALLS_TOUCH, bf.Status.REACHED_CLAMP,
+ENDS = {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH, bf.Status.REACHED_X0,
         bf.Status.EQUILIBRIUM, bf.Status.T_END, bf.Status.FAILED}
 
 
@@ -37,7 +37,7 @@ def make_scene(nu: float, volume: float, x_plus: float, cells: int = 24, t_end: 
         "channel": {"support": support, "geometry": geometry},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": "finite-volume", "cells": cells, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells}, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end},
     }
 
@@ -111,7 +111,7 @@ def test_a_drop_moves_toward_the_free_end_whatever_the_sign_of_nu(nu, volume, x_
     result = run(make_scene(nu, volume, x_plus, cells))
     assert_finite(result)
     # closing walls can touch before the drop leaves; opening ones cannot
-    allowed = {bf.Status.REACHED_END, bf.Status.WALLS_TOUCH} if nu > 0 else {bf.Status.REACHED_END}
+    allowed = {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH} if nu > 0 else {bf.Status.REACHED_X1}
     assert result.status in allowed, result.message
     middle = 0.5 * (result.x_minus + result.x_plus)
     assert middle[-1] > middle[0], "the drop's middle did not move toward the free end"
@@ -181,7 +181,7 @@ def test_clamped_clamped_runs_from_mirror_positions_are_mirror_images(nu, volume
 
 def t07(nu: float, volume: float, cells: int = 8, rtol: float = RTOL) -> float:
     result = bf.run_scene(bf.validate(make_scene(nu, volume, 0.7, cells, t_end=1e7, rtol=rtol)))
-    assert result.status == bf.Status.REACHED_END, (nu, volume, result.message)
+    assert result.status == bf.Status.REACHED_X1, (nu, volume, result.message)
     assert result.volume_drift < 1e-6
     return result.t_X(0.7)
 

@@ -10,7 +10,7 @@ from bendoframe.host.manager import load_plugins
 from bendoframe.results.result import Result
 from paths import SUPPORT_PLUGINS
 
-QUICK = {"discretiser": "finite-volume", "cells": 24, "rtol": 1e-6, "atol": 1e-9}  # the paper's scheme
+QUICK = {"discretiser": {"name": "finite-volume", "cells": 24}, "rtol": 1e-6, "atol": 1e-9}  # the paper's scheme
 
 
 def run(nu, volume=0.3, x_plus=0.7, t_end=50.0, **numerics):
@@ -23,7 +23,7 @@ def run(nu, volume=0.3, x_plus=0.7, t_end=50.0, **numerics):
 @pytest.mark.parametrize("nu", [5.0, -5.0])
 def test_both_signs_reach_the_free_end(nu):
     result = run(nu)
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     assert result.x_plus[-1] == pytest.approx(1.0, abs=1e-12)
     assert result.t_X(0.7) > 0
 
@@ -60,7 +60,7 @@ def test_conservative_flux_keeps_volume_to_round_off_and_paper_flux_leaks():
 
 def test_volume_drift_at_100_cells_meets_the_issue_bound():
     result = run(5.0, cells=100, rtol=1e-6)
-    assert result.status == bf.Status.REACHED_END
+    assert result.status == bf.Status.REACHED_X1
     assert result.volume_drift < 1e-6
 
 
@@ -74,7 +74,7 @@ def test_t_X_from_a_crossing_matches_a_closed_form_path():
     zeros = np.zeros_like(t)
     result = Result(t=t, x_minus=x - 0.1, x_plus=x, dx_minus=dx, dx_plus=dx, volume=1 + zeros, min_gap=1 + zeros,
                     min_gap_x=zeros, profile_t=np.empty(0), profile_x=np.empty(0),
-                    profile_h=np.empty((0, 0)), status=bf.Status.REACHED_END)
+                    profile_h=np.empty((0, 0)), status=bf.Status.REACHED_X1)
     exact = 6 * (1 - 0.7) / (a * 0.7)
     # cubic Hermite between samples: error ~ (dt^4 / 384) max|x''''|, well below 1e-6 here
     assert result.t_X(0.7) == pytest.approx(exact, rel=1e-6)

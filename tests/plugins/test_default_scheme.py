@@ -27,7 +27,7 @@ def test_a_scene_without_numerics_runs_spectral_pressure_at_its_own_defaults():
 
 def test_the_default_gives_five_significant_digits_of_the_reference_t07():
     result = bf.run_scene(bf.load_scene(EXAMPLES / "reference.toml"))
-    assert result.status is bf.Status.REACHED_END
+    assert result.status is bf.Status.REACHED_X1
     # 5 digits: an error of at most half a unit in the fifth digit, 5e-6 of 0.97. The
     # default was chosen with a digit to spare (6.5 measured), so this holds across
     # platforms' round-off; the reference value is independent of the default setting.
@@ -51,10 +51,10 @@ def _scene(numerics=None, **drop_physics):
 
 @pytest.mark.parametrize("numerics, drop_physics, field, remedy", [
     # (cells / V_hat)^5 round-off: 400 cells at V_hat = 0.3 (measured to collapse, docs/stability.md)
-    ({"discretiser": "finite-volume", "cells": 400}, {}, "numerics.cells", "spectral-pressure"),
+    ({"discretiser": {"name": "finite-volume", "cells": 400}}, {}, "numerics.cells", "spectral-pressure"),
     # a short drop at the fewest cells the scheme allows (V_hat = 0.01 measured to drift)
-    ({"discretiser": "finite-volume", "cells": 8}, {"volume": 0.01}, "numerics.cells", "spectral-pressure"),
-    ({"discretiser": "finite-volume", "cells": 50}, {"nu": -1e4}, "physics.bendability", "spectral-pressure"),
+    ({"discretiser": {"name": "finite-volume", "cells": 8}}, {"volume": 0.01}, "numerics.cells", "spectral-pressure"),
+    ({"discretiser": {"name": "finite-volume", "cells": 50}}, {"nu": -1e4}, "physics.bendability", "spectral-pressure"),
     ({"rtol": 1e-15, "atol": 1e-15}, {}, "numerics.rtol", "loosen"),
     ({"discretiser": "finite-volume", "rtol": 1e-15, "atol": 1e-15}, {}, "numerics.rtol", "loosen"),
     ({"rtol": 1e-8, "atol": 1e-20}, {}, "numerics.atol", "loosen"),
@@ -114,4 +114,4 @@ def test_the_paper_map_has_no_failed_run_at_the_default_setting():
     failed = {case: why for case, why in statuses.items() if why[0] is bf.Status.FAILED}
     assert not failed
     # wetting drops with |nu| >= 8 may close the channel first; the rest leave the strips
-    assert all(s in (bf.Status.REACHED_END, bf.Status.WALLS_TOUCH) for s, _ in statuses.values())
+    assert all(s in (bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH) for s, _ in statuses.values())

@@ -46,7 +46,7 @@ def test_a_scene_without_effects_never_consults_one(monkeypatch):
     monkeypatch.setattr(EffectTerms, "__init__", spy)
     monkeypatch.setattr(switching.Switching, "__init__", spy)
     result = run()
-    assert result.status is Status.REACHED_END and calls == []
+    assert result.status is Status.REACHED_X1 and calls == []
     with pytest.raises(AssertionError, match="consulted"):  # the spies do fire when named
         run(physics={"effects": [{"name": "inclination", "bond": 0.1, "angle": 5.0}]})
 
@@ -70,7 +70,7 @@ def test_an_effect_of_zero_strength_changes_no_bit(effect, plain):
     # Same Jacobian on both sides (see effect_runs): then the guarded effect terms must add
     # exact zeros, so the two trajectories agree bit for bit.
     with_effect = trajectory_with_grouped_jacobian(scene(physics={"effects": [effect]}))
-    assert with_effect.status is plain.status is Status.REACHED_END
+    assert with_effect.status is plain.status is Status.REACHED_X1
     assert np.array_equal(with_effect.t, plain.t)
     assert np.array_equal(with_effect.x_plus, plain.x_plus)
     assert np.array_equal(with_effect.x_minus, plain.x_minus)

@@ -39,7 +39,7 @@ def test_zero_window_is_equal_angles():
     zero = hysteresis(30.0, 30.0)
     plain = trajectory_with_grouped_jacobian(scene())
     same = trajectory_with_grouped_jacobian(scene(physics={"wetting": zero}))
-    assert same.status is plain.status is Status.REACHED_END
+    assert same.status is plain.status is Status.REACHED_X1
     assert np.array_equal(same.t, plain.t) and np.array_equal(same.x_plus, plain.x_plus)
     assert np.array_equal(same.x_minus, plain.x_minus)
     changes = same.state_changes
@@ -67,7 +67,7 @@ def trapped():
 
 def test_a_wide_window_traps_a_drop_that_would_reach_the_end(trapped):
     _, traj = trapped
-    assert run().status is Status.REACHED_END
+    assert run().status is Status.REACHED_X1
     assert traj.status is Status.PINNED
     assert traj.x_plus[-1] < 0.8
     changes = traj.state_changes
@@ -109,7 +109,7 @@ def test_a_narrow_window_pins_unpins_and_still_arrives_late():
     # A 2-degree window: the rear pins when it turns round, unpins to recede, and the drop
     # still reaches the end, later than with equal angles (hysteresis resists motion).
     r = run(physics={"wetting": hysteresis(31.0, 29.0)})
-    assert r.status is Status.REACHED_END
+    assert r.status is Status.REACHED_X1
     _well_formed(r.state_changes)
     rear = [c for c in r.state_changes if c["side"] == "minus"]
     first_pin = min(c["t"] for c in rear if c["after"] == "pinned")

@@ -160,7 +160,7 @@ def test_complex_step_jacobian_is_the_derivative_of_S43():
 @pytest.mark.parametrize("nu", [5.0, -5.0])
 def test_clamped_free_time_is_S45(nu):
     r = bf.run_scene(_scene(nu=nu, volume=0.05, x_plus=0.7))
-    assert r.status is bf.Status.REACHED_END
+    assert r.status is bf.Status.REACHED_X1
     exact = 6 * (1 - 0.7) / (abs(nu) * 0.05 * 0.7)  # eq. S45
     assert r.t_X(0.7) == pytest.approx(exact, rel=1e-8)  # Radau at rtol 1e-11
     # and the whole path is eq. S44, x_+ = 6 X / (6 - |nu| V X t)

@@ -32,7 +32,7 @@ def scene(volume=0.3, nu=5.0, cells=8, rtol=1e-8, **extra):
     data = {
         "drop": {"volume": volume, "x_plus": 0.7},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "numerics": {"discretiser": {"name": "spectral-pressure", "degree": cells}, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 1e5},
     }
     for key, value in extra.items():
@@ -42,7 +42,7 @@ def scene(volume=0.3, nu=5.0, cells=8, rtol=1e-8, **extra):
 
 def t07(**kwargs) -> float:
     result = bf.run_scene(scene(**kwargs))
-    assert result.status is bf.Status.REACHED_END, result.message
+    assert result.status is bf.Status.REACHED_X1, result.message
     return result.t_X(0.7)
 
 
@@ -72,7 +72,7 @@ def test_the_four_digit_example_scene_has_four_digits():
     within half a unit of the fourth digit (5e-5) of every value of the finite-volume
     continuum interval 0.972072 .. 0.972077, measured 5.8e-6 .. 1.1e-5 off."""
     result = bf.run_file(EXAMPLES / "reference_4_digits.toml")
-    assert result.status is bf.Status.REACHED_END
+    assert result.status is bf.Status.REACHED_X1
     for continuum in (0.972072, 0.972077):
         assert significant_digits(result.t_X(0.7) - continuum, continuum) >= 4.0
 
@@ -116,7 +116,7 @@ def test_holding_puts_the_volume_back_exactly_and_its_gaps_are_the_state_s(geome
 
 def test_both_signs_reach_the_free_end_and_rigid_walls_stay_put():
     for nu in (5.0, -5.0):
-        assert bf.run_scene(scene(nu=nu, rtol=1e-6)).status is bf.Status.REACHED_END
+        assert bf.run_scene(scene(nu=nu, rtol=1e-6)).status is bf.Status.REACHED_X1
     rigid = bf.run_scene(scene(nu=0.0, rtol=1e-6, run={"t_end": 10.0}))
     assert rigid.status is bf.Status.T_END
     assert rigid.x_plus[-1] == 0.7 and rigid.x_minus[-1] == pytest.approx(0.4, abs=1e-15)
@@ -132,7 +132,7 @@ def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
     ]
     for extra in cases:
         spectral = bf.run_scene(scene(rtol=1e-8, **extra))
-        fv = bf.run_scene(scene(rtol=1e-8, numerics={"discretiser": "finite-volume", "cells": 30}, **extra))
+        fv = bf.run_scene(scene(rtol=1e-8, numerics={"discretiser": {"name": "finite-volume", "cells": 30}}, **extra))
         assert spectral.status is fv.status
         assert spectral.t[-1] == pytest.approx(fv.t[-1], rel=2.5e-3)
 
@@ -172,7 +172,7 @@ def test_a_zero_window_is_equal_angles_and_a_narrow_one_arrives_late():
     zero = bf.run_scene(scene(cells=10, rtol=1e-7, physics=hysteresis(30.0, 30.0)))
     assert zero.t_X(0.7) == pytest.approx(equal, abs=1e-6)
     narrow = bf.run_scene(scene(cells=10, rtol=1e-7, physics=hysteresis(31.0, 29.0)))
-    assert narrow.status is bf.Status.REACHED_END
+    assert narrow.status is bf.Status.REACHED_X1
     assert any(c["before"] == "pinned" and c["side"] == "minus" for c in narrow.state_changes)
     assert narrow.t_X(0.7) == pytest.approx(1.09914, rel=4e-3)
     assert narrow.t_X(0.7) > equal
@@ -210,8 +210,8 @@ def test_effects_agree_with_finite_volume():
     for effect in ({"name": "inclination", "bond": 0.5, "angle": 30.0}, {"name": "evaporation", "rate": 0.05}):
         physics = {"effects": [effect]}
         spectral = bf.run_scene(scene(cells=10, physics=physics))
-        fv = bf.run_scene(scene(physics=physics, numerics={"discretiser": "finite-volume", "cells": 30}))
-        assert spectral.status is fv.status is bf.Status.REACHED_END
+        fv = bf.run_scene(scene(physics=physics, numerics={"discretiser": {"name": "finite-volume", "cells": 30}}))
+        assert spectral.status is fv.status is bf.Status.REACHED_X1
         assert spectral.t_X(0.7) == pytest.approx(fv.t_X(0.7), rel=2.5e-3)
 
 

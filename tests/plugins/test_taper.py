@@ -44,7 +44,7 @@ def _scene(geometry, nu=5.0, volume=0.2, x_plus=0.6, discretiser="finite-volume"
 def test_zero_taper_is_the_parallel_channel():
     a = bf.run_scene(_scene({"name": "linear-taper", "alpha": 0.0}, volume=0.3, x_plus=0.7))
     b = bf.run_scene(_scene("parallel", volume=0.3, x_plus=0.7))
-    assert a.status is b.status is bf.Status.REACHED_END
+    assert a.status is b.status is bf.Status.REACHED_X1
     # h0 = 1 exactly, so both runs take the same steps through the same arithmetic
     assert np.array_equal(a.t, b.t) and np.array_equal(a.x_plus, b.x_plus)
 
@@ -78,16 +78,16 @@ def test_taper_parameter_is_validated():
 # full model's boundary is near 0.15); weak and strong tapers sit either side of it.
 CASES = [
     # (nu, alpha, where it goes)
-    (5.0, 0.02, bf.Status.REACHED_END),  # wetting, opening: bendotaxis wins over a weak taper
-    (5.0, 0.25, bf.Status.REACHED_CLAMP),  # ... a strong taper drives it to the narrow clamp
-    (-5.0, 0.02, bf.Status.REACHED_END),  # non-wetting, opening: both push to the free end
-    (-5.0, 0.25, bf.Status.REACHED_END),
-    (-5.0, -0.02, bf.Status.REACHED_END),  # non-wetting, narrowing: the roles swap
-    (-5.0, -0.25, bf.Status.REACHED_CLAMP),
-    (5.0, -0.02, bf.Status.REACHED_END),  # wetting, narrowing: both push to the free end
+    (5.0, 0.02, bf.Status.REACHED_X1),  # wetting, opening: bendotaxis wins over a weak taper
+    (5.0, 0.25, bf.Status.REACHED_X0),  # ... a strong taper drives it to the narrow clamp
+    (-5.0, 0.02, bf.Status.REACHED_X1),  # non-wetting, opening: both push to the free end
+    (-5.0, 0.25, bf.Status.REACHED_X1),
+    (-5.0, -0.02, bf.Status.REACHED_X1),  # non-wetting, narrowing: the roles swap
+    (-5.0, -0.25, bf.Status.REACHED_X0),
+    (5.0, -0.02, bf.Status.REACHED_X1),  # wetting, narrowing: both push to the free end
     # at alpha = -0.3 the walls touch first (min gap 0.064 already at -0.2): the narrowing
     # channel and the wetting drop's pull close the free end together
-    (5.0, -0.2, bf.Status.REACHED_END),
+    (5.0, -0.2, bf.Status.REACHED_X1),
 ]
 
 

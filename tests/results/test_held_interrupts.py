@@ -29,13 +29,13 @@ def sigterm_raises():
 
 
 def test_a_signal_inside_the_block_arrives_when_it_ends():
-    reached_end = False
+    reached_x1 = False
     with pytest.raises(KeyboardInterrupt), interrupts_held():
         os.kill(os.getpid(), signal.SIGINT)
         for _ in range(1000):  # Python checks for signals between bytecodes: many chances
             pass
-        reached_end = True
-    assert reached_end
+        reached_x1 = True
+    assert reached_x1
     # the handlers are the ones from before the block
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 

@@ -18,7 +18,7 @@ from bendoframe.cli import main
 
 PIL = pytest.importorskip("PIL.Image")
 
-FAST = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "atol": 1e-9}
+FAST = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "atol": 1e-9}
 SCENE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}, "numerics": FAST}
 
 
@@ -46,7 +46,7 @@ def not_blank(image) -> None:
 
 def test_wall_at_the_start_is_the_flat_channel(result):
     # finite volumes start exactly flat: h(x, 0) = h0 = 1, the parallel channel at rest
-    fv = bf.run(SCENE, numerics={"discretiser": "finite-volume", "cells": 16, "rtol": 1e-5, "atol": 1e-8},
+    fv = bf.run(SCENE, numerics={"discretiser": {"name": "finite-volume", "cells": 16}, "rtol": 1e-5, "atol": 1e-8},
                 run__t_end=1e-3)
     np.testing.assert_allclose(fv.wall(0.0).h, 1.0, rtol=0, atol=1e-14)  # round-off only
     # the spectral scheme starts as flat as a polynomial pressure allows (its
@@ -60,7 +60,7 @@ def test_wall_at_the_end_is_the_last_profile_and_holds_the_drop_volume(result):
     end = float(result.t[-1])
     wall = result.wall(end)
     np.testing.assert_array_equal(wall.h, result.profile_h[-1])
-    assert wall.x_plus == result.x_plus[-1] == pytest.approx(1.0, abs=1e-12)  # reached_end
+    assert wall.x_plus == result.x_plus[-1] == pytest.approx(1.0, abs=1e-12)  # reached_x1
     # independent check: the drop's volume (eq. S18 conserves it) from the drawn wall, by
     # the trapezoid rule on the 201-point grid: error ~ dx^2 |h''| / 12 ~ 1e-5, so 1e-3
     inside = np.linspace(wall.x_minus, wall.x_plus, 2001)
@@ -79,7 +79,7 @@ def test_wall_between_profiles_interpolates_and_refuses_times_outside_the_run(re
 def test_profiles_are_spread_over_the_run_not_over_t_end():
     """t_end = 1000 but the drop leaves at t ~ 1: profiles = 5 used to give one, at t = 0."""
     run = bf.run(SCENE, run__profiles=5)
-    assert run.status == bf.Status.REACHED_END and run.t[-1] < 2.0
+    assert run.status == bf.Status.REACHED_X1 and run.t[-1] < 2.0
     t = run.profile_t
     assert 3 <= t.size <= 6  # between half the budget and the budget, plus the final state
     assert t[0] == 0.0 and t[-1] == run.t[-1]

@@ -139,7 +139,7 @@ def test_the_run_summary_gives_the_groups_and_seconds(tmp_path, capsys):
     scene = tmp_path / "lab.json"
     scene.write_text(__import__("json").dumps({
         "laboratory": WITH_UNITS, "drop": {"x_plus": 0.7}, "run": {"t_end": 0.05},
-        "numerics": {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "atol": 1e-9},
+        "numerics": {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "atol": 1e-9},
     }))
     assert main(["run", str(scene), "--no-save"]) == 0
     out = capsys.readouterr().out

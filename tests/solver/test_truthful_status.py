@@ -20,7 +20,7 @@ from bendoframe.solver.integrate import integrate
 
 def _system(volume: float, cells: int):
     scene = bf.validate({"drop": {"volume": volume, "x_plus": 0.7}, "physics": {"bendability": 5.0},
-                         "numerics": {"discretiser": "finite-volume", "cells": 100}})
+                         "numerics": {"discretiser": {"name": "finite-volume", "cells": 100}}})
     model = bf.build_model(scene)
     return default_plugins()["discretiser"].create("finite-volume").build(model, cells)
 
@@ -68,7 +68,7 @@ def test_an_event_without_a_sign_change_in_its_bracket_is_not_located_by_root_fi
     def dense(t):
         return np.array([1.0])  # the interpolant never crosses
 
-    event = Event(Status.REACHED_END, lambda t, y: y[0] - 0.5)
+    event = Event(Status.REACHED_X1, lambda t, y: y[0] - 0.5)
     found = first_crossing([event], dense, 0.0, 1.0, np.array([0.0]))  # ... the state does
     assert found == (event, 1.0)
 

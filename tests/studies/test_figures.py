@@ -87,7 +87,7 @@ def test_fig3_command_with_laboratory_points(tmp_path, capsys):
     assert (out / "fig3.png").stat().st_size > 10_000 and len(
         pd.read_csv(out / "fig3-laboratory.csv")
     ) == 2
-    assert set(data["status"]) == {"reached_end"}
+    assert set(data["status"]) == {"reached_x1"}
     # the scheme conserves the drop volume to round-off (conservative boundary flux)
     assert data["volume_drift"].max() < 1e-9
     for _, curve in data.groupby("V_hat"):
@@ -99,7 +99,7 @@ def test_fig4_quick_map_and_touching_curve(tmp_path):
     made = fig4.make(tmp_path, QUICK)
     _written(made)
     data = made.table.set_index("nu")
-    assert set(data["status"]) == {"reached_end"}
+    assert set(data["status"]) == {"reached_x1"}
     t = data["t_07"]
     # t_0.7 decreases as |nu| increases, for wetting and non-wetting drops alike (fig. 4)
     assert t[1.0] < t[0.5] and t[-1.0] < t[-0.5]
@@ -130,7 +130,7 @@ def test_small_volume_quick_approaches_the_asymptote(tmp_path):
     made = small_volume.make(tmp_path, QUICK)
     _written(made)
     data = made.table.set_index(["nu", "V_hat"])
-    assert set(data["status"]) == {"reached_end"}
+    assert set(data["status"]) == {"reached_x1"}
     c = small_volume_prefactor(0.7)
     for nu in (4.0, 6.0):
         err = {V: abs(data.loc[(nu, V), "nu_V_t_07"] / c - 1.0) for V in (0.1, 0.2)}

@@ -49,7 +49,7 @@ def noisy_track(rng, name="synthetic", times=TIMES, **kw):
 
 def test_the_fast_scheme_is_used_unless_the_scene_names_one() -> None:
     assert bf.validate(mapping()).numerics.discretiser.name == "spectral-pressure"
-    raw = {**REFERENCE, "numerics": {"discretiser": "finite-volume", "cells": 40}}
+    raw = {**REFERENCE, "numerics": {"discretiser": {"name": "finite-volume", "cells": 40}}}
     assert fit_mapping(raw, bf.validate(raw))["numerics"]["cells"] == 40
 
 

@@ -34,7 +34,7 @@ from paths import EXAMPLES
 BASE = {
     "drop": {"volume": 0.3, "x_plus": 0.7},
     "physics": {"bendability": 5.0},
-    "numerics": {"discretiser": "finite-volume", "cells": 20, "rtol": 1e-5, "atol": 1e-8},
+    "numerics": {"discretiser": {"name": "finite-volume", "cells": 20}, "rtol": 1e-5, "atol": 1e-8},
 }
 # Columns that legitimately differ between two runs of the same case.
 VOLATILE = ["wall_s", "solver_wall_s", "finished", "host"]
@@ -133,7 +133,7 @@ def test_failed_and_short_cases_are_recorded_and_the_sweep_goes_on(tmp_path):
     assert outcome.ran == 4 and dict(outcome.statuses) == {
         "failed": 2,
         "t_end": 1,
-        "reached_end": 1,
+        "reached_x1": 1,
     }
     for t_end in (1e-3, 1e3):  # V_hat = 2 > 1: rejected by the scene, recorded, not raised
         row = table.loc[(2.0, t_end)]
@@ -267,7 +267,7 @@ def test_local_processes_and_a_dask_cluster_give_the_same_records(tmp_path):
     assert outcome.ran == 4
     a = load_results(local.output).drop(columns=VOLATILE)
     b = load_results(remote.output).drop(columns=VOLATILE)
-    assert list(a["status"]) == ["reached_end"] * 4
+    assert list(a["status"]) == ["reached_x1"] * 4
     # same inputs through the same deterministic code: equal to round-off (exactly, in practice)
     pd.testing.assert_frame_equal(a, b, check_exact=False, rtol=1e-12)
 
@@ -293,7 +293,7 @@ def test_the_sweep_command_runs_resumes_and_rejects_bad_files(tmp_path, capsys):
         "--no-progress",
     ]
     assert main(args) == 0
-    assert re.search(r"2 cases: 2 run, 0 already done \(reached_end 2\)", capsys.readouterr().out)
+    assert re.search(r"2 cases: 2 run, 0 already done \(reached_x1 2\)", capsys.readouterr().out)
     assert main(args) == 0
     assert "0 run, 2 already done" in capsys.readouterr().out
     table = load_results(tmp_path / "out")

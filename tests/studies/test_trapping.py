@@ -115,12 +115,12 @@ def test_runs_that_escape_never_enter_the_quasi_static_set(runs, model):
     assert 0.74 < edge < 0.76
     for x0 in (0.77, 0.85):
         r = runs[x0]
-        assert r.status in (bf.Status.REACHED_END, bf.Status.T_END)
+        assert r.status in (bf.Status.REACHED_X1, bf.Status.T_END)
         assert min(r.x_plus) > edge
         for k in range(0, len(r.t), max(1, len(r.t) // 20)):
             s = rest_state(model.conditions, model.wetting, NU, VOLUME, r.x_minus[k], r.x_plus[k])
             assert not s.trapped
-    assert runs[0.85].status is bf.Status.REACHED_END
+    assert runs[0.85].status is bf.Status.REACHED_X1
 
 
 def test_the_trapped_set_at_a_front_position_is_a_thin_band(model):
@@ -146,6 +146,6 @@ def test_the_quick_trapping_figure(tmp_path):
     made = FIGURES["trapping"](tmp_path, Settings(quick=True, jobs=1, progress=False))
     assert made.png.exists() and made.data.exists()
     table = made.table.set_index("x_plus0")
-    assert table.loc[0.7, "status"] == "pinned" and table.loc[0.85, "status"] == "reached_end"
+    assert table.loc[0.7, "status"] == "pinned" and table.loc[0.85, "status"] == "reached_x1"
     star = made.extra["escape"]["x_plus_star"].iloc[0]
     assert table.loc[0.7, "x_plus_final"] <= star < 0.85  # x_+* to xtol 1e-3 in quick

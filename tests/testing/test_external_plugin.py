@@ -93,7 +93,7 @@ def test_its_scene_runs_from_the_cli(installed, tmp_path) -> None:
     )
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
-    assert summary["status"] == "reached_end"
+    assert summary["status"] == "reached_x1"
     # Springs resist the bending that drives the drop: slower than the free end's
     # t_0.7 = 0.97 (the reference case, example:reference).
     assert summary["t_07"] > 1.0

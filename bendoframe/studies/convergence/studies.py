@@ -36,6 +36,7 @@ from bendoframe.interfaces.status import Status
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
+from bendoframe.solver.observers import Progress
 from bendoframe.studies.convergence.geometric import finest_estimate, series_rates
 from bendoframe.studies.convergence.quantities import Quantity, QuantityUndefined, parse_quantity
 from bendoframe.studies.convergence.richardson import (
@@ -279,14 +280,14 @@ def _run_once(s: Setting, scene: Scene, qty: Quantity, budget_s: float | None) -
     start, cpu_start = time.perf_counter(), time.process_time()
     steps = 0
 
-    def watch(t: float) -> None:
+    def watch(t: float, x_minus: float, x_plus: float) -> None:
         nonlocal steps
         steps += 1
         if budget_s is not None and time.perf_counter() - start > budget_s:
             raise _OverBudget(t, steps)
 
     try:
-        result = run_scene(scene, on_step=watch)
+        result = run_scene(scene, watchers=[Progress(watch)])
     except _OverBudget as over:
         spent = time.perf_counter() - start
         return Row(s, TIMEOUT, f"stopped after {spent:.1f} s > budget {budget_s:g} s, at t={over.t:.6g} "

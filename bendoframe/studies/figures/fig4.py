@@ -83,7 +83,7 @@ def touching_curve(
             V = min(active, key=lambda a: abs(a - V))  # the axis value, free of round-off
             if status == "walls_touch":
                 hi[V] = trial[V]
-            elif status in ("reached_end", "reached_clamp", "t_end"):
+            elif status in ("reached_x1", "reached_x0", "t_end"):
                 if level == 0:
                     hi[V], note[V] = None, f"no touching for nu <= {nu_max:g}"
                 else:

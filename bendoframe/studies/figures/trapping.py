@@ -5,7 +5,7 @@ The authors' law: a meniscus advances at p_a = -nu / h and recedes at
 p_r = -nu (1 + lambda) / h (in the ``hysteresis`` plugin: theta_r = 0 and
 theta_a = theta_ref = arccos(1 / (1 + lambda))). Each case runs on the spectral-pressure
 scheme (12 points, rtol 1e-6 unless set) to ``T_END``; its end is ``pinned`` (trapped,
-coloured by the final x_+), ``reached_end`` (escaped) or ``t_end`` (still moving).
+coloured by the final x_+), ``reached_x1`` (escaped) or ``t_end`` (still moving).
 
 Over each map the quasi-static escape position is drawn: the largest x_+ at which any
 drop of this volume can rest with both menisci pinned
@@ -92,8 +92,8 @@ def escape_position(nu: float, lam: float, xtol: float) -> float:
 def _panel(ax, table: pd.DataFrame, y: str, curve: pd.DataFrame, label: str) -> None:
     trapped = table[table["status"] == "pinned"]
     moving = table[table["status"] == "t_end"]
-    escaped = table[table["status"] == "reached_end"]
-    other = table[~table["status"].isin(["pinned", "t_end", "reached_end"])]
+    escaped = table[table["status"] == "reached_x1"]
+    other = table[~table["status"].isin(["pinned", "t_end", "reached_x1"])]
     sc = ax.scatter(
         trapped["x_plus0"],
         trapped[y],

@@ -7,7 +7,7 @@ recorded speed and is interpolated by a monotone cubic (PCHIP).
 
 Before the model's t = 0 (track times below t0) the drop is where the scene places it:
 the walls are held until release. After the run has ended the drop stays where it ended:
-at the free end (``reached_end``) or trapped between touching walls (``walls_touch``),
+at the free end (``reached_x1``) or trapped between touching walls (``walls_touch``),
 both real predictions that a later measured point is compared with. A parameter vector
 that gives no valid scene, or a run that fails, gets a *penalty*: every residual is twice
 the largest possible distance in the channel, so the search moves away from it without

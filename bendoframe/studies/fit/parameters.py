@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from bendoframe.host.manager import Plugins
+from bendoframe.scenes import dotted
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.studies.fit.errors import FitInputError
 
@@ -72,40 +73,17 @@ def parse_free(texts: list[str]) -> list[tuple[str, float, float]]:
     return out
 
 
-def _step(table: Any, part: str, key: str) -> tuple[Any, Any]:
-    """The child of ``table`` named ``part`` and the index that reaches it."""
-    if isinstance(table, dict):
-        if part not in table:
-            raise FitInputError(f"--free {key}: the scene has no {part!r} here (set it with --set to free it)")
-        return table[part], part
-    if isinstance(table, list):
-        if part.isdigit() and int(part) < len(table):
-            return table[int(part)], int(part)
-        for i, item in enumerate(table):
-            if isinstance(item, dict) and item.get("name") == part:
-                return item, i
-        raise FitInputError(f"--free {key}: no entry {part!r} in this list of the scene")
-    raise FitInputError(f"--free {key}: {part!r} is inside a value, not a table")
-
-
 def get_dotted(mapping: dict[str, Any], key: str) -> Any:
-    """The value at a dotted key of a scene mapping."""
-    value: Any = mapping
-    for part in key.split("."):
-        value, _ = _step(value, part, key)
-    return value
+    """The value at a dotted key of a scene mapping (:func:`bendoframe.scenes.dotted.get_dotted`)."""
+    try:
+        return dotted.get_dotted(mapping, key)
+    except SceneError as exc:
+        raise FitInputError(f"--free {exc} (set it with --set to free it)") from None
 
 
 def set_dotted(mapping: dict[str, Any], key: str, value: float) -> dict[str, Any]:
     """A copy of ``mapping`` with the dotted key set to ``value``."""
-    out = copy.deepcopy(mapping)
-    *parents, leaf = key.split(".")
-    table: Any = out
-    for part in parents:
-        table, _ = _step(table, part, key)
-    _, index = _step(table, leaf, key)
-    table[index] = value
-    return out
+    return dotted.set_dotted(copy.deepcopy(mapping), key, value)
 
 
 def _check_settable(mapping: dict[str, Any], key: str, value: float, plugins: Plugins, what: str) -> None:
@@ -125,7 +103,7 @@ def free_parameters(
     """Check each free key against the scene mapping and give it a start and a size.
 
     A key must hold a real number (not a bool, string or table) that can be varied
-    continuously (an integer setting such as ``numerics.cells`` cannot), and finite bounds
+    continuously (an integer setting such as ``numerics.discretiser.degree`` cannot), and finite bounds
     must themselves give valid scenes. ``t0`` starts at 0 (clipped into its bounds).
     """
     out = []

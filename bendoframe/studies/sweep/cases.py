@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from bendoframe.scenes.dotted import set_dotted
 from bendoframe.studies.sweep.spec import MAX_CASES, SweepError, SweepSpec
 
 
@@ -28,22 +29,6 @@ class Case:
     values: dict[str, Any]
     t_X: tuple[float, ...]
     max_wall_s: float | None = None
-
-
-def set_dotted(data: dict[str, Any], key: str, value: Any) -> None:
-    """Set ``data["a"]["b"] = value`` for ``key = "a.b"``, creating tables as needed.
-
-    A path through a non-table (``drop.volume.x``) is left for scene validation to report;
-    here the scalar is replaced by a table so the error names the field.
-    """
-    *parents, leaf = key.split(".")
-    table = data
-    for part in parents:
-        child = table.get(part)
-        if not isinstance(child, dict):
-            child = table[part] = {}
-        table = child
-    table[leaf] = copy.deepcopy(value)
 
 
 def case_id(scene: dict[str, Any], t_X: tuple[float, ...]) -> str:

@@ -23,6 +23,7 @@ from bendoframe.interfaces.status import Status
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, validate
+from bendoframe.solver.observers import Progress
 from bendoframe.studies.sweep.cases import Case
 
 #: The status of a record whose case raised a bug: shown in the table, run again by a rerun.
@@ -65,16 +66,17 @@ def axis_value(value: Any) -> Any:
     return json.dumps(value, sort_keys=True)
 
 
-def _watchdog(limit: float | None):
+def _watchdog(limit: float | None) -> list[Progress]:
+    """A watcher that stops a case after ``limit`` seconds of wall time (none without a limit)."""
     if limit is None:
-        return None
+        return []
     start = time.perf_counter()
 
-    def check(t: float) -> None:
+    def check(t: float, x_minus: float, x_plus: float) -> None:
         if time.perf_counter() - start > limit:
             raise WallTimeExceeded(f"stopped after max_wall_s = {limit:g} s at t = {t:.6g}")
 
-    return check
+    return [Progress(check)]
 
 
 def _finite(value: float | None) -> float | None:
@@ -151,7 +153,7 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
         )
         # a record keeps no wall profiles, so the run computes none
         scene = scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
-        result = run_scene(scene, on_step=_watchdog(case.max_wall_s))
+        result = run_scene(scene, watchers=_watchdog(case.max_wall_s))
         outcome = _outcome(result, case.t_X)
     except SceneError as exc:
         outcome.update(message=f"invalid scene: {exc}", error="SceneError")

@@ -144,7 +144,7 @@ def test_a_sprung_end_slows_a_small_drop_as_the_asymptotics_say() -> None:
             }
         )
         result = bf.run_scene(scene)
-        assert result.status.value == "reached_end", result.message
+        assert result.status.value == "reached_x1", result.message
         times[k_t] = result.t_X(0.7)
         assert times[k_t] == pytest.approx(small_drop_time(k_t, 0.0, 5.0, 0.1, 0.7), rel=0.15)
     assert times[2.0] > 1.5 * times[0.0]

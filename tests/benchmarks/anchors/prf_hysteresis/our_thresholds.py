@@ -35,7 +35,7 @@ CASES = (
 
 def reaches_end(lam: float, nu: float, x0: float, t_end: float) -> bool:
     r = bf.run_scene(bf.validate(authors_scene(x0, nu, lam, t_end)))
-    return r.status is bf.Status.REACHED_END
+    return r.status is bf.Status.REACHED_X1
 
 
 def main(argv: list[str] | None = None) -> int:

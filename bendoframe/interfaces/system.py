@@ -1,0 +1,73 @@
+"""Systems: what a discretiser builds from a model, and what the solver and a result read.
+
+A system is a state vector's layout and the maps from a state back to the physics: the
+menisci, their speeds, the drop volume and the wall on the whole strip. How it evolves is
+written in one of two forms, each its own subclass: an ODE ``dy/dt = f(t, y)``
+(:class:`~bendoframe.interfaces.ode.OdeSystem`) or balances ``d Phi(y)/dt + G dy/dt = F(y)``
+with algebraic rows (:class:`~bendoframe.interfaces.balance.BalanceSystem`). The solver picks
+the integrator from the form; nothing else about a system is visible to it.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from types import MappingProxyType
+from typing import ClassVar
+
+import numpy as np
+
+from bendoframe.interfaces.wetting import MeniscusMode, Side
+
+
+class System(ABC):
+    """One model discretised: its initial state and the maps from a state to the physics."""
+
+    #: How the evolution is written (``"ode"`` or ``"balance"``): set by the form's subclass.
+    form: ClassVar[str]
+    #: True when the semi-discrete equations keep the drop volume exactly (eq. S18 summed
+    #: over the drop): any drift is then round-off, and the solver may stop a run whose
+    #: drift grows (``numerics.max_volume_drift``).
+    conserves_volume: bool = False
+    #: The meniscus modes at t = 0, which a run records as its first state changes: set by
+    #: :meth:`~bendoframe.interfaces.pinnable.PinnableSystem.start_pinning`, empty otherwise.
+    initial_modes: Mapping[Side, MeniscusMode] = MappingProxyType({})
+
+    @property
+    @abstractmethod
+    def y0(self) -> np.ndarray:
+        """The state at t = 0 (eq. S19: the walls flat, the menisci at x_-(0) and x_+(0))."""
+
+    @abstractmethod
+    def menisci(self, y: np.ndarray) -> tuple[float, float]:
+        """The meniscus positions (x_-, x_+)."""
+
+    @abstractmethod
+    def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
+        """(dx_-/dt, dx_+/dt): the kinematic condition, eq. S18 (E:KBC)."""
+
+    @abstractmethod
+    def volume(self, y: np.ndarray) -> float:
+        """The drop volume, the integral of h over x_- < x < x_+ (eq. S18 conserves it)."""
+
+    @abstractmethod
+    def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """The half-gap h at positions ``x`` on the whole strip 0 <= x <= 1: the drop's
+        solution and the dry cubics beyond it (eqs. S12, S14, S16)."""
+
+    def profiles(self, states: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """:meth:`profile` of each row of ``states``: (states, len(x)). A system may evaluate
+        them together (a run's kept wall profiles are evaluated at its end)."""
+        return np.array([self.profile(y, x) for y in states]).reshape(len(states), np.size(x))
+
+    @abstractmethod
+    def min_gap(self, y: np.ndarray) -> tuple[float, float]:
+        """The smallest half-gap anywhere on 0 <= x <= 1, and where it is."""
+
+    def switches(self) -> list:
+        """Non-terminal events out of the present discrete state (:class:`~bendoframe.interfaces.events.Switch`)."""
+        return []
+
+    def extra_events(self) -> list:
+        """Terminal events the model's effects or wetting law add (:class:`~bendoframe.interfaces.events.Event`)."""
+        return []

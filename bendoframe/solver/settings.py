@@ -1,0 +1,48 @@
+"""How one run is advanced and when it stops: every setting of the solver in one object."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """The integrator, its tolerances, the thresholds of the terminal events and the limits.
+
+    Parameters
+    ----------
+    t_end
+        End the run with ``t_end`` at this time.
+    method, rtol, atol
+        ``BDF`` or ``Radau`` (which the system's form allows: :mod:`~bendoframe.solver.steppers`)
+        and its tolerances.
+    touch_gap
+        ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
+    rest_speed
+        ``equilibrium`` fires once both menisci's mean speed over the latest half of the run
+        is below this (:class:`~bendoframe.solver.events.MeanSpeedWatch`): a drop on any
+        support may come to rest instead of reaching an end.
+    max_steps, max_wall_s
+        End with ``failed`` after this many accepted steps, or this many seconds (``None``: no
+        limit), so a run whose steps collapse under round-off ends with a status.
+    max_volume_drift
+        For a system that conserves volume exactly, end with ``failed`` once the relative
+        drift exceeds this (``None``: no check).
+    profiles, profile_x
+        Keep the wall h(profile_x) at up to ``profiles`` times spread evenly over the run,
+        and at its end (:mod:`~bendoframe.solver.profile_record`; 0: none).
+    """
+
+    t_end: float
+    method: str = "BDF"
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    touch_gap: float = 1e-3
+    rest_speed: float = 1e-7
+    max_steps: int | None = None
+    max_wall_s: float | None = None
+    max_volume_drift: float | None = None
+    profiles: int = 0
+    profile_x: np.ndarray = field(default_factory=lambda: np.empty(0))
