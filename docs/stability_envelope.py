@@ -19,6 +19,7 @@ import numpy as np
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 
 def scene(nu=5.0, volume=0.3, x_plus=0.7, cells=30, rtol=1e-5, t_end=1e7, support="clamped-free",
@@ -69,9 +70,9 @@ def row(name: str, data: dict) -> str:
 
 def clamped_clamped_row(x_plus: float) -> str:
     data = scene(volume=0.3, x_plus=x_plus, cells=20, support="clamped-clamped")
-    system = default_plugins()["discretiser"].create("finite-volume").build(bf.build_model(bf.validate(data)), 20)
+    system = default_plugins()["discretiser"].create("finite-volume", {"cells": 20}).build(bf.build_model(bf.validate(data)))
     start = time.perf_counter()
-    traj = integrate(system, t_end=1e4, rtol=1e-5, atol=1e-9)
+    traj = integrate(system, RunSettings(t_end=1e4, rtol=1e-5, atol=1e-9))
     wall = time.perf_counter() - start
     middle = 0.5 * (np.array(traj.x_minus) + np.array(traj.x_plus))
     volume = np.array(traj.volume)
@@ -89,7 +90,7 @@ def noise_table() -> None:
     for volume in (0.3, 0.1, 0.03, 0.01):
         for cells in (8, 30, 100, 400, 1600):
             model = bf.build_model(bf.validate(scene(volume=volume, cells=cells)))
-            system = default_plugins()["discretiser"].create("finite-volume").build(model, cells)
+            system = default_plugins()["discretiser"].create("finite-volume", {"cells": cells}).build(model)
             y, n = system.y0, cells
             f0 = system.rhs(0.0, y)[-1]
             spread = []

@@ -9,6 +9,7 @@ import numpy as np
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 from bendoframe.toolkit.jacobian import GroupedJacobian
 
 #: The paper's reference drop (nu = 5, V = 0.3, x_+(0) = 0.7), coarse and quick.
@@ -48,14 +49,10 @@ def trajectory_with_grouped_jacobian(sc: bf.Scene, with_system: bool = False):
     plugins = default_plugins()
     model = bf.build_model(sc)
     num = sc.numerics
-    system = (
-        plugins["discretiser"]
-        .create(num.discretiser.name, num.discretiser.params)
-        .build(model, num.cells)
-    )
+    system = plugins["discretiser"].create(num.discretiser.name, num.discretiser.params).build(model)
     if hasattr(system, "_jacobian"):
         system._jacobian = GroupedJacobian(system.rhs, system.jac_sparsity, complex_step=True)
-    traj = integrate(system, t_end=sc.run.t_end, method=num.method, rtol=num.rtol, atol=num.atol)
+    traj = integrate(system, RunSettings(t_end=sc.run.t_end, method=num.method, rtol=num.rtol, atol=num.atol))
     return (system, traj) if with_system else traj
 
 

@@ -32,6 +32,9 @@ class BalanceSystem(System):
     #: volume if ``conserves_volume``, else the budget of the losses. ``None``: the Newton
     #: tolerance.
     volume_coordinate: int | None = None
+    #: True when :meth:`masses` is holomorphic and accepts complex ``y``: the integrator then
+    #: puts the volume back with one complex-step evaluation (exact to round-off).
+    complex_step: bool = False
     conserves_volume = True
     form = "balance"
 

@@ -77,6 +77,13 @@ class PinnableSystem(System):
         """True when the meniscus ``side`` is pinned now."""
         return self.modes is not None and self.modes[side] is PINNED
 
+    def rest_status(self) -> Status:
+        """``pinned`` when the drop comes to rest with a meniscus pinned (trapped by hysteresis;
+        the other meniscus has crept to its own pinning pressure), else ``equilibrium``."""
+        if self.modes is not None and any(mode is PINNED for mode in self.modes.values()):
+            return Status.PINNED
+        return Status.EQUILIBRIUM
+
     def start_pinning(self, initial_state: Callable[[], np.ndarray]) -> np.ndarray:
         """Choose each meniscus's mode at t = 0 and return the initial state for them.
 

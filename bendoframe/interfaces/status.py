@@ -18,7 +18,7 @@ class Status(str, Enum):
     EQUILIBRIUM = "equilibrium"  # the menisci stopped moving: the drop is at rest
     T_END = "t_end"  # the requested end time
     EVAPORATED = "evaporated"  # the drop shrank to the evaporation effect's end volume
-    PINNED = "pinned"  # both menisci pinned and the drop at rest: trapped by hysteresis
+    PINNED = "pinned"  # the drop at rest with a meniscus pinned: trapped by hysteresis
     FAILED = "failed"  # the integrator gave up, or the state left the physical range
     INTERRUPTED = "interrupted"  # stopped by the user (Ctrl-C, SIGTERM): the path so far is kept
 

@@ -17,6 +17,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.wetting import MeniscusMode, Side
 
 
@@ -63,6 +64,11 @@ class System(ABC):
     @abstractmethod
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The smallest half-gap anywhere on 0 <= x <= 1, and where it is."""
+
+    def rest_status(self) -> Status:
+        """The status a run ends with once the drop is at rest (``equilibrium``; a system whose
+        wetting law holds a meniscus pinned says ``pinned``: the drop is trapped by hysteresis)."""
+        return Status.EQUILIBRIUM
 
     def switches(self) -> list:
         """Non-terminal events out of the present discrete state (:class:`~bendoframe.interfaces.events.Switch`)."""

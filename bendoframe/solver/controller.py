@@ -53,7 +53,8 @@ class Controller:
         self.system, self.settings = system, settings
         self.observers, self.limits = list(observers), list(limits)
         self.switching = Switching(system) if system.switches() else None
-        self.rest = MeanSpeedWatch(system.menisci(system.y0), settings.rest_speed)
+        self.rest = (None if settings.rest_speed is None
+                     else MeanSpeedWatch(system.menisci(system.y0), settings.rest_speed))
         self.retired: list[Stepper] = []
 
     def _events(self) -> list[Event]:
@@ -159,7 +160,11 @@ class Controller:
         return None
 
     def _terminal(self, event: Event, t: float, y: np.ndarray) -> Stop:
-        """The event's status, if the state where it was located bears it out."""
+        """The event's status, if the state where it was located bears it out; a drop at rest
+        ends with the status its system gives rest (:meth:`~bendoframe.interfaces.System.rest_status`)."""
+        if event.status is Status.EQUILIBRIUM:
+            return Stop(self.system.rest_status(), f"at rest: both menisci slower than "
+                                                   f"run.equilibrium_speed = {self.settings.rest_speed:g}")
         if event.status is Status.WALLS_TOUCH:
             gap = self.system.min_gap(y)[0]
             touch = self.settings.touch_gap

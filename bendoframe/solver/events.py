@@ -12,17 +12,20 @@ from bendoframe.interfaces.status import Status
 from bendoframe.toolkit.roots import bracketed_root
 
 
-def standard_events(system: System, touch_gap: float, rest: MeanSpeedWatch) -> list[Event]:
+def standard_events(system: System, touch_gap: float, rest: MeanSpeedWatch | None) -> list[Event]:
     """The ends every run watches for: a meniscus at either end of the channel (``reached_x1``:
     x_+ = 1; ``reached_x0``: x_- = 0), the walls touching (min h = ``touch_gap``), and the drop
-    at rest (``equilibrium``, by ``rest``). Which of them a run meets is the model's doing, not
-    a property the support declares: the drop leaves by whichever end lets it, or settles."""
-    return [
+    at rest (``equilibrium``, by ``rest``, unless it is ``None``). Which of them a run meets is
+    the model's doing, not a property the support declares: the drop leaves by whichever end
+    lets it, or settles."""
+    events = [
         Event(Status.REACHED_X1, lambda t, y: 1.0 - system.menisci(y)[1]),
         Event(Status.REACHED_X0, lambda t, y: system.menisci(y)[0]),
         Event(Status.WALLS_TOUCH, lambda t, y: system.min_gap(y)[0] - touch_gap),
-        Event(Status.EQUILIBRIUM, lambda t, y: rest(t, system.menisci(y))),
     ]
+    if rest is not None:
+        events.append(Event(Status.EQUILIBRIUM, lambda t, y: rest(t, system.menisci(y))))
+    return events
 
 
 def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new: np.ndarray):

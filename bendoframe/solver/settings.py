@@ -23,7 +23,8 @@ class RunSettings:
     rest_speed
         ``equilibrium`` fires once both menisci's mean speed over the latest half of the run
         is below this (:class:`~bendoframe.solver.events.MeanSpeedWatch`): a drop on any
-        support may come to rest instead of reaching an end.
+        support may come to rest instead of reaching an end (``None``: not watched, for a
+        study that follows the approach to rest itself).
     max_steps, max_wall_s
         End with ``failed`` after this many accepted steps, or this many seconds (``None``: no
         limit), so a run whose steps collapse under round-off ends with a status.
@@ -40,7 +41,7 @@ class RunSettings:
     rtol: float = 1e-6
     atol: float = 1e-9
     touch_gap: float = 1e-3
-    rest_speed: float = 1e-7
+    rest_speed: float | None = 1e-7
     max_steps: int | None = None
     max_wall_s: float | None = None
     max_volume_drift: float | None = None

@@ -22,6 +22,7 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"
@@ -36,7 +37,7 @@ def front_speed_noise(cells: int, rng: np.random.Generator) -> dict[str, float]:
     scene = bf.load_scene(SCENE, [f"numerics.cells={cells}"])
     system = plugins["discretiser"].create(scene.numerics.discretiser.name, scene.numerics.discretiser.params) \
         .build(build_model(scene), cells)
-    traj = integrate(system, t_end=T, rtol=1e-6, atol=1e-9)
+    traj = integrate(system, RunSettings(t_end=T, rtol=1e-6, atol=1e-9))
     y = traj.y_final
     i = system.menisci_index[1]
     speed = system.rhs(T, y)[i]

@@ -7,13 +7,12 @@ import re
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import EXAMPLES, ROOT
 
 import bendoframe as bf
-from paths import ROOT, EXAMPLES
 
 FAST = {"numerics": {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "atol": 1e-9}}
 SCENE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}, **FAST}

@@ -3,7 +3,6 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 from paths import EXAMPLES, SUPPORT_PLUGINS
@@ -47,7 +46,7 @@ def test_text_summary_for_laboratory_scene(tmp_path):
 @pytest.mark.parametrize(
     "override, field",
     [("drop.volume=-1", "drop.volume"), ("channel.support=nope", "channel.support"),
-     ("numerics.cells=2", "numerics.cells"), ("bogus.key=1", "bogus")],
+     ("numerics.discretiser.degree=2", "numerics.discretiser.degree"), ("bogus.key=1", "bogus")],
 )
 def test_bad_scene_exits_2_without_traceback(tmp_path, override, field):
     out = bendoframe("run", str(EXAMPLES / "reference.toml"), "--set", override, cwd=tmp_path)

@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 from cli_process import exec_cli, start_cli
+from paths import EXAMPLES
 
 import bendoframe as bf
 from bendoframe.studies.sweep import load_results, load_sweep, run_sweep
 from bendoframe.studies.sweep.lock import DirectoryLock
-from paths import EXAMPLES
 
 #: A run that takes minutes (finite volume, 200 cells at rtol 1e-10) - it is always interrupted.
 LONG = ["--set", "numerics.discretiser.name=finite-volume", "--set", "numerics.discretiser.cells=200", "--set", "numerics.rtol=1e-10", "--set", "numerics.atol=1e-13"]
@@ -159,9 +159,10 @@ def test_a_read_only_directory_is_refused_before_the_run(tmp_path):
 # -- a sweep ------------------------------------------------------------------------------------
 
 
-def sweep_file(directory: Path, volumes=(0.2, 0.25, 0.3, 0.35), cells: int = 16) -> Path:
+def sweep_file(directory: Path, volumes=(0.2, 0.25, 0.3, 0.35), degree: int = 16) -> Path:
     (directory / "base.toml").write_text(
-        f"[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n[numerics]\ncells = {cells}\n"
+        f"[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n[numerics]\n"
+        f"discretiser = {{ name = \"spectral-pressure\", degree = {degree} }}\n"
         "rtol = 1e-5\natol = 1e-8\n")
     path = directory / "w.toml"
     path.write_text(f'[sweep]\nbase = "base.toml"\noutput = "out"\n[axes]\n"drop.volume" = {list(volumes)}\n')
@@ -174,9 +175,9 @@ def slow_sweep_file(directory: Path) -> Path:
     they run): long enough to be interrupted while they run."""
     path = sweep_file(directory, volumes=(0.25, 0.3))
     base = directory / "base.toml"
-    base.write_text(base.read_text().replace("[numerics]\n", '[numerics]\ndiscretiser = "finite-volume"\n'))
+    base.write_text(base.read_text().replace('name = "spectral-pressure", degree', 'name = "finite-volume", cells'))
     path.write_text(path.read_text().replace(
-        '"drop.volume" = [0.25, 0.3]', '"drop.volume" = [0.25, 0.3]\n"numerics.cells" = [16, 250]'))
+        '"drop.volume" = [0.25, 0.3]', '"drop.volume" = [0.25, 0.3]\n"numerics.discretiser.cells" = [16, 250]'))
     return path
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numerics
 import pytest
 from cli_process import exec_cli, fork_cli
 from hypothesis import given, settings
@@ -30,7 +31,7 @@ x_plus = 0.7
 [physics]
 bendability = 5.0
 [numerics]
-cells = 8
+discretiser = { name = "spectral-pressure", degree = 8 }
 [run]
 t_end = 1e-4
 """
@@ -221,12 +222,13 @@ def test_plugin_parameters_are_as_strict_as_the_core(tmp_path, effect, field):
     refused(["run", "s.toml", "--set", f"physics.effects=[{effect}]"], tmp_path, field)
 
 
-@pytest.mark.parametrize("discretiser, cells", [("finite-volume", 100_000), ("spectral-pressure", 100_000),
-                                                ("spectral-pressure", 129)])
-def test_each_discretiser_refuses_more_cells_than_it_can_use(tmp_path, discretiser, cells):
+@pytest.mark.parametrize("discretiser, resolution", [("finite-volume", 100_000), ("spectral-pressure", 100_000),
+                                                     ("spectral-pressure", 129)])
+def test_each_discretiser_refuses_a_finer_resolution_than_it_can_use(tmp_path, discretiser, resolution):
     scene_file(tmp_path)
-    refused(["run", "s.toml", "--set", f"numerics.discretiser={discretiser}", "--set", f"numerics.cells={cells}"],
-            tmp_path, "numerics.cells", "at most")
+    name = numerics.RESOLUTION[discretiser]
+    refused(["run", "s.toml", "--set", f"numerics.discretiser={{ name = '{discretiser}', {name} = {resolution} }}"],
+            tmp_path, f"numerics.discretiser.{name}", "less than or equal")
 
 
 # -- where results go -------------------------------------------------------------------------
@@ -270,7 +272,7 @@ def test_random_bytes_as_a_scene(tmp_path_factory, data, suffix):
 
 
 @settings(max_examples=25)
-@given(key=st.sampled_from(["drop.volume", "numerics.cells", "physics.effects", "channel.support",
+@given(key=st.sampled_from(["drop.volume", "numerics.discretiser.degree", "physics.effects", "channel.support",
                             "run.output", "numerics.discretiser", "a.b.c"]),
        value=st.text(max_size=40))
 def test_random_set_values(tmp_path_factory, key, value):

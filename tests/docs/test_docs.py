@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 from docs_harness import ClaimError, blocks, check_claim, run_page
+from paths import DOCS
 
 from bendoframe.interfaces import hookspecs
-from paths import DOCS
 
 HOOKS_PAGE = DOCS / "plugin_hooks.md"
 

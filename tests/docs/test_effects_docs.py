@@ -4,12 +4,11 @@ the pages' code)."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
+from paths import DOCS
 
 from bendoframe.host.manager import default_plugins
-from paths import DOCS
 
 PAGES = DOCS / "effects"
 

@@ -1,15 +1,14 @@
 """Registries, entry points and a support defined only in the test tree."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import SUPPORT_PLUGINS
 
 import bendoframe as bf
 from bendoframe.host.manager import collect, default_plugins, load_plugins, new_manager
 from bendoframe.host.registry import DuplicatePluginError, Registry, UnknownPluginError
 from bendoframe.interfaces import DEFLECTION, SLOPE, BeamSupport, EndConditions, SupportConditions
-from paths import SUPPORT_PLUGINS
 
 TEST_PLUGIN = str(SUPPORT_PLUGINS / "pinned_free.py")
 
@@ -55,10 +54,11 @@ def test_test_tree_support_runs_from_a_scene_file(tmp_path):
     scene = tmp_path / "pinned.toml"
     scene.write_text(
         '[channel]\nsupport = "pinned-clamped"\n[drop]\nvolume = 0.2\nx_plus = 0.45\n'
-        "[physics]\nbendability = 5.0\n[numerics]\ncells = 24\nrtol = 1e-5\natol = 1e-8\n[run]\nt_end = 2.0\n"
+        "[physics]\nbendability = 5.0\n[numerics]\ndiscretiser = { degree = 24 }\nrtol = 1e-5\natol = 1e-8\n"
+        "[run]\nt_end = 2.0\n"
     )
     result = bf.run_file(scene, plugins=plugins)
-    assert result.status in (bf.Status.T_END, bf.Status.REACHED_X0)
+    assert result.status in (bf.Status.T_END, bf.Status.EQUILIBRIUM)
     # the scene and provenance name the test-tree plugin
     assert result.scene["channel"]["support"]["name"] == "pinned-clamped"
     assert result.provenance["plugins"]["support:pinned-clamped"]["distribution"] is None

@@ -5,6 +5,7 @@ docs/architecture.md draws the layers these tests hold the code to.
 
 from __future__ import annotations
 
+import ast
 import re
 import shutil
 import subprocess
@@ -13,21 +14,16 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from paths import ROOT
 
 import bendoframe as bf
-from paths import ROOT
 
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 
-#: Modules allowed past ~300 lines, each with why (one concept that has not been split yet).
-LONG_MODULES = {
-    # the scheme's right-hand side, ghosts, profile and pinning hooks: one state layout
-    "plugins/finite_volume/system.py": "one scheme's system, its parts share the ghost layout",
-    "plugins/spectral_pressure/system.py": "one scheme's system, its parts share the Galerkin maps",
-    "bendoframe/studies/convergence/studies.py": "the study driver and its skip/timeout rules",
-    "bendoframe/studies/trapping/quasi_static.py": "the rest states of a pinned drop: one linear problem and its scans",
-}
-MAX_LINES = 300
+#: One concept per module and one step per function: the limits, in lines of code (a
+#: function's docstring, comments and blank lines aside).
+MAX_MODULE_LINES = 400
+MAX_FUNCTION_LINES = 80
 
 
 def test_import_contracts_hold() -> None:
@@ -77,14 +73,41 @@ def test_no_file_imports_scipys_private_integrators() -> None:
     assert offenders == []
 
 
+def _code_lines(source: list[str], node: ast.AST) -> int:
+    """Lines of ``node`` that hold code: not blank, not a comment, not its docstring."""
+    first, last = node.lineno, node.end_lineno
+    body = getattr(node, "body", [])
+    skip: set[int] = set()
+    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant) \
+            and isinstance(body[0].value.value, str):
+        skip = set(range(body[0].lineno, body[0].end_lineno + 1))
+    return sum(1 for n in range(first, last + 1)
+               if n not in skip and source[n - 1].strip() and not source[n - 1].strip().startswith("#"))
+
+
+def _core_files() -> list[Path]:
+    return [p for d in ("bendoframe", "plugins") for p in (ROOT / d).rglob("*.py")]
+
+
 def test_modules_are_small() -> None:
-    """One concept per module, most under ~300 lines; the exceptions are listed with why."""
-    sizes = {str(p.relative_to(ROOT)): len(p.read_text().splitlines())
-             for d in ("bendoframe", "plugins") for p in (ROOT / d).rglob("*.py")}
-    long = {path for path, n in sizes.items() if n > MAX_LINES}
-    assert long <= set(LONG_MODULES), f"over {MAX_LINES} lines: {sorted(long - set(LONG_MODULES))}"
-    stale = {path for path in LONG_MODULES if sizes.get(path, 0) <= MAX_LINES}
-    assert not stale, f"no longer long, remove from LONG_MODULES: {sorted(stale)}"
+    """One concept per module: at most MAX_MODULE_LINES lines in bendoframe/ and plugins/."""
+    sizes = {str(p.relative_to(ROOT)): len(p.read_text().splitlines()) for p in _core_files()}
+    long = sorted(path for path, n in sizes.items() if n > MAX_MODULE_LINES)
+    assert not long, f"over {MAX_MODULE_LINES} lines: {long}"
+
+
+def test_functions_are_short() -> None:
+    """One step per function: at most MAX_FUNCTION_LINES lines of code in bendoframe/ and plugins/."""
+    long = []
+    for path in _core_files():
+        text = path.read_text()
+        source = text.splitlines()
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                n = _code_lines(source, node)
+                if n > MAX_FUNCTION_LINES:
+                    long.append(f"{path.relative_to(ROOT)}:{node.name} ({n})")
+    assert not long, f"over {MAX_FUNCTION_LINES} lines of code: {long}"
 
 
 def test_a_discretiser_refuses_an_effect_it_cannot_carry() -> None:
@@ -93,7 +116,7 @@ def test_a_discretiser_refuses_an_effect_it_cannot_carry() -> None:
     scene = bf.validate({
         "drop": {"volume": 0.05, "x_plus": 0.7},
         "physics": {"bendability": 5.0, "effects": [{"name": "inclination", "bond": 0.5, "angle": 10.0}]},
-        "numerics": {"discretiser": "point-force", "cells": 1},
+        "numerics": {"discretiser": "point-force"},
     })
     with pytest.raises(bf.SceneError) as refused:
         bf.run_scene(scene)

@@ -21,7 +21,7 @@ import pytest
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.integrate import integrate
-from bendoframe.solver.profile_record import ProfileRecord
+from bendoframe.solver.settings import RunSettings
 
 DRIFT = 1e-6  # the issue's bound on the relative volume drift
 
@@ -48,11 +48,10 @@ def run(data: dict) -> bf.Result:
 def integrate_unchecked(data: dict, **options):
     """Integrate a scene's finite-volume system directly, past the scheme's refusal of
     settings beyond its round-off floor: how the scheme itself behaves there."""
-    cells = data["numerics"]["cells"]
-    system = (default_plugins()["discretiser"].create("finite-volume")
-              .build(bf.build_model(bf.validate(data)), cells))
-    return integrate(system, t_end=data["run"]["t_end"], rtol=data["numerics"]["rtol"], atol=1e-9,
-                     max_steps=100_000, max_volume_drift=DRIFT, **options)
+    cells = data["numerics"]["discretiser"]["cells"]
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": cells})
+              .build(bf.build_model(bf.validate(data))))
+    return integrate(system, RunSettings(t_end=data["run"]["t_end"], rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000, max_volume_drift=DRIFT), **options)
 
 
 def small_drop_x_plus(t: np.ndarray, nu: float, volume: float, x0: float) -> np.ndarray:
@@ -68,7 +67,7 @@ def test_tiny_drops_are_refused_before_a_run(volume, cells):
     """V = 0.005, 0.01: one ulp of U moves dx_+/dt by 5 to 5000 times the drop's speed
     (docs/stability.md). Run, they failed after thousands of collapsing steps or drifted
     in volume; the scheme now refuses them, naming the field and the remedy."""
-    with pytest.raises(bf.SceneError, match=r"^numerics\.cells = .*spectral-pressure"):
+    with pytest.raises(bf.SceneError, match=r"^numerics\.discretiser\.cells = .*spectral-pressure"):
         bf.run_scene(bf.validate(scene(volume=volume, cells=cells)))
 
 
@@ -170,10 +169,10 @@ def test_near_rigid_walls(nu):
 
 def _clamped_clamped_trajectory(x_plus: float, t_end: float = 1e4):
     data = scene(volume=0.3, x_plus=x_plus, cells=20, support="clamped-clamped")
-    system = (default_plugins()["discretiser"].create("finite-volume")
-              .build(bf.build_model(bf.validate(data)), 20))
-    # integrate directly: the run's equilibrium event would stop it long before t = 1e4
-    traj = integrate(system, t_end=t_end, rtol=1e-5, atol=1e-9)
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 20})
+              .build(bf.build_model(bf.validate(data))))
+    # rest is not watched: the run's equilibrium event would stop it long before t = 1e4
+    traj = integrate(system, RunSettings(t_end=t_end, rtol=1e-5, atol=1e-9, rest_speed=None))
     t = np.array(traj.t)
     middle = 0.5 * (np.array(traj.x_minus) + np.array(traj.x_plus))
     volume = np.array(traj.volume)
@@ -224,7 +223,7 @@ def coarse_grids():
 def test_the_coarsest_grid_runs_and_the_scheme_is_second_order(coarse_grids):
     """8 cells (the discretiser's minimum) reaches the end, and t_0.7 from 8, 16, 32 cells
     converges at second order (the supplement's centred differences, O(dz^2))."""
-    assert default_plugins()["discretiser"].get("finite-volume").min_cells == 8
+    assert default_plugins()["discretiser"].get("finite-volume").resolution_range()[0] == 8
     t = {n: r.t_X(0.7) for n, r in coarse_grids.items()}
     assert all(r.status == bf.Status.REACHED_X1 for r in coarse_grids.values())
     order = np.log2((t[8] - t[16]) / (t[16] - t[32]))
@@ -235,7 +234,7 @@ def test_a_1600_cell_grid_is_refused_before_a_run():
     """1600 cells: one ulp of U moves dx_+/dt by ~300, 2500 times the drop's speed, and the
     steps collapsed to ~1e-8 until numerics.max_steps (docs/stability.md). The predicted
     floor refuses it, with the most cells the scheme resolves at this drop."""
-    with pytest.raises(bf.SceneError, match=r"^numerics\.cells = 1600: .*use at most \d+ cells"):
+    with pytest.raises(bf.SceneError, match=r"^numerics\.discretiser\.cells = 1600: .*use at most \d+ cells"):
         bf.run_scene(bf.validate(scene(cells=1600, rtol=1e-6)))
 
 
@@ -275,13 +274,13 @@ def test_the_volume_guard_keeps_only_the_trusted_path():
     numerics.max_volume_drift: every state kept, the profiles included, is within the
     bound, and the message names the setting to change."""
     data = scene(volume=0.005, cells=8, t_end=50.0)
-    system = (default_plugins()["discretiser"].create("finite-volume")
-              .build(bf.build_model(bf.validate(data)), 8))
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 8})
+              .build(bf.build_model(bf.validate(data))))
     # A scheme that declares its volume linear has it restored after every step, and its
     # drift never grows; the guard watches the schemes that do not.
     system.volume_weights = None
-    traj = integrate(system, t_end=50.0, rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000,
-                     max_volume_drift=DRIFT, profiles=ProfileRecord(system, 200, np.linspace(0.0, 1.0, 5), 50.0))
+    traj = integrate(system, RunSettings(t_end=50.0, rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000,
+                                         max_volume_drift=DRIFT, profiles=200, profile_x=np.linspace(0.0, 1.0, 5)))
     assert traj.status == bf.Status.FAILED
     assert "numerics.max_volume_drift" in traj.message
     assert traj.profile_t.size and traj.profile_t[-1] <= traj.t[-1]

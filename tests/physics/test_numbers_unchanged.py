@@ -15,12 +15,11 @@ being 20-40 rtol.
 """
 
 import json
-from pathlib import Path
 
 import pytest
+from paths import DATA
 
 import bendoframe as bf
-from paths import DATA
 
 RECORDED = json.loads((DATA / "pre_redesign.json").read_text())["cases"]
 #: The continuum t_0.7 of the reference case (spectral-pressure N = 12, 16 at rtol 1e-10,
@@ -39,7 +38,7 @@ SETTLING = ("equilibrium", "pinned")
 def _summary(name):
     before = RECORDED[name]
     summary = bf.run_scene(bf.validate(before["scene"])).summary()
-    assert summary["status"] == before["status"]
+    assert summary["status"] == bf.Status.read(before["status"]).value
     return before, summary
 
 
@@ -91,8 +90,25 @@ MOVED = json.loads((DATA / "before_house.json").read_text())["cases"]
 MOVED_TOL = 1e-10
 
 
+#: Runs that the move changed on purpose, because every run now watches for rest (a drop on
+#: any support may settle): the hysteresis drop is at rest from t ~ 0.03 (x_+ creeps by 1e-7
+#: per 0.01), so ``equilibrium`` fires inside the step where it did not look before, and the
+#: state changes are sought up to that event; the front meniscus pins at t = 0.0292 instead
+#: of 0.0740 and the drop is trapped (``pinned``) at once. The path is the recorded one up to
+#: that step, and the drop comes to rest where it did, to the creep left (2e-7).
+CHANGED_BY_REST = {"hysteresis": (42, 2e-7)}
+
+
 def _close(a, b) -> bool:
     return abs(a - b) <= MOVED_TOL * max(1.0, abs(b))
+
+
+def _rests_where_it_did(name, result, before):
+    same, creep = CHANGED_BY_REST[name]
+    for key in ("t", "x_minus", "x_plus", "min_gap", "volume"):
+        assert all(_close(a, b) for a, b in zip(getattr(result, key)[:same], before["path_" + key][:same])), key
+    for key in ("x_minus", "x_plus"):
+        assert abs(getattr(result, key)[-1] - before[key]) <= creep, key
 
 
 @pytest.mark.parametrize("name", sorted(MOVED))
@@ -102,7 +118,10 @@ def test_moved_code_gives_the_recorded_numbers(name):
     before = MOVED[name]
     result = bf.run_scene(bf.validate(before["scene"]))
     summary = result.summary()
-    assert summary["status"] == before["status"]
+    assert summary["status"] == bf.Status.read(before["status"]).value
+    if name in CHANGED_BY_REST:
+        _rests_where_it_did(name, result, before)
+        return
     assert summary["steps"] == before["steps"]
     for key in ("t", "t_07", "x_minus", "x_plus", "min_gap", "min_gap_x", "min_gap_t"):
         if before[key] is None:

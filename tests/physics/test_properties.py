@@ -17,10 +17,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, note, settings
+from hypothesis import assume, given, note
 from hypothesis import strategies as st
 from scipy.interpolate import CubicSpline
-
 from strategies import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf

@@ -1,22 +1,22 @@
 """Whole runs of the paper's model: direction, the rigid limit, volume, results on disk."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
+from paths import SUPPORT_PLUGINS
 
 import bendoframe as bf
 from bendoframe.host.manager import load_plugins
 from bendoframe.results.result import Result
-from paths import SUPPORT_PLUGINS
 
 QUICK = {"discretiser": {"name": "finite-volume", "cells": 24}, "rtol": 1e-6, "atol": 1e-9}  # the paper's scheme
 
 
-def run(nu, volume=0.3, x_plus=0.7, t_end=50.0, **numerics):
+def run(nu, volume=0.3, x_plus=0.7, t_end=50.0, cells=24, discretiser=None, **numerics):
+    scheme = {**QUICK["discretiser"], **(discretiser or {}), "cells": cells}
     return bf.run_scene(bf.validate({
         "drop": {"volume": volume, "x_plus": x_plus}, "physics": {"bendability": nu},
-        "numerics": {**QUICK, **numerics}, "run": {"t_end": t_end},
+        "numerics": {**QUICK, "discretiser": scheme, **numerics}, "run": {"t_end": t_end},
     }))
 
 
@@ -31,8 +31,8 @@ def test_both_signs_reach_the_free_end(nu):
 def test_rigid_walls_keep_the_drop_in_place():
     with np.errstate(divide="raise", invalid="raise"):  # no 0/0, no x/0 anywhere
         result = run(0.0, t_end=10.0)
-    assert result.status == bf.Status.T_END
-    assert result.t[-1] == pytest.approx(10.0)
+    # no pressure, no motion: the drop is at rest from the start, and the run says so
+    assert result.status == bf.Status.EQUILIBRIUM
     np.testing.assert_array_equal(result.x_plus, 0.7)
     np.testing.assert_array_equal(result.x_minus, result.x_minus[0])
     assert result.t_X(0.7) is None

@@ -18,8 +18,9 @@ from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.solver.events import MeanSpeedWatch, equilibrium_event
+from bendoframe.solver.events import MeanSpeedWatch
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 CELLS = 16
 
@@ -30,7 +31,7 @@ def _scene(nu, volume, x_plus, t_end=3000.0, speed=1e-5, discretiser="finite-vol
             "channel": {"support": "clamped-clamped"},
             "drop": {"volume": volume, "x_plus": x_plus},
             "physics": {"bendability": nu},
-            "numerics": {"discretiser": discretiser, "cells": CELLS, "rtol": 1e-6, "atol": 1e-9},
+            "numerics": {"discretiser": {"name": discretiser, "cells": CELLS}, "rtol": 1e-6, "atol": 1e-9},
             "run": {"t_end": t_end, "equilibrium_speed": speed},
         }
     )
@@ -59,9 +60,7 @@ def runs_01():
 
 
 def test_support_holds_both_ends():
-    support = ClampedClamped()
-    assert support.free_end is False
-    c = support.conditions()
+    c = ClampedClamped().conditions()
     assert np.array_equal(c.at_0.matrix, c.at_1.matrix)  # the same clamp at both ends
 
 
@@ -105,14 +104,8 @@ def test_equilibrium_deflection_converges_to_the_point_load(nu):
     errors = []
     for volume in (0.2, 0.1, 0.05):
         scene = _scene(nu, volume, 0.5 + volume / 2)
-        system = (
-            default_plugins()["discretiser"]
-            .create("finite-volume")
-            .build(bf.build_model(scene), CELLS)
-        )
-        traj = integrate(
-            system, t_end=10.0, rtol=1e-6, atol=1e-9, extra_events=[equilibrium_event(system, 1e-7)]
-        )
+        system = default_plugins()["discretiser"].create("finite-volume", {"cells": CELLS}).build(bf.build_model(scene))
+        traj = integrate(system, RunSettings(t_end=10.0, rtol=1e-6, atol=1e-9, rest_speed=1e-7))
         assert traj.status is bf.Status.EQUILIBRIUM
         # Symmetry keeps it centred up to round-off, which Newton's iterates carry once their
         # corrections stall at the residual's noise: accepted below half the local error
@@ -127,20 +120,14 @@ def test_equilibrium_deflection_converges_to_the_point_load(nu):
     assert errors[1] < errors[0] / 2 and errors[2] < errors[1] / 2
 
 
-class _Path:
-    """A stand-in system whose state is the menisci themselves."""
-
-    y0 = np.array([0.3, 0.4])
-
-    def menisci(self, y):
-        return float(y[0]), float(y[1])
+X0 = np.array([0.3, 0.4])  # (x_-, x_+) at t = 0
 
 
 def test_equilibrium_watch_is_the_secant_over_the_latest_half():
     """On x(t) = x0 + 0.1 (1 - e^-t) the watch returns (x(t) - x(t/2)) / (t/2) - speed exactly
     (where the history holds x(t/2) itself, so the interpolation is exact)."""
-    watch = MeanSpeedWatch(_Path(), speed=1e-3)
-    x = lambda t: _Path.y0 + 0.1 * (1 - np.exp(-t))
+    watch = MeanSpeedWatch(tuple(X0), speed=1e-3)
+    x = lambda t: tuple(X0 + 0.1 * (1 - np.exp(-t)))
     for t in np.arange(0.5, 40.0, 0.5):  # steps of 0.5: x(t/2) is a step end when t is whole
         value = watch(t, x(t))
         if t == int(t):

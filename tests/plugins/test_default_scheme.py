@@ -2,14 +2,14 @@
 the paper's (nu, V_hat) map has no failed run at the default setting."""
 
 import math
-from pathlib import Path
 
 import pytest
+from paths import EXAMPLES
+from pydantic import Field
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
-from bendoframe.interfaces import Discretiser
-from paths import EXAMPLES
+from bendoframe.interfaces import Discretiser, Ladder, PluginParams, SchemeSettings
 
 #: t_0.7 of the reference scene in the continuum: spectral-pressure at N = 12 and 16, rtol
 #: 1e-10, agreeing to 3e-10, and the finite-volume values extrapolated in 1/n (docs/accuracy.md).
@@ -20,8 +20,10 @@ def test_a_scene_without_numerics_runs_spectral_pressure_at_its_own_defaults():
     scene = bf.load_scene(EXAMPLES / "reference.toml")
     scheme = default_plugins()["discretiser"].get("spectral-pressure")
     assert scene.numerics.discretiser.name == "spectral-pressure"
-    assert (scene.numerics.cells, scene.numerics.method, scene.numerics.rtol, scene.numerics.atol) == \
-        (scheme.default_cells, scheme.default_method, scheme.default_rtol, scheme.default_atol)
+    declared = scheme.settings
+    assert scene.numerics.discretiser.create().resolution == scheme.Params().degree == 16
+    assert (scene.numerics.method, scene.numerics.rtol, scene.numerics.atol) == \
+        (declared.method, declared.rtol, declared.atol)
     assert scene.numerics.method == "Radau"
 
 
@@ -39,7 +41,7 @@ def test_the_default_gives_five_significant_digits_of_the_reference_t07():
 def test_naming_finite_volume_gets_its_own_defaults():
     scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "numerics": {"discretiser": "finite-volume"}})
-    assert scene.numerics.cells == default_plugins()["discretiser"].get("finite-volume").default_cells == 100
+    assert scene.numerics.discretiser.create().resolution == 100  # the paper's cells
     assert scene.numerics.method == "BDF"  # the paper's integrator (ode15s) for the paper's scheme
 
 
@@ -51,9 +53,9 @@ def _scene(numerics=None, **drop_physics):
 
 @pytest.mark.parametrize("numerics, drop_physics, field, remedy", [
     # (cells / V_hat)^5 round-off: 400 cells at V_hat = 0.3 (measured to collapse, docs/stability.md)
-    ({"discretiser": {"name": "finite-volume", "cells": 400}}, {}, "numerics.cells", "spectral-pressure"),
+    ({"discretiser": {"name": "finite-volume", "cells": 400}}, {}, "numerics.discretiser.cells", "spectral-pressure"),
     # a short drop at the fewest cells the scheme allows (V_hat = 0.01 measured to drift)
-    ({"discretiser": {"name": "finite-volume", "cells": 8}}, {"volume": 0.01}, "numerics.cells", "spectral-pressure"),
+    ({"discretiser": {"name": "finite-volume", "cells": 8}}, {"volume": 0.01}, "numerics.discretiser.cells", "spectral-pressure"),
     ({"discretiser": {"name": "finite-volume", "cells": 50}}, {"nu": -1e4}, "physics.bendability", "spectral-pressure"),
     ({"rtol": 1e-15, "atol": 1e-15}, {}, "numerics.rtol", "loosen"),
     ({"discretiser": "finite-volume", "rtol": 1e-15, "atol": 1e-15}, {}, "numerics.rtol", "loosen"),
@@ -68,10 +70,10 @@ def test_a_refused_setting_names_its_field_and_the_remedy(numerics, drop_physics
 
 def test_the_paper_settings_are_not_refused():
     """The three cases the authors ran with ode15s at 100 cells and RelTol 1e-8 pass the check."""
-    fv = default_plugins()["discretiser"].create("finite-volume")
+    fv = default_plugins()["discretiser"].create("finite-volume", {"cells": 100})
     for nu, volume in ((5.0, 0.3), (1.0, 0.5), (-1.0, 0.2)):
         model = bf.build_model(_scene({"discretiser": "finite-volume"}, nu=nu, volume=volume))
-        assert fv.check_settings(model, 100, 1e-8, 1e-8) is None
+        assert fv.check_settings(model, 1e-8, 1e-8) is None
 
 
 def test_a_refusal_on_the_command_line_exits_2_naming_the_field(tmp_path, capsys):
@@ -83,18 +85,24 @@ def test_a_refusal_on_the_command_line_exits_2_naming_the_field(tmp_path, capsys
 
 
 def test_a_third_party_discretiser_declares_its_own_refusal():
+    class PickyParams(PluginParams):
+        cells: int = Field(10, ge=1, le=1000)
+
     class Picky(Discretiser):
         name = "picky"
+        Params = PickyParams
+        settings = SchemeSettings(resolution="cells", ladder=Ladder(resolutions=(5, 10), rtols=(1e-6,), quick=(5,)))
 
-        def check_settings(self, model, cells, rtol, atol):
-            return None if cells <= 10 else f"numerics.cells = {cells}: picky takes at most 10"
+        def check_settings(self, model, rtol, atol):
+            cells = self.params.cells
+            return None if cells <= 10 else f"numerics.discretiser.cells = {cells}: picky takes at most 10"
 
-        def build(self, model, cells):  # pragma: no cover - never reached when refused
+        def build(self, model):  # pragma: no cover - never reached when refused
             raise AssertionError("built despite the refusal")
 
     model = bf.build_model(_scene())
-    assert "numerics.cells" in Picky().check_settings(model, 20, 1e-6, 1e-9)
-    assert Picky().check_settings(model, 10, 1e-6, 1e-9) is None
+    assert "numerics.discretiser.cells" in Picky().at(20).check_settings(model, 1e-6, 1e-9)
+    assert Picky().at(10).check_settings(model, 1e-6, 1e-9) is None
 
 
 #: A coarse version of the paper's map: both signs of nu up to |nu| = 10, the shortest and

@@ -174,7 +174,7 @@ def test_line_force_follows_the_small_drop_asymptotics():
     # 1 / (V + 2 lambda). At V = 0.1, nu = 1 the O(V) corrections largely cancel in the
     # ratio (measured: 0.497 against 0.5); 2 % bounds them.
     V, lam = 0.1, 0.05
-    sections = {"drop": {"volume": V}, "numerics": {"cells": 10, "rtol": 1e-6}}
+    sections = {"drop": {"volume": V}, "numerics": {"discretiser": {"name": "spectral-pressure", "degree": 10}, "rtol": 1e-6}}
     plain = run(physics={"bendability": 1.0}, **sections).t_X(0.7)
     pulled = run(
         physics={"bendability": 1.0, "effects": [{"name": "line-force", "ratio": lam}]}, **sections

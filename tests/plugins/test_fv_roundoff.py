@@ -68,7 +68,7 @@ def test_meniscus_speeds_carry_only_the_noise_of_the_cells(rng):
     """One ulp of the cells moves dx_-/dt and dx_+/dt by J_row * ulp, a linear response that no
     evaluation can avoid; the evaluation's own rounding adds little to it."""
     model = reference_model(bendability=-1.0, volume=0.2)
-    system = default_plugins()["discretiser"].create("finite-volume").build(model, CELLS)
+    system = default_plugins()["discretiser"].create("finite-volume", {"cells": CELLS}).build(model)
     n = CELLS
     # A state of a run (the paper's tolerance, t = 1: the walls bent, the drop moving).
     solver = OdeBDF(system.rhs, system.jacobian, 0.0, system.y0, 1.0, rtol=1e-8, atol=1e-8,

@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 import bendoframe as bf
 from bendoframe.interfaces.model import Model
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 positions = st.floats(0.02, 0.98)
 bendabilities = st.floats(0.1, 10.0).flatmap(lambda a: st.sampled_from([a, -a]))
@@ -40,7 +41,7 @@ def _system(support, geometry=None, nu=5.0, volume=0.05, x_plus=0.7):
         geometry=geometry or Parallel(),
         wetting=EqualAngles(),
     )
-    return PointForce().build(model, 1)
+    return PointForce().build(model)
 
 
 def _scene(support="clamped-free", nu=5.0, volume=0.05, x_plus=0.7, rtol=1e-11, **run):
@@ -222,7 +223,7 @@ def test_rigid_taper_speed_is_minus_sign_nu_alpha_over_3(nu, alpha, x):
 def test_taper_run_conserves_the_undeformed_volume():
     geometry = LinearTaper(LinearTaperParams(alpha=0.3))
     system = _system(ClampedFree(), geometry, nu=-5.0, volume=0.1, x_plus=0.5)
-    r = integrate(system, t_end=2.0, method="Radau", rtol=1e-10, atol=1e-13)
+    r = integrate(system, RunSettings(t_end=2.0, method="Radau", rtol=1e-10, atol=1e-13))
     v = np.array(r.volume)
     # d/dt of the integral of h0 over the drop vanishes identically; drift is the tolerance
     assert np.max(np.abs(v / v[0] - 1)) < 1e-8
@@ -284,8 +285,7 @@ def _full(support, nu, volume, x_plus, t_end=1e3):
                 "drop": {"volume": volume, "x_plus": x_plus},
                 "physics": {"bendability": nu},
                 "numerics": {
-                    "discretiser": "finite-volume",
-                    "cells": 16,
+                    "discretiser": {"name": "finite-volume", "cells": 16},
                     "rtol": 1e-6,
                     "atol": 1e-9,
                 },

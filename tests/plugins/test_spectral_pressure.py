@@ -7,20 +7,18 @@ by a + b/n^2 + c/n^3 (+ d/n^4) extrapolates to 0.972072 .. 0.972077 (docs/accura
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1, SupportRows
 from hypothesis import assume, given, note
 from hypothesis import strategies as st
-from strategies import SIMULATIONS, geometries, signed_nu, supports
-
 from paths import EXAMPLES
+from strategies import SIMULATIONS, geometries, signed_nu, supports
 
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 from bendoframe.studies.convergence.richardson import significant_digits
 from bendoframe.toolkit.matching import taylor_matrix
 
@@ -99,7 +97,7 @@ def test_holding_puts_the_volume_back_exactly_and_its_gaps_are_the_state_s(geome
     menisci): one shift puts the volume where it is asked to round-off, and the gaps it
     keeps for the new state are those a fresh evaluation gives."""
     s = scene(channel={"geometry": geometry})
-    system = s.numerics.discretiser.create().build(bf.scenes.runner.build_model(s), 10)
+    system = s.numerics.discretiser.create().at(10).build(bf.scenes.runner.build_model(s))
     rng = np.random.default_rng(1)
     y = system.y0 + 1e-3 * rng.normal(size=system.y0.size)
     target = system.volume(y) * (1.0 + 1e-6)  # a Newton iteration leaves ~1e-8; far more here
@@ -117,8 +115,10 @@ def test_holding_puts_the_volume_back_exactly_and_its_gaps_are_the_state_s(geome
 def test_both_signs_reach_the_free_end_and_rigid_walls_stay_put():
     for nu in (5.0, -5.0):
         assert bf.run_scene(scene(nu=nu, rtol=1e-6)).status is bf.Status.REACHED_X1
+    # rigid walls (nu = 0) exert no pressure: the drop is at rest from the start, and the
+    # run says so at its first step
     rigid = bf.run_scene(scene(nu=0.0, rtol=1e-6, run={"t_end": 10.0}))
-    assert rigid.status is bf.Status.T_END
+    assert rigid.status is bf.Status.EQUILIBRIUM
     assert rigid.x_plus[-1] == 0.7 and rigid.x_minus[-1] == pytest.approx(0.4, abs=1e-15)
 
 
@@ -142,7 +142,7 @@ def test_both_integrators_reach_the_continuum_value():
     t_0.7 to the spatial error of degree 12 (measured 2.1e-8 and 2.7e-8 relative against the
     continuum 0.9720733, whose own rounding is 5e-8)."""
     for method in ("Radau", "BDF"):
-        run = bf.run_scene(scene(rtol=1e-9, numerics={"cells": 12, "method": method, "atol": 1e-12}))
+        run = bf.run_scene(scene(rtol=1e-9, numerics={"discretiser": {"name": "spectral-pressure", "degree": 12}, "method": method, "atol": 1e-12}))
         assert run.t_X(0.7) == pytest.approx(0.9720733, rel=1e-7), method
 
 
@@ -219,8 +219,8 @@ def test_profile_is_continuous_at_the_menisci_and_clamped_at_zero():
     """h and h_x from the drop's polynomial and from the dry cubics agree at each meniscus
     (eq. S16), and the clamp holds h = 1 (eq. S15), in a bent state mid-run."""
     model = bf.build_model(scene())
-    system = default_plugins()["discretiser"].create("spectral-pressure").build(model, 8)
-    y = integrate(system, t_end=0.3, rtol=1e-8, atol=1e-11).y_final
+    system = default_plugins()["discretiser"].create("spectral-pressure", {"degree": 8}).build(model)
+    y = integrate(system, RunSettings(t_end=0.3, rtol=1e-8, atol=1e-11)).y_final
     xm, xp = system.menisci(y)
     eps = 1e-6
     for x in (xm, xp):
@@ -240,8 +240,8 @@ def test_profiles_of_several_states_are_the_strip_of_each(geometry):
     balances use (h at the quadrature points, by the nodal maps rather than the series),
     at the menisci its end values, and each row is that state's own profile."""
     s = scene(channel={"geometry": geometry})
-    system = s.numerics.discretiser.create().build(bf.scenes.runner.build_model(s), 10)
-    states = np.array([system.y0] + [integrate(system, t_end=t, rtol=1e-6, atol=1e-9).y_final for t in (0.01, 0.1, 0.5)])
+    system = s.numerics.discretiser.create().at(10).build(bf.scenes.runner.build_model(s))
+    states = np.array([system.y0] + [integrate(system, RunSettings(t_end=t, rtol=1e-6, atol=1e-9)).y_final for t in (0.01, 0.1, 0.5)])
     x = np.linspace(0.0, 1.0, 201)
     together = system.profiles(states, x)
     for y, h in zip(states, together):

@@ -9,17 +9,15 @@ a tabulated profile interpolates exactly what a not-a-knot cubic spline can repr
 
 from __future__ import annotations
 
-from pathlib import Path
-
+import numerics
 import numpy as np
 import pytest
 from bendoframe_plugins.linear_taper import LinearTaper, LinearTaperParams
 from bendoframe_plugins.profile_geometry import Profile, ProfileParams
 from hypothesis import given
 from hypothesis import strategies as st
-from scipy.interpolate import CubicSpline
-
 from paths import DOCS
+from scipy.interpolate import CubicSpline
 
 import bendoframe as bf
 
@@ -32,7 +30,7 @@ def _scene(geometry, nu=5.0, volume=0.2, x_plus=0.6, discretiser="finite-volume"
             "channel": {"geometry": geometry},
             "drop": {"volume": volume, "x_plus": x_plus},
             "physics": {"bendability": nu},
-            "numerics": {"discretiser": discretiser, "cells": CELLS, "rtol": 1e-6, "atol": 1e-9},
+            "numerics": {"discretiser": numerics.discretiser(discretiser, CELLS), "rtol": 1e-6, "atol": 1e-9},
             "run": {"t_end": t_end},
         }
     )

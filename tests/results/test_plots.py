@@ -105,8 +105,8 @@ def test_wall_menisci_between_steps_follow_the_model_not_a_chord():
     7e-5 and 2e-4; and the recorded back speed is the fine run's x_-(t) differenced (at the
     default degree 16: at degree 8 the pointwise speed q / h and the path's slope part by
     1e-2 late in the run; at degree 16 they agree to 8e-5, the difference's own error)."""
-    coarse = bf.run(SCENE, numerics__method="Radau", numerics__rtol=1e-5, numerics__atol=1e-8, numerics__cells=16)
-    fine = bf.run(SCENE, numerics__method="BDF", numerics__rtol=1e-10, numerics__atol=1e-13, numerics__cells=16)
+    coarse = bf.run(SCENE, numerics__method="Radau", numerics__rtol=1e-5, numerics__atol=1e-8, numerics__discretiser__degree=16)
+    fine = bf.run(SCENE, numerics__method="BDF", numerics__rtol=1e-10, numerics__atol=1e-13, numerics__discretiser__degree=16)
     k = int(np.argmax(np.diff(coarse.t)))
     t = 0.5 * (coarse.t[k] + coarse.t[k + 1])
     for side in ("x_minus", "x_plus"):
@@ -302,13 +302,14 @@ def test_profile_record_keeps_between_half_and_all_of_its_budget_evenly(flush_ev
     from bendoframe.solver.profile_record import ProfileRecord
 
     budget, t_end = 16, 1000.0
-    record = ProfileRecord(_Echo(), budget, np.empty(0), t_end)
+    record = ProfileRecord(budget, np.empty(0), t_end)
+    echo = _Echo()
     times = np.concatenate([[0.0], np.cumsum(np.full(5000, 1e-3))])  # 5000 steps to t = 5
     for k, t in enumerate(times):
-        record.step(t, [t])
+        record.step(echo, t, [t])
         if flush_every and k % flush_every == 0:
             record.flush()
-    record.finish(times[-1], [times[-1]])
+    record.finish(echo, times[-1], [times[-1]])
     kept = np.array(record.t)
     assert budget // 2 <= kept.size - 1 <= budget  # plus the final state
     assert kept[0] == 0.0 and kept[-1] == times[-1]

@@ -23,7 +23,8 @@ GOOD = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
         ("drop.volume", -0.1, "drop.volume"),
         ("drop.x_plus", 1.2, "drop.x_plus"),
         ("drop.x_plus", 0.2, "x_-(0)"),  # x_-(0) = 0.2 - 0.3 < 0
-        ("numerics.cells", 3, "numerics.cells"),
+        ("numerics.cells", 3, "numerics.discretiser.degree"),  # the old spelling names the new one
+        ("numerics.discretiser.degree", 3, "numerics.discretiser.degree"),
         ("numerics.rtol", 0.0, "numerics.rtol"),
         ("numerics.method", '"RK45"', "numerics.method"),
         ("numerics.method", '"LSODA"', "numerics.method"),  # untested, so not offered

@@ -36,8 +36,7 @@ def valid_scenes(draw) -> dict[str, Any]:
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": draw(st.floats(-50.0, 50.0)), "wetting": "equal-angles"},
         "numerics": {
-            "discretiser": "finite-volume",
-            "cells": draw(st.integers(8, 400)),
+            "discretiser": {"name": "finite-volume", "cells": draw(st.integers(8, 400))},
             "method": draw(st.sampled_from(["BDF", "Radau"])),
             "rtol": draw(st.floats(1e-10, 1e-3)),
             "atol": draw(st.floats(1e-14, 1e-6)),
@@ -76,7 +75,6 @@ out_of_range = {
                                   st.floats(min_value=1.0, exclude_min=True, allow_nan=False, allow_infinity=False)),
     ("drop", "x_plus"): st.one_of(st.floats(max_value=0.0, allow_nan=False, allow_infinity=False),
                                   st.floats(min_value=1.0, exclude_min=True, allow_nan=False, allow_infinity=False)),
-    ("numerics", "cells"): st.one_of(st.integers(max_value=7), st.integers(min_value=100_001)),
     ("numerics", "rtol"): st.one_of(st.floats(max_value=0.0, allow_nan=False, allow_infinity=False),
                                     st.floats(min_value=1.0, allow_nan=False, allow_infinity=False)),
     ("numerics", "atol"): st.one_of(st.floats(max_value=0.0, allow_nan=False, allow_infinity=False),
@@ -89,6 +87,8 @@ out_of_range = {
     ("run", "profile_points"): st.one_of(st.integers(max_value=1), st.integers(min_value=100_001)),
 }
 numeric_fields = sorted(out_of_range) + [("physics", "bendability")]
+#: The scheme's resolution, a parameter of the discretiser's table: outside finite volume's 8..2000.
+out_of_range_cells = st.one_of(st.integers(max_value=7), st.integers(min_value=2001))
 plugin_fields = {
     ("channel", "support"): "support",
     ("channel", "geometry"): "geometry",
@@ -108,7 +108,7 @@ def broken_scenes(draw) -> tuple[dict[str, Any], str]:
     """A valid scene broken in one way, and the field name its error must contain."""
     scene = draw(valid_scenes())
     how = draw(st.sampled_from(
-        ["wrong type", "out of range", "not finite", "unknown plugin", "unknown effect",
+        ["wrong type", "out of range", "resolution out of range", "not finite", "unknown plugin", "unknown effect",
          "bad plugin parameter", "unknown key", "unknown section", "missing", "section type",
          "does not fit"]
     ))
@@ -124,6 +124,9 @@ def broken_scenes(draw) -> tuple[dict[str, Any], str]:
             # both messages name the field
             return scene, f"drop.{key}"
         return scene, f"{section}.{key}"
+    if how == "resolution out of range":
+        scene["numerics"]["discretiser"]["cells"] = draw(out_of_range_cells)
+        return scene, "numerics.discretiser.cells"
     if how == "not finite":
         section, key = draw(st.sampled_from(numeric_fields))
         scene[section][key] = draw(non_finite)
@@ -142,7 +145,7 @@ def broken_scenes(draw) -> tuple[dict[str, Any], str]:
             ("channel", "geometry"): "parallel", ("numerics", "discretiser"): "finite-volume"
         }[(section, key)]
         param = draw(st.text(alphabet="abcdefghijklmnopqrstuvwxyz_", min_size=1, max_size=8)
-                     .filter(lambda s: s not in {"name", "boundary_flux"}))
+                     .filter(lambda s: s not in {"name", "boundary_flux", "cells"}))
         scene[section][key] = {"name": name, param: draw(st.integers())}
         return scene, f"{section}.{key}"
     if how == "unknown key":
@@ -232,9 +235,9 @@ def monkeypatch_session():
 
 
 def test_booleans_are_not_numbers():
-    """``cells = true`` or ``volume = true`` is almost surely a typo, not 1."""
+    """``degree = true`` or ``volume = true`` is almost surely a typo, not 1."""
     with pytest.raises(bf.SceneError, match="drop.volume"):
         bf.validate({"drop": {"volume": True, "x_plus": 1.0}, "physics": {"bendability": 5.0}})
-    with pytest.raises(bf.SceneError, match="numerics.cells"):
+    with pytest.raises(bf.SceneError, match="numerics.discretiser.degree"):
         bf.validate({"drop": {"volume": 0.3, "x_plus": 1.0}, "physics": {"bendability": 5.0},
-                     "numerics": {"cells": True}})
+                     "numerics": {"discretiser": {"degree": True}}})

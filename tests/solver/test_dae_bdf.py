@@ -19,7 +19,11 @@ class TwoTanks(BalanceSystem):
     measured = ()
 
     def __init__(self, y0):
-        self.y0 = np.asarray(y0, dtype=float)
+        self._y0 = np.asarray(y0, dtype=float)
+
+    @property
+    def y0(self):
+        return self._y0
 
     def balance(self, t, y):
         a, b, z = y
@@ -32,14 +36,11 @@ class TwoTanks(BalanceSystem):
         force_y = np.array([[-np.exp(a), np.exp(b), 0.0], [np.exp(a), -np.exp(b), 0.0], [-1.0, -1.0, 1.0]])
         return phi_y, force_y
 
-    def rhs(self, t, y):
-        a, b, _ = y
-        flow = np.exp(a) - np.exp(b)
-        da, db = -flow / np.exp(a), flow / np.exp(b)
-        return np.array([da, db, da + db])
-
     def menisci(self, y):
         return 0.0, 1.0
+
+    def meniscus_speeds(self, t, y):
+        return 0.0, 0.0
 
     def volume(self, y):
         return float(np.exp(y[0]) + np.exp(y[1]))

@@ -16,18 +16,19 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.interfaces import Event, Status
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 
 def _system(volume: float, cells: int):
     scene = bf.validate({"drop": {"volume": volume, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "numerics": {"discretiser": {"name": "finite-volume", "cells": 100}}})
     model = bf.build_model(scene)
-    return default_plugins()["discretiser"].create("finite-volume").build(model, cells)
+    return default_plugins()["discretiser"].create("finite-volume", {"cells": cells}).build(model)
 
 
 def test_a_crossed_initial_state_is_failed_not_a_touch():
     """V_hat = 1e-8 on 50 cells: the initial dry cubics cross the walls (min gap ~ -3e4)."""
-    traj = integrate(_system(1e-8, 50), t_end=1.0, max_wall_s=60.0)
+    traj = integrate(_system(1e-8, 50), RunSettings(t_end=1.0, max_wall_s=60.0))
     assert traj.status is Status.FAILED
     assert "initial state" in traj.message and traj.min_gap[0] < 0.0
 
@@ -39,7 +40,7 @@ def test_a_drop_past_the_round_off_floor_never_reports_a_touch_its_state_lacks(v
     through touch_gap at t = 1e-15 with the state open; now the steps grind. Either way the
     run must not end ``walls_touch`` with an open gap: within the wall-clock limit it is
     ``failed``, saying why."""
-    traj = integrate(_system(volume, cells), t_end=1.0, rtol=rtol, atol=rtol * 1e-3, max_wall_s=5.0)
+    traj = integrate(_system(volume, cells), RunSettings(t_end=1.0, rtol=rtol, atol=rtol * 1e-3, max_wall_s=5.0))
     assert traj.status is not Status.WALLS_TOUCH or traj.min_gap[-1] <= 1e-3
     if traj.status is Status.FAILED:
         assert traj.message
@@ -74,6 +75,6 @@ def test_an_event_without_a_sign_change_in_its_bracket_is_not_located_by_root_fi
 
 
 def test_the_wall_clock_ends_a_run_failed_with_the_path_so_far():
-    traj = integrate(_system(0.3, 40), t_end=1e3, max_wall_s=1e-9)
+    traj = integrate(_system(0.3, 40), RunSettings(t_end=1e3, max_wall_s=1e-9))
     assert traj.status is Status.FAILED and "run.max_wall_s" in traj.message
     assert traj.t.size >= 2  # the first step is kept

@@ -23,7 +23,6 @@ class PinnedClamped(BeamSupport):
     """w = w_xx = 0 at x = 0 (a pin); w = w_x = 0 at x = 1 (a clamp)."""
 
     name = "pinned-clamped"
-    free_end = False
 
     def conditions(self) -> SupportConditions:
         return SupportConditions(
