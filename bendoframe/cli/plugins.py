@@ -26,6 +26,7 @@ SCENE_KEYS = {
     "wetting": ("physics", "wetting", False),
     "effect": ("physics", "effects", True),
     "discretiser": ("numerics", "discretiser", False),
+    "observer": ("run", "observers", True),
 }
 _BOUNDS = (("ge", ">="), ("gt", ">"), ("le", "<="), ("lt", "<"))
 

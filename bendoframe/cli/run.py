@@ -25,6 +25,7 @@ from bendoframe.interfaces.status import Status
 from bendoframe.results.atomic_file import OutputPathError, check_output
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
+from bendoframe.scenes.input_limits import shorten
 from bendoframe.scenes.scene_io import load_scene
 from bendoframe.solver.observers import Progress
 
@@ -56,6 +57,8 @@ def _text(summary: dict, saved: Path | None) -> str:
     if "bendability" in summary:
         lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}")
         lines.insert(2, f"tau_c         {num(summary['capillary_time_s'])} s")
+    for name, value in summary.get("observers", {}).items():
+        lines.append(f"{name:<13} {shorten(json.dumps(value), 120)}")
     if saved is not None:
         lines.append(f"result        {saved}")
     return "\n".join(lines)

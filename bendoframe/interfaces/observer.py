@@ -55,6 +55,11 @@ class Step:
         y = self.y if t is None or t == self.t else self.dense(t)
         return self.system.profile(y, np.asarray(x, dtype=float))
 
+    def deflection(self, x: np.ndarray, t: float | None = None) -> np.ndarray:
+        """The deflection w = h - h0 at positions ``x`` at ``t`` (as :meth:`wall`)."""
+        x = np.asarray(x, dtype=float)
+        return self.wall(x, t) - self.system.model.geometry.h0(x)
+
     def volume(self) -> float:
         """The drop volume at ``t``."""
         return self.system.volume(self.y)

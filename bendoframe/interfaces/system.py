@@ -13,17 +13,22 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from types import MappingProxyType
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.wetting import MeniscusMode, Side
 
+if TYPE_CHECKING:
+    from bendoframe.interfaces.model import Model
+
 
 class System(ABC):
     """One model discretised: its initial state and the maps from a state to the physics."""
 
+    #: The model the system discretises (its plugins, bendability and drop).
+    model: Model
     #: How the evolution is written (``"ode"`` or ``"balance"``): set by the form's subclass.
     form: ClassVar[str]
     #: True when the semi-discrete equations keep the drop volume exactly (eq. S18 summed

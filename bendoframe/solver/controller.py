@@ -165,6 +165,10 @@ class Controller:
         if event.status is Status.EQUILIBRIUM:
             return Stop(self.system.rest_status(), f"at rest: both menisci slower than "
                                                    f"run.equilibrium_speed = {self.settings.rest_speed:g}")
+        if event.status is Status.REACHED_X1:
+            return Stop(event.status, "x_+ reached the end x = 1")
+        if event.status is Status.REACHED_X0:
+            return Stop(event.status, "x_- reached the end x = 0")
         if event.status is Status.WALLS_TOUCH:
             gap = self.system.min_gap(y)[0]
             touch = self.settings.touch_gap
