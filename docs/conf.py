@@ -61,6 +61,7 @@ PAGE_ORDER = [
     "looking-at-a-run",
     "model",
     "scenes",
+    "observers",
     "sweep*",
     "plugin_guide",
     "plugin_hooks",

@@ -6,7 +6,7 @@
 
 Each row: the case, its status and message, the time reached, accepted steps, wall time
 and the relative volume drift. The same cases are regression tests in
-tests/test_hard_cases.py.
+tests/physics/test_hard_cases.py.
 """
 
 from __future__ import annotations

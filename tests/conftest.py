@@ -27,7 +27,7 @@ settings.register_profile(
     derandomize=True,  # the same examples on every run: a CI failure reproduces locally
     database=None,  # no example database carried from one run to the next
     # few examples: 25 for cheap properties; the simulation properties take a quarter of
-    # the profile's count (SIMULATIONS in tests/test_properties.py), 6 here
+    # the profile's count (SIMULATIONS in tests/physics/test_properties.py), 6 here
     max_examples=25,
     # no shrinking: each example is a simulation, and shrinking one failure can take many
     # minutes; the first failing example is printed with its scene, which is enough to rerun

@@ -1,7 +1,7 @@
 """Standard conformance checks for bendoframe plugins, importable by plugin authors.
 
 Every registered support, wetting law, geometry, discretiser and effect goes through the
-same checks (``tests/test_plugin_conformance.py`` runs them on every installed plugin);
+same checks (``tests/testing/test_plugin_conformance.py`` runs them on every installed plugin);
 a third-party package runs them on its own classes::
 
     from bendoframe.testing import check_plugin, check_reduces_to

@@ -1,4 +1,4 @@
-"""Every effect plugin has a docs page with a figure made by a script (tests/test_docs.py runs
+"""Every effect plugin has a docs page with a figure made by a script (tests/docs/test_docs.py runs
 the pages' code)."""
 
 from __future__ import annotations

@@ -152,7 +152,7 @@ def test_strongly_non_wetting_drop_reaches_the_free_end():
 def test_near_rigid_walls(nu):
     """|nu| = 1e-4: the deflection is ~1e-5 of the gap, and the motion ~1e5 times slower
     than for nu ~ 1. At 8 cells and rtol = 1e-6 the run is clean; the rigid limit says
-    |nu| t_0.7 -> 12.84 for V = 0.3 (tests/test_properties.py measures the limit from
+    |nu| t_0.7 -> 12.84 for V = 0.3 (tests/physics/test_properties.py measures the limit from
     nu = 1e-1 .. 1e-3, converging linearly in nu, so nu = 1e-4 must sit within ~1e-3)."""
     result = run(scene(nu=nu, cells=8, rtol=1e-6))
     # the steps reach ~1e3 here, and the volume is kept only because the integrator

@@ -1,7 +1,7 @@
 """The NDF integrator on ODEs (bendoframe.solver.ode_form): exact solutions, invariants, failure.
 
 An ODE dy/dt = f is the balance form with Phi = y, G = 0, F = f, advanced by the same
-formulas, Newton rules and step-size control as the balance-form DAEs (tests/test_dae_bdf.py).
+formulas, Newton rules and step-size control as the balance-form DAEs (tests/solver/test_dae_bdf.py).
 """
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ FALLBACK_PARAMS = {
 OPTIONS = {
     # An ODE for (x_-, x_+): no cells to refine, so no convergence order.
     ("discretiser", "point-force"): {"expected_order": None},
-    # Spectral in the degree: no algebraic order (tests/test_spectral_pressure.py checks it).
+    # Spectral in the degree: no algebraic order (tests/plugins/test_spectral_pressure.py checks it).
     ("discretiser", "spectral-pressure"): {"expected_order": None},
     # Evaporation removes liquid by design.
     ("effect", "evaporation"): {"conserves_volume": False},
