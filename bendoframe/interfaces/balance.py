@@ -39,9 +39,12 @@ class BalanceSystem(System):
     form = "balance"
 
     @abstractmethod
-    def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(Phi(y), G(y), F(y))``: one entry of Phi and F per row, and the frame matrix G
-        of the terms linear in dy/dt that are not d Phi/dt (``G @ dy/dt``; zeros if none)."""
+    def balance(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Phi(y), G(y), F(y))`` of ``d Phi/dt + G dy/dt = F``: the discretised mass balance
+        of the drop (eq. S26 with the kinematic conditions, eq. S18, as its fluxes through the
+        menisci) in its differential rows, and the meniscus conditions (the wetting law's
+        pressure, eq. S17) as algebraic rows with ``Phi = 0``. G is the frame matrix of the
+        terms linear in dy/dt that are not d Phi/dt (the moving map of the drop; zeros if none)."""
 
     def balances(self, t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`balance` at several states at once (``t[k]``, ``y[k]``: the stages of an
@@ -52,7 +55,8 @@ class BalanceSystem(System):
 
     @abstractmethod
     def balance_jacobian(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(dPhi/dy, dF/dy)`` as dense arrays."""
+        """``(dPhi/dy, dF/dy)`` of :meth:`balance`, as dense arrays (Newton's matrix; the frame
+        matrix G enters it as evaluated)."""
 
     def holding(self, t: float, y: np.ndarray, volume: float) -> tuple[np.ndarray, np.ndarray] | None:
         """``(y', Phi(y'))``: ``y`` moved to hold ``volume`` exactly, for a system that can do

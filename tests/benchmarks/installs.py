@@ -29,7 +29,7 @@ _PROBE = """
 import json, statistics, sys, time
 import bendoframe as bf
 cells, rtol, repeats, method = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-numerics = {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3}
+numerics = {"discretiser": {"name": "spectral-pressure", "degree": cells}, "rtol": rtol, "atol": rtol * 1e-3}
 if method:
     numerics["method"] = method
 def scene():

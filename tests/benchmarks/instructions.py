@@ -25,7 +25,7 @@ _PROBE = """
 import sys
 import bendoframe as bf
 cells, rtol, repeats, method = int(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-numerics = {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3, "method": method}
+numerics = {"discretiser": {"name": "spectral-pressure", "degree": cells}, "rtol": rtol, "atol": rtol * 1e-3, "method": method}
 def scene():
     return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                         "numerics": numerics, "run": {"t_end": 100.0}})

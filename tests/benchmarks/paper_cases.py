@@ -38,7 +38,7 @@ def scene(nu: float, volume: float):
     return bf.validate({
         "drop": {"volume": volume, "x_plus": X_START},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": "finite-volume", "cells": CELLS, "rtol": TOLERANCE, "atol": TOLERANCE},
+        "numerics": {"discretiser": {"name": "finite-volume", "cells": CELLS}, "rtol": TOLERANCE, "atol": TOLERANCE},
         "run": {"t_end": 1000.0},
     })
 

@@ -56,7 +56,7 @@ def scene(cells: int, rtol: float, discretiser: str = "finite-volume"):
     return bf.validate({
         "drop": {"volume": 0.3, "x_plus": 0.7},
         "physics": {"bendability": 5.0},
-        "numerics": {"discretiser": discretiser, "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "numerics": {"discretiser": {"name": discretiser, RESOLUTION[discretiser]: cells}, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 100.0},
     })
 
@@ -88,7 +88,7 @@ def iteration_cost(cells: int, plugins, repeats: int = 20) -> dict:
     """CPU time of one full-Newton iteration's pieces at the initial state, by cell count:
     the analytic Jacobian, the LU of I - c J, one right-hand side and one solve."""
     s = scene(cells, 1e-6)
-    system = plugins["discretiser"].create("finite-volume", {}).build(bf.build_model(s, plugins), cells)
+    system = plugins["discretiser"].create("finite-volume", {"cells": cells}).build(bf.build_model(s))
     y = system.y0
     J = system.jacobian(0.0, y)
     M = sp.identity(J.shape[0], format="csc") - 1e-3 * J

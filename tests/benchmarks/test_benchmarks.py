@@ -1,8 +1,8 @@
 """pytest-benchmark timings of the reference run, by discretiser and resolution.
 
-    python -m pytest benchmarks --benchmark-only                 # all (minutes)
-    python -m pytest benchmarks --benchmark-only -k spectral     # the fast scheme only
-    python -m pytest benchmarks --benchmark-only --benchmark-json out.json
+    python -m pytest tests/benchmarks -m benchmark --benchmark-only                 # all (minutes)
+    python -m pytest tests/benchmarks -m benchmark --benchmark-only -k spectral     # the fast scheme only
+    python -m pytest tests/benchmarks -m benchmark --benchmark-only --benchmark-json out.json
 
 The reference scene is nu = 5, V_hat = 0.3, x_+(0) = 0.7 run until x_+ = 1 (the paper's
 reference case). Each benchmark stores t_0.7, its significant digits against ``REFERENCE_T07``, the
@@ -26,7 +26,7 @@ PLUGINS = default_plugins()
 
 
 def reference_scene(discretiser: str, cells: int, rtol: float, max_steps: int | None = None):
-    numerics = {"discretiser": discretiser, "cells": cells, "rtol": rtol, "atol": rtol * 1e-3}
+    numerics = {"discretiser": {"name": discretiser, RESOLUTION[discretiser]: cells}, "rtol": rtol, "atol": rtol * 1e-3}
     if max_steps is not None:
         numerics["max_steps"] = max_steps
     return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0},

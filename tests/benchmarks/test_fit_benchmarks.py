@@ -1,7 +1,7 @@
 """pytest-benchmark timings of ``bendoframe fit`` on 50-point synthetic tracks.
 
-    python -m pytest tests/benchmarks/test_fit_benchmarks.py --benchmark-only
-    python -m pytest tests/benchmarks/test_fit_benchmarks.py --benchmark-only --benchmark-json out.json
+    python -m pytest tests/benchmarks/test_fit_benchmarks.py -m benchmark --benchmark-only
+    python -m pytest tests/benchmarks/test_fit_benchmarks.py -m benchmark --benchmark-only --benchmark-json out.json
 
 Targets (docs/fitting.md): a one-parameter fit under 10 s, a two-parameter fit under 30 s
 (median wall time, with the profile-likelihood intervals). Each fit is the whole analysis:

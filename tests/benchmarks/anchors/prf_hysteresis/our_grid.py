@@ -33,7 +33,7 @@ from bendoframe.studies.trapping.authors import NUMERICS, authors_scene
 NU = 2.0
 SCHEMES = {
     "spectral-pressure": NUMERICS,
-    "finite-volume": {"discretiser": "finite-volume", "cells": 50, "rtol": 1e-8, "atol": 1e-10},
+    "finite-volume": {"discretiser": {"name": "finite-volume", "cells": 50}, "rtol": 1e-8, "atol": 1e-10},
 }
 
 
