@@ -1,4 +1,5 @@
-"""``bendoframe convergence SCENE``: refine cells and tolerance, measure error and cost.
+"""``bendoframe convergence SCENE``: refine the scheme's resolution and the tolerance, measure
+error and cost.
 
 Prints the table (settings, values, errors against a Richardson-extrapolated reference,
 significant digits, wall time), the observed orders (a spectral scheme: its geometric rate)
@@ -71,13 +72,14 @@ def _discretisers(text: str) -> list[dict]:
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "convergence", help="convergence and work-precision study of a scene",
-        description="Run a scene over cell counts, tolerances, discretisers and integrators; "
-                    "measure each setting's error against a Richardson-extrapolated reference.",
+        description="Run a scene over the scheme's resolutions (its degree, its cells), tolerances, "
+                    "discretisers and integrators; measure each setting's error against a "
+                    "Richardson-extrapolated reference.",
     )
     p.add_argument("scene", help="scene file (.toml, .json, .yaml)")
-    p.add_argument("--cells", type=_list_of(int, lambda n: n >= 1, "integers >= 1"),
-                   default=None, help="cell counts (degrees for spectral-pressure), e.g. 25,50,100 "
-                                      "(default: the discretiser's ladder)")
+    p.add_argument("--resolutions", type=_list_of(int, lambda n: n >= 1, "integers >= 1"),
+                   default=None, help="the scheme's resolutions (degrees for spectral-pressure, cells "
+                                      "for finite-volume), e.g. 4,8,12 (default: the discretiser's ladder)")
     p.add_argument("--rtol", type=_list_of(float, lambda r: 0.0 < r < 1.0, "numbers in (0, 1)"),
                    default=None, help="relative tolerances, e.g. 1e-6,1e-8 (default: the discretiser's ladder)")
     p.add_argument("--quick", action="store_true",
@@ -116,12 +118,16 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     except ImportError as exc:
         raise ImportError(f"{exc}; install them with: pip install 'bendoframe[convergence]'") from None
     scene = load_scene(args.scene, args.overrides, plugins)
-    table = study(
-        scene, cells=args.cells, rtols=args.rtol, quick=args.quick, quantity=args.quantity,
-        discretisers=args.discretisers, methods=args.methods, atol_ratio=args.atol_ratio,
-        order=args.order, budget_s=args.run_budget, study_budget_s=args.budget, repeat=args.repeat,
-        plugins=plugins, progress=not args.no_progress,
-    )
+    try:
+        table = study(
+            scene, resolutions=args.resolutions, rtols=args.rtol, quick=args.quick, quantity=args.quantity,
+            discretisers=args.discretisers, methods=args.methods, atol_ratio=args.atol_ratio,
+            order=args.order, budget_s=args.run_budget, study_budget_s=args.budget, repeat=args.repeat,
+            plugins=plugins, progress=not args.no_progress,
+        )
+    except ValueError as exc:  # a scheme with nothing to refine, or one given its resolution
+        print(f"bendoframe: {exc}", file=sys.stderr)
+        return 2
     out = Path(args.out or f"convergence-{Path(args.scene).stem}")
     files = [table.to_csv(out / "convergence.csv"), table.to_json(out / "convergence.json")]
     png = out / "work_precision.png"

@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 import bendoframe as bf
-from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
 from bendoframe.solver.integrate import integrate
+from bendoframe.solver.settings import RunSettings
 
 HERE = Path(__file__).resolve().parent
 SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"
@@ -32,11 +32,9 @@ SAMPLES = 20
 
 def front_speed_noise(cells: int, rng: np.random.Generator) -> dict[str, float]:
     """The relative change of dx_+/dt when the state at t = T is rounded at eps."""
-    plugins = default_plugins()
-    scene = bf.load_scene(SCENE, [f"numerics.cells={cells}"])
-    system = plugins["discretiser"].create(scene.numerics.discretiser.name, scene.numerics.discretiser.params) \
-        .build(build_model(scene), cells)
-    traj = integrate(system, t_end=T, rtol=1e-6, atol=1e-9)
+    scene = bf.load_scene(SCENE, [f"numerics.discretiser.cells={cells}"])
+    system = scene.numerics.discretiser.create().build(build_model(scene))
+    traj = integrate(system, RunSettings(t_end=T, rtol=1e-6, atol=1e-9))
     y = traj.y_final
     i = system.menisci_index[1]
     speed = system.rhs(T, y)[i]

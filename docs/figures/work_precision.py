@@ -22,9 +22,9 @@ import bendoframe as bf
 from bendoframe.studies.convergence import richardson, significant_digits, study, work_precision
 
 HERE = Path(__file__).resolve().parent
-SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"
+SCENE = HERE.parents[1] / "bendoframe" / "examples" / "reference_finite_volume.toml"  # its resolution: cells
 DIGITS = (3, 4, 6)
-FULL = {"cells": [25, 35, 50, 70, 100, 140, 200], "rtols": [1e-4, 1e-5, 1e-6, 1e-7],
+FULL = {"resolutions": [25, 35, 50, 70, 100, 140, 200], "rtols": [1e-4, 1e-5, 1e-6, 1e-7],
         "methods": ["BDF", "Radau"],
         # Radau at rtol 1e-6 keeps its temporal error near 1e-7 (it changes t_0.7 by less
         # than that from 1e-6 to 1e-7 at 25 and 35 cells), where BDF's is ~1e-5: its values
@@ -33,7 +33,7 @@ FULL = {"cells": [25, 35, 50, 70, 100, 140, 200], "rtols": [1e-4, 1e-5, 1e-6, 1e
         # extrapolate with the scheme's order, 2: the observed order of three levels moves
         # by ~0.1 with the last digits of the finest run (see docs/accuracy.md)
         "order": 2.0}
-QUICK = {"cells": [12, 25, 50], "rtols": [1e-4, 1e-6], "methods": ["BDF"], "order": 2.0}
+QUICK = {"resolutions": [12, 25, 50], "rtols": [1e-4, 1e-6], "methods": ["BDF"], "order": 2.0}
 
 
 def extrapolated_pairs(table) -> list[dict]:
@@ -49,7 +49,7 @@ def extrapolated_pairs(table) -> list[dict]:
         return out
     finest = round(1.0 / table.reference.spacings[-1])
     for s in table.series:
-        rows = {r.setting.cells: r for r in table.rows
+        rows = {r.setting.resolution: r for r in table.rows
                 if r.ok and r.setting.series == (s.discretiser, s.method, s.rtol)}
         for n in sorted(rows):
             if 2 * n not in rows or 2 * n >= finest:
@@ -71,7 +71,7 @@ def summarise(table, pairs: list[dict], cost: str) -> dict:
         pair = min((p for p in pairs if p["digits"] >= d), key=lambda p: p[cost], default=None)
         cheapest[str(d)] = {
             "single_run": None if row is None else {
-                "method": row.setting.method, "rtol": row.setting.rtol, "cells": row.setting.cells,
+                "method": row.setting.method, "rtol": row.setting.rtol, "cells": row.setting.resolution,
                 "value": row.value, "error": row.error, "digits": row.digits, "wall_s": row.wall_s,
                 "cpu_s": row.cpu_s},
             "extrapolated_pair": pair,
@@ -83,7 +83,7 @@ def summarise(table, pairs: list[dict], cost: str) -> dict:
                       "cells": [round(1.0 / h) for h in table.reference.spacings]},
         "cheapest": cheapest,
         "cost": cost,
-        "omissions": [{"method": r.setting.method, "rtol": r.setting.rtol, "cells": r.setting.cells,
+        "omissions": [{"method": r.setting.method, "rtol": r.setting.rtol, "cells": r.setting.resolution,
                        "status": r.status, "message": r.message} for r in table.omissions],
         "machine": {"cpus": os.cpu_count(), "load_average": os.getloadavg(),
                     "python": platform.python_version(), "bendoframe": bf.__version__,

@@ -7,13 +7,13 @@ import csv
 import importlib.util
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from bendoframe_plugins.finite_volume import FiniteVolume
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from paths import DOCS, EXAMPLES
 
 import bendoframe as bf
 from bendoframe import cli
@@ -26,10 +26,9 @@ from bendoframe.studies.convergence import (
     significant_digits,
     study,
 )
+from bendoframe.studies.convergence.reference import choose_reference
 from bendoframe.studies.convergence.settings import Setting, discretiser_label, parse_discretiser
-from bendoframe.studies.convergence.studies import _reference
 from bendoframe.studies.convergence.table import Row
-from paths import EXAMPLES, DOCS
 
 REFERENCE = EXAMPLES / "reference_finite_volume.toml"  # an algebraic scheme
 DOCS_FIGURES = DOCS / "figures"
@@ -123,7 +122,7 @@ def reference_study():
     # rtol = 1e-6 keeps the integrator's error out of the spatial one: at 20 cells it moves
     # t_0.7 by ~3e-5 (checked below against rtol = 1e-8), against a change of ~6e-4 from
     # 40 to 80 cells. Tighter tolerances at 80 cells cost minutes (see docs/accuracy.md).
-    return study(bf.load_scene(REFERENCE), cells=[20, 40, 80], rtols=[1e-6], progress=False)
+    return study(bf.load_scene(REFERENCE), resolutions=[20, 40, 80], rtols=[1e-6], progress=False)
 
 
 def test_observed_spatial_order_of_t07_is_two(reference_study):
@@ -145,7 +144,7 @@ def test_observed_spatial_order_of_t07_is_two(reference_study):
 
 def test_rtol_1e6_does_not_pollute_the_spatial_error(reference_study):
     coarse = reference_study.rows[0]
-    tight = bf.run_scene(bf.load_scene(REFERENCE, ["numerics.cells=20", "numerics.rtol=1e-8",
+    tight = bf.run_scene(bf.load_scene(REFERENCE, ["numerics.discretiser.cells=20", "numerics.rtol=1e-8",
                                                    "numerics.atol=1e-11"]))
     temporal = abs(coarse.value - tight.t_X(0.7))
     finest_difference = abs(reference_study.rows[1].value - reference_study.rows[2].value)
@@ -160,7 +159,7 @@ def test_the_error_at_finer_cells_falls_at_the_formal_order():
     # three-level limit of 20/40/80 cells is itself ~1e-4 low, pulled by the n^-3 and n^-4
     # terms those coarse levels still carry (docs/accuracy.md), so it cannot serve here.
     # (Not much finer: from ~140 cells round-off spoils t_0.7, see docs/accuracy.md.)
-    finer = study(bf.load_scene(REFERENCE), cells=[80, 100], rtols=[1e-6], progress=False,
+    finer = study(bf.load_scene(REFERENCE), resolutions=[80, 100], rtols=[1e-6], progress=False,
                   reference=CONTINUUM_T07)
     at_80, at_100 = (row.error for row in finer.rows)
     # each run carries a temporal error of up to ~3e-5 (see the rtol test above); the n^-3
@@ -193,7 +192,7 @@ def test_roundoff_in_the_front_speed_grows_like_a_high_power_of_the_cells():
     ],
 )
 def test_every_quantity_converges_at_second_order(quantity, overrides):
-    table = study(bf.load_scene(REFERENCE, overrides), cells=[10, 20, 40], rtols=[1e-6],
+    table = study(bf.load_scene(REFERENCE, overrides), resolutions=[10, 20, 40], rtols=[1e-6],
                   quantity=quantity, progress=False)
     assert [r.status for r in table.rows] == ["ok"] * 3
     # 10 cells are not far into the asymptotic range; measured orders are 2.00-2.03
@@ -201,7 +200,7 @@ def test_every_quantity_converges_at_second_order(quantity, overrides):
 
 
 def test_wall_shape_is_a_profile_and_its_table_shows_the_narrowest_gap():
-    table = study(bf.load_scene(REFERENCE), cells=[10, 20, 40], rtols=[1e-5], progress=False,
+    table = study(bf.load_scene(REFERENCE), resolutions=[10, 20, 40], rtols=[1e-5], progress=False,
                   quantity="wall_shape:0.1")
     row = table.rows[-1]
     assert row.value.shape == (201,)  # run.profile_points
@@ -223,7 +222,7 @@ def test_quantities_parse_and_refuse_bad_specs():
 
 def test_quantity_undefined_is_recorded_not_raised():
     # the run stops at t_end = 0.05, long before x_+ reaches 1: t_0.7 has no value
-    table = study(bf.load_scene(REFERENCE, ["run.t_end=0.05"]), cells=[10], rtols=[1e-6], progress=False)
+    table = study(bf.load_scene(REFERENCE, ["run.t_end=0.05"]), resolutions=[10], rtols=[1e-6], progress=False)
     (row,) = table.rows
     assert row.status == "undefined"
     assert "t_0.7 is undefined" in row.message and "t_end" in row.message
@@ -238,9 +237,9 @@ class _FailsWhenFine(FiniteVolume):
 
     name = "fails-when-fine"
 
-    def build(self, model, cells):
-        system = super().build(model, cells)
-        if cells >= 20:
+    def build(self, model):
+        system = super().build(model)
+        if self.params.cells >= 20:
             clean = system.rhs
             system.rhs = lambda t, y: clean(t, y) * (np.nan if np.real(t) > 0.01 else 1.0)
         return system
@@ -259,13 +258,14 @@ def plugins_with_a_broken_discretiser():
 
 def test_failed_and_invalid_settings_are_recorded_with_why(plugins_with_a_broken_discretiser, tmp_path):
     table = study(
-        bf.load_scene(REFERENCE, plugins=plugins_with_a_broken_discretiser), cells=[4, 10, 20],
+        bf.load_scene(REFERENCE, plugins=plugins_with_a_broken_discretiser), resolutions=[4, 10, 20],
         rtols=[1e-5], discretisers=["fails-when-fine"], plugins=plugins_with_a_broken_discretiser,
         progress=False,
     )
     assert [r.status for r in table.rows] == ["invalid", "ok", "failed"]
     invalid, _, failed = table.rows
-    assert "needs at least 8 cells" in invalid.message
+    # the scheme's own resolution parameter refuses it, by its name in the scene
+    assert "numerics.discretiser.cells" in invalid.message and "greater than or equal to 8" in invalid.message
     assert failed.message  # the integrator's own words
     assert table.omissions == [invalid, failed]
     assert table.reference.limit is None and "got 1" in table.reference.reason
@@ -279,21 +279,21 @@ def test_failed_and_invalid_settings_are_recorded_with_why(plugins_with_a_broken
 
 
 def test_a_run_over_budget_times_out_and_harder_settings_are_skipped():
-    table = study(bf.load_scene(REFERENCE), cells=[10, 20], rtols=[1e-4, 1e-5], budget_s=1e-9,
+    table = study(bf.load_scene(REFERENCE), resolutions=[10, 20], rtols=[1e-4, 1e-5], budget_s=1e-9,
                   progress=False)
     assert [r.status for r in table.rows] == ["timeout", "skipped", "skipped", "skipped"]
-    assert "budget" in table.rows[0].message and "not run" in table.rows[1].message
+    assert "budget" in table.rows[0].message and "not run: cells=10" in table.rows[1].message
 
 
 def test_the_reference_falls_back_to_a_looser_tolerance_whose_fine_runs_succeeded():
     def row(rtol, cells, value=None):
-        setting = Setting("fv", "BDF", rtol, 1e-3 * rtol, cells)
+        setting = Setting("fv", "BDF", rtol, 1e-3 * rtol, cells, "cells")
         return Row(setting, "ok", value=value) if value is not None else Row(setting, "failed", "gave up")
 
     exact, C = 1.0, 0.5
     rows = [row(1e-6, 10, exact + C / 100), row(1e-6, 20, exact + C / 400), row(1e-6, 40),
             *(row(1e-5, n, exact + C / n**2) for n in (10, 20, 40))]
-    series, estimate = _reference(rows, None, [{"name": "fv"}], ["BDF"], [1e-5, 1e-6])
+    series, estimate = choose_reference(rows, None, [{"name": "fv"}], ["BDF"], [1e-5, 1e-6])
     assert series == ("fv", "BDF", 1e-5)  # 1e-6 has only two values
     assert estimate.limit == pytest.approx(exact, abs=1e-12)
     assert estimate.order == pytest.approx(2.0, abs=1e-9)
@@ -309,7 +309,7 @@ def test_discretiser_specs_with_parameters():
 
 def test_bad_study_arguments_name_the_field():
     scene = bf.load_scene(REFERENCE)
-    for kwargs, field in [({"rtols": [0.0]}, "rtols"), ({"cells": []}, "cells"),
+    for kwargs, field in [({"rtols": [0.0]}, "rtols"), ({"resolutions": []}, "resolutions"),
                           ({"budget_s": -1.0}, "budget_s"), ({"repeat": 0}, "repeat")]:
         with pytest.raises(ValueError, match=field):
             study(scene, progress=False, **kwargs)
@@ -320,7 +320,7 @@ def test_bad_study_arguments_name_the_field():
 
 def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
     out = tmp_path / "study"
-    rc = cli.main(["convergence", str(REFERENCE), "--cells", "10,20,40", "--rtol", "1e-5",
+    rc = cli.main(["convergence", str(REFERENCE), "--resolutions", "10,20,40", "--rtol", "1e-5",
                    "--discretisers", "finite-volume,finite-volume:boundary_flux=paper",
                    "--out", str(out), "--no-progress"])
     printed = capsys.readouterr().out
@@ -329,7 +329,10 @@ def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
     with open(out / "convergence.csv", newline="") as fh:
         records = list(csv.DictReader(fh))
     assert len(records) == 6 and {r["status"] for r in records} == {"ok"}
-    assert {"cells", "rtol", "value", "error", "digits", "wall_s", "steps"} <= set(records[0])
+    assert {"resolution", "resolution_name", "rtol", "value", "error", "digits", "wall_s", "steps"} <= set(records[0])
+    assert [int(r["resolution"]) for r in records[:3]] == [10, 20, 40]
+    assert {r["resolution_name"] for r in records} == {"cells"}  # the scheme's own name
+    assert " cells " in printed.splitlines()[1]  # and the table's column is headed by it
     doc = json.loads((out / "convergence.json").read_text())
     assert doc["format"] == "bendoframe-convergence/1"
     # both boundary fluxes are second order (the paper's leaks volume at O(dz^2) only);
@@ -337,6 +340,7 @@ def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
     assert [s["discretiser"] for s in doc["series"]] == ["finite-volume", "finite-volume[boundary_flux=paper]"]
     for s in doc["series"]:
         assert s["order"] == pytest.approx(FORMAL_ORDER, abs=0.3)
+    assert [s["resolutions"] for s in doc["series"]] == [[10, 20, 40]] * 2
     assert doc["provenance"]["plugins"]  # which plugins made the numbers
     assert (out / "work_precision.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -344,7 +348,7 @@ def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--cells", "10,x"], "comma-separated list of integers"),
+        (["--resolutions", "10,x"], "comma-separated list of integers"),
         (["--rtol", "2"], "out of range"),
         (["--quantity", "speed"], "unknown quantity"),
         (["--budget", "0"], "must be > 0"),
@@ -355,3 +359,26 @@ def test_cli_refuses_bad_arguments(argv, message, capsys):
         cli.main(["convergence", str(REFERENCE), *argv])
     assert exit_.value.code == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_scheme_without_a_resolution_is_refused_in_one_line(capsys):
+    with pytest.raises(ValueError, match="'point-force' has no resolution to refine"):
+        study(bf.load_scene(REFERENCE), discretisers=["point-force"], progress=False)
+    # the study sets the resolution: a discretiser spec that gives one is refused, not overridden
+    with pytest.raises(ValueError, match="sets its cells itself"):
+        study(bf.load_scene(REFERENCE), discretisers=["finite-volume:cells=40"], progress=False)
+    assert cli.main(["convergence", str(REFERENCE), "--discretisers", "point-force", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "point-force" in err and len(err.strip().splitlines()) == 1
+
+
+def test_each_setting_sets_the_schemes_own_resolution_parameter():
+    # the scene's own cells (100) are replaced by the setting's, under the scheme's name
+    table = study(bf.load_scene(REFERENCE, ["run.t_end=0.05"]), resolutions=[12], rtols=[1e-5],
+                  quantity="x_plus_final", progress=False)
+    (row,) = table.rows
+    assert row.setting.resolution_label == "cells=12" and row.setting.discretiser == "finite-volume"
+    assert row.ok and table.scene["numerics"]["discretiser"]["cells"] == 100
+    direct = bf.run_scene(bf.load_scene(REFERENCE, ["run.t_end=0.05", "numerics.discretiser.cells=12",
+                                                    "numerics.rtol=1e-5", "numerics.atol=1e-7"]))
+    assert row.value == direct.x_plus[-1]  # the same run: the same number, to the last bit

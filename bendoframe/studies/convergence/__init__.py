@@ -1,8 +1,9 @@
 """Convergence and work-precision studies: how much accuracy each setting buys, and its cost.
 
-- :func:`study` runs a scene over cell counts, tolerances, discretisers and integrators
-  and returns a :class:`ConvergenceTable` (``rows``, ``reference``, ``observed_order``,
-  ``omissions``, ``cheapest(digits)``, ``to_csv``, ``to_json``);
+- :func:`study` runs a scene over a scheme's resolutions (its cells, its degree),
+  tolerances, discretisers and integrators and returns a :class:`ConvergenceTable`
+  (``rows``, ``reference``, ``observed_order``, ``omissions``, ``cheapest(digits)``,
+  ``to_csv``, ``to_json``);
 - :func:`work_precision` draws error against wall time, one line per series;
 - :mod:`.richardson` holds the extrapolation and the observed order;
 - :mod:`.quantities` the quantities of interest (``t_X:0.7``, ``x_plus_final``,

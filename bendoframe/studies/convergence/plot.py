@@ -1,7 +1,8 @@
 """The work-precision diagram: error against wall time, log axes, one line per series.
 
-A series is one discretiser with one integrator at one tolerance, its points the cell
-counts; colour tells discretiser and integrator apart, the marker the tolerance. The
+A series is one discretiser with one integrator at one tolerance, its points the scheme's
+resolutions (cells, degrees); colour tells discretiser and integrator apart, the marker the
+tolerance. The
 right-hand axis reads the error as significant digits of the reference. Drawn with
 matplotlib's object-oriented ``Figure`` on the Agg canvas: no pyplot state, no display.
 """
@@ -39,7 +40,8 @@ def work_precision(
 
     Points with zero error (a setting equal to a given reference) cannot sit on a log axis
     and are left out; failed settings are counted in the title (``title``, if given, is
-    put above that line). Each point is labelled with its cell count.
+    put above that line). Each point is labelled with its resolution, and the legend says
+    in brackets what that resolution is (``degree``, ``cells``).
     """
     if cost not in _COSTS:
         raise ValueError(f"cost must be one of {', '.join(_COSTS)}, got {cost!r}")
@@ -55,7 +57,7 @@ def work_precision(
     for pair in pairs:
         for rtol in rtols:
             pts = sorted(
-                (r.setting.cells, getattr(r, cost), r.error) for r in table.rows
+                (r.setting.resolution, getattr(r, cost), r.error) for r in table.rows
                 if (r.setting.discretiser, r.setting.method) == pair and r.setting.rtol == rtol
                 and r.ok and r.error is not None and r.error > 0.0
             )
@@ -65,7 +67,7 @@ def work_precision(
             c = f"C{colour % 10}"
             colour += 1
             ax.plot(spent, err, marker=markers[pair], color=c, lw=1.2, ms=5,
-                    label=f"{pair[0]} {pair[1]} rtol={rtol:.0e}")
+                    label=f"{pair[0]} {pair[1]} rtol={rtol:.0e} ({table.resolution_name((*pair, rtol))})")
             for k, cost_k, err_k in zip(n, spent, err):
                 ax.annotate(str(k), (cost_k, err_k), textcoords="offset points", xytext=(4, 3),
                             fontsize=6, color=c)

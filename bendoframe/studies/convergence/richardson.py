@@ -130,7 +130,7 @@ def richardson(h: Sequence[float], q: Sequence[Value], order: float | None = Non
     Parameters
     ----------
     h
-        Mesh spacings (e.g. 1 / cells), any order; they are sorted coarse to fine.
+        Mesh spacings (1 / resolution, e.g. 1 / cells), any order; they are sorted coarse to fine.
     q
         The quantity at each spacing: numbers, or arrays of one shape.
     order

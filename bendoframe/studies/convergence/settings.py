@@ -1,5 +1,5 @@
-"""The settings a study runs: a discretiser (by name, with parameters), an integrator, a
-tolerance and a cell count."""
+"""The settings a study runs: a discretiser (by name, with parameters) at one of its
+resolutions, an integrator and a tolerance."""
 
 from __future__ import annotations
 
@@ -14,19 +14,30 @@ DiscretiserSpec = str | Mapping[str, Any]
 
 @dataclass(frozen=True)
 class Setting:
-    """One point of the study: a discretiser at a resolution, an integrator at a tolerance."""
+    """One point of the study: a discretiser at a resolution, an integrator at a tolerance.
+
+    ``resolution`` is the value of the scheme's resolution parameter, ``resolution_name``
+    that parameter's name (``"degree"`` for spectral-pressure, ``"cells"`` for finite
+    volume): the scene of the setting gives it as ``numerics.discretiser.<name>``.
+    """
 
     discretiser: str  # label, e.g. "finite-volume" or "finite-volume[boundary_flux=paper]"
     method: str
     rtol: float
     atol: float
-    cells: int
+    resolution: int
+    resolution_name: str
     discretiser_spec: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
 
     @property
     def series(self) -> tuple[str, str, float]:
         """The line this setting lies on in the work-precision diagram."""
         return (self.discretiser, self.method, self.rtol)
+
+    @property
+    def resolution_label(self) -> str:
+        """The resolution in the scheme's own words, e.g. ``"cells=50"`` or ``"degree=8"``."""
+        return f"{self.resolution_name}={self.resolution}"
 
 
 def parse_discretiser(spec: DiscretiserSpec) -> dict[str, Any]:

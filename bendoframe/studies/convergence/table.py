@@ -24,7 +24,7 @@ from bendoframe.studies.convergence.settings import Setting
 #: statuses of a run that gave a value of the quantity
 OK = "ok"
 #: why a setting has no value (besides the run statuses such as ``failed``)
-INVALID = "invalid"  # the scene does not validate with this setting (e.g. too few cells)
+INVALID = "invalid"  # the scene does not validate with this setting (e.g. a resolution below the least)
 TIMEOUT = "timeout"  # the run exceeded the study's wall-time budget
 SKIPPED = "skipped"  # not run: a cheaper setting of the same series already timed out
 UNDEFINED = "undefined"  # the run ended normally but the quantity has no value
@@ -47,7 +47,7 @@ class Row:
     error: float | None = None  # distance to the reference (max norm for a wall shape)
     relative_error: float | None = None
     digits: float | None = None  # significant digits, see richardson.significant_digits
-    tol_error: float | None = None  # distance to the same cells at the tightest rtol
+    tol_error: float | None = None  # distance to the same resolution at the tightest rtol
 
     @property
     def ok(self) -> bool:
@@ -58,7 +58,8 @@ class Row:
         s = self.setting
         return {
             "discretiser": s.discretiser, "method": s.method, "rtol": s.rtol, "atol": s.atol,
-            "cells": s.cells, "status": self.status, "message": self.message,
+            "resolution": s.resolution, "resolution_name": s.resolution_name,
+            "status": self.status, "message": self.message,
             "value": self.summary, "error": self.error,
             "relative_error": self.relative_error, "digits": self.digits,
             "tol_error": self.tol_error, "wall_s": self.wall_s, "total_s": self.total_s, "cpu_s": self.cpu_s,
@@ -70,12 +71,13 @@ class Row:
 
 @dataclass(frozen=True)
 class SeriesOrder:
-    """The spatial convergence of one line: a discretiser and integrator at one rtol."""
+    """The spatial convergence of one line: a discretiser and integrator at one rtol, over
+    the ``resolutions`` that gave a value."""
 
     discretiser: str
     method: str
     rtol: float
-    cells: tuple[int, ...]
+    resolutions: tuple[int, ...]
     orders: tuple[float | None, ...]  # of each consecutive triple, coarse to fine
     estimate: RichardsonEstimate
 
@@ -134,42 +136,40 @@ class ConvergenceTable:
         good = [r for r in self.rows if r.ok and r.digits is not None and r.digits >= digits]
         return min(good, key=lambda r: getattr(r, cost), default=None)
 
+    def resolution_name(self, series: tuple[str, str, float] | None = None) -> str:
+        """The name of the resolution the rows of ``series`` (default: all rows) refine:
+        the scheme's own (``"degree"``, ``"cells"``), or ``"resolution"`` where schemes
+        that name it differently are mixed."""
+        names = {r.setting.resolution_name for r in self.rows if series is None or r.setting.series == series}
+        return names.pop() if len(names) == 1 else "resolution"
+
     # -- text ------------------------------------------------------------------------------
 
     def format(self) -> str:
         """The table a terminal shows: settings, values, errors, cost; then orders and omissions."""
-        head = f"{'discretiser':<22} {'method':<6} {'rtol':>7} {'cells':>6} {'status':<9} " \
+        name = self.resolution_name()
+        w = max(6, len(name))
+        head = f"{'discretiser':<22} {'method':<6} {'rtol':>7} {name:>{w}} {'status':<9} " \
                f"{'value':>14} {'error':>9} {'digits':>6} {'wall s':>8} {'steps':>6}"
         lines = [f"quantity {self.label} ({self.quantity})", head, "-" * len(head)]
         for r in self.rows:
             s = r.setting
             lines.append(
-                f"{s.discretiser:<22} {s.method:<6} {s.rtol:>7.0e} {s.cells:>6d} {r.status:<9} "
+                f"{s.discretiser:<22} {s.method:<6} {s.rtol:>7.0e} {s.resolution:>{w}d} {r.status:<9} "
                 f"{_fmt(r.summary, '14.10g')} {_fmt(r.error, '9.2e')} {_fmt(r.digits, '6.1f')} "
                 f"{_fmt(r.wall_s, '8.3f')} {_fmt(r.stats.get('steps'), '6d')}"
             )
-        lines.append("")
-        ref = self.reference
-        if ref.limit is None:
-            lines.append(f"reference: none ({ref.reason})")
-        else:
-            series = self.reference_series
-            where = "given" if series is None else "{} {} rtol={:.0e}".format(*series)
-            if series is not None:
-                where = f"{ref.reason} of {where}" if ref.reason else f"Richardson from {where}"
-            order = "" if ref.observed is None else f", observed order {ref.observed:.3f}"
-            if ref.order is not None and ref.order != ref.observed:
-                order += f", extrapolated with order {ref.order:g}"
-            unc = "" if ref.uncertainty is None else f" +- {ref.uncertainty:.2e}"
-            lines.append(f"reference {self.label} = {_describe(ref.limit)}{unc} ({where}{order})")
+        lines += ["", self._reference_line()]
         for s in self.series:
             orders = ", ".join(_fmt(p, ".3f") for p in s.orders)
-            lines.append(f"  order {s.discretiser} {s.method} rtol={s.rtol:.0e}, cells "
-                         f"{'/'.join(map(str, s.cells))}: {orders}")
-        for (disc, method, rtol), rate in self.rates:
-            fit = "-" if rate.digits_per_degree is None else f"{rate.digits_per_degree:.2f} digits per degree"
-            over = f" (fitted over N = {'/'.join(map(str, rate.degrees))})" if rate.degrees else ""
-            lines.append(f"  geometric rate {disc} {method} rtol={rtol:.0e}: {fit}{over}"
+            name = self.resolution_name((s.discretiser, s.method, s.rtol))
+            lines.append(f"  order {s.discretiser} {s.method} rtol={s.rtol:.0e}, {name} "
+                         f"{'/'.join(map(str, s.resolutions))}: {orders}")
+        for series, rate in self.rates:
+            name = self.resolution_name(series)
+            fit = "-" if rate.digits_per_unit is None else f"{rate.digits_per_unit:.2f} digits per {name}"
+            over = f" (fitted over {name} = {'/'.join(map(str, rate.resolutions))})" if rate.resolutions else ""
+            lines.append("  geometric rate {} {} rtol={:.0e}: ".format(*series) + fit + over
                          + (f" {rate.reason}" if rate.reason else ""))
         if self.stopped:
             lines.append(f"stopped early: {self.stopped}; the rows above are the finished ones")
@@ -177,9 +177,24 @@ class ConvergenceTable:
             lines.append(f"omitted ({len(self.omissions)} of {len(self.rows)} settings):")
             for r in self.omissions:
                 s = r.setting
-                lines.append(f"  {s.discretiser} {s.method} rtol={s.rtol:.0e} cells={s.cells}: "
+                lines.append(f"  {s.discretiser} {s.method} rtol={s.rtol:.0e} {s.resolution_label}: "
                              f"{r.status}: {r.message}")
         return "\n".join(lines)
+
+    def _reference_line(self) -> str:
+        """The reference, where it comes from and its observed order, in one line."""
+        ref = self.reference
+        if ref.limit is None:
+            return f"reference: none ({ref.reason})"
+        series = self.reference_series
+        where = "given" if series is None else "{} {} rtol={:.0e}".format(*series)
+        if series is not None:
+            where = f"{ref.reason} of {where}" if ref.reason else f"Richardson from {where}"
+        order = "" if ref.observed is None else f", observed order {ref.observed:.3f}"
+        if ref.order is not None and ref.order != ref.observed:
+            order += f", extrapolated with order {ref.order:g}"
+        unc = "" if ref.uncertainty is None else f" +- {ref.uncertainty:.2e}"
+        return f"reference {self.label} = {_describe(ref.limit)}{unc} ({where}{order})"
 
     # -- files -----------------------------------------------------------------------------
 
@@ -200,12 +215,15 @@ class ConvergenceTable:
                 "observed_order": ref.observed,
                 "monotone": ref.monotone, "reason": ref.reason,
                 "series": list(self.reference_series) if self.reference_series else None,
-                "cells": [round(1.0 / h) for h in ref.spacings],
+                "resolutions": [round(1.0 / h) for h in ref.spacings],
+                "resolution_name": self.resolution_name(self.reference_series),
             },
             "observed_order": self.observed_order,
             "series": [
                 {"discretiser": s.discretiser, "method": s.method, "rtol": s.rtol,
-                 "cells": list(s.cells), "orders": list(s.orders), "order": s.estimate.order,
+                 "resolutions": list(s.resolutions),
+                 "resolution_name": self.resolution_name((s.discretiser, s.method, s.rtol)),
+                 "orders": list(s.orders), "order": s.estimate.order,
                  "limit": _list(s.estimate.limit), "reason": s.estimate.reason}
                 for s in self.series
             ],
@@ -216,8 +234,9 @@ class ConvergenceTable:
             "study_budget_s": self.study_budget_s,
             "stopped": self.stopped or None,
             "geometric_rates": [
-                {"discretiser": d, "method": m, "rtol": r, "digits_per_degree": rate.digits_per_degree,
-                 "degrees": list(rate.degrees), "reason": rate.reason}
+                {"discretiser": d, "method": m, "rtol": r, "digits_per_unit": rate.digits_per_unit,
+                 "resolutions": list(rate.resolutions), "resolution_name": self.resolution_name((d, m, r)),
+                 "reason": rate.reason}
                 for (d, m, r), rate in self.rates
             ],
             "scene": self.scene,
