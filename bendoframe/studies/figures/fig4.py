@@ -118,26 +118,51 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
         {"drop.volume": grid["volumes"], "physics.bendability": grid["nus"]},
         x_plus=X,
     )
-    col = t_X_column(X)
-    data = pd.DataFrame(
+    data = map_data(table)
+    curve, touch_runs = touching_curve(
+        out_dir, settings, grid["touch_volumes"], grid["nu_max"], grid["levels"]
+    )
+    fig = draw(data, curve, nus=sorted({*grid["nus"], 0.0}), volumes=sorted(grid["volumes"]))
+    notes = {
+        "x_plus0": X,
+        "case_wall_s_total": float(table["wall_s"].sum() + touch_runs["wall_s"].sum()),
+        "touch_x_plus0": TOUCH_X_PLUS0,
+        "nu_max": grid["nu_max"],
+        "bisection_levels": grid["levels"],
+        "touch_cases": len(touch_runs),
+    }
+    extra = {
+        "touch": curve,
+        "touch-runs": touch_runs[
+            ["level", "V_hat", "nu", "status", "min_gap", "touch_t", "touch_x", "message"]
+        ],
+    }
+    return finish("fig4", out_dir, fig, data, settings, start, notes, extra)
+
+
+def map_data(table: pd.DataFrame) -> pd.DataFrame:
+    """The map's cases as the figure's table: t_0.7, the narrowest gap and how each ended."""
+    return pd.DataFrame(
         {
             "nu": table["nu"],
             "V_hat": table["V_hat"],
             "status": table["status"],
-            "t_07": table[col],
+            "t_07": table[t_X_column(X)],
             "min_gap": table["min_gap"],
             "min_gap_t": table["min_gap_t"],
             "volume_drift": table["volume_drift"],
             "message": table["message"],
         }
     ).sort_values(["V_hat", "nu"], ignore_index=True)
-    curve, touch_runs = touching_curve(
-        out_dir, settings, grid["touch_volumes"], grid["nu_max"], grid["levels"]
-    )
 
+
+def draw(data: pd.DataFrame, curve: pd.DataFrame, nus: list[float], volumes: list[float]) -> Figure:
+    """The map of t_0.7 over (V_hat, nu), the cells whose walls touched first shaded, and
+    the touching curve for x_+(0) = 0.6 with its bisection brackets as error bars.
+
+    ``nus`` includes the rigid row nu = 0, which has no case and is drawn blank.
+    """
     # As in the paper: V_hat across, nu up, so the touching curve is the upper one.
-    nus = sorted({*grid["nus"], 0.0})  # the rigid row nu = 0 is shown blank
-    volumes = sorted(grid["volumes"])
     field = data.pivot_table(index="nu", columns="V_hat", values="t_07", aggfunc="first")
     field = field.reindex(index=nus, columns=volumes)
     fig = Figure(figsize=(5.6, 4.2), layout="constrained")
@@ -180,18 +205,4 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
     handles.append(Patch(facecolor="white", edgecolor="0.55", label=r"blank: $\nu = 0$ (rigid) or failed"))
     # below the axes, so that no cell of the map is hidden
     fig.legend(handles=handles, fontsize=7, loc="outside lower center", ncols=2, frameon=False)
-    notes = {
-        "x_plus0": X,
-        "case_wall_s_total": float(table["wall_s"].sum() + touch_runs["wall_s"].sum()),
-        "touch_x_plus0": TOUCH_X_PLUS0,
-        "nu_max": grid["nu_max"],
-        "bisection_levels": grid["levels"],
-        "touch_cases": len(touch_runs),
-    }
-    extra = {
-        "touch": curve,
-        "touch-runs": touch_runs[
-            ["level", "V_hat", "nu", "status", "min_gap", "touch_t", "touch_x", "message"]
-        ],
-    }
-    return finish("fig4", out_dir, fig, data, settings, start, notes, extra)
+    return fig
