@@ -8,6 +8,7 @@ from pathlib import Path
 
 from bendoframe.cli import interrupts
 from bendoframe.host.manager import Plugins
+from bendoframe.interfaces.discretiser import Discretiser
 
 NAMES = ("fig3", "fig4", "small-volume", "trapping")
 
@@ -20,8 +21,9 @@ def register(subparsers) -> None:
     )
     p.add_argument("--quick", action="store_true", help="a few cases at a coarse setting (seconds)")
     p.add_argument("--discretiser", help="the scheme (default: the scenes' default, spectral-pressure)")
-    p.add_argument("--cells", type=int,
-                   help="cells (degree for spectral-pressure); default: the scheme's, or 8 with --quick")
+    p.add_argument("--resolution", type=int,
+                   help="the scheme's resolution (the degree of spectral-pressure, the cells of "
+                        "finite-volume); default: the scheme's, or 8 with --quick")
     p.add_argument(
         "--rtol", type=float, help="relative tolerance (default: the scheme's, or 1e-6 with --quick)"
     )
@@ -46,8 +48,7 @@ def register(subparsers) -> None:
 
 
 def _check(args: argparse.Namespace) -> str | None:
-    if args.cells is not None and args.cells < 4:
-        return f"--cells must be >= 4 (got {args.cells})"
+    """What is wrong with the options, in one line, or ``None``."""
     if args.rtol is not None and not 0.0 < args.rtol < 1.0:
         return f"--rtol must lie in 0 < rtol < 1 (got {args.rtol})"
     if args.jobs is not None and args.jobs < 1:
@@ -59,6 +60,21 @@ def _check(args: argparse.Namespace) -> str | None:
     return None
 
 
+def _check_resolution(resolution: int | None, scheme: type[Discretiser]) -> str | None:
+    """Why ``--resolution`` does not suit the scheme the figure runs on, or ``None``."""
+    if resolution is None:
+        return None
+    bounds = scheme.resolution_range()
+    if bounds is None:
+        return f"--resolution: {scheme.name} has no resolution to set"
+    low, high = bounds
+    if resolution < low or (high is not None and resolution > high):
+        name = scheme.settings.resolution
+        return (f"--resolution must lie in {low}..{high if high is not None else 'any'} for {scheme.name} "
+                f"(its {name}; got {resolution})")
+    return None
+
+
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     problem = _check(args)
     if problem:
@@ -67,11 +83,12 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     from bendoframe.studies.figures import (  # matplotlib loads only for this command
         FIGURES,
         Settings,
+        scheme_of,
     )
 
     settings = Settings(
         quick=args.quick,
-        cells=args.cells,
+        resolution=args.resolution,
         rtol=args.rtol,
         discretiser=args.discretiser,
         jobs=args.jobs,
@@ -81,6 +98,10 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         work_dir=args.work,
         plugin_modules=tuple(args.plugin),
     )
+    problem = _check_resolution(args.resolution, scheme_of(args.name, settings))
+    if problem:
+        print(f"bendoframe: {problem}", file=sys.stderr)
+        return 2
     options = {"lab": args.lab} if args.lab else {}
     try:
         made = FIGURES[args.name](args.output, settings, **options)

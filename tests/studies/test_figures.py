@@ -7,12 +7,12 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from paths import SUPPORT_PLUGINS
 
 from bendoframe.cli import main
 from bendoframe.studies.figures import Settings, fig4, small_volume
 from bendoframe.studies.figures.asymptotics import small_volume_prefactor, small_volume_t_X
 from bendoframe.studies.figures.fig3 import read_laboratory_points
-from paths import SUPPORT_PLUGINS
 
 QUICK = Settings(quick=True, jobs=1, progress=False)
 
@@ -144,17 +144,37 @@ def test_small_volume_quick_approaches_the_asymptote(tmp_path):
 def test_figure_command_rejects_bad_options(tmp_path, capsys):
     assert main(["figure", "fig4", "--quick", "--lab", "x.csv", "-o", str(tmp_path)]) == 2
     assert "fig3 only" in capsys.readouterr().err
-    assert main(["figure", "fig3", "--cells", "1", "-o", str(tmp_path)]) == 2
-    assert "--cells" in capsys.readouterr().err
+    # --resolution is the chosen scheme's, checked against the range its parameter accepts
+    for options, words in [(["--resolution", "1"], "4..128 for spectral-pressure (its degree"),
+                           (["--discretiser", "finite-volume", "--resolution", "4"], "8..2000 for finite-volume (its cells"),
+                           (["--discretiser", "point-force", "--resolution", "4"], "point-force has no resolution"),
+                           (["--resolution", "200"], "4..128")]:
+        assert main(["figure", "fig3", *options, "-o", str(tmp_path)]) == 2
+        err = capsys.readouterr().err
+        assert "--resolution" in err and words in err and len(err.strip().splitlines()) == 1, err
     bad = tmp_path / "lab.csv"
     bad.write_text("a,b\n1,2\n")
     assert main(["figure", "fig3", "--quick", "--lab", str(bad), "-o", str(tmp_path)]) == 2
     assert "nu, V_hat, t_07" in capsys.readouterr().err
 
 
+def test_the_resolution_is_set_as_the_schemes_own_parameter():
+    from bendoframe.studies.figures.trapping import _scene
+    from bendoframe.studies.trapping.authors import NUMERICS
+
+    fv = Settings(resolution=30, discretiser="finite-volume", rtol=1e-5)
+    assert fv.numerics() == {"discretiser": {"name": "finite-volume", "cells": 30}, "rtol": 1e-5, "atol": 1e-8}
+    # quick: the default scheme (named by the scene's validation) at degree 8, rtol 1e-6
+    assert QUICK.numerics() == {"discretiser": {"degree": 8}, "rtol": 1e-6, "atol": 1e-9}
+    assert Settings().numerics() == {}  # the scheme's defaults throughout
+    assert QUICK.describe()["resolution"] == 8 and QUICK.describe()["resolution_name"] == "degree"
+    # trapping runs the authors' scheme at the degree asked for, leaving their setting alone
+    assert _scene(Settings(resolution=10), 1.0)["numerics"]["discretiser"] == {"name": "spectral-pressure", "degree": 10}
+    assert NUMERICS["discretiser"] == {"name": "spectral-pressure", "degree": 12}
+
+
 def test_figure_runs_its_sweeps_with_the_plugins_given_by_p(monkeypatch, tmp_path):
     """``bendoframe -p MODULE figure ...`` hands the module to every worker of the sweep."""
-    from pathlib import Path
 
     from bendoframe.studies.figures import common
 

@@ -9,11 +9,24 @@ matplotlib and writes the data behind it (CSV) and a JSON note of settings and t
 The ``figures`` extra installs matplotlib (plots) with the ``sweep`` extra's packages.
 """
 
+from dataclasses import replace
+
+from bendoframe.interfaces.discretiser import Discretiser
 from bendoframe.studies.figures import fig3, fig4, small_volume, trapping
 from bendoframe.studies.figures.common import FigureData, Settings
+from bendoframe.studies.trapping.authors import NUMERICS
 
 #: name -> function(out_dir, settings, **options) -> FigureData
 FIGURES = {"fig3": fig3.make, "fig4": fig4.make, "small-volume": small_volume.make,
            "trapping": trapping.make}
 
-__all__ = ["FIGURES", "FigureData", "Settings"]
+
+def scheme_of(figure: str, settings: Settings) -> type[Discretiser]:
+    """The discretiser the cases of ``figure`` run on: for ``trapping`` the authors' setting
+    (:data:`~bendoframe.studies.trapping.authors.NUMERICS`), for the others ``settings``'."""
+    if figure == "trapping":
+        settings = replace(settings, discretiser=NUMERICS["discretiser"]["name"])
+    return settings.scheme()
+
+
+__all__ = ["FIGURES", "FigureData", "Settings", "scheme_of"]

@@ -13,12 +13,16 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 from matplotlib.figure import Figure
 
+from bendoframe.host.manager import Plugins, load_plugins
+from bendoframe.interfaces.discretiser import Discretiser
+from bendoframe.scenes.scene import Numerics
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.sweep.store import atomic_write_bytes
 
@@ -28,16 +32,18 @@ class Settings:
     """How finely a figure is computed and where its cases run.
 
     ``quick`` selects a few cases at a coarse setting (for tests and a first look); the
-    full grids follow the paper. Without ``cells`` and ``rtol`` the cases run the default
-    scheme at its defaults (``spectral-pressure``, six digits of the reference t_0.7);
-    ``quick`` runs it at degree 8, rtol 1e-6 (four digits). ``discretiser`` names
-    another scheme (``finite-volume`` with ``cells = 100`` is the paper's).
+    full grids follow the paper. Without ``resolution`` and ``rtol`` the cases run the
+    default scheme at its defaults (``spectral-pressure``, six digits of the reference
+    t_0.7); ``quick`` runs it at degree 8, rtol 1e-6 (four digits). ``discretiser`` names
+    another scheme (``finite-volume`` at ``resolution = 100`` cells is the paper's).
+    ``resolution`` is the scheme's own resolution parameter (the degree of
+    spectral-pressure, the cells of finite-volume), set as ``numerics.discretiser.<name>``.
     ``plugin_modules`` are loaded besides the installed plugins in every worker
     (``bendoframe -p``).
     """
 
     quick: bool = False
-    cells: int | None = None
+    resolution: int | None = None
     rtol: float | None = None
     discretiser: str | None = None
     jobs: int | None = None
@@ -52,34 +58,54 @@ class Settings:
         return Path(self.work_dir or out_dir / "sweeps") / name
 
     @property
-    def n_cells(self) -> int | None:
+    def resolution_asked(self) -> int | None:
         """The resolution asked for (``None``: the scheme's default)."""
-        return self.cells or (8 if self.quick else None)
+        return self.resolution or (8 if self.quick else None)
 
     @property
     def tolerance(self) -> float | None:
         """The rtol asked for (``None``: the scheme's default)."""
         return self.rtol or (1e-6 if self.quick else None)
 
+    def scheme(self) -> type[Discretiser]:
+        """The discretiser the cases run on: ``discretiser``, or the scenes' default."""
+        name = self.discretiser or Numerics.model_fields["discretiser"].default
+        return _plugins(self.plugin_modules)["discretiser"].get(name)
+
     def numerics(self) -> dict[str, Any]:
-        """The scene's ``[numerics]``: only what was asked for, the rest the scheme's defaults."""
-        out: dict[str, Any] = {}
-        if self.discretiser is not None:
-            out["discretiser"] = self.discretiser
-        if self.n_cells is not None:
-            out["cells"] = self.n_cells
+        """The scene's ``[numerics]``: only what was asked for, the rest the scheme's defaults.
+
+        A ``quick`` figure on a scheme without a resolution (point-force) runs it as it is;
+        a ``resolution`` given for one is refused (``ValueError``).
+        """
+        scheme = self.scheme()
+        table: dict[str, Any] = {} if self.discretiser is None else {"name": self.discretiser}
+        name = scheme.settings.resolution
+        if name is None and self.resolution is not None:
+            raise ValueError(f"discretiser {scheme.name!r} has no resolution to set")
+        if name is not None and self.resolution_asked is not None:
+            table[name] = self.resolution_asked
+        out: dict[str, Any] = {"discretiser": table} if table else {}
         if self.tolerance is not None:
             out["rtol"], out["atol"] = self.tolerance, self.tolerance * 1e-3
         return out
 
     def describe(self) -> dict[str, Any]:
+        """The settings as a figure's JSON note records them."""
         return {
             "quick": self.quick,
             "discretiser": self.discretiser or "default",
-            "cells": self.n_cells or "default",
+            "resolution": self.resolution_asked or "default",
+            "resolution_name": self.scheme().settings.resolution,
             "rtol": self.tolerance or "default",
             "max_wall_s": self.max_wall_s,
         }
+
+
+@cache
+def _plugins(modules: tuple[str, ...]) -> Plugins:
+    """The registries a figure's scheme is looked up in, once per set of ``-p`` modules."""
+    return load_plugins(modules)
 
 
 @dataclass

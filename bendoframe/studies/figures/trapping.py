@@ -4,7 +4,7 @@ maps of where a drop released from rest ends, over (x_+(0), nu) and over (x_+(0)
 The authors' law: a meniscus advances at p_a = -nu / h and recedes at
 p_r = -nu (1 + lambda) / h (in the ``hysteresis`` plugin: theta_r = 0 and
 theta_a = theta_ref = arccos(1 / (1 + lambda))). Each case runs on the spectral-pressure
-scheme (12 points, rtol 1e-6 unless set) to ``T_END``; its end is ``pinned`` (trapped,
+scheme (degree 12, rtol 1e-6 unless set) to ``T_END``; its end is ``pinned`` (trapped,
 coloured by the final x_+), ``reached_x1`` (escaped) or ``t_end`` (still moving).
 
 Over each map the quasi-static escape position is drawn: the largest x_+ at which any
@@ -15,6 +15,7 @@ it, and a drop released beyond it cannot stop.
 
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 import time
@@ -46,8 +47,11 @@ QUICK = {"x_plus0": [0.7, 0.85], "nus": [2.0], "lambdas": [0.02], "t_end": 10.0,
 
 
 def _scene(settings: Settings, t_end: float) -> dict:
+    """The authors' scene on their scheme (:data:`NUMERICS`), at the degree and rtol asked for."""
     rtol = settings.rtol or NUMERICS["rtol"]
-    numerics = {**NUMERICS, "cells": settings.cells or NUMERICS["cells"], "rtol": rtol, "atol": rtol * 1e-3}
+    numerics = {**copy.deepcopy(NUMERICS), "rtol": rtol, "atol": rtol * 1e-3}
+    if settings.resolution:
+        numerics["discretiser"]["degree"] = settings.resolution
     return authors_scene(0.7, NU, LAMBDA, t_end, numerics)
 
 
@@ -179,7 +183,7 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
     notes = {
         # the scheme actually used (settings.describe() reports the PRL figures' defaults)
         "discretiser": "spectral-pressure",
-        "points": settings.cells or 12,
+        "degree": settings.resolution or NUMERICS["discretiser"]["degree"],
         "rtol_used": settings.rtol or 1e-6,
         "volume": VOLUME,
         "t_end": grid["t_end"],

@@ -8,13 +8,14 @@ released from rest on a clamped/free strip.
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any
 
 VOLUME = 0.2
 #: The spectral-pressure setting of the anchor runs: the trapped position agrees with
 #: finite volumes at 100 cells to 1e-6 (docs/trapping.md), about a second a run.
-NUMERICS = {"discretiser": "spectral-pressure", "cells": 12, "rtol": 1e-6, "atol": 1e-9}
+NUMERICS = {"discretiser": {"name": "spectral-pressure", "degree": 12}, "rtol": 1e-6, "atol": 1e-9}
 
 
 def authors_law(lam: float) -> dict[str, Any]:
@@ -29,6 +30,6 @@ def authors_scene(x_plus: float, nu: float, lam: float, t_end: float,
     return {
         "drop": {"volume": VOLUME, "x_plus": x_plus},
         "physics": {"bendability": nu, "wetting": authors_law(lam)},
-        "numerics": dict(NUMERICS if numerics is None else numerics),
+        "numerics": copy.deepcopy(NUMERICS if numerics is None else numerics),
         "run": {"t_end": t_end},
     }
