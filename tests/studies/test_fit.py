@@ -50,7 +50,9 @@ def noisy_track(rng, name="synthetic", times=TIMES, **kw):
 def test_the_fast_scheme_is_used_unless_the_scene_names_one() -> None:
     assert bf.validate(mapping()).numerics.discretiser.name == "spectral-pressure"
     raw = {**REFERENCE, "numerics": {"discretiser": {"name": "finite-volume", "cells": 40}}}
-    assert fit_mapping(raw, bf.validate(raw))["numerics"]["cells"] == 40
+    assert fit_mapping(raw, bf.validate(raw))["numerics"]["discretiser"] == {"name": "finite-volume", "cells": 40}
+    # and the fast scheme is the spectral-pressure at degree 8, given as its own parameter
+    assert mapping()["numerics"]["discretiser"] == {"name": "spectral-pressure", "degree": 8}
 
 
 def test_a_time_offset_is_a_pure_shift_of_the_models_path() -> None:
@@ -220,7 +222,7 @@ MORE_BAD_KEYS = {
     "not-a-number": ("physics.wetting", "is not a number"),
     "bounds-reversed": ("physics.bendability=5:1", "LO < HI"),
     "no-such-key": ("physics.viscosity", "has no 'viscosity'"),
-    "integer-setting": ("numerics.cells", "not allowed"),
+    "integer-setting": ("numerics.discretiser.degree", "not allowed"),
     "bound-invalid": ("drop.volume=-1:0.5", "the bound -1 is not allowed"),
     "bounds-syntax": ("drop.volume=0.1", "bounds are LO:HI"),
     "twice": ("t0,t0", "listed twice"),

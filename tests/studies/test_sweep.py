@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from paths import EXAMPLES
 
 import bendoframe as bf
 from bendoframe.cli import main
@@ -28,7 +29,6 @@ from bendoframe.studies.sweep import (
     sweep_from_mapping,
 )
 from bendoframe.studies.sweep.store import SweepStore, atomic_write_bytes
-from paths import EXAMPLES
 
 # A coarse but converged-enough reference drop: 20 cells, rtol 1e-5 (each case ~1 s).
 BASE = {
@@ -50,9 +50,9 @@ def spec(tmp_path: Path, axes: dict, **kw) -> SweepSpec:
 @settings(max_examples=40)  # no simulation here: cheap examples, so more of them
 @given(st.lists(st.integers(1, 4), min_size=1, max_size=3))
 def test_product_has_every_combination_once_and_ids_ignore_axis_order(lengths):
-    keys = ["physics.bendability", "drop.volume", "numerics.cells"][: len(lengths)]
+    keys = ["physics.bendability", "drop.volume", "numerics.discretiser.cells"][: len(lengths)]
     axes = {
-        k: [float(i + 1) if k != "numerics.cells" else 20 + i for i in range(n)]
+        k: [float(i + 1) if k != "numerics.discretiser.cells" else 20 + i for i in range(n)]
         for k, n in zip(keys, lengths)
     }
     cases = expand(SweepSpec(base=BASE, axes=axes))
@@ -198,7 +198,7 @@ def test_an_interrupt_stops_the_worker_processes_at_once(tmp_path):
     # One case fails validation at once; the other two would run for minutes (100 cells,
     # rtol 1e-10). Ctrl-C after the first record must not wait for them.
     s = spec(tmp_path, {"drop.volume": [2.0, 0.2, 0.25]})
-    s = s.model_copy(update={"set": ["numerics.cells=100", "numerics.rtol=1e-10"]})
+    s = s.model_copy(update={"set": ["numerics.discretiser.cells=100", "numerics.rtol=1e-10"]})
 
     def interrupt(record):
         raise KeyboardInterrupt
@@ -278,7 +278,7 @@ def test_local_processes_and_a_dask_cluster_give_the_same_records(tmp_path):
 def test_the_sweep_command_runs_resumes_and_rejects_bad_files(tmp_path, capsys):
     (tmp_path / "scene.toml").write_text(
         "[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n"
-        "[numerics]\ndiscretiser = \"finite-volume\"\ncells = 20\nrtol = 1e-5\natol = 1e-8\n"
+        "[numerics]\ndiscretiser = { name = \"finite-volume\", cells = 20 }\nrtol = 1e-5\natol = 1e-8\n"
     )
     (tmp_path / "nu.toml").write_text(
         '[sweep]\nbase = "scene.toml"\nt_X = [0.7, 0.9]\n[axes]\n"physics.bendability" = [5.0, 7.0]\n'

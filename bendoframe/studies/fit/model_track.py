@@ -16,6 +16,7 @@ ever seeing a NaN.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 from dataclasses import dataclass, field
@@ -41,7 +42,7 @@ from bendoframe.studies.fit.track import LENGTH_UNITS, TIME_UNITS, Track, resolv
 #: recorded speeds, which at degree 8 part from the path's slope by 1e-2 late in a run,
 #: and over Radau's long steps that made the covariance's difference quotients see the
 #: step sequence (the exactly degenerate (E, b) pair measured a correlation of -0.9987).
-FAST_NUMERICS = {"discretiser": "spectral-pressure", "cells": 8, "rtol": 1e-6, "method": "BDF"}
+FAST_NUMERICS = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "method": "BDF"}
 #: The run is asked to last this much longer than the track's last time needs, so that a
 #: later t0 a little earlier can use the same run.
 _T_END_MARGIN = 1.25
@@ -61,7 +62,7 @@ def fit_mapping(raw: dict[str, Any], scene: Scene) -> dict[str, Any]:
     """The scene as a mapping, with the fast scheme unless ``raw`` names a discretiser."""
     mapping = scene.model_dump(mode="json")
     if "discretiser" not in (raw.get("numerics") or {}):
-        mapping["numerics"] = {**mapping["numerics"], **FAST_NUMERICS}
+        mapping["numerics"] = {**mapping["numerics"], **copy.deepcopy(FAST_NUMERICS)}
     return mapping
 
 

@@ -7,7 +7,7 @@ A sweep file is TOML (or JSON/YAML, like a scene)::
     output = "sweep_nu"            # record directory, from the current one (default: file stem)
     combine = "product"            # every combination of the axes, or "zip" them in step
     t_X = [0.7, 0.8]               # record t_X for these X (default [0.7])
-    set = ["numerics.cells=8"]     # overrides applied to the base before the axes
+    set = ["numerics.discretiser.degree=8"]  # overrides applied to the base before the axes
     max_wall_s = 600               # give up on a case after this long (default: never)
 
     [axes]                         # any scene field, by its dotted name
