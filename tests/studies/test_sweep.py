@@ -121,6 +121,8 @@ def test_the_example_sweep_file_validates():
     assert s.output == Path("sweep_nu") and s.t_X == [0.7, 0.8]
     for case in cases:  # every case is a valid scene
         bf.validate(case.scene)
+    # by its packaged name, its base is found beside it (as `bendoframe sweep example:sweep_nu`)
+    assert load_sweep("example:sweep_nu") == s
 
 
 # -- running: failures, resume, atomic files -----------------------------------------------

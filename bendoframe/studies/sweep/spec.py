@@ -29,7 +29,13 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from bendoframe.scenes.scene_io import SceneError, apply_overrides, format_errors, read_mapping
+from bendoframe.scenes.scene_io import (
+    SceneError,
+    apply_overrides,
+    format_errors,
+    read_mapping,
+    scene_file,
+)
 
 _RANGE_KEYS = {"start", "stop", "num", "scale"}
 #: The most cases one sweep may hold; counted from the axis lengths before any case is made.
@@ -198,12 +204,13 @@ def _prefixed(exc: ValidationError) -> str:
 def load_sweep(path: str | Path, output: str | Path | None = None) -> SweepSpec:
     """Read and validate a sweep file.
 
-    The base scene is found relative to the sweep file; the output directory (``output``,
-    else ``sweep.output``, else the file's stem) relative to the current directory, as
-    ``bendoframe run`` writes its result here.
+    The base scene is found relative to the sweep file (a packaged ``example:NAME``'s
+    beside the example); the output directory (``output``, else ``sweep.output``, else the
+    file's stem) relative to the current directory, as ``bendoframe run`` writes its
+    result here.
     """
-    path = Path(path)
     try:
+        path = scene_file(path)
         data = read_mapping(path, "sweep")
     except SceneError as exc:
         raise SweepError(f"sweep file: {exc}") from None
