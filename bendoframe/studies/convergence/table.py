@@ -137,9 +137,8 @@ class ConvergenceTable:
         return min(good, key=lambda r: getattr(r, cost), default=None)
 
     def resolution_name(self, series: tuple[str, str, float] | None = None) -> str:
-        """The name of the resolution the rows of ``series`` (default: all rows) refine:
-        the scheme's own (``"degree"``, ``"cells"``), or ``"resolution"`` where schemes
-        that name it differently are mixed."""
+        """What the rows of ``series`` (default: all) refine, by the scheme's own name
+        (``"degree"``, ``"cells"``), or ``"resolution"`` where schemes naming it differently mix."""
         names = {r.setting.resolution_name for r in self.rows if series is None or r.setting.series == series}
         return names.pop() if len(names) == 1 else "resolution"
 
@@ -221,9 +220,8 @@ class ConvergenceTable:
             "observed_order": self.observed_order,
             "series": [
                 {"discretiser": s.discretiser, "method": s.method, "rtol": s.rtol,
-                 "resolutions": list(s.resolutions),
                  "resolution_name": self.resolution_name((s.discretiser, s.method, s.rtol)),
-                 "orders": list(s.orders), "order": s.estimate.order,
+                 "resolutions": list(s.resolutions), "orders": list(s.orders), "order": s.estimate.order,
                  "limit": _list(s.estimate.limit), "reason": s.estimate.reason}
                 for s in self.series
             ],
