@@ -24,7 +24,6 @@ from __future__ import annotations
 from abc import abstractmethod
 from collections.abc import Callable
 from functools import partial
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,19 +34,16 @@ from bendoframe.interfaces.status import Status
 from bendoframe.interfaces.system import System
 from bendoframe.interfaces.wetting import MeniscusMode, MeniscusState, Side
 
-if TYPE_CHECKING:
-    from bendoframe.interfaces.model import Model
-
 ADVANCING, RECEDING, PINNED = MeniscusMode.ADVANCING, MeniscusMode.RECEDING, MeniscusMode.PINNED
 
 
 class PinnableSystem(System):
     """A system that can hold either meniscus pinned (a mixin beside the system's form).
 
+    The system's ``model.wetting`` is the pinning law.
+
     Attributes
     ----------
-    model : Model
-        The model the system discretises; ``model.wetting`` is the pinning law.
     modes : dict[Side, MeniscusMode] or None
         The present mode of each meniscus, which the right-hand side imposes; ``None`` when
         the wetting law does not pin (the system then has no switches and runs the paper's
@@ -56,7 +52,6 @@ class PinnableSystem(System):
         The modes at t = 0 (empty unless the law pins), recorded as the first state changes.
     """
 
-    model: Model
     modes: dict[Side, MeniscusMode] | None = None
 
     @abstractmethod
