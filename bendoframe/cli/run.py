@@ -24,8 +24,8 @@ from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.status import Status
 from bendoframe.results.atomic_file import OutputPathError, check_output
 from bendoframe.results.result import Result
-from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.input_limits import shorten
+from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import load_scene
 from bendoframe.solver.observers import Progress
 
