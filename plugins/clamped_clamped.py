@@ -23,7 +23,6 @@ class ClampedClamped(BeamSupport):
     """
 
     name = "clamped-clamped"
-    free_end = False
 
     def conditions(self) -> SupportConditions:
         return SupportConditions(

@@ -25,6 +25,7 @@ from bendoframe.interfaces.params import Plugin
 from bendoframe.interfaces.status import Status
 
 if TYPE_CHECKING:
+    from bendoframe.interfaces.resolution import SpatialError
     from bendoframe.interfaces.system import System
 
 #: A step's interpolant: the state y(t) for t in the step.
@@ -84,7 +85,8 @@ class Observer(Plugin):
         """The run starts: ``step.t_old == step.t == 0`` and ``step.y`` is the initial state."""
 
     def changing(self) -> None:
-        """The system is about to change its discrete state (a meniscus mode)."""
+        """The system is about to change its discrete state (a meniscus mode), or the run to
+        go on in another system (a new resolution): later steps carry the new one."""
 
     def accepted(self, step: Step) -> Stop | None:
         """The run has advanced by ``step``; return a :class:`Stop` to end it here."""

@@ -62,10 +62,10 @@ def check_well_posed(support: SupportConditions) -> None:
 
 
 class BeamSupport(Plugin):
-    """How the strip is held at x = 0 and x = 1 (the paper: clamped at 0, free at 1)."""
+    """How the strip is held at x = 0 and x = 1 (the paper: clamped at 0, free at 1).
 
-    #: True when the far end can move, so the drop is expected to leave at x = 1.
-    free_end: bool = True
+    The conditions are all a support says: where a drop goes (out by either end, or to rest)
+    is the model's doing, found by the run."""
 
     @abstractmethod
     def conditions(self) -> SupportConditions:

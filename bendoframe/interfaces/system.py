@@ -29,6 +29,10 @@ class System(ABC):
 
     #: The model the system discretises (its plugins, bendability and drop).
     model: Model
+    #: The value of the scheme's resolution parameter this system was built at (``None``
+    #: for a scheme without one); a :class:`~bendoframe.interfaces.resolution.Resolvable`
+    #: system may be rebuilt at another during a run.
+    resolution: int | None = None
     #: How the evolution is written (``"ode"`` or ``"balance"``): set by the form's subclass.
     form: ClassVar[str]
     #: True when the semi-discrete equations keep the drop volume exactly (eq. S18 summed

@@ -61,7 +61,7 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
     """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
 
     def __init__(self, system: BalanceSystem, t0: float, y0: np.ndarray, t_bound: float,
-                 rtol: float = 1e-6, atol: float = 1e-9) -> None:
+                 rtol: float = 1e-6, atol: float = 1e-9, first_step: float | None = None) -> None:
         self.system = system
         self.t, self.y = float(t0), np.array(y0, dtype=float)
         self.t_bound = float(t_bound)
@@ -73,7 +73,9 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
         self.phi, self.frame, self.force = self._balance(self.t, self.y)
         self._volume = self._volume_of(self.phi)
-        self.h = self._first_step()
+        # a run that goes on in another system of the same motion (a new resolution) goes on
+        # with its step; a fresh start grows from one tolerance unit of change
+        self.h = self._first_step() if first_step is None else min(first_step, self.t_bound - self.t)
         self._jacobian = self._matrices = self._lu = None
         self._fresh = False  # the matrices were evaluated for this step
         self._rate: float | None = None  # Newton's last contraction rate with these matrices

@@ -19,6 +19,7 @@ from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.resolution_control import ResolutionControl, Review
 from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import Stepper, make_stepper
 from bendoframe.solver.switching import ChatteringError, Switching
@@ -39,6 +40,8 @@ class Outcome:
     state_changes: list[dict] = field(default_factory=list)
     stats: dict[str, int] = field(default_factory=dict)
     wall_s: float = 0.0
+    #: Where the run went on in another system: ``{"t", "kind", ...}`` in time order.
+    transitions: list[dict] = field(default_factory=list)
 
 
 class Controller:
@@ -46,12 +49,18 @@ class Controller:
 
     ``observers`` see every step before the terminal events are acted on (guards, recorders,
     progress); ``limits`` see it after (a step limit does not hide an event in its last step).
+    With ``resolution``, a resolvable system's spatial error is reviewed after every accepted
+    step, and the run goes on at the resolution the review chooses
+    (:mod:`~bendoframe.solver.resolution_control`).
     """
 
     def __init__(self, system: System, settings: RunSettings, *,
-                 observers: Sequence[Observer] = (), limits: Sequence[Observer] = ()) -> None:
+                 observers: Sequence[Observer] = (), limits: Sequence[Observer] = (),
+                 resolution: ResolutionControl | None = None) -> None:
         self.system, self.settings = system, settings
         self.observers, self.limits = list(observers), list(limits)
+        self.resolution = resolution
+        self.transitions: list[dict] = []
         self.switching = Switching(system) if system.switches() else None
         self.rest = (None if settings.rest_speed is None
                      else MeanSpeedWatch(system.menisci(system.y0), settings.rest_speed))
@@ -61,10 +70,25 @@ class Controller:
         """The terminal events of the system's present state (its modes may change them)."""
         return standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
 
-    def _new_stepper(self, t: float, y: np.ndarray) -> None:
+    def _new_stepper(self, t: float, y: np.ndarray, first_step: float | None = None) -> None:
         s = self.settings
-        self.stepper = make_stepper(self.system, t, y, s.t_end, method=s.method, rtol=s.rtol, atol=s.atol)
+        self.stepper = make_stepper(self.system, t, y, s.t_end, method=s.method, rtol=s.rtol, atol=s.atol,
+                                    first_step=first_step)
         self.events = self._events()
+
+    def _go_on_in(self, system: System, t: float, y: np.ndarray, record: dict) -> None:
+        """The run goes on in ``system`` from ``(t, y)`` (the same motion in another state
+        layout): the observers are told, the change is logged, a stepper starts there with the
+        step the last one would have taken."""
+        for observer in self.observers:
+            observer.changing()
+        self.transitions.append({"t": float(t), **record})
+        step = self.stepper.step_size
+        self.retired.append(self.stepper)
+        self.system, self.y = system, y
+        if self.switching is not None:
+            self.switching.follow(system)
+        self._new_stepper(t, y, first_step=step)
 
     def run(self) -> Outcome:
         """Integrate, and say how the run ended."""
@@ -83,7 +107,7 @@ class Controller:
             stop = Stop(Status.INTERRUPTED, f"interrupted at t={self.y_time:.6g}")
         return Outcome(status=stop.status, message=stop.message, y_final=np.asarray(self.y), system=self.system,
                        state_changes=self._state_changes(), stats=self._stats(),
-                       wall_s=time.perf_counter() - start)
+                       wall_s=time.perf_counter() - start, transitions=self.transitions)
 
     @property
     def y_time(self) -> float:
@@ -108,12 +132,33 @@ class Controller:
             return Stop(Status.FAILED, f"the state became non-finite at t={self.stepper.t:.6g}")
         return None
 
+    def _review(self, t_old: float) -> Review | None:
+        """The resolution control's verdict on the step just taken (``None`` without one); a
+        step to take again at a finer resolution is taken again here, from its start."""
+        if self.resolution is None:
+            return None
+        review = self.resolution.review(self.system, t_old, self.stepper.t, self.stepper.y)
+        if review.redo:
+            self._resolve(t_old, self.y, review)
+        return review
+
+    def _resolve(self, t: float, y: np.ndarray, review: Review) -> None:
+        """Go on at the resolution ``review`` chose, from ``(t, y)``."""
+        old = self.system.resolution
+        system, carried = self.system.at_resolution(t, y, review.resolution)
+        self._go_on_in(system, t, carried, {"kind": "resolution", "from": old, "to": review.resolution,
+                                            "redo": review.redo})
+
     def _advance(self) -> Stop | None:
-        """One accepted step: events, state changes, observers; a :class:`Stop` ends the run."""
+        """One accepted step: its review, events, state changes, observers; a :class:`Stop`
+        ends the run."""
         t_old = self.stepper.t
         failure = self._step()
         if failure is not None:
             return failure
+        review = self._review(t_old)
+        if review is not None and review.redo:
+            return None
         stepper = self.stepper
         dense = stepper.dense_output()
         hit = first_crossing(self.events, dense, t_old, stepper.t, stepper.y)
@@ -130,7 +175,7 @@ class Controller:
                 self._new_stepper(t_change, self.y)
                 return None
         y = stepper.project(dense(t_stop)) if hit else stepper.y
-        step = Step(t_old, t_stop, y, dense, self.system)
+        step = Step(t_old, t_stop, y, dense, self.system, error=None if review is None else review.error)
         stop = self._observe(step, self.observers)
         if stop is not None:
             return stop
@@ -139,7 +184,10 @@ class Controller:
             return self._terminal(hit[0], t_stop, y)
         if stepper.finished:
             return Stop(Status.T_END)
-        return self._observe(step, self.limits)
+        stop = self._observe(step, self.limits)
+        if stop is None and review is not None and review.resolution is not None:
+            self._resolve(t_stop, y, review)
+        return stop
 
     def _state_changes_until(self, dense, t_from: float, t_to: float) -> float | None:
         """Apply the state changes in (t_from, t_to]; the time of the first that needs a restart."""

@@ -18,15 +18,19 @@ from bendoframe.solver.observers import (
 )
 from bendoframe.solver.profile_record import ProfileRecord
 from bendoframe.solver.record import Recorder, Trajectory
+from bendoframe.solver.resolution_control import ResolutionControl
 from bendoframe.solver.settings import RunSettings
 
 
-def integrate(system: System, settings: RunSettings, observers: Sequence[Observer] = ()) -> Trajectory:
+def integrate(system: System, settings: RunSettings, observers: Sequence[Observer] = (),
+              resolution: ResolutionControl | None = None) -> Trajectory:
     """Integrate ``system`` from t = 0 until an event fires, ``t_end``, a limit or a failure.
 
     The run's own observers record the path and the kept wall profiles and guard the volume
     (:mod:`~bendoframe.solver.observers`); ``observers`` (a scene's observer plugins, progress
-    bars, watchdogs) see every step after them, and the limits last.
+    bars, watchdogs) see every step after them, and the limits last. With ``resolution`` a
+    resolvable system's spatial error is estimated at every step, and its resolution chosen
+    by it if the control adapts (:mod:`~bendoframe.solver.resolution_control`).
     """
     recorder = Recorder()
     profiles = ProfileRecord(settings.profiles, np.asarray(settings.profile_x, dtype=float), settings.t_end)
@@ -39,7 +43,8 @@ def integrate(system: System, settings: RunSettings, observers: Sequence[Observe
         limits.append(StepLimit(settings.max_steps))
     if settings.max_wall_s is not None:
         limits.append(WallClock(settings.max_wall_s))
-    outcome = Controller(system, settings, observers=own + list(observers), limits=limits).run()
+    outcome = Controller(system, settings, observers=own + list(observers), limits=limits,
+                         resolution=resolution).run()
     profiles.finish(outcome.system, recorder.columns["t"][-1], outcome.y_final)
     arrays = recorder.arrays(np.array(profiles.t), profiles.x,
                              np.array(profiles.h).reshape(len(profiles.t), profiles.x.size))
@@ -47,4 +52,5 @@ def integrate(system: System, settings: RunSettings, observers: Sequence[Observe
         **{name: getattr(arrays, name) for name in arrays.names()},
         status=outcome.status, message=outcome.message, stats={"steps": recorder.steps, **outcome.stats},
         wall_s=outcome.wall_s, state_changes=outcome.state_changes, y_final=outcome.y_final,
+        transitions=outcome.transitions,
     )

@@ -27,7 +27,7 @@ class PathRecorder(Observer):
         self.recorder.state(step.system, step.t, step.y)
 
     def accepted(self, step: Step) -> None:
-        self.recorder.state(step.system, step.t, step.y)
+        self.recorder.state(step.system, step.t, step.y, step.error)
 
     def value(self) -> None:
         return None  # the path is the result's arrays

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from bendoframe.interfaces import Status, System
+from bendoframe.interfaces.resolution import SpatialError
 
 
 @dataclass
@@ -22,6 +24,12 @@ class RunArrays:
     volume: np.ndarray
     min_gap: np.ndarray
     min_gap_x: np.ndarray
+    #: The scheme's resolution at each state (NaN for a scheme without one), and its own
+    #: estimate of its relative spatial error there, of the rates and of the narrowest gap
+    #: (NaN where the scheme makes none).
+    resolution: np.ndarray
+    rate_error: np.ndarray
+    gap_error: np.ndarray
     profile_t: np.ndarray
     profile_x: np.ndarray
     profile_h: np.ndarray
@@ -47,9 +55,12 @@ class Trajectory(RunArrays):
     wall_s: float = 0.0
     state_changes: list[dict] = field(default_factory=list)
     y_final: np.ndarray | None = None
+    #: Where the run went on in another system (a new resolution), in time order.
+    transitions: list[dict] = field(default_factory=list)
 
 
-_PATH = ("t", "x_minus", "x_plus", "dx_minus", "dx_plus", "volume", "min_gap", "min_gap_x")
+_PATH = ("t", "x_minus", "x_plus", "dx_minus", "dx_plus", "volume", "min_gap", "min_gap_x",
+         "resolution", "rate_error", "gap_error")
 
 
 @dataclass
@@ -58,13 +69,17 @@ class Recorder:
 
     columns: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in _PATH})
 
-    def state(self, system: System, t: float, y: np.ndarray) -> None:
-        """Record the state ``y`` of ``system`` at ``t``."""
+    def state(self, system: System, t: float, y: np.ndarray, error: SpatialError | None = None) -> None:
+        """Record the state ``y`` of ``system`` at ``t``, with the system's estimate of its
+        spatial error there (``error``, if it made one)."""
         c = self.columns
         xm, xp = system.menisci(y)
         gap, where = system.min_gap(y)
         back, front = (float(np.real(v)) for v in system.meniscus_speeds(t, y))
-        for name, value in zip(_PATH, (float(t), xm, xp, back, front, system.volume(y), gap, where)):
+        resolution = math.nan if system.resolution is None else float(system.resolution)
+        rates, gaps = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
+        values = (float(t), xm, xp, back, front, system.volume(y), gap, where, resolution, rates, gaps)
+        for name, value in zip(_PATH, values):
             c[name].append(value)
 
     @property

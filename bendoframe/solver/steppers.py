@@ -55,6 +55,11 @@ class Stepper(ABC):
     def counts(self) -> dict[str, int]:
         """The work done so far: evaluations, Jacobians, LU decompositions."""
 
+    @property
+    def step_size(self) -> float | None:
+        """The size of the next step the stepper would try (``None`` where it does not say)."""
+        return None
+
 
 class NDFStepper(Stepper):
     """The NDF/BDF integrator (:mod:`~bendoframe.solver.balance_bdf`) on a system in balance form,
@@ -84,13 +89,18 @@ class NDFStepper(Stepper):
         grouped = self.jacobian.evaluations * len(self.jacobian.groups) if self.jacobian else 0
         return {**self.solver.counts(), "rhs_evaluations_in_jacobians": grouped}
 
+    @property
+    def step_size(self) -> float:
+        return float(self.solver.h)
 
-def _balance(system, t0, y0, t_end, rtol, atol) -> Stepper:
+
+def _balance(system, t0, y0, t_end, rtol, atol, first_step) -> Stepper:
+    # the BDF starts at order 1 (backward Euler), so from a step of its own
     return NDFStepper(BalanceBDF(system, t0, y0, t_end, rtol=rtol, atol=atol))
 
 
-def _balance_radau(system, t0, y0, t_end, rtol, atol) -> Stepper:
-    return NDFStepper(BalanceRadau(system, t0, y0, t_end, rtol=rtol, atol=atol))
+def _balance_radau(system, t0, y0, t_end, rtol, atol, first_step) -> Stepper:
+    return NDFStepper(BalanceRadau(system, t0, y0, t_end, rtol=rtol, atol=atol, first_step=first_step))
 
 
 class ScipyStepper(Stepper):
@@ -131,7 +141,7 @@ def _jacobian(system: OdeSystem) -> tuple[Callable, GroupedJacobian | None]:
     return grouped, grouped
 
 
-def _ode_bdf(system: OdeSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+def _ode_bdf(system: OdeSystem, t0, y0, t_end, rtol, atol, first_step) -> Stepper:
     from bendoframe.solver.ode_form import OdeBDF  # sparse LU: only for ODE systems
 
     jac, grouped = _jacobian(system)
@@ -140,11 +150,12 @@ def _ode_bdf(system: OdeSystem, t0, y0, t_end, rtol, atol) -> Stepper:
     return NDFStepper(solver, grouped)
 
 
-def _radau(system: OdeSystem, t0, y0, t_end, rtol, atol) -> Stepper:
+def _radau(system: OdeSystem, t0, y0, t_end, rtol, atol, first_step) -> Stepper:
     from scipy.integrate import Radau  # scipy.integrate loads only for the scenes that ask for it
 
     jac, grouped = _jacobian(system)
-    return ScipyStepper(Radau(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol, jac=jac), grouped)
+    first = None if first_step is None else min(first_step, t_end - t0)
+    return ScipyStepper(Radau(system.rhs, t0, y0, t_end, rtol=rtol, atol=atol, jac=jac, first_step=first), grouped)
 
 
 #: (system form, numerics.method) -> how to make its stepper.
@@ -162,8 +173,10 @@ def methods_for(form: str) -> list[str]:
 
 
 def make_stepper(system: System, t0: float, y0: np.ndarray, t_end: float, *,
-                 method: str, rtol: float, atol: float) -> Stepper:
-    """The stepper for ``system`` (by its declared form) and ``method``, started at ``(t0, y0)``."""
+                 method: str, rtol: float, atol: float, first_step: float | None = None) -> Stepper:
+    """The stepper for ``system`` (by its declared form) and ``method``, started at ``(t0, y0)``
+    (with a first step of ``first_step`` where the integrator can take one: a run that goes
+    on in a new system of the same smooth motion)."""
     try:
         make = STEPPERS[(system.form, method)]
     except KeyError:
@@ -171,4 +184,4 @@ def make_stepper(system: System, t0: float, y0: np.ndarray, t_end: float, *,
             f"numerics.method: a system in {system.form} form is advanced by "
             f"{', '.join(methods_for(system.form))}, not {method!r}"
         ) from None
-    return make(system, t0, y0, t_end, rtol, atol)
+    return make(system, t0, y0, t_end, rtol, atol, first_step)

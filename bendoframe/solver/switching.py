@@ -78,6 +78,12 @@ class Switching:
                 found = (sw, t)
         return found
 
+    def follow(self, system) -> None:
+        """Watch ``system`` from here on: the same discrete state in another state layout (a
+        new resolution), its switches armed as they were."""
+        self.system = system
+        self.switches = system.switches()
+
     def _renew(self, t: float = 0.0) -> None:
         self.armed = [False] * len(self.switches)
         self.age = 0

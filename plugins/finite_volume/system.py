@@ -65,7 +65,7 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
     def __init__(self, model: Model, cells: int, conservative: bool = True) -> None:
         n = cells
         self.model = model
-        self.n = n
+        self.n = self.resolution = n
         self.dz = dz = 1.0 / n
         self.conservative = conservative
         nu = model.bendability

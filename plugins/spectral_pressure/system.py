@@ -37,6 +37,7 @@ from bendoframe_plugins.spectral_pressure.galerkin import galerkin_maps
 from bendoframe_plugins.spectral_pressure.hysteresis import PinnedMenisci
 from bendoframe_plugins.spectral_pressure.initial_state import flattest_state
 from bendoframe_plugins.spectral_pressure.narrowest_gap import narrowest_gap
+from bendoframe_plugins.spectral_pressure.resolution import CarriedState, ChangesDegree
 from bendoframe_plugins.spectral_pressure.strip import Gaps, StripMaps, cubic_at
 from bendoframe_plugins.spectral_pressure.support_rows import SupportRows
 
@@ -48,15 +49,16 @@ from bendoframe.toolkit.effect_terms import EffectTerms
 from bendoframe.toolkit.matching import dry_cubic
 
 
-class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, BalanceSystem):
+class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, ChangesDegree, BalanceSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 
     complex_step = True  # every map is holomorphic in y
 
-    def __init__(self, model: Model, degree: int) -> None:
+    def __init__(self, model: Model, degree: int, state: CarriedState | None = None) -> None:
         self.model = model
         self.N = N = degree
+        self.resolution = degree
         maps = galerkin_maps(N)
         self.cheb, self.zq, self.wq = maps.cheb, maps.z, maps.w
         self.Dq, self.I4q = maps.D, maps.I4
@@ -80,7 +82,9 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Balance
         self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[bytes, tuple[float, float]] | None = None
         self._last_gaps: tuple[bytes, float, Gaps] | None = None
-        if isinstance(model.wetting, PinningLaw):
+        if state is not None:  # the run goes on at this degree (:mod:`.resolution`)
+            self._y0, self.modes, self.initial_modes = state.y, state.modes, state.initial_modes
+        elif isinstance(model.wetting, PinningLaw):
             self._y0 = self.start_pinning(self._initial_state)
         else:
             self._y0 = self._initial_state()

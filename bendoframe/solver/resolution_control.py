@@ -1,0 +1,87 @@
+"""The resolution chosen by error control during a run.
+
+After every accepted step the system says how large its spatial error is
+(:meth:`~bendoframe.interfaces.resolution.Resolvable.spatial_error`): the relative error of the
+meniscus speeds and of the narrowest gap, and how fast it falls with the resolution. The run
+asks for an accuracy: the rates to ``accuracy`` (what t_X and the paths inherit) and the gap
+to ``gap_accuracy``. A step whose estimate exceeds either is taken again from its start at the
+resolution the estimate's decay says is needed (with a margin); a run whose estimate stays far
+below both for a while steps down, so that an easy stretch does not pay for a hard one. A fixed
+resolution only records the estimate.
+
+The first steps are not reviewed: the walls start flat, out of equilibrium (eq. S19), and the
+rates of that layer, tiny and set by round-off, say nothing of the resolution the motion needs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from bendoframe.interfaces.resolution import Resolvable, SpatialError
+
+#: Accepted steps before the estimate is acted on: the initial layer's.
+SETTLE_STEPS = 10
+#: Resolution added beyond what the estimate's decay says the target needs.
+MARGIN = 2
+#: Steps down once the estimate has stayed below the targets over this factor ...
+STEP_DOWN_BELOW = 1.0 / 64.0
+#: ... for this many steps in a row; and by this much.
+PATIENCE, STEP_DOWN = 8, 4
+#: At most this many redone steps at one time (then the step is kept at the finest resolution tried).
+MAX_REDOS = 3
+
+
+@dataclass(frozen=True)
+class Review:
+    """The verdict on one accepted step: its estimate, and a new resolution (``None``: keep),
+    to take the step again from its start (``redo``) or to go on from its end."""
+
+    error: SpatialError
+    resolution: int | None = None
+    redo: bool = False
+
+
+class ResolutionControl:
+    """Keeps a resolvable system's spatial error within its targets (or, with ``adapt`` false,
+    only measures it)."""
+
+    def __init__(self, accuracy: float, gap_accuracy: float, adapt: bool = True) -> None:
+        self.accuracy, self.gap_accuracy, self.adapt = accuracy, gap_accuracy, adapt
+        self.steps = 0
+        self.quiet = 0  # steps in a row well below the targets
+        self.redos_at: tuple[float, int] = (-math.inf, 0)
+        self.at_limit = False  # a step needed more than the scheme's finest resolution
+
+    def review(self, system: Resolvable, t_old: float, t: float, y) -> Review:
+        """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
+        error = system.spatial_error(t, y)
+        self.steps += 1
+        if not self.adapt or self.steps <= SETTLE_STEPS:
+            return Review(error)
+        excess = max(error.rates / self.accuracy, error.gap / self.gap_accuracy)
+        low, high = system.resolution_range
+        n = system.resolution
+        if excess > 1.0:
+            self.quiet = 0
+            if n >= high:
+                self.at_limit = True
+                return Review(error)
+            redos = self.redos_at[1] + 1 if self.redos_at[0] == t_old else 1
+            if redos > MAX_REDOS:
+                return Review(error)
+            self.redos_at = (t_old, redos)
+            return Review(error, min(high, n + _needed(excess, error.decay)), redo=True)
+        self.quiet = self.quiet + 1 if excess < STEP_DOWN_BELOW else 0
+        if self.quiet >= PATIENCE and n > low:
+            self.quiet = 0
+            return Review(error, max(low, n - STEP_DOWN))
+        return Review(error)
+
+
+def _needed(excess: float, decay: float) -> int:
+    """The resolution to add to bring an error ``excess`` times its target below it, at a
+    decay of ``decay`` per unit (at least the margin)."""
+    if not 0.0 < decay < 1.0:
+        return 2 * MARGIN
+    return max(MARGIN, math.ceil(math.log(excess) / -math.log(decay)) + MARGIN)
