@@ -1,123 +1,68 @@
 """Standard conformance checks for bendoframe plugins, importable by plugin authors.
 
-Every registered support, wetting law, geometry, discretiser and effect goes through the
-same checks (``tests/test_plugin_conformance.py`` runs them on every installed plugin);
-a third-party package runs them on its own classes::
+Every registered support, wetting law, geometry, discretiser, effect and observer goes through
+the same named checks (``tests/testing/test_plugin_conformance.py`` runs them on every installed
+plugin): the static ones (names, help, parameters, and what the kind's physics asks of the
+plugin alone) and runs of the paper's reference case with the plugin swapped in, on every
+installed discretiser that declares it can carry it. A third-party package's test file is two
+lines, one test id per check::
 
-    from bendoframe.testing import check_plugin, check_reduces_to
+    from bendoframe.testing import parametrize_with_checks
 
-    def test_my_support_conforms():
-        check_plugin("support", MySupport)
+    @parametrize_with_checks([MySupport, MyObserver])
+    def test_conforms(plugin, check):
+        check()
 
-    def test_zero_springs_are_clamped_free():
-        check_reduces_to("support", MySupport, {"k": 0.0}, "clamped-free")
-
-Each check raises :class:`AssertionError` saying what is wrong, or
-:class:`NotImplementedError` from a stub that is not filled in yet.
+and ``check_plugin("support", MySupport)`` runs them all at once. A failing check raises
+:class:`AssertionError` naming the plugin, the check, what was expected and what happened (a
+stub that is not filled in yet raises its :class:`NotImplementedError`).
+:func:`check_reduces_to` says that a plugin at some parameters is a built-in in disguise.
 
 Parameters for the checks come from ``params``, else from each field's default, else from
-the first of its ``Field(examples=[...])``: give a required parameter an example.
+the first of its ``Field(examples=[...])``: give a required parameter an example. pytest is
+needed by :func:`parametrize_with_checks` alone, and importing the kit runs no model.
 """
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
-
-from bendoframe.host.manager import Plugins, default_plugins
-from bendoframe.interfaces import Plugin
-from bendoframe.testing.geometries import check_geometry
-from bendoframe.testing.params import check_params, example_params, instance
-from bendoframe.testing.runs import (
-    REFERENCE,
-    SHORT_T,
-    check_discretiser,
-    check_effect,
-    observed_order,
-    reference_model,
-    short_run,
+from bendoframe.testing.checkset import (
+    CHECKS,
+    check_params,
+    check_plugin,
+    checks,
+    kind_of,
+    parametrize_with_checks,
 )
-from bendoframe.testing.supports import check_support, point_load_deflection, same_end
-from bendoframe.testing.wetting import check_wetting_law, pressures
+from bendoframe.testing.compliance import (
+    Fate,
+    point_load_deflection,
+    predicted_fate,
+    self_compliance,
+    small_drop_speed,
+)
+from bendoframe.testing.discretisers import observed_order
+from bendoframe.testing.params import example_params, instance
+from bendoframe.testing.reductions import check_reduces_to
+from bendoframe.testing.runs import REFERENCE, SHORT_T, reference_model, short_run
 
 __all__ = [
     "CHECKS",
     "REFERENCE",
     "SHORT_T",
-    "check_discretiser",
-    "check_effect",
-    "check_geometry",
+    "Fate",
     "check_params",
     "check_plugin",
     "check_reduces_to",
-    "check_support",
-    "check_wetting_law",
+    "checks",
     "example_params",
     "instance",
+    "kind_of",
     "observed_order",
+    "parametrize_with_checks",
     "point_load_deflection",
+    "predicted_fate",
     "reference_model",
+    "self_compliance",
     "short_run",
+    "small_drop_speed",
 ]
-
-CHECKS = {
-    "support": check_support,
-    "wetting": check_wetting_law,
-    "geometry": check_geometry,
-    "discretiser": check_discretiser,
-    "effect": check_effect,
-}
-
-
-def check_plugin(
-    kind: str, cls: type[Plugin], params: dict[str, Any] | None = None, **options: Any
-) -> None:
-    """All the standard checks of one kind on ``cls`` (``options`` go to the kind's check)."""
-    if kind not in CHECKS:
-        raise ValueError(f"unknown kind {kind!r}; one of {', '.join(CHECKS)}")
-    check_params(kind, cls, params)
-    CHECKS[kind](cls, params, **options)
-
-
-def check_reduces_to(
-    kind: str,
-    cls: type[Plugin],
-    params: dict[str, Any],
-    builtin: str,
-    plugins: Plugins | None = None,
-) -> None:
-    """With ``params``, ``cls`` must be the registered plugin ``builtin`` in disguise.
-
-    Supports: the same conditions at both ends. Wetting laws: the same pressure on every
-    sampled meniscus state. Geometries: the same h0 and derivatives. Effects (``builtin``
-    is ``"none"``): the same short reference run as without the effect.
-    """
-    plugins = plugins or default_plugins()
-    mine = instance(cls, params)
-    if kind == "effect":
-        assert builtin == "none", "an effect reduces to no effect: builtin='none'"
-        fv = plugins["discretiser"].create("finite-volume")
-        with_it = short_run(fv, reference_model(plugins, effects=(mine,)), 16)
-        without = short_run(fv, reference_model(plugins), 16)
-        # Same equations up to terms that vanish: the integrator's path agrees to rtol.
-        assert abs(with_it.x_plus[-1] - without.x_plus[-1]) <= 1e-7, (
-            f"{cls.name} does not reduce to no effect"
-        )
-        return
-    theirs = plugins[kind].create(builtin)
-    if kind == "support":
-        a, b = mine.conditions(), theirs.conditions()
-        assert same_end(a.at_0, b.at_0) and same_end(a.at_1, b.at_1), f"{cls.name} is not {builtin}"
-    elif kind == "wetting":
-        assert np.allclose(pressures(mine), pressures(theirs), rtol=1e-12, atol=0.0), (
-            f"{cls.name} is not {builtin}"
-        )
-    elif kind == "geometry":
-        x = np.linspace(-0.1, 1.1, 25)
-        for k in range(6):
-            assert np.allclose(mine.h0(x, k), theirs.h0(x, k), rtol=1e-12, atol=1e-12), (
-                f"{cls.name} is not {builtin}"
-            )
-    else:
-        raise ValueError(f"no reduction check for {kind!r}")

@@ -1,16 +1,20 @@
-"""Checks of wetting laws: finite, real and holomorphic pressures."""
+"""Checks of wetting laws: pressures that are finite, real, holomorphic and of the sign their
+nu implies, and a short run in which the drop keeps its volume and heads for the free end."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from itertools import product
 from typing import Any
 
 import numpy as np
 
 from bendoframe.interfaces import MeniscusState, Side, WettingLaw
+from bendoframe.interfaces.params import PluginConfigError
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.wetting import MeniscusMode
 from bendoframe.testing.params import instance
+from bendoframe.testing.runs import REFERENCE, Run, Runs, reference_model
 
 
 def _meniscus_states(law: WettingLaw) -> list[MeniscusState]:
@@ -30,22 +34,46 @@ def _meniscus_states(law: WettingLaw) -> list[MeniscusState]:
 
 
 def pressures(law: WettingLaw) -> np.ndarray:
+    """The law's pressure at each of the sampled meniscus states."""
     return np.array([complex(law.pressure(s)) for s in _meniscus_states(law)])
 
 
-def check_wetting_law(cls: type[WettingLaw], params: dict[str, Any] | None = None) -> None:
-    """Finite, real pressures on a spread of meniscus states; holomorphic in h.
+def _with_h(state: MeniscusState, h: complex) -> MeniscusState:
+    return MeniscusState(state.side, state.x, h, state.h_x, state.t, state.bendability, state.mode)
 
-    The finite-volume scheme differentiates its right-hand side by complex step, so a
-    wetting law must accept a complex gap ``h`` and be analytic in it: the imaginary part
-    of ``p(h + i e)`` / e must be dp/dh (compared with a central difference).
-    """
-    law = instance(cls, params)
+
+def check_finite(law: WettingLaw) -> None:
+    """Finite, real pressures on a spread of meniscus states."""
     p = pressures(law)
     assert np.all(np.isfinite(p)) and np.all(p.imag == 0.0), (
-        f"{cls.name}: pressures must be finite and real"
-    )
-    eps, dh = 1e-20, 1e-6
+        f"expected finite, real pressures; got {p[~(np.isfinite(p) & (p.imag == 0.0))][:3]}")
+
+
+def check_sign(law: WettingLaw) -> None:
+    """The pressure at a meniscus has the sign its nu implies: p nu < 0.
+
+    Notes
+    -----
+    Eq. S17 (``E:BC_pressure``) is the Laplace pressure -gamma cos(theta) / h under a
+    meniscus across the gap, scaled with B H0 / L^4: p = -nu / h for equal angles, with the
+    bendability nu = L^4 gamma cos(theta) / (H0^2 B). A general law changes the angle (per
+    side, with the state, the time, the pinning mode), p = -nu (cos theta_m / cos theta_ref) / h,
+    but nu is defined with an angle theta_ref on the same side of 90 degrees as the drop's:
+    nu > 0 says the liquid wets. So cos theta_m / cos theta_ref > 0 at every meniscus of a law
+    consistent with its nu, and p < 0 for nu > 0 (a wetting drop's pressure is below the
+    ambient's and pulls the walls together) and p > 0 for nu < 0 (a non-wetting drop pushes
+    them apart), at every gap h > 0; for a pinning law, at both ends of its window.
+    """
+    for state in _meniscus_states(law):
+        p = complex(law.pressure(state)).real
+        assert p * state.bendability < 0.0, (
+            f"expected p < 0 for a wetting nu > 0 and p > 0 for nu < 0 (eq. S17: p = -nu c / h, "
+            f"c > 0); at the {state.side.value} meniscus with nu = {state.bendability:g}, "
+            f"h = {state.h:g}{'' if state.mode is None else f', {state.mode.value}'}: p = {p:.4g}")
+
+
+def check_holomorphic(law: WettingLaw, eps: float = 1e-20, dh: float = 1e-6) -> None:
+    """The complex step of p in h is dp/dh (the Jacobians are complex steps)."""
     for state in _meniscus_states(law)[::3]:
         complex_step = complex(law.pressure(_with_h(state, state.h + 1j * eps))).imag / eps
         central = (
@@ -54,18 +82,11 @@ def check_wetting_law(cls: type[WettingLaw], params: dict[str, Any] | None = Non
         ) / (2 * dh)
         # central differences: O(dh^2 p''') ~ 1e-12 / h^4 relative; 1e-6 is far above that
         assert abs(complex_step - central) <= 1e-6 * (1.0 + abs(central)), (
-            f"{cls.name}: pressure is not holomorphic in h (complex step {complex_step:.6g}, "
-            f"central difference {central:.6g}); avoid abs, float() and branches on h"
-        )
-    _check_pressures_together(cls, law, eps)
-    if isinstance(law, PinningLaw):
-        # A law with angles ties the sign of nu to cos(theta_ref); examples are wetting.
-        for state in (s for s in _meniscus_states(law) if s.bendability > 0.0):
-            p_r, p_a = law.window(state)
-            assert p_r.real <= p_a.real, f"{cls.name}: window (p_r, p_a) must have p_r <= p_a"
+            f"expected a pressure holomorphic in h: complex step {complex_step:.6g}, central "
+            f"difference {central:.6g}; avoid abs, float() and branches on h")
 
 
-def _check_pressures_together(cls: type[WettingLaw], law: WettingLaw, eps: float) -> None:
+def check_together(law: WettingLaw, eps: float = 1e-20) -> None:
     """``pressures`` on arrays (a law's own, or the default loop) is ``pressure`` state by
     state, in its value and in its complex-step slope."""
     states = _meniscus_states(law)
@@ -79,11 +100,68 @@ def _check_pressures_together(cls: type[WettingLaw], law: WettingLaw, eps: float
             a, b = part(together) * scale, part(alone) * scale
             # the same formula evaluated on arrays: they differ by rounding only, ~1e-16 relative
             assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
-                f"{cls.name}: pressures({side.value}, ...) on arrays differs from pressure() state by state"
-            )
+                f"expected pressures({side.value}, ...) on arrays to be pressure() state by state; "
+                f"they differ: {a[:3]} against {b[:3]}")
 
 
-def _with_h(state: MeniscusState, h: complex) -> MeniscusState:
-    return MeniscusState(
-        state.side, state.x, h, state.h_x, state.t, state.bendability, state.mode
-    )
+def check_window(law: PinningLaw) -> None:
+    """A pinning law's window has p_r <= p_a (theta_a >= theta_r; the examples are wetting)."""
+    for state in (s for s in _meniscus_states(law) if s.bendability > 0.0):
+        p_r, p_a = law.window(state)
+        assert p_r.real <= p_a.real, f"expected p_r <= p_a; got ({p_r.real:.4g}, {p_a.real:.4g})"
+
+
+def _short_runs(law: WettingLaw, runs: Runs) -> list[Run]:
+    """The reference drop with ``law`` at nu = +5 and -5 on every carrier, to SHORT_T; a sign
+    the law refuses with its parameters (hysteresis defines nu with cos theta_ref) is left out."""
+    done, refused = [], []
+    for sign in (+1, -1):
+        model = reference_model(runs.plugins, wetting=law, bendability=sign * REFERENCE["bendability"])
+        for scheme in runs.schemes(model, f"the reference drop with wetting law {law.name!r}"):
+            try:
+                done.append(runs.run(scheme, model, ("short", sign)))
+            except PluginConfigError as exc:
+                refused.append(f"nu = {model.bendability:g} on {scheme.label}: {exc}")
+    assert done, "expected the reference drop to run with one sign of nu at least; " + "; ".join(refused)
+    return done
+
+
+def check_volume(law: WettingLaw, runs: Runs) -> None:
+    """The short runs keep the volume to the scheme's tolerance (eq. S18 conserves it)."""
+    for run in _short_runs(law, runs):
+        tolerance = run.scheme.volume_tolerance(run.system)
+        assert run.volume_drift <= tolerance, (
+            f"expected the volume kept to {tolerance:.0e}; it changed by {run.volume_drift:.2e}: "
+            f"{run.describe()}")
+
+
+def check_toward_free_end(law: WettingLaw, runs: Runs) -> None:
+    """In the short runs the drop's centre moves toward the free end x = 1 (bendotaxis: the
+    same way for both signs of nu), or, for a pinning law, is held where it is."""
+    for run in _short_runs(law, runs):
+        moved = run.centre[-1] - run.centre[0]
+        held = isinstance(law, PinningLaw) and abs(moved) <= 1e-12
+        assert moved > 0.0 or held, (
+            f"expected the drop to move toward the free end x = 1; its centre moved by "
+            f"{moved:+.3g}: {run.describe()}")
+
+
+def wetting_checks(cls: type[WettingLaw], params: dict[str, Any] | None, runs: Runs,
+                   **options: Any) -> list[tuple[str, Callable[[], None]]]:
+    """The named checks of a wetting law: its pressures, then short reference runs."""
+    def law() -> WettingLaw:
+        return instance(cls, params)
+
+    named = [
+        ("gives_finite_real_pressures", lambda: check_finite(law())),
+        ("gives_the_pressure_sign_its_nu_implies", lambda: check_sign(law())),
+        ("is_holomorphic_in_h", lambda: check_holomorphic(law())),
+        ("gives_the_same_pressures_on_arrays", lambda: check_together(law())),
+    ]
+    if issubclass(cls, PinningLaw):
+        named.append(("orders_its_pinning_window", lambda: check_window(law())))
+    return named + [
+        ("keeps_its_volume", lambda: check_volume(law(), runs)),
+        ("moves_the_drop_toward_the_free_end_for_both_signs_of_nu",
+         lambda: check_toward_free_end(law(), runs)),
+    ]

@@ -1,18 +1,24 @@
-"""Every registered plugin passes the standard checks of :mod:`bendoframe.testing`.
+"""Every registered plugin passes the named checks of :mod:`bendoframe.testing`, and the checks
+fail broken plugins with the check and the reason.
 
 The list is read from the installed entry points when the tests are collected, so a new
-plugin is checked as soon as it is registered. A plugin with required parameters should
-give them ``Field(examples=[...])``; ``FALLBACK_PARAMS`` holds examples for built-ins
+plugin is checked as soon as it is registered, one test id per check
+(``clamped-clamped-comes_to_rest_where_no_end_is_free``). A plugin with required parameters
+should give them ``Field(examples=[...])``; ``FALLBACK_PARAMS`` holds examples for built-ins
 that have none yet.
 """
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
+import numpy as np
 import pytest
+from paths import SUPPORT_PLUGINS
 
 from bendoframe import testing
-from bendoframe.host.manager import default_plugins
-from paths import SUPPORT_PLUGINS
+from bendoframe.host.manager import default_plugins, load_plugins
 
 #: Examples for required parameters of built-ins without ``Field(examples=...)``.
 FALLBACK_PARAMS = {
@@ -23,16 +29,6 @@ FALLBACK_PARAMS = {
     ("effect", "evaporation"): {"rate": 0.1},
     ("effect", "inclination"): {"bond": 0.5, "angle": 10.0},
     ("effect", "line-force"): {"ratio": 0.01},
-}
-
-#: Options of a kind's check where a plugin differs from the default expectation.
-OPTIONS = {
-    # An ODE for (x_-, x_+): no cells to refine, so no convergence order.
-    ("discretiser", "point-force"): {"expected_order": None},
-    # Spectral in the degree: no algebraic order (tests/test_spectral_pressure.py checks it).
-    ("discretiser", "spectral-pressure"): {"expected_order": None},
-    # Evaporation removes liquid by design.
-    ("effect", "evaporation"): {"conserves_volume": False},
 }
 
 #: Parameters with which a plugin is a built-in in disguise (the second name; "none" for
@@ -63,10 +59,14 @@ def _params(kind: str, name: str, cls) -> dict | None:
     return None
 
 
-@pytest.mark.parametrize(("kind", "name"), REGISTERED, ids=[f"{k}:{n}" for k, n in REGISTERED])
-def test_registered_plugin_conforms(kind: str, name: str) -> None:
-    cls = default_plugins()[kind].get(name)
-    testing.check_plugin(kind, cls, _params(kind, name, cls), **OPTIONS.get((kind, name), {}))
+def _entries() -> list[tuple]:
+    plugins = default_plugins()
+    return [(cls := plugins[kind].get(name), _params(kind, name, cls)) for kind, name in REGISTERED]
+
+
+@testing.parametrize_with_checks(_entries())
+def test_registered_plugin_conforms(plugin, check) -> None:
+    check()
 
 
 @pytest.mark.parametrize(
@@ -79,17 +79,101 @@ def test_reduces_to_builtin(kind: str, name: str) -> None:
     testing.check_reduces_to(kind, default_plugins()[kind].get(name), params, builtin)
 
 
-def test_every_kind_has_a_check() -> None:
+def test_every_kind_has_checks() -> None:
     assert set(testing.CHECKS) == set(default_plugins().registries)
 
 
-# -- the checks themselves must fail on broken plugins ---------------------------------------
+# -- the check set itself ---------------------------------------------------------------------
 
 
-def test_rejects_a_support_that_leaves_the_strip_free() -> None:
-    """Free at both ends: the unloaded strip can translate and rotate, so no solution."""
-    import numpy as np
+def test_each_check_is_one_test_id_named_for_the_plugin_and_the_check() -> None:
+    plugins = default_plugins()
+    mark = testing.parametrize_with_checks([plugins["support"].get("clamped-clamped")])
+    ids = mark.kwargs["ids"]
+    assert "clamped-clamped-comes_to_rest_where_no_end_is_free" in ids
+    assert "clamped-clamped-leaves_by_a_free_end" not in ids  # the one the support implies
+    assert len(ids) == len(set(ids)) and all(i.startswith("clamped-clamped-") for i in ids)
+    assert mark.args[0] == ("plugin", "check")
 
+
+def test_listing_the_checks_runs_no_model(monkeypatch) -> None:
+    """Collection lists the checks; the runs are made when a check first needs them."""
+    from bendoframe.testing import runs
+
+    def no_runs(*args, **kwargs):
+        raise AssertionError("a model was run while the checks were listed")
+
+    monkeypatch.setattr(runs, "integrate", no_runs)
+    for kind, name in REGISTERED:
+        cls = default_plugins()[kind].get(name)
+        assert list(testing.checks(kind, cls, _params(kind, name, cls)))
+
+
+def test_the_kit_imports_without_pytest() -> None:
+    code = "import sys, bendoframe.testing; assert 'pytest' not in sys.modules, 'pytest imported'"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+
+
+# -- the checks must fail broken plugins, naming the check and why -------------------------------
+
+
+def broken(module: str, kind: str, name: str):
+    """A plugin of the test tree's ``support_plugins/<module>.py``, loaded as ``-p`` would."""
+    return load_plugins((str(SUPPORT_PLUGINS / f"{module}.py"),))[kind].get(name)
+
+
+def named_check(kind: str, cls, name: str, params: dict | None = None):
+    found = dict(testing.checks(kind, cls, params))
+    assert name in found, f"{cls.name} has no check {name!r}: {sorted(found)}"
+    return found[name]
+
+
+def test_a_geometry_whose_gap_closes_inside_the_strip_says_where() -> None:
+    cls = broken("closing_gap", "geometry", "closing-gap")
+    with pytest.raises(AssertionError, match=r"geometry 'closing-gap' fails keeps_the_gap_open_on_the_strip"
+                                             r".* closes at x = 0\.9 "):
+        named_check("geometry", cls, "keeps_the_gap_open_on_the_strip")()
+    named_check("geometry", cls, "has_consistent_derivatives")()  # only the gap is wrong
+
+
+def test_a_wetting_law_with_the_wrong_sign_for_its_nu_fails_the_sign_check() -> None:
+    cls = broken("wrong_sign_wetting", "wetting", "wrong-sign")
+    with pytest.raises(AssertionError, match=r"wrong-sign' fails gives_the_pressure_sign_its_nu_implies: "
+                                             r"expected p < 0 for a wetting nu > 0 .* nu = 5.* p = 6\.25"):
+        named_check("wetting", cls, "gives_the_pressure_sign_its_nu_implies")()
+    # bendotaxis runs the same way for either sign: the runs cannot tell, only the sign check
+    named_check("wetting", cls, "moves_the_drop_toward_the_free_end_for_both_signs_of_nu")()
+
+
+def test_an_active_support_sends_the_drop_the_wrong_way() -> None:
+    """A tip propped open tapers the channel: a wetting drop runs to the narrow end, a
+    non-wetting one to the wide end. Every static check passes (its matrices are a propped
+    cantilever's); the runs refuse it."""
+    cls = broken("wrong_way_supports", "support", "lifted-tip")
+    for name in ("is_reciprocal", "stores_positive_elastic_energy"):
+        named_check("support", cls, name)()
+    with pytest.raises(AssertionError, match=r"lifted-tip' fails comes_to_rest_where_no_end_is_free: "
+                                             r"expected equilibrium: .* maximum at s = 0\.58.* ended reached_x0"):
+        named_check("support", cls, "comes_to_rest_where_no_end_is_free")()
+    with pytest.raises(AssertionError, match=r"fails moves_the_same_way_for_both_signs_of_nu: expected both "
+                                             r"signs of nu to end the same way; nu = \+5: .* reached_x0.* "
+                                             r"nu = -5: .* reached_x1"):
+        named_check("support", cls, "moves_the_same_way_for_both_signs_of_nu")()
+
+
+def test_a_follower_load_stops_the_drop_short_of_the_free_end() -> None:
+    """A moment that follows the tip's deflection is not reciprocal: the drop's drift, G_x(s; s),
+    reverses before the tip although G(s, s) rises all the way."""
+    cls = broken("wrong_way_supports", "support", "follower-moment")
+    with pytest.raises(AssertionError, match="fails is_reciprocal: expected G"):
+        named_check("support", cls, "is_reciprocal")()
+    with pytest.raises(AssertionError, match=r"follower-moment' fails leaves_by_a_free_end: expected reached_x1: "
+                                             r"G\(s, s\) rises .* to x = 1.* ended equilibrium"):
+        named_check("support", cls, "leaves_by_a_free_end")()
+
+
+def test_the_fate_checks_are_both_listed_when_the_conditions_cannot_be_solved() -> None:
     from bendoframe.interfaces import MOMENT, SHEAR, BeamSupport, EndConditions, SupportConditions
 
     class FreeFree(BeamSupport):
@@ -101,14 +185,35 @@ def test_rejects_a_support_that_leaves_the_strip_free() -> None:
             free = EndConditions(np.array([MOMENT, SHEAR]))
             return SupportConditions(at_0=free, at_1=free)
 
-    with pytest.raises(ValueError, match="rigid body"):
-        testing.check_plugin("support", FreeFree)
+    found = dict(testing.checks("support", FreeFree))
+    assert {"leaves_by_a_free_end", "comes_to_rest_where_no_end_is_free"} <= set(found)
+    for name in ("fixes_a_unique_deflection", "leaves_by_a_free_end"):
+        with pytest.raises(AssertionError, match=f"free-free' fails {name}: .*rigid body"):
+            found[name]()
+
+
+def test_an_observer_that_only_watches_passes() -> None:
+    cls = broken("observers", "observer", "narrowest-gap")
+    for _, check in testing.checks("observer", cls):
+        check()
+
+
+@pytest.mark.parametrize(
+    ("name", "check", "why"),
+    [
+        ("meddling", "does_not_change_the_run", "expected the same path as without the observer; t differs"),
+        ("impatient", "finishes_the_reference_run", "expected the watched run to reach its end time; .* equilibrium"),
+        ("array-valued", "gives_a_json_value", "expected value\\(\\) to be JSON .* not JSON serializable"),
+    ],
+)
+def test_an_observer_that_does_more_than_watch_fails(name: str, check: str, why: str) -> None:
+    cls = broken("observers", "observer", name)
+    with pytest.raises(AssertionError, match=f"observer '{name}' fails {check}: {why}"):
+        named_check("observer", cls, check)()
 
 
 def test_rejects_a_non_reciprocal_support() -> None:
     """w(1) = w_xx(1) mixed with the slope: a valid but non-self-adjoint end."""
-    import numpy as np
-
     from bendoframe.interfaces import (
         DEFLECTION,
         MOMENT,
@@ -129,21 +234,17 @@ def test_rejects_a_non_reciprocal_support() -> None:
                 at_1=EndConditions(np.array([MOMENT - DEFLECTION, SLOPE + MOMENT])),
             )
 
-    with pytest.raises(AssertionError, match="reciprocal"):
-        testing.check_plugin("support", Odd)
+    with pytest.raises(AssertionError, match="odd' fails is_reciprocal"):
+        named_check("support", Odd, "is_reciprocal")()
 
 
 def test_rejects_a_support_whose_energy_is_not_positive() -> None:
     """A tip spring of the wrong sign, stronger than the strip: reciprocal and well posed,
     but a tip load deflects the end against itself (w(1) = 1 / (3 - K) < 0)."""
-    from pathlib import Path
-
-    from bendoframe.host.manager import load_plugins
-
-    path = SUPPORT_PLUGINS / "wrong_sign_spring.py"
-    cls = load_plugins((str(path),))["support"].get("wrong-sign-spring")
-    with pytest.raises(AssertionError, match="energy"):
-        testing.check_plugin("support", cls)
+    cls = broken("wrong_sign_spring", "support", "wrong-sign-spring")
+    named_check("support", cls, "is_reciprocal")()
+    with pytest.raises(AssertionError, match="fails stores_positive_elastic_energy: expected a positive"):
+        named_check("support", cls, "stores_positive_elastic_energy")()
 
 
 def test_a_support_without_conditions_cannot_be_built() -> None:
@@ -170,13 +271,11 @@ def test_rejects_a_wetting_law_that_is_not_holomorphic() -> None:
         def pressure(self, state):
             return -state.bendability / abs(state.h)
 
-    with pytest.raises(AssertionError, match="holomorphic"):
-        testing.check_plugin("wetting", AbsLaw)
+    with pytest.raises(AssertionError, match="abs-law' fails is_holomorphic_in_h"):
+        named_check("wetting", AbsLaw, "is_holomorphic_in_h")()
 
 
 def test_rejects_a_wetting_law_whose_array_form_is_another_law() -> None:
-    import numpy as np
-
     from bendoframe.interfaces import WettingLaw
 
     class Hasty(WettingLaw):
@@ -190,13 +289,11 @@ def test_rejects_a_wetting_law_whose_array_form_is_another_law() -> None:
         def pressures(self, side, t, x, h, h_x, bendability, mode=None):
             return bendability / np.asarray(h)
 
-    with pytest.raises(AssertionError, match="on arrays differs"):
-        testing.check_plugin("wetting", Hasty)
+    with pytest.raises(AssertionError, match="on arrays to be pressure"):
+        named_check("wetting", Hasty, "gives_the_same_pressures_on_arrays")()
 
 
 def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
-    import numpy as np
-
     from bendoframe.interfaces import Geometry
 
     class Wrong(Geometry):
@@ -208,8 +305,8 @@ def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
             x = np.asarray(x)
             return {0: 1 + 0.1 * x, 1: 0.2 + 0 * x}.get(derivative, 0 * x)
 
-    with pytest.raises(AssertionError, match="derivative"):
-        testing.check_plugin("geometry", Wrong)
+    with pytest.raises(AssertionError, match="wrong' fails has_consistent_derivatives: expected h0"):
+        named_check("geometry", Wrong, "has_consistent_derivatives")()
 
 
 def test_rejects_undocumented_and_lax_parameters() -> None:
@@ -226,13 +323,12 @@ def test_rejects_undocumented_and_lax_parameters() -> None:
 
     for params, match in ((NoHelp, "description"), (Lax, "PluginParams")):
         cls = type("Bad", (ClampedFree,), {"Params": params, "__doc__": "Bad."})
-        with pytest.raises(AssertionError, match=match):
+        with pytest.raises(AssertionError, match=f"fails documents_its_parameters: .*{match}"):
             testing.check_params("support", cls)
 
 
 def test_point_load_matches_the_supplement_cantilever() -> None:
     """Clamped-free: w = (3 s x^2 - x^3) / 6 for x < s (eq. E:solutionf with -nu -> 1)."""
-    import numpy as np
     from bendoframe_plugins.clamped_free import ClampedFree
 
     x = np.linspace(0.0, 1.0, 21)
