@@ -1,9 +1,11 @@
 """``bendoframe new-plugin KIND NAME``: write the skeleton of a third-party plugin package.
 
 The package has a ``pyproject.toml`` registering the entry point, a module whose plugin
-class raises a clear "not implemented yet" error from each method it must provide, and a
-test file that runs the standard checks of :mod:`bendoframe.testing` on it, so the
-author's first ``pytest`` shows exactly what is left to write.
+class raises a clear "not implemented yet" error from each method it must provide (an
+observer's skeleton works as it is), and a test file that runs the standard checks of
+:mod:`bendoframe.testing` on it, one test per check
+(:func:`~bendoframe.testing.parametrize_with_checks`), so the author's first ``pytest``
+shows exactly what is left to write.
 """
 
 from __future__ import annotations
@@ -26,7 +28,11 @@ MAX_NAME = 64
 
 @dataclass(frozen=True)
 class Stub:
-    """A kind's skeleton: what it imports, the method to write and what that returns."""
+    """A kind's skeleton: what it imports, the method to write and what that returns.
+
+    ``body`` replaces the single stub method with methods of its own (an observer's skeleton
+    works as it is: it counts the steps and keeps the front meniscus's furthest point).
+    """
 
     interfaces: tuple[str, ...]
     signature: str
@@ -35,7 +41,30 @@ class Stub:
     extra: str = ""
     #: The imports are there for the author's first lines (the stub does not use them).
     hint_imports: bool = False
+    body: str = ""
 
+
+_OBSERVER_BODY = '''
+    def started(self, step: Step) -> None:
+        """The run starts (t = 0, the initial state): forget any earlier run."""
+        self.steps = 0
+        self.furthest = {"x_plus": step.menisci[1], "t": step.t}
+
+    def accepted(self, step: Step) -> Stop | None:
+        """The run advanced by ``step``: keep what to report; a Stop would end the run."""
+        self.steps += 1
+        x_plus = step.menisci[1]
+        if x_plus > self.furthest["x_plus"]:
+            self.furthest = {"x_plus": x_plus, "t": step.t}
+        return None
+
+    def value(self) -> dict:
+        """What the observer found, JSON-able: the steps and the front's furthest point.
+
+        It goes into the result file under "observers" and into `bendoframe run --json`.
+        """
+        return {"steps": self.steps, **self.furthest}
+'''
 
 STUBS = {
     "support": Stub(
@@ -61,21 +90,24 @@ STUBS = {
         "pressure(self, state: MeniscusState) -> float",
         "The dimensionless pressure w_xxxx just inside the drop at this meniscus.\n\n"
         "Units B H0 / L^4; equal, constant angles give -state.bendability / state.h\n"
-        "(supplement eq. E:BC_pressure). state.h may be complex (complex-step Jacobian).",
+        "(supplement eq. E:BC_pressure), of the sign opposite to nu. state.h may be\n"
+        "complex (complex-step Jacobian).",
     ),
     "geometry": Stub(
         ("Geometry",),
         "h0(self, x: np.ndarray, derivative: int = 0) -> np.ndarray",
         "The derivative-th x-derivative (0..5) of the undeformed half-gap h0(x).\n\n"
-        "Scaled with H0, shaped like x, defined a little beyond 0 <= x <= 1 and\n"
-        "holomorphic in x (complex-step Jacobian).",
+        "Scaled with H0, positive on 0 <= x <= 1, shaped like x, defined a little beyond\n"
+        "the strip and holomorphic in x (complex-step Jacobian).",
         numpy=True,
     ),
     "discretiser": Stub(
-        ("Discretiser", "SemiDiscreteSystem"),
-        "build(self, model: Model, cells: int) -> SemiDiscreteSystem",
-        "An ODE system dy/dt = f(t, y) for the model, `cells` degrees of freedom in the drop.\n\n"
-        'See bendoframe.interfaces.discretiser and the supplement, "Numerical solution".',
+        ("Discretiser", "System"),
+        "build(self, model: Model) -> System",
+        "The system for the model: an OdeSystem (dy/dt = f(t, y)) or a BalanceSystem.\n\n"
+        "Declare `settings` (SchemeSettings: its resolution parameter, integrator,\n"
+        "tolerances, ladder) and `capabilities`. See bendoframe.interfaces.system and the\n"
+        'supplement, "Numerical solution".',
         extra="from bendoframe.interfaces.model import Model",
     ),
     "effect": Stub(
@@ -86,6 +118,12 @@ STUBS = {
         f"{', '.join(TERMS)}; replace this method if yours provides another.",
         numpy=True,
         extra="from bendoframe.interfaces.effect import DropState",
+    ),
+    "observer": Stub(
+        ("Observer", "Step", "Stop"),
+        "value(self) -> dict",
+        "What the observer found, JSON-able.",
+        body=_OBSERVER_BODY,
     ),
 }
 
@@ -108,37 +146,56 @@ def names(name: str) -> tuple[str, str, str]:
     return f"bendoframe-{name}", module, "".join(part.capitalize() for part in name.split("-"))
 
 
-def files(kind: str, name: str) -> dict[str, str]:
-    """The skeleton's files, by relative path."""
-    dist, module, cls = names(name)
-    stub = STUBS[kind]
-    method = stub.signature.split("(", 1)[0]
-    base = KINDS[kind][1].__name__
-    # One block, as ruff's isort orders it inside the new package (all third-party there).
+def _imports(stub: Stub) -> str:
+    """The module's imports, in one block as ruff's isort orders it inside the new package
+    (all third-party there: by module name)."""
     unused = "  # noqa: F401" if stub.hint_imports else ""
-    header = f"import numpy as np{unused}\n" if stub.numpy else ""
-    header += "from bendoframe.interfaces.hookspecs import hookimpl\n"
     imported = sorted(
         (*stub.interfaces, "PluginParams"), key=lambda n: (not n.isupper(), n.lower())
     )
-    one_line = f"from bendoframe.interfaces import {', '.join(imported)}"
-    if len(one_line) > 100 or unused:
-        one_line = (
+    interfaces = f"from bendoframe.interfaces import {', '.join(imported)}"
+    if len(interfaces) > 100 or unused:
+        interfaces = (
             f"from bendoframe.interfaces import ({unused}\n"
             + "".join(f"    {n},\n" for n in imported)
             + ")"
         )
-    header += one_line + "\n" + (stub.extra + "\n" if stub.extra else "")
-    header += "from pydantic import Field  # noqa: F401  (for parameters)\n"
+    lines = [interfaces, "from bendoframe.interfaces.hookspecs import hookimpl",
+             "from pydantic import Field  # noqa: F401  (for parameters)"]
+    lines += [stub.extra] if stub.extra else []
+    header = f"import numpy as np{unused}\n" if stub.numpy else ""
+    return header + "\n".join(sorted(lines, key=lambda line: line.split()[1])) + "\n"
+
+
+def _stub_method(kind: str, name: str, stub: Stub) -> str:
+    """The one method the author writes, raising a "not implemented yet" error that says where."""
+    module = names(name)[1]
+    method = stub.signature.split("(", 1)[0]
     summary, _, details = stub.returns.partition("\n\n")
     doc = "\n".join(
         ["        " + summary, ""] + ["        " + line for line in details.splitlines()]
     )
-    code = f'''"""The bendoframe {kind} plugin ``{name}``."""
+    return f'''
+    def {stub.signature}:
+        """{doc.lstrip()}
+        """
+        raise NotImplementedError(
+            "{kind} {name!r}: {method}() is not implemented yet (edit {module}/__init__.py)"
+        )
+'''
+
+
+def _module(kind: str, name: str) -> str:
+    """The package's module: the parameters, the plugin class and the hook that registers it."""
+    _, _, cls = names(name)
+    stub = STUBS[kind]
+    base = KINDS[kind][1].__name__
+    methods = stub.body or _stub_method(kind, name, stub)
+    return f'''"""The bendoframe {kind} plugin ``{name}``."""
 
 from __future__ import annotations
 
-{header}
+{_imports(stub)}
 __version__ = "0.1.0"
 
 
@@ -155,20 +212,17 @@ class {cls}({base}):
 
     name = "{name}"
     Params = {cls}Params
-
-    def {stub.signature}:
-        """{doc.lstrip()}
-        """
-        raise NotImplementedError(
-            "{kind} {name!r}: {method}() is not implemented yet (edit {module}/__init__.py)"
-        )
-
+{methods}
 
 @hookimpl
 def {KINDS[kind][0]}(registry):
     registry.add({cls})
 '''
-    pyproject = f'''[build-system]
+
+
+def _pyproject(kind: str, name: str) -> str:
+    dist, module, _ = names(name)
+    return f'''[build-system]
 requires = ["setuptools>=64", "wheel"]
 build-backend = "setuptools.build_meta"
 
@@ -192,23 +246,36 @@ packages = ["{module}"]
 [tool.ruff]
 line-length = 100
 '''
-    test = f'''"""The standard bendoframe plugin checks, run on ``{name}``."""
+
+
+def _test(kind: str, name: str) -> str:
+    """The package's test file: one test per standard check, and the entry point."""
+    _, module, cls = names(name)
+    return f'''"""The standard bendoframe plugin checks on ``{name}``, one test per check.
+
+A failing check names itself in the test id ({name}-<check>) and says what it expected.
+"""
 
 from bendoframe.host.manager import default_plugins
-from bendoframe.testing import check_plugin
+from bendoframe.testing import parametrize_with_checks
 
 from {module} import {cls}
 
 
-def test_conforms_to_the_standard_checks():
-    check_plugin("{kind}", {cls})
+@parametrize_with_checks([{cls}])
+def test_conforms(plugin, check):
+    check()
 
 
 def test_is_registered_through_its_entry_point():
     """Needs the package installed: pip install -e ."""
     assert default_plugins()["{kind}"].get("{name}") is {cls}
 '''
-    readme = f"""# {dist}
+
+
+def _readme(kind: str, name: str) -> str:
+    dist, module, _ = names(name)
+    return f"""# {dist}
 
 A [bendoframe](https://github.com/) {kind} plugin. Fill in `{module}/__init__.py`, then
 
@@ -216,11 +283,16 @@ A [bendoframe](https://github.com/) {kind} plugin. Fill in `{module}/__init__.py
     python -m pytest tests
     bendoframe plugins {name}
 """
+
+
+def files(kind: str, name: str) -> dict[str, str]:
+    """The skeleton's files, by relative path."""
+    module = names(name)[1]
     return {
-        "pyproject.toml": pyproject,
-        f"{module}/__init__.py": code,
-        f"tests/test_{module.removeprefix('bendoframe_')}.py": test,
-        "README.md": readme,
+        "pyproject.toml": _pyproject(kind, name),
+        f"{module}/__init__.py": _module(kind, name),
+        f"tests/test_{module.removeprefix('bendoframe_')}.py": _test(kind, name),
+        "README.md": _readme(kind, name),
     }
 
 

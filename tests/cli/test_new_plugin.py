@@ -45,6 +45,9 @@ def test_skeleton_registers_and_says_what_is_missing(
         with pytest.raises(TypeError, match=method):
             stubless()
     testing.check_params(kind, cls)  # the skeleton's parameters already conform
+    if kind == "observer":  # a working observer: it counts steps and keeps the furthest front
+        testing.check_plugin(kind, cls)
+        return
     with pytest.raises(NotImplementedError, match="not implemented yet"):
         testing.check_plugin(kind, cls)
 
@@ -75,8 +78,17 @@ def test_an_existing_directory_is_not_overwritten(tmp_path: Path, capsys) -> Non
     assert marker.read_text() == "mine"
 
 
+def generated_checks(root: Path, module: str) -> tuple[list, list[str]]:
+    """The (plugin, check) pairs and the test ids of a skeleton's generated conformance test."""
+    spec = importlib.util.spec_from_file_location("generated_test", root / "tests" / f"test_{module}.py")
+    generated = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(generated)
+    (mark,) = [m for m in generated.test_conforms.pytestmark if m.name == "parametrize"]
+    return mark.args[1], mark.kwargs["ids"]
+
+
 def test_filled_in_skeleton_passes_its_own_test(tmp_path: Path, monkeypatch) -> None:
-    """Replace the stub with the paper's conditions: the generated test then passes."""
+    """Replace the stub with the paper's conditions: the generated test, one id per check, passes."""
     root = make("support", "filled", tmp_path)
     code = root / "bendoframe_filled" / "__init__.py"
     text = code.read_text()
@@ -89,9 +101,33 @@ def test_filled_in_skeleton_passes_its_own_test(tmp_path: Path, monkeypatch) -> 
         "        )" + text[end:]
     )
     monkeypatch.syspath_prepend(str(root))
-    spec = importlib.util.spec_from_file_location(
-        "generated_test", root / "tests" / "test_filled.py"
-    )
-    generated = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(generated)
-    generated.test_conforms_to_the_standard_checks()  # raised NotImplementedError before
+    pairs, ids = generated_checks(root, "filled")
+    assert "filled-leaves_by_a_free_end" in ids and "filled-keeps_its_volume" in ids
+    assert len(ids) == len(set(ids)) == len(pairs)
+    for _, check in pairs:
+        check()  # raised NotImplementedError before
+
+
+def test_the_observer_skeleton_reports_a_value(tmp_path: Path, monkeypatch) -> None:
+    """The observer's skeleton works as it is: its generated checks pass and its value is real."""
+    root = make("observer", "furthest-front", tmp_path)
+    monkeypatch.syspath_prepend(str(root))
+    pairs, ids = generated_checks(root, "furthest_front")
+    assert "furthest-front-gives_a_json_value" in ids
+    for _, check in pairs:
+        check()
+    cls = pairs[0][0]
+    result = observed_value(cls)
+    assert result["steps"] > 0 and 0.7 < result["x_plus"] <= 1.0 and result["t"] > 0.0
+
+
+def observed_value(cls) -> dict:
+    """The observer's value after the reference drop runs to the free end."""
+    from bendoframe.host.manager import default_plugins
+    from bendoframe.solver.integrate import integrate
+    from bendoframe.solver.settings import RunSettings
+
+    observer = cls()
+    system = default_plugins()["discretiser"].create("spectral-pressure").build(testing.reference_model())
+    integrate(system, RunSettings(t_end=10.0, method="Radau", rtol=1e-5, atol=1e-8), observers=[observer])
+    return observer.value()
