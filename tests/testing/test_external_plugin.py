@@ -1,68 +1,23 @@
-"""The worked external plugin (``docs/examples/spring_support``), installed as a user would.
-
-pip builds the package offline (``--no-build-isolation`` uses the setuptools already
-here) into a temporary target directory, never into this environment; subprocesses see
-it through ``PYTHONPATH``, so bendoframe must find it through its entry point alone.
-"""
+"""The worked external plugin (``docs/examples/spring_support``), installed as a user would
+(:mod:`plugin_packages`: pip into a temporary target, seen through ``PYTHONPATH``)."""
 
 from __future__ import annotations
 
 import json
 import os
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from paths import SPRING_SUPPORT
+from plugin_packages import install, run
 
 import bendoframe as bf
-from paths import SPRING_SUPPORT
-
-EXAMPLE = SPRING_SUPPORT
 
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory) -> dict[str, str]:
-    """The environment of a process that has the plugin installed (its source copy in
-    ``BENDOFRAME_EXAMPLE``: the tests and scene run from there, never writing into the repo)."""
-    root = tmp_path_factory.mktemp("spring")
-    source = root / "src"
-    shutil.copytree(
-        EXAMPLE, source, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "build")
-    )
-    target = root / "site"
-    pip = [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target)]
-    # Offline first: the build backend already installed (setuptools with ``wheel``, which
-    # the test extra provides); else let pip fetch it into an isolated build environment.
-    offline = subprocess.run(
-        [*pip, "--no-build-isolation", "--no-index", str(source)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    if offline.returncode != 0:
-        isolated = subprocess.run([*pip, str(source)], capture_output=True, text=True, check=False)
-        assert isolated.returncode == 0, (
-            f"pip could not build the example:\n{offline.stderr}\n{isolated.stderr}"
-        )
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(target), env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
-    env["PYTHONDONTWRITEBYTECODE"] = "1"
-    env["BENDOFRAME_EXAMPLE"] = str(source)
-    return env
-
-
-def run(args: list[str], env: dict[str, str], cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, *args],
-        env=env,
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
+    """The environment of a process that has the plugin installed."""
+    return install(SPRING_SUPPORT, tmp_path_factory.mktemp("spring"))
 
 
 def test_pip_wrote_the_entry_point(installed) -> None:

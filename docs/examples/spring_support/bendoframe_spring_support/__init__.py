@@ -62,7 +62,6 @@ class SpringSupport(BeamSupport):
 
     name = "spring-support"
     Params = SpringParams
-    free_end = True  # the end moves unless a stiffness is infinite, so the drop can leave
 
     def conditions(self) -> SupportConditions:
         k_t, k_r = self.params.k_translation, self.params.k_rotation

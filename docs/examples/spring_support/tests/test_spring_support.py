@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from pydantic import ValidationError
 
 from bendoframe.host.manager import default_plugins
-from bendoframe.testing import check_plugin, check_reduces_to, point_load_deflection
+from bendoframe.testing import check_reduces_to, parametrize_with_checks, point_load_deflection
 
 stiffness = st.floats(min_value=0.0, max_value=1e4, allow_nan=False)
 
@@ -33,8 +33,9 @@ def test_is_discovered_through_its_entry_point() -> None:
     assert registry.provider("spring-support").distribution == "bendoframe-spring-support"
 
 
-def test_passes_the_standard_checks() -> None:
-    check_plugin("support", SpringSupport)
+@parametrize_with_checks([SpringSupport])
+def test_conforms(plugin, check) -> None:
+    check()
 
 
 def test_zero_springs_are_the_papers_free_end() -> None:
@@ -140,7 +141,7 @@ def test_a_sprung_end_slows_a_small_drop_as_the_asymptotics_say() -> None:
                 "channel": {"support": {"name": "spring-support", "k_translation": k_t}},
                 "drop": {"volume": 0.1, "x_plus": 0.7},
                 "physics": {"bendability": 5.0},
-                "numerics": {"cells": 25, "rtol": 1e-6},
+                "numerics": {"discretiser": {"name": "finite-volume", "cells": 25}, "rtol": 1e-6},
             }
         )
         result = bf.run_scene(scene)
