@@ -11,7 +11,8 @@ import pytest
 
 from bendoframe import testing
 from bendoframe.cli import main
-from bendoframe.cli.new_plugin import STUBS, names
+from bendoframe.cli.new_plugin import names
+from bendoframe.cli.skeleton_stubs import STUBS
 from bendoframe.host.manager import KINDS, collect, new_manager
 
 
