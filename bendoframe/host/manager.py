@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
 import importlib.util
 from dataclasses import dataclass, field
 from functools import cache
@@ -60,11 +61,17 @@ class Plugins:
 
 
 def new_manager(extra: list[ModuleType | object] | None = None, entry_points: bool = True) -> pluggy.PluginManager:
-    """A plugin manager with the hookspecs, the installed entry points and ``extra`` plugins."""
+    """A plugin manager with the hookspecs, the installed entry points and ``extra`` plugins.
+
+    The entry points are those ``importlib.metadata.entry_points`` gives: one distribution of
+    each name, the one that imports would find first (pluggy's own loader would also load a
+    shadowed copy's, whose modules may not exist)."""
     pm = pluggy.PluginManager("bendoframe")
     pm.add_hookspecs(hookspecs)
     if entry_points:
-        pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
+        for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+            if pm.get_plugin(ep.name) is None and not pm.is_blocked(ep.name):
+                pm.register(ep.load(), name=ep.name)
     for plugin in extra or []:
         pm.register(plugin)
     return pm

@@ -36,7 +36,9 @@ Dense = Callable[[float], np.ndarray]
 class Step:
     """The run advanced from ``t_old`` to ``t``: ``y`` at ``t``, ``dense`` over the step, in
     the state layout of ``system``. ``restart`` marks a state change, after which the
-    integrator starts afresh (the step is the part of it before the change)."""
+    integrator starts afresh (the step is the part of it before the change); ``error`` is the
+    system's estimate of its spatial error at ``t``, where it makes one
+    (:class:`~bendoframe.interfaces.resolution.SpatialError`)."""
 
     t_old: float
     t: float
@@ -44,6 +46,7 @@ class Step:
     dense: Dense
     system: System
     restart: bool = False
+    error: SpatialError | None = None
 
     @property
     def menisci(self) -> tuple[float, float]:

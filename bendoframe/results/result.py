@@ -145,6 +145,8 @@ class Result(Trajectory):
             arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
         if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
             arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
+        for name in ("resolution", "rate_error", "gap_error"):  # written before they were recorded
+            arrays.setdefault(name, np.full(arrays["t"].shape, np.nan))
         if meta.get("format") != "bendoframe-result/1":
             raise ValueError(f"{path}: not a bendoframe result file")
         return cls(
