@@ -53,6 +53,17 @@ class Resolvable:
     #: The smallest and largest resolution the scheme accepts.
     resolution_range: tuple[int, int]
 
+    def coarsest_above(self, n: float) -> int:
+        """The coarsest resolution the scheme offers at or above ``n`` (a scheme with a ladder
+        of its own, whose maps are built once per rung, overrides this)."""
+        low, high = self.resolution_range
+        return int(min(high, max(low, -(-n // 1))))
+
+    def finest_below(self, n: float) -> int:
+        """The finest resolution the scheme offers at or below ``n``."""
+        low, high = self.resolution_range
+        return int(min(high, max(low, n // 1)))
+
     @abstractmethod
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError:
         """How far the rates and the narrowest gap of the state ``y`` are from their converged

@@ -42,6 +42,11 @@ class SchemeSettings:
         integrator the tolerances are chosen for, and the tolerances.
     ladder
         What a convergence study refines (``None``: the scheme has nothing to refine).
+    accuracy
+        For a scheme whose resolution may be left to the run (its parameter ``None``; its
+        systems are :class:`~bendoframe.interfaces.resolution.Resolvable`), the relative
+        accuracy a scene gets when ``numerics.accuracy`` is left out; ``None``: the
+        resolution is always the scene's.
     """
 
     resolution: str | None = None
@@ -49,7 +54,10 @@ class SchemeSettings:
     rtol: float = 1e-6
     atol: float = 1e-9
     ladder: Ladder | None = field(default=None)
+    accuracy: float | None = None
 
     def __post_init__(self) -> None:
         if (self.resolution is None) != (self.ladder is None):
             raise ValueError("a scheme with a resolution declares the ladder that refines it, and only then")
+        if self.accuracy is not None and (self.resolution is None or not 0.0 < self.accuracy < 1.0):
+            raise ValueError("a default accuracy, in (0, 1), belongs to a scheme whose resolution the run may choose")

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bendoframe.interfaces.status import Status
-from bendoframe.results import result_view
+from bendoframe.results import error_estimate, result_view
 from bendoframe.results.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 from bendoframe.toolkit.roots import bracketed_root
@@ -38,6 +38,8 @@ class Result(Trajectory):
     derived: dict[str, float] = field(default_factory=dict)
     #: What each of the scene's observers found (``run.observers``), by name.
     observers: dict[str, Any] = field(default_factory=dict)
+    #: The name of the scheme's resolution parameter (``"degree"``, ``"cells"``; ``None``: none).
+    resolution_name: str | None = None
 
     # -- quantities ----------------------------------------------------------------------
 
@@ -57,6 +59,13 @@ class Result(Trajectory):
         flat wall is out of equilibrium); otherwise from the last upward crossing of X,
         located on a cubic Hermite interpolant of the meniscus and its recorded speed.
         """
+        way = self.way_out(X)
+        return None if way is None else way[1] - way[0]
+
+    def way_out(self, X: float) -> tuple[float, float] | None:
+        """``(t_from, t_end)``: when the leading meniscus set out from X (0 for a run that started
+        there) and when the drop reached its end, as :meth:`t_X` measures them; ``None`` if the
+        drop did not reach an end from X."""
         if self.end is None or not 0.0 < X < 1.0:
             return None
         if self.end == 1:
@@ -65,7 +74,7 @@ class Result(Trajectory):
             s, v = 1.0 - self.x_minus, -self.dx_minus
         t_end = float(self.t[-1])
         if abs(s[0] - X) <= _START_TOL:
-            return t_end
+            return 0.0, t_end
         below = np.nonzero((s[:-1] < X) & (s[1:] >= X))[0]
         if below.size == 0:
             return None
@@ -73,7 +82,17 @@ class Result(Trajectory):
         t0, t1 = self.t[k], self.t[k + 1]
         t_cross = bracketed_root(lambda t: result_view.hermite(t, t0, t1, s[k], s[k + 1], v[k], v[k + 1]) - X,
                                  t0, t1, xtol=1e-15)
-        return t_end - t_cross
+        return float(t_cross), t_end
+
+    def t_X_error(self, X: float) -> float | None:
+        """The estimated error of :meth:`t_X` (:func:`.error_estimate.t_X_error`; ``None``
+        where t_X is undefined or the scheme makes no estimate)."""
+        return error_estimate.t_X_error(self, X)
+
+    @property
+    def min_gap_error(self) -> float | None:
+        """The estimated error of the smallest gap (:func:`.error_estimate.min_gap_error`)."""
+        return error_estimate.min_gap_error(self)
 
     @property
     def volume_drift(self) -> float:
@@ -100,6 +119,10 @@ class Result(Trajectory):
             "min_gap": float(self.min_gap[i]),
             "min_gap_x": float(self.min_gap_x[i]),
             "min_gap_t": float(self.t[i]),
+            "t_07_error": self.t_X_error(0.7),
+            "min_gap_error": self.min_gap_error,
+            "resolution": error_estimate.resolutions_used(self),
+            "warnings": error_estimate.warnings(self),
             "steps": int(self.stats.get("steps", 0)),
             "wall_s": self.wall_s,
         }
@@ -132,6 +155,8 @@ class Result(Trajectory):
             "summary": self.summary(),
             "state_changes": self.state_changes,
             "observers": self.observers,
+            "transitions": self.transitions,
+            "resolution_name": self.resolution_name,
         }
         arrays = self.arrays()
         write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
@@ -153,7 +178,8 @@ class Result(Trajectory):
             status=Status.read(meta["status"]), message=meta["message"], stats=meta["stats"],
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
             derived=meta["derived"], state_changes=meta.get("state_changes", []),
-            observers=meta.get("observers", {}), **arrays,
+            observers=meta.get("observers", {}), transitions=meta.get("transitions", []),
+            resolution_name=meta.get("resolution_name"), **arrays,
         )
 
     # -- looking at the run (bendoframe.results.result_view, bendoframe.results.plots) --------------------

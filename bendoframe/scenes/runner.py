@@ -16,11 +16,13 @@ from bendoframe.host.manager import Plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces import Observer, PluginConfigError, System
 from bendoframe.interfaces.model import Model
+from bendoframe.interfaces.resolution import Resolvable
 from bendoframe.results.result import Result
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
 from bendoframe.solver.integrate import integrate
 from bendoframe.solver.record import Trajectory
+from bendoframe.solver.resolution_control import ResolutionControl, gap_accuracy
 from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import methods_for
 
@@ -79,6 +81,17 @@ def run_settings(scene: Scene) -> RunSettings:
     )
 
 
+def resolution_control(scene: Scene, system: System) -> ResolutionControl | None:
+    """The error control a scene's resolution asks for: adapting it to ``numerics.accuracy``
+    when the run chooses it, measuring the estimate at a fixed one; ``None`` for a scheme that
+    makes no estimate of its own."""
+    if not isinstance(system, Resolvable):
+        return None
+    accuracy = scene.numerics.accuracy
+    target = accuracy if accuracy is not None else scene.numerics.discretiser.plugin_class.settings.accuracy
+    return ResolutionControl(target, gap_accuracy(target), adapt=accuracy is not None)
+
+
 def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     """Run one scene; the result says how it ended and keeps everything computed.
 
@@ -88,11 +101,13 @@ def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     model = build_model(scene)
     system = build_system(scene, model)
     named = {spec.name: spec.create() for spec in scene.run.observers}
-    traj = integrate(system, run_settings(scene), observers=[*named.values(), *watchers])
+    traj = integrate(system, run_settings(scene), observers=[*named.values(), *watchers],
+                     resolution=resolution_control(scene, system))
     return Result(
         **{name: getattr(traj, name) for name in Trajectory.names()},
         status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
-        state_changes=traj.state_changes, y_final=traj.y_final,
+        state_changes=traj.state_changes, y_final=traj.y_final, transitions=traj.transitions,
+        resolution_name=scene.numerics.discretiser.plugin_class.settings.resolution,
         observers={name: observer.value() for name, observer in named.items()},
         scene=scene.model_dump(mode="json"),
         provenance=provenance(scene.plugins),

@@ -177,6 +177,11 @@ class Numerics(_Strict):
     )
     rtol: float | None = Field(default=None, gt=0.0, lt=1.0, description="relative tolerance; default: the discretiser's")
     atol: float | None = Field(default=None, gt=0.0, lt=1.0, description="absolute tolerance; default: the discretiser's")
+    accuracy: float | None = Field(
+        default=None, gt=0.0, lt=1.0,
+        description="relative accuracy of the rates (and so of t_X) when the run chooses the scheme's "
+        "resolution by error control (its resolution left out); default: the discretiser's",
+    )
     max_steps: int = Field(
         default=100_000, ge=1, le=10**9,
         description="give up, with status failed, after this many accepted steps",
@@ -214,14 +219,23 @@ class Numerics(_Strict):
 
     @model_validator(mode="after")
     def _defaults(self) -> Numerics:
-        """Fill the settings left out from the discretiser's declared defaults."""
-        declared = self.discretiser.plugin_class.settings
+        """Fill the settings left out from the discretiser's declared defaults; an accuracy
+        belongs to a resolution the run chooses."""
+        scheme = self.discretiser.plugin_class
+        declared = scheme.settings
         if self.method is None:
             self.method = declared.method
         if self.rtol is None:
             self.rtol = declared.rtol
         if self.atol is None:
             self.atol = declared.atol
+        chosen = declared.accuracy is not None and self.discretiser.create().resolution is None
+        if self.accuracy is not None and not chosen:
+            why = (f"numerics.discretiser.{declared.resolution} fixes the resolution: give one or the other"
+                   if declared.accuracy is not None else f"{self.discretiser.name!r} does not choose its resolution")
+            raise ValueError(f"numerics.accuracy applies to a resolution the run chooses by error control; {why}")
+        if self.accuracy is None and chosen:
+            self.accuracy = declared.accuracy
         return self
 
 

@@ -22,14 +22,25 @@ from bendoframe.interfaces.resolution import Resolvable, SpatialError
 
 #: Accepted steps before the estimate is acted on: the initial layer's.
 SETTLE_STEPS = 10
-#: Resolution added beyond what the estimate's decay says the target needs.
-MARGIN = 2
+#: Resolution added beyond what the estimate's decay says the target needs, and the least
+#: factor a raise multiplies the resolution by (an error that grows as a front closes the
+#: gap would otherwise cross the target again a few steps later).
+MARGIN, LEAST_RAISE = 2, 1.25
 #: Steps down once the estimate has stayed below the targets over this factor ...
 STEP_DOWN_BELOW = 1.0 / 64.0
-#: ... for this many steps in a row; and by this much.
-PATIENCE, STEP_DOWN = 8, 4
+#: ... for this many steps in a row, to the resolution this factor below.
+PATIENCE, STEP_DOWN = 8, 0.8
 #: At most this many redone steps at one time (then the step is kept at the finest resolution tried).
 MAX_REDOS = 3
+#: The gap is asked for this multiple of the rates' relative accuracy (at most 1 %): near
+#: touching its pressure layer needs far more resolution than the times, and 1e-3 of the gap
+#: tells a touch from a near miss except within 1e-3 of the threshold.
+GAP_FACTOR, GAP_LOOSEST = 1e3, 1e-2
+
+
+def gap_accuracy(accuracy: float) -> float:
+    """The relative accuracy asked of the narrowest gap when the rates are asked for ``accuracy``."""
+    return min(GAP_LOOSEST, GAP_FACTOR * accuracy)
 
 
 @dataclass(frozen=True)
@@ -71,11 +82,13 @@ class ResolutionControl:
             if redos > MAX_REDOS:
                 return Review(error)
             self.redos_at = (t_old, redos)
-            return Review(error, min(high, n + _needed(excess, error.decay)), redo=True)
+            raised = system.coarsest_above(max(n + _needed(excess, error.decay), LEAST_RAISE * n))
+            return Review(error, raised, redo=True)
         self.quiet = self.quiet + 1 if excess < STEP_DOWN_BELOW else 0
         if self.quiet >= PATIENCE and n > low:
             self.quiet = 0
-            return Review(error, max(low, n - STEP_DOWN))
+            lowered = system.finest_below(STEP_DOWN * n)
+            return Review(error, lowered) if lowered < n else Review(error)
         return Review(error)
 
 

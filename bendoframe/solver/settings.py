@@ -6,6 +6,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: The integrators' global error in a run's times (t_X), relative, per unit of rtol: the
+#: largest measured over ten cases of the paper's map (docs/accuracy.md) against runs at rtol
+#: 1e-11, with a margin. Radau IIA: 0.17 at rtol 1e-7 to 1e-5 (1.06 once at 1e-4, a front that
+#: closes the gap); the NDF/BDF: 340 at rtol 1e-8 to 1e-6.
+GLOBAL_ERROR_PER_RTOL = {"Radau": 0.5, "BDF": 400.0}
+
 
 @dataclass(frozen=True)
 class RunSettings:

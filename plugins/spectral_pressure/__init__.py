@@ -12,13 +12,23 @@ from bendoframe.interfaces.model import Model
 #: The tightest tolerance measured to run cleanly (reference scene, N = 12: 506, 719 and
 #: 1026 steps at 1e-11, 1e-12, 1e-13 with atol = rtol).
 MIN_RTOL = 1e-13
+#: The degree a run that chooses its own starts at: the reference scene's motion needs 12 to
+#: 16 (docs/accuracy.md), and the error control raises it where a front's gap closes.
+START_DEGREE = 12
+#: The relative accuracy asked of the rates when a scene leaves ``numerics.accuracy`` out:
+#: the reference scene's t_0.7 to six digits.
+DEFAULT_ACCURACY = 1e-6
 
 
 class SpectralPressureParams(PluginParams):
     # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
     # useful degree. Each step factorises dense (N + 1)-square matrices: 130 KiB at N = 128;
     # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
-    degree: int = Field(16, ge=4, le=128, description="the degree N of the pressure polynomial on the drop")
+    degree: int | None = Field(
+        None, ge=4, le=128,
+        description="the degree N of the pressure polynomial on the drop; left out, the run chooses it by "
+                    "error control to numerics.accuracy (starting from 12)",
+    )
 
 
 class SpectralPressure(Discretiser):
@@ -45,6 +55,7 @@ class SpectralPressure(Discretiser):
         resolution="degree", method="Radau", rtol=1e-5, atol=1e-8,
         ladder=Ladder(resolutions=(4, 6, 8, 10, 12, 14, 16), rtols=(1e-10, 1e-7), quick=(4, 6, 8, 10, 12),
                       convergence="geometric"),
+        accuracy=DEFAULT_ACCURACY,
     )
     capabilities = Capabilities.everything()
 
@@ -53,7 +64,8 @@ class SpectralPressure(Discretiser):
         return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
 
     def build(self, model: Model) -> SpectralPressureSystem:
-        return SpectralPressureSystem(model, self.params.degree)
+        """The system at the scene's degree, or at :data:`START_DEGREE` for the run to adapt."""
+        return SpectralPressureSystem(model, self.params.degree or START_DEGREE)
 
 
 @hookimpl

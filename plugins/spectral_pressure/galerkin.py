@@ -38,7 +38,7 @@ class GalerkinMaps:
     c_maps: np.ndarray
 
 
-@functools.lru_cache(maxsize=32)
+@functools.lru_cache(maxsize=64)  # every rung up to degree 128, and a few more
 def galerkin_maps(n: int) -> GalerkinMaps:
     """The maps for degree ``n`` (cached; the arrays are read-only)."""
     cheb = maps_of_degree(n)

@@ -30,10 +30,12 @@ from numpy.polynomial import chebyshev as C
 from bendoframe.interfaces import MeniscusMode, Side
 from bendoframe.interfaces.resolution import Resolvable, SpatialError
 
-#: Degrees the comparison steps down by.
+#: Degrees the comparison steps down by, and the rungs a run chooses from: multiples of it, so
+#: that a run meets few degrees and builds each one's maps once.
 STEP_DOWN = 4
-#: The lowest and highest degree the run may choose (the Params field's range).
-DEGREES = (4, 128)
+#: The lowest and highest degree the run may choose: the comparison needs a companion of at
+#: least degree 4, and the Params field allows 128.
+DEGREES = (8, 128)
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).
 PLATEAU = 1e3 * np.finfo(float).eps
 _DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
@@ -65,6 +67,12 @@ class ChangesDegree(Resolvable):
     the degree as a resolution the run may change (:class:`~bendoframe.interfaces.resolution.Resolvable`)."""
 
     resolution_range = DEGREES
+
+    def coarsest_above(self, n: float) -> int:
+        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * -(-n // STEP_DOWN))))
+
+    def finest_below(self, n: float) -> int:
+        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
 
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError:
         N = self.N

@@ -1,0 +1,97 @@
+"""The estimated error of what a run reports: t_X and the smallest gap, and the resolutions used.
+
+Two parts add up. The *spatial* part is the scheme's own estimate, made at every accepted step
+(:class:`~bendoframe.interfaces.resolution.SpatialError`, recorded as ``rate_error`` and
+``gap_error``): the relative error of the meniscus speeds, integrated over the way from X to
+the end, is the error of the time the way takes; the relative error of the narrowest gap, its
+largest over the run up to the gap's smallest (where the layer that limits it formed), is the
+gap's. The *temporal* part is the integrator's: its global error in the times is a measured
+multiple of its relative tolerance (:data:`~bendoframe.solver.settings.GLOBAL_ERROR_PER_RTOL`).
+A scheme that makes no estimate of its own (finite volume, point force) gets none: its error is
+set by its resolution and measured by refining it (a Richardson estimate,
+:mod:`bendoframe.studies.convergence`, or ``numerics.error_estimate = "richardson"``).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from bendoframe.interfaces.status import Status
+from bendoframe.solver.settings import GLOBAL_ERROR_PER_RTOL
+
+if TYPE_CHECKING:
+    from bendoframe.results.result import Result
+
+
+def _temporal(result: Result) -> float:
+    """The integrator's relative error in the times, from the scene's method and rtol."""
+    numerics = result.scene.get("numerics", {})
+    method, rtol = numerics.get("method"), numerics.get("rtol")
+    if method not in GLOBAL_ERROR_PER_RTOL or rtol is None:
+        return 0.0
+    return GLOBAL_ERROR_PER_RTOL[method] * float(rtol)
+
+
+def _estimated(result: Result) -> bool:
+    """True when the scheme estimated its spatial error along the run."""
+    return bool(np.any(np.isfinite(result.rate_error)))
+
+
+def t_X_error(result: Result, X: float) -> float | None:
+    """The estimated error of ``result.t_X(X)``: the rates' relative error integrated over the
+    way from X to the end (trapezoids on the recorded steps), plus the temporal part."""
+    way = result.way_out(X)
+    if way is None or not _estimated(result):
+        return None
+    t_from, t_end = way
+    t, rates = result.t, np.nan_to_num(result.rate_error, nan=0.0)
+    inside = t >= t_from
+    times = np.concatenate([[t_from], t[inside]])
+    values = np.concatenate([[np.interp(t_from, t, rates)], rates[inside]])
+    spatial = float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(times)))
+    return spatial + _temporal(result) * (t_end - t_from)
+
+
+def min_gap_error(result: Result) -> float | None:
+    """The estimated error of the smallest gap: its largest relative estimate up to when it was
+    smallest, plus the temporal part, times the gap."""
+    if not _estimated(result):
+        return None
+    i = int(np.argmin(result.min_gap))
+    relative = float(np.nanmax(np.concatenate([[0.0], result.gap_error[: i + 1]])))
+    return (relative + _temporal(result)) * float(result.min_gap[i])
+
+
+def resolutions_used(result: Result) -> dict[str, Any] | None:
+    """The scheme's resolution over the run: its name, first, last, smallest and largest, and
+    how many times it changed (``None`` for a scheme without one)."""
+    used = result.resolution[np.isfinite(result.resolution)]
+    if used.size == 0:
+        return None
+    return {"name": result.resolution_name, "first": int(used[0]), "last": int(used[-1]),
+            "smallest": int(used.min()), "largest": int(used.max()),
+            "changes": sum(1 for change in result.transitions if change.get("kind") == "resolution")}
+
+
+#: A touch is not resolved when the gap's estimated error at it exceeds this fraction of the
+#: threshold: the walls might then stay apart.
+UNRESOLVED_TOUCH = 0.1
+
+
+def warnings(result: Result) -> list[str]:
+    """What a researcher should know before trusting the status: a touch the gap's estimated
+    error does not resolve, or a near miss within that error of the threshold."""
+    error = min_gap_error(result)
+    touch = result.scene.get("run", {}).get("touch_gap")
+    if error is None or touch is None:
+        return []
+    gap = float(np.min(result.min_gap))
+    if result.status is Status.WALLS_TOUCH and error > UNRESOLVED_TOUCH * touch:
+        return [f"walls_touch: the gap's estimated error there, {error:.2g}, is more than "
+                f"{UNRESOLVED_TOUCH:.0%} of run.touch_gap = {touch:g}; the walls may not touch"]
+    if result.status is not Status.WALLS_TOUCH and gap - error <= touch:
+        return [f"the smallest gap, {gap:.4g}, is within its estimated error ({error:.2g}) of "
+                f"run.touch_gap = {touch:g}: the walls may touch"]
+    return []

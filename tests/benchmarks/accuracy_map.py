@@ -1,0 +1,157 @@
+"""The default's accuracy where it is hard: the paper's map, a third of it near touching.
+
+    python tests/benchmarks/accuracy_map.py --jobs 2 --json tests/benchmarks/results/accuracy_map.json
+
+1. The touching thresholds nu*(V_hat, x_+(0)): for each V_hat in 0.05 .. 0.5 and x_+(0) = 0.6,
+   0.7, bisection on nu in [4, 10.5] down to a bracket of 2e-4, every run converged
+   (spectral-pressure at degree 96, rtol 1e-10); where nothing touches up to 10.5 there is no
+   threshold.
+2. The points: nu uniform in [-10, 10.5] at random V_hat and x_+(0) (seeded), and, for every
+   threshold, points at nu* +- delta with delta log-uniform in [1e-3, 0.2].
+3. At each point the converged run (degree 96, rtol 1e-10, checked against degree 64) and the
+   default (the scene without [numerics]): status, t_0.7 (t at the end where t_0.7 is
+   undefined), the smallest gap, and the default's own error estimates.
+
+The summary says, over the points: the default's largest relative errors in t and in the
+gap, how often its estimates bound the true errors, and whether every status agrees with the
+converged one except within 1e-3 in nu of a threshold.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+import bendoframe as bf
+
+CONVERGED = {"discretiser": {"name": "spectral-pressure", "degree": 96}, "rtol": 1e-10, "atol": 1e-13}
+CHECK = {"discretiser": {"name": "spectral-pressure", "degree": 64}, "rtol": 1e-10, "atol": 1e-13}
+VOLUMES = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]
+STARTS = [0.6, 0.7]
+NU_RANGE = (-10.0, 10.5)
+T_END = 1e4
+
+
+def scene(nu: float, volume: float, x_plus: float, numerics: dict | None = None) -> dict:
+    out = {"drop": {"volume": volume, "x_plus": x_plus}, "physics": {"bendability": nu}, "run": {"t_end": T_END}}
+    if numerics:
+        out["numerics"] = numerics
+    return out
+
+
+def measure(nu: float, volume: float, x_plus: float, numerics: dict | None) -> dict:
+    start = time.process_time()
+    result = bf.run(scene(nu, volume, x_plus, numerics))
+    s = result.summary()
+    i = int(np.argmin(result.min_gap))
+    return {"status": s["status"], "t": s["t"], "t_07": s["t_07"], "t_07_error": s["t_07_error"],
+            "min_gap": s["min_gap"], "min_gap_error": s["min_gap_error"], "warnings": s["warnings"],
+            "resolution": s["resolution"], "steps": s["steps"], "cpu_s": time.process_time() - start,
+            "gap_estimate_max": float(np.nanmax(np.concatenate([[0.0], result.gap_error[: i + 1]]))),
+            "rates_integral": float(np.nansum(np.nan_to_num(result.rate_error[1:]) * np.diff(result.t)))}
+
+
+def touches(nu: float, volume: float, x_plus: float) -> bool:
+    return measure(nu, volume, x_plus, CONVERGED)["status"] == "walls_touch"
+
+
+def threshold(series: tuple[float, float]) -> dict:
+    """nu* for one (V_hat, x_+(0)) by bisection on converged runs, or None below 10.5."""
+    volume, x_plus = series
+    low, high = 4.0, NU_RANGE[1]
+    if touches(low, volume, x_plus) or not touches(high, volume, x_plus):
+        return {"volume": volume, "x_plus": x_plus, "threshold": None, "bracket": None}
+    while high - low > 2e-4:
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if touches(mid, volume, x_plus) else (mid, high)
+    return {"volume": volume, "x_plus": x_plus, "threshold": 0.5 * (low + high), "bracket": [low, high]}
+
+
+def point(args: tuple[float, float, float]) -> dict:
+    nu, volume, x_plus = args
+    return {"nu": nu, "volume": volume, "x_plus": x_plus, "converged": measure(nu, volume, x_plus, CONVERGED),
+            "check": measure(nu, volume, x_plus, CHECK), "default": measure(nu, volume, x_plus, None)}
+
+
+def points(thresholds: list[dict], n_random: int, per_threshold: int, seed: int) -> list[tuple[float, float, float]]:
+    rng = np.random.default_rng(seed)
+    out = [(float(rng.uniform(*NU_RANGE)), float(rng.choice(VOLUMES)), float(rng.choice(STARTS)))
+           for _ in range(n_random)]
+    out = [(nu, v, x) for nu, v, x in out if abs(nu) > 0.05]
+    for th in thresholds:
+        if th["threshold"] is None:
+            continue
+        for k in range(per_threshold):
+            delta = 10 ** rng.uniform(-3, math.log10(0.2))
+            nu = th["threshold"] + (delta if k % 2 else -delta)
+            if nu <= NU_RANGE[1]:
+                out.append((float(nu), th["volume"], th["x_plus"]))
+    return out
+
+
+def near_threshold(p: dict, thresholds: list[dict], width: float) -> bool:
+    return any(th["threshold"] is not None and th["volume"] == p["volume"] and th["x_plus"] == p["x_plus"]
+               and abs(p["nu"] - th["threshold"]) <= width for th in thresholds)
+
+
+def _quantity(m: dict) -> float:
+    return m["t_07"] if m["t_07"] is not None else m["t"]
+
+
+def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
+    near = [r for r in rows if near_threshold(r, thresholds, 0.2)]
+    same, t_err, g_err, t_bound, g_bound, agree, disagree_far = [], [], [], [], [], [], []
+    for r in rows:
+        c, d, k = r["converged"], r["default"], r["check"]
+        agree.append(abs(_quantity(c) - _quantity(k)) / _quantity(c) < 1e-7 and c["status"] == k["status"])
+        if c["status"] != d["status"]:
+            if not near_threshold(r, thresholds, 1e-3):
+                disagree_far.append((r["nu"], r["volume"], r["x_plus"], c["status"], d["status"]))
+            continue
+        same.append(r)
+        te = abs(_quantity(d) - _quantity(c))
+        ge = abs(d["min_gap"] - c["min_gap"])
+        t_err.append(te / _quantity(c))
+        g_err.append(ge / c["min_gap"])
+        if d["t_07_error"] is not None:
+            t_bound.append(te <= d["t_07_error"])
+        if d["min_gap_error"] is not None and d["status"] != "walls_touch":
+            g_bound.append(ge <= d["min_gap_error"])
+    return {"points": len(rows), "near_threshold_0.2": len(near), "same_status": len(same),
+            "status_differs_beyond_1e-3_of_a_threshold": disagree_far,
+            "converged_agrees_with_degree_64": int(np.sum(agree)),
+            "t_relative_error_max": float(np.max(t_err)), "t_relative_error_median": float(np.median(t_err)),
+            "gap_relative_error_max": float(np.max(g_err)), "gap_relative_error_median": float(np.median(g_err)),
+            "t_estimate_bounds": [int(np.sum(t_bound)), len(t_bound)],
+            "gap_estimate_bounds": [int(np.sum(g_bound)), len(g_bound)],
+            "default_cpu_s_median": float(np.median([r["default"]["cpu_s"] for r in rows])),
+            "default_cpu_s_max": float(np.max([r["default"]["cpu_s"] for r in rows]))}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--random", type=int, default=70, help="points spread over the map")
+    ap.add_argument("--per-threshold", type=int, default=4, help="points near each threshold")
+    ap.add_argument("--seed", type=int, default=74503)
+    ap.add_argument("--json", help="write thresholds, points and the summary here")
+    args = ap.parse_args(argv)
+    with ProcessPoolExecutor(args.jobs) as pool:
+        thresholds = list(pool.map(threshold, [(v, x) for v in VOLUMES for x in STARTS]))
+        print("thresholds:", [(t["volume"], t["x_plus"], t["threshold"]) for t in thresholds], flush=True)
+        rows = list(pool.map(point, points(thresholds, args.random, args.per_threshold, args.seed)))
+    summary = summarise(rows, thresholds)
+    print(json.dumps(summary, indent=1))
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"command": "python tests/benchmarks/accuracy_map.py " + " ".join(argv or []),
+                       "thresholds": thresholds, "rows": rows, "summary": summary}, fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
