@@ -41,18 +41,36 @@ def register(subparsers) -> None:
     p.set_defaults(func=main)
 
 
-def _text(summary: dict, saved: Path | None) -> str:
-    def num(v, fmt=".6g"):
-        return "undefined" if v is None else format(v, fmt)
+def _num(v, fmt=".6g") -> str:
+    return "undefined" if v is None else format(v, fmt)
 
+
+def _estimated(value, error) -> str:
+    """``value +- error``, the error where the run estimated one."""
+    return _num(value) + ("" if value is None or error is None else f" +- {error:.1g}")
+
+
+def _resolution(used: dict | None) -> list[str]:
+    if not used:
+        return []
+    span = str(used["first"]) if used["smallest"] == used["largest"] else \
+        f"{used['smallest']} to {used['largest']} ({used['changes']} changes, last {used['last']})"
+    return [f"{used['name'] or 'resolution':<13} {span}"]
+
+
+def _text(summary: dict, saved: Path | None) -> str:
+    num = _num
     lines = [
         f"status        {summary['status']}" + (f"  ({summary['message']})" if summary["message"] else ""),
         f"t             {num(summary['t'])}" + (f"  ({num(summary['t_s'])} s)" if "t_s" in summary else ""),
-        f"t_0.7         {num(summary['t_07'])}" + (f"  ({num(summary['t_07_s'])} s)" if "t_07_s" in summary else ""),
+        f"t_0.7         {_estimated(summary['t_07'], summary['t_07_error'])}"
+        + (f"  ({num(summary['t_07_s'])} s)" if "t_07_s" in summary else ""),
         f"x_-, x_+      {num(summary['x_minus'])}, {num(summary['x_plus'])}",
         f"volume drift  {num(summary['volume_drift'], '.2e')}",
-        f"min gap       {num(summary['min_gap'])} at x = {num(summary['min_gap_x'])}",
+        f"min gap       {_estimated(summary['min_gap'], summary['min_gap_error'])} at x = {num(summary['min_gap_x'])}",
+        *_resolution(summary.get("resolution")),
         f"wall time     {num(summary['wall_s'], '.3f')} s ({summary['steps']} steps)",
+        *(f"warning       {w}" for w in summary.get("warnings", [])),
     ]
     if "bendability" in summary:
         lines.insert(1, f"nu, V_hat     {num(summary['bendability'])}, {num(summary['relative_volume'])}")

@@ -27,11 +27,18 @@ class Capabilities:
     wetting_laws
         The wetting laws, by registry name, the scheme is derived for (``None``: any law
         that gives a pressure, eq. S17).
+    trains
+        True when the scheme carries several drops on one strip (``[[drops]]``).
+    train_physics
+        True when, in a train, effects and a pinning law act on every drop (else a train
+        runs the paper's model only).
     """
 
     effect_terms: frozenset[str] = field(default_factory=frozenset)
     pinning: bool = False
     wetting_laws: frozenset[str] | None = None
+    trains: bool = False
+    train_physics: bool = False
 
     def __post_init__(self) -> None:
         unknown = set(self.effect_terms) - set(TERMS)
@@ -41,6 +48,11 @@ class Capabilities:
     def refusal(self, model: Model, scheme: str) -> str | None:
         """Why the discretiser ``scheme`` cannot run ``model`` (naming both), or ``None``."""
         law = model.wetting.name
+        if model.is_train and not self.trains:
+            return f"{scheme!r} runs one drop, not a train of {len(model.drops)} (drops)"
+        if model.is_train and not self.train_physics and (model.effects or isinstance(model.wetting, PinningLaw)):
+            return (f"{scheme!r} runs a train of drops with the paper's model only: no physics.effects and "
+                    f"no pinning physics.wetting")
         if self.wetting_laws is not None and law not in self.wetting_laws:
             allowed = ", ".join(sorted(self.wetting_laws))
             return f"{scheme!r} is derived for physics.wetting = {allowed}, not {law!r}"
@@ -54,6 +66,6 @@ class Capabilities:
         return None
 
     @classmethod
-    def everything(cls) -> Capabilities:
-        """Every effect term and pinning, with any wetting law."""
-        return cls(effect_terms=frozenset(TERMS), pinning=True)
+    def everything(cls, trains: bool = False) -> Capabilities:
+        """Every effect term and pinning, with any wetting law (and trains of drops, if asked)."""
+        return cls(effect_terms=frozenset(TERMS), pinning=True, trains=trains)

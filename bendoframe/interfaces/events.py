@@ -37,3 +37,17 @@ class Switch:
     g: EventFunction
     apply: Callable[[], None]
     restart: bool = True
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A change of the system itself where ``g(t, y)`` falls through zero: two drops meet and
+    become one, or a drop leaves the channel. ``make(t, y)`` returns the system the run goes
+    on in, its state there, and what the run's log records of the change; ``(None, None,
+    record)`` when nothing is left to run (the last drop left), and the run then ends with
+    ``status``."""
+
+    kind: str
+    g: EventFunction
+    make: Callable[[float, np.ndarray], tuple]
+    status: Status | None = None

@@ -1,4 +1,4 @@
-"""The assembled model: the plugins a scene names, with the drop and the bendability."""
+"""The assembled model: the plugins a scene names, with the drops and the bendability."""
 
 from __future__ import annotations
 
@@ -12,6 +12,20 @@ from bendoframe.interfaces.wetting import WettingLaw
 
 
 @dataclass(frozen=True)
+class DropAt:
+    """One drop at t = 0: its length V_hat = x_+(0) - x_-(0) in the undeformed channel (its
+    volume in units of H0 L) and where its front meniscus starts."""
+
+    volume: float
+    x_plus0: float
+
+    @property
+    def x_minus0(self) -> float:
+        """Where its rear meniscus starts."""
+        return self.x_plus0 - self.volume
+
+
+@dataclass(frozen=True, kw_only=True)
 class Model:
     """Everything a discretiser needs to know about the physics of one run.
 
@@ -19,22 +33,31 @@ class Model:
     ----------
     bendability
         nu = L^4 gamma cos(theta) / (H0^2 B); positive wets, negative does not.
-    volume
-        V_hat = x_+(0) - x_-(0), the drop length in the undeformed parallel channel.
-    x_plus0
-        The initial position of the meniscus nearer the free end.
+    volume, x_plus0
+        One drop: V_hat = x_+(0) - x_-(0), its length in the undeformed parallel channel,
+        and the initial position of the meniscus nearer x = 1.
+    train
+        Several drops on the one strip instead, ordered along it (:class:`DropAt`, the rear
+        drop first); then ``volume`` and ``x_plus0`` are left out.
     """
 
     bendability: float
-    volume: float
-    x_plus0: float
+    volume: float | None = None
+    x_plus0: float | None = None
+    train: tuple[DropAt, ...] = ()
     support: BeamSupport
     geometry: Geometry
     wetting: WettingLaw
     effects: tuple[Effect, ...] = ()
     conditions: SupportConditions = field(init=False, repr=False)
+    #: Every drop at t = 0, in order along the strip (one for a single drop).
+    drops: tuple[DropAt, ...] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.train and (self.volume is not None or self.x_plus0 is not None):
+            raise ValueError("a model holds one drop (volume, x_plus0) or a train, not both")
+        drops = self.train or (DropAt(self.volume, self.x_plus0),)
+        object.__setattr__(self, "drops", tuple(drops))
         conditions = self.support.conditions()
         check_well_posed(conditions)
         object.__setattr__(self, "conditions", conditions)
@@ -50,6 +73,11 @@ class Model:
             )
 
     @property
+    def is_train(self) -> bool:
+        """True when the strip carries more than one drop."""
+        return len(self.drops) > 1
+
+    @property
     def x_minus0(self) -> float:
-        """The initial position of the meniscus nearer the clamp."""
+        """The initial position of the (single) drop's meniscus nearer x = 0."""
         return self.x_plus0 - self.volume

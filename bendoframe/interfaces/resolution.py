@@ -65,9 +65,10 @@ class Resolvable:
         return int(min(high, max(low, n // 1)))
 
     @abstractmethod
-    def spatial_error(self, t: float, y: np.ndarray) -> SpatialError:
+    def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         """How far the rates and the narrowest gap of the state ``y`` are from their converged
-        values, from what the scheme has at hand (no second run)."""
+        values, from what the scheme has at hand (no second run); ``None`` at a resolution too
+        coarse to say."""
 
     @abstractmethod
     def at_resolution(self, t: float, y: np.ndarray, resolution: int) -> tuple[System, np.ndarray]:

@@ -14,13 +14,15 @@ class Ladder:
 
     ``convergence`` says how the error falls with the resolution n: ``"algebraic"`` (error
     ~ n^-p, the observed order p is reported) or ``"geometric"`` (error ~ 10^(-r n), the rate
-    r in digits per unit of n is reported).
+    r in digits per unit of n is reported); ``order`` is the formal p of an algebraic scheme
+    (a run's Richardson estimate uses it).
     """
 
     resolutions: tuple[int, ...]
     rtols: tuple[float, ...]
     quick: tuple[int, ...]
     convergence: Literal["algebraic", "geometric"] = "algebraic"
+    order: float | None = None
 
     def __post_init__(self) -> None:
         if not self.resolutions or not set(self.quick) <= set(self.resolutions):

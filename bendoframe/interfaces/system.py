@@ -79,6 +79,27 @@ class System(ABC):
         wetting law holds a meniscus pinned says ``pinned``: the drop is trapped by hysteresis)."""
         return Status.EQUILIBRIUM
 
+    #: The drops the system carries, by their place in the scene's list (``(0,)``: one drop).
+    labels: tuple[int, ...] = (0,)
+
+    def drop_menisci(self, y: np.ndarray) -> np.ndarray:
+        """(x_-, x_+) of every drop, one row each in the order of :attr:`labels` (one drop: its
+        :meth:`menisci`). A train's :meth:`menisci` are its outermost two."""
+        return np.array([self.menisci(y)], dtype=float)
+
+    def drop_speeds(self, t: float, y: np.ndarray) -> np.ndarray:
+        """(dx_-/dt, dx_+/dt) of every drop, as :meth:`drop_menisci`."""
+        return np.array([[float(np.real(v)) for v in self.meniscus_speeds(t, y)]])
+
+    def drop_volumes(self, y: np.ndarray) -> np.ndarray:
+        """Every drop's volume, as :meth:`drop_menisci` (one drop: its :meth:`volume`)."""
+        return np.array([self.volume(y)])
+
+    def transitions(self) -> list:
+        """Where the run goes on in another system: drops merging, a drop leaving
+        (:class:`~bendoframe.interfaces.events.Transition`; none for one drop)."""
+        return []
+
     def switches(self) -> list:
         """Non-terminal events out of the present discrete state (:class:`~bendoframe.interfaces.events.Switch`)."""
         return []

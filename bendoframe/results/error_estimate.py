@@ -3,9 +3,11 @@
 Two parts add up. The *spatial* part is the scheme's own estimate, made at every accepted step
 (:class:`~bendoframe.interfaces.resolution.SpatialError`, recorded as ``rate_error`` and
 ``gap_error``): the relative error of the meniscus speeds, integrated over the way from X to
-the end, is the error of the time the way takes; the relative error of the narrowest gap, its
-largest over the run up to the gap's smallest (where the layer that limits it formed), is the
-gap's. The *temporal* part is the integrator's: its global error in the times is a measured
+the end, is the error of the time the way takes. The smallest gap has two: the gap's own
+relative estimate, its largest over the run up to when the gap was smallest (where the layer
+that limits it formed), and what the state inherits from the rates: a state off by a relative
+epsilon (the rates' error integrated over the run, as for the times) has its deflection
+w = h - h0 off by epsilon |w|, and the gap with it. The *temporal* part is the integrator's: its global error in the times is a measured
 multiple of its relative tolerance (:data:`~bendoframe.solver.settings.GLOBAL_ERROR_PER_RTOL`).
 A scheme that makes no estimate of its own (finite volume, point force) gets none: its error is
 set by its resolution and measured by refining it (a Richardson estimate,
@@ -41,8 +43,11 @@ def _estimated(result: Result) -> bool:
 
 def t_X_error(result: Result, X: float) -> float | None:
     """The estimated error of ``result.t_X(X)``: the rates' relative error integrated over the
-    way from X to the end (trapezoids on the recorded steps), plus the temporal part."""
+    way from X to the end (trapezoids on the recorded steps), plus the temporal part; for a
+    run with a Richardson estimate, that estimate of t_0.7."""
     way = result.way_out(X)
+    if result.richardson is not None and X == 0.7:
+        return result.richardson["t_07"]
     if way is None or not _estimated(result):
         return None
     t_from, t_end = way
@@ -56,12 +61,33 @@ def t_X_error(result: Result, X: float) -> float | None:
 
 def min_gap_error(result: Result) -> float | None:
     """The estimated error of the smallest gap: its largest relative estimate up to when it was
-    smallest, plus the temporal part, times the gap."""
+    smallest times the gap, plus the relative error the state inherits from the rates (spatial
+    and temporal) times the deflection there (or a run's Richardson estimate)."""
+    if result.richardson is not None:
+        return result.richardson["min_gap"]
     if not _estimated(result):
         return None
     i = int(np.argmin(result.min_gap))
-    relative = float(np.nanmax(np.concatenate([[0.0], result.gap_error[: i + 1]])))
-    return (relative + _temporal(result)) * float(result.min_gap[i])
+    gap = float(result.min_gap[i])
+    own = float(np.nanmax(np.concatenate([[0.0], result.gap_error[: i + 1]])))
+    t, rates = result.t[: i + 1], np.nan_to_num(result.rate_error[: i + 1], nan=0.0)
+    inherited = float(np.sum(0.5 * (rates[1:] + rates[:-1]) * np.diff(t))) / t[-1] if i > 0 else 0.0
+    deflection = abs(float(np.nan_to_num(result.min_gap_deflection[i], nan=1.0)))
+    return own * gap + (inherited + _temporal(result)) * deflection
+
+
+def richardson(fine: Result, coarse: Result, resolutions: tuple[int, int], order: float) -> dict[str, Any]:
+    """The Richardson estimates of the fine run's t_0.7 and smallest gap from the coarse run at
+    ``resolutions[1]``: error(fine) = |q_fine - q_coarse| / (r^p - 1), r the ratio of the
+    resolutions and p the scheme's ``order``; ``None`` where a quantity is undefined in either."""
+    factor = (resolutions[0] / resolutions[1]) ** order - 1.0
+
+    def estimate(a: float | None, b: float | None) -> float | None:
+        return None if a is None or b is None or coarse.status is not fine.status else abs(a - b) / factor
+
+    return {"resolutions": list(resolutions), "order": order,
+            "t_07": estimate(fine.t_X(0.7), coarse.t_X(0.7)),
+            "min_gap": estimate(float(np.min(fine.min_gap)), float(np.min(coarse.min_gap)))}
 
 
 def resolutions_used(result: Result) -> dict[str, Any] | None:
@@ -70,7 +96,7 @@ def resolutions_used(result: Result) -> dict[str, Any] | None:
     used = result.resolution[np.isfinite(result.resolution)]
     if used.size == 0:
         return None
-    return {"name": result.resolution_name, "first": int(used[0]), "last": int(used[-1]),
+    return {"name": result.resolution_name, "accuracy": result.accuracy, "first": int(used[0]), "last": int(used[-1]),
             "smallest": int(used.min()), "largest": int(used.max()),
             "changes": sum(1 for change in result.transitions if change.get("kind") == "resolution")}
 
@@ -89,9 +115,9 @@ def warnings(result: Result) -> list[str]:
         return []
     gap = float(np.min(result.min_gap))
     if result.status is Status.WALLS_TOUCH and error > UNRESOLVED_TOUCH * touch:
-        return [f"walls_touch: the gap's estimated error there, {error:.2g}, is more than "
-                f"{UNRESOLVED_TOUCH:.0%} of run.touch_gap = {touch:g}; the walls may not touch"]
+        return [(f"walls_touch: the gap's estimated error there, {error:.2g}, is more than "
+                f"{UNRESOLVED_TOUCH:.0%} of run.touch_gap = {touch:g}; the walls may not touch")]
     if result.status is not Status.WALLS_TOUCH and gap - error <= touch:
-        return [f"the smallest gap, {gap:.4g}, is within its estimated error ({error:.2g}) of "
-                f"run.touch_gap = {touch:g}: the walls may touch"]
+        return [(f"the smallest gap, {gap:.4g}, is within its estimated error ({error:.2g}) of "
+                f"run.touch_gap = {touch:g}: the walls may touch")]
     return []

@@ -40,6 +40,11 @@ class Result(Trajectory):
     observers: dict[str, Any] = field(default_factory=dict)
     #: The name of the scheme's resolution parameter (``"degree"``, ``"cells"``; ``None``: none).
     resolution_name: str | None = None
+    #: The relative accuracy the run chose its resolution by (``None``: the scene fixed it).
+    accuracy: float | None = None
+    #: A Richardson estimate from a second run at half the resolution
+    #: (``numerics.richardson``): ``{"resolutions", "order", "t_07", "min_gap"}``.
+    richardson: dict[str, Any] | None = None
 
     # -- quantities ----------------------------------------------------------------------
 
@@ -130,6 +135,8 @@ class Result(Trajectory):
             out["state_changes"] = self.state_changes
         if self.observers:
             out["observers"] = self.observers
+        if self.richardson is not None:
+            out["richardson"] = self.richardson
         if "capillary_time_s" in self.derived:
             out.update({"t_s": self.seconds(out["t"]), "t_07_s": self.seconds(out["t_07"]), **self.derived})
         return out
@@ -157,6 +164,8 @@ class Result(Trajectory):
             "observers": self.observers,
             "transitions": self.transitions,
             "resolution_name": self.resolution_name,
+            "accuracy": self.accuracy,
+            "richardson": self.richardson,
         }
         arrays = self.arrays()
         write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
@@ -170,8 +179,11 @@ class Result(Trajectory):
             arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
         if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
             arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
-        for name in ("resolution", "rate_error", "gap_error"):  # written before they were recorded
-            arrays.setdefault(name, np.full(arrays["t"].shape, np.nan))
+        for name in ("min_gap_deflection", "resolution", "rate_error", "gap_error"):  # written before
+            arrays.setdefault(name, np.full(arrays["t"].shape, np.nan))                # they were recorded
+        for name, one in (("drop_x_minus", "x_minus"), ("drop_x_plus", "x_plus"), ("drop_dx_minus", "dx_minus"),
+                          ("drop_dx_plus", "dx_plus"), ("drop_volume", "volume")):  # one drop, before trains
+            arrays.setdefault(name, arrays[one][:, None])
         if meta.get("format") != "bendoframe-result/1":
             raise ValueError(f"{path}: not a bendoframe result file")
         return cls(
@@ -179,7 +191,8 @@ class Result(Trajectory):
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],
             derived=meta["derived"], state_changes=meta.get("state_changes", []),
             observers=meta.get("observers", {}), transitions=meta.get("transitions", []),
-            resolution_name=meta.get("resolution_name"), **arrays,
+            resolution_name=meta.get("resolution_name"), accuracy=meta.get("accuracy"),
+            richardson=meta.get("richardson"), **arrays,
         )
 
     # -- looking at the run (bendoframe.results.result_view, bendoframe.results.plots) --------------------

@@ -17,9 +17,11 @@ from bendoframe.host.provenance import provenance
 from bendoframe.interfaces import Observer, PluginConfigError, System
 from bendoframe.interfaces.model import Model
 from bendoframe.interfaces.resolution import Resolvable
+from bendoframe.interfaces.status import Status
+from bendoframe.results import error_estimate
 from bendoframe.results.result import Result
 from bendoframe.scenes.scene import Scene
-from bendoframe.scenes.scene_io import SceneError, load_scene
+from bendoframe.scenes.scene_io import SceneError, load_scene, validate
 from bendoframe.solver.integrate import integrate
 from bendoframe.solver.record import Trajectory
 from bendoframe.solver.resolution_control import ResolutionControl, gap_accuracy
@@ -87,17 +89,50 @@ def resolution_control(scene: Scene, system: System) -> ResolutionControl | None
     makes no estimate of its own."""
     if not isinstance(system, Resolvable):
         return None
-    accuracy = scene.numerics.accuracy
-    target = accuracy if accuracy is not None else scene.numerics.discretiser.plugin_class.settings.accuracy
-    return ResolutionControl(target, gap_accuracy(target), adapt=accuracy is not None)
+    target = chosen_accuracy(scene)
+    if target is None:  # a fixed resolution: its error is measured against the scheme's default
+        target = scene.numerics.discretiser.plugin_class.settings.accuracy
+    return ResolutionControl(target, gap_accuracy(target), adapt=chosen_accuracy(scene) is not None)
+
+
+def chosen_accuracy(scene: Scene) -> float | None:
+    """The accuracy a run that chooses its resolution asks for (``numerics.accuracy``, else the
+    scheme's default); ``None`` when the scene fixes the resolution."""
+    spec = scene.numerics.discretiser
+    declared = spec.plugin_class.settings
+    if declared.accuracy is None or spec.create().resolution is not None:
+        return None
+    return scene.numerics.accuracy if scene.numerics.accuracy is not None else declared.accuracy
 
 
 def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     """Run one scene; the result says how it ended and keeps everything computed.
 
     ``watchers`` see every accepted step after the scene's own observers (progress bars,
-    watchdogs); they report nothing into the result.
+    watchdogs); they report nothing into the result. With ``numerics.richardson`` the scene
+    runs again at half its resolution, and the result carries the Richardson estimate.
     """
+    result = _run_once(scene, watchers)
+    if scene.numerics.richardson and result.status not in (Status.FAILED, Status.INTERRUPTED):
+        result.richardson = _richardson(scene, result)
+    return result
+
+
+def _richardson(scene: Scene, fine: Result) -> dict:
+    """The Richardson estimate of ``fine``'s errors from the scene at half its resolution."""
+    spec = scene.numerics.discretiser
+    scheme = spec.plugin_class
+    name, n = scheme.settings.resolution, spec.create().resolution
+    coarse_n = max(scheme.resolution_range()[0], n // 2)
+    data = scene.model_dump(mode="json", exclude_none=True)
+    data["numerics"]["discretiser"][name] = coarse_n
+    data["numerics"]["richardson"] = False
+    data["run"]["profiles"] = 0
+    coarse = _run_once(validate(data, scene.plugins), ())
+    return error_estimate.richardson(fine, coarse, (n, coarse_n), scheme.settings.ladder.order)
+
+
+def _run_once(scene: Scene, watchers: Sequence[Observer]) -> Result:
     model = build_model(scene)
     system = build_system(scene, model)
     named = {spec.name: spec.create() for spec in scene.run.observers}
@@ -108,6 +143,7 @@ def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
         status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
         state_changes=traj.state_changes, y_final=traj.y_final, transitions=traj.transitions,
         resolution_name=scene.numerics.discretiser.plugin_class.settings.resolution,
+        accuracy=chosen_accuracy(scene),
         observers={name: observer.value() for name, observer in named.items()},
         scene=scene.model_dump(mode="json"),
         provenance=provenance(scene.plugins),

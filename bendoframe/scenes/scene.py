@@ -180,7 +180,12 @@ class Numerics(_Strict):
     accuracy: float | None = Field(
         default=None, gt=0.0, lt=1.0,
         description="relative accuracy of the rates (and so of t_X) when the run chooses the scheme's "
-        "resolution by error control (its resolution left out); default: the discretiser's",
+        "resolution by error control (its resolution left out); left out: the discretiser's",
+    )
+    richardson: bool = Field(
+        default=False,
+        description="also run at half the resolution and report the Richardson estimate of the errors "
+        "(a scheme of algebraic convergence, such as finite-volume, whose error is set by its cells)",
     )
     max_steps: int = Field(
         default=100_000, ge=1, le=10**9,
@@ -234,8 +239,11 @@ class Numerics(_Strict):
             why = (f"numerics.discretiser.{declared.resolution} fixes the resolution: give one or the other"
                    if declared.accuracy is not None else f"{self.discretiser.name!r} does not choose its resolution")
             raise ValueError(f"numerics.accuracy applies to a resolution the run chooses by error control; {why}")
-        if self.accuracy is None and chosen:
-            self.accuracy = declared.accuracy
+        ladder = declared.ladder
+        if self.richardson and (ladder is None or ladder.order is None or chosen):
+            raise ValueError(f"numerics.richardson needs a fixed resolution of a scheme of known algebraic "
+                             f"order; {self.discretiser.name!r} " + ("estimates its own error" if chosen
+                                                                    else "has none"))
         return self
 
 

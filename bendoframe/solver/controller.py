@@ -63,7 +63,7 @@ class Controller:
         self.transitions: list[dict] = []
         self.switching = Switching(system) if system.switches() else None
         self.rest = (None if settings.rest_speed is None
-                     else MeanSpeedWatch(system.menisci(system.y0), settings.rest_speed))
+                     else MeanSpeedWatch(system.drop_menisci(system.y0).ravel(), settings.rest_speed))
         self.retired: list[Stepper] = []
 
     def _events(self) -> list[Event]:
@@ -75,6 +75,7 @@ class Controller:
         self.stepper = make_stepper(self.system, t, y, s.t_end, method=s.method, rtol=s.rtol, atol=s.atol,
                                     first_step=first_step)
         self.events = self._events()
+        self.moves = self.system.transitions()
 
     def _go_on_in(self, system: System, t: float, y: np.ndarray, record: dict) -> None:
         """The run goes on in ``system`` from ``(t, y)`` (the same motion in another state
@@ -163,6 +164,10 @@ class Controller:
         dense = stepper.dense_output()
         hit = first_crossing(self.events, dense, t_old, stepper.t, stepper.y)
         t_stop = hit[1] if hit else stepper.t
+        if self.moves:
+            moved, stop = self._transition_until(dense, t_old, t_stop, stepper.project(dense(t_stop)) if hit else stepper.y)
+            if moved:
+                return stop
         if self.switching is not None:
             try:
                 t_change = self._state_changes_until(dense, t_old, t_stop)
@@ -188,6 +193,28 @@ class Controller:
         if stop is None and review is not None and review.resolution is not None:
             self._resolve(t_stop, y, review)
         return stop
+
+    def _transition_until(self, dense, t_from: float, t_to: float, y_to: np.ndarray) -> tuple[bool, Stop | None]:
+        """The first transition in (t_from, t_to] (drops merging or leaving), carried out: the
+        step up to it observed, then the run going on in the system it makes, or ended when
+        nothing is left to run. ``(whether one fired, the Stop that ends the run or None)``."""
+        found = first_crossing(self.moves, dense, t_from, t_to, y_to)
+        if found is None:
+            return False, None
+        move, t = found
+        y = self.stepper.project(dense(t))
+        stop = self._observe(Step(t_from, t, y, dense, self.system, restart=True), self.observers)
+        if stop is not None:
+            return True, stop
+        system, carried, record = move.make(t, y)
+        if system is None:
+            self.y = y
+            self.transitions.append({"t": float(t), "kind": move.kind, **record})
+            return True, Stop(move.status, record.get("message", ""))
+        self._go_on_in(system, t, carried, {"kind": move.kind, **record})
+        if self.rest is not None:
+            self.rest.restart(t, system.drop_menisci(carried).ravel())
+        return True, None
 
     def _state_changes_until(self, dense, t_from: float, t_to: float) -> float | None:
         """Apply the state changes in (t_from, t_to]; the time of the first that needs a restart."""

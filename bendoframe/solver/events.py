@@ -24,12 +24,13 @@ def standard_events(system: System, touch_gap: float, rest: MeanSpeedWatch | Non
         Event(Status.WALLS_TOUCH, lambda t, y: system.min_gap(y)[0] - touch_gap),
     ]
     if rest is not None:
-        events.append(Event(Status.EQUILIBRIUM, lambda t, y: rest(t, system.menisci(y))))
+        events.append(Event(Status.EQUILIBRIUM, lambda t, y: rest(t, system.drop_menisci(y).ravel())))
     return events
 
 
-def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new: np.ndarray):
-    """The earliest event that fires in (t_old, t_new], as ``(event, t)``, or ``None``.
+def first_crossing(events: list, dense, t_old: float, t_new: float, y_new: np.ndarray):
+    """The earliest event (or transition: anything with a ``g``) that fires in (t_old, t_new],
+    as ``(event, t)``, or ``None``.
 
     An event fires where the accepted state ``y_new`` has ``g <= 0``; it is located by
     bracketing on the dense output, and only where the bracket changes sign.
@@ -52,37 +53,42 @@ def first_crossing(events: list[Event], dense, t_old: float, t_new: float, y_new
 
 
 class MeanSpeedWatch:
-    """``g(t, menisci)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
+    """``g(t, positions)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
 
-    For ``equilibrium``: a drop that settles instead of leaving (both ends held, or held by an
-    effect). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus, with
-    x(t/2) interpolated between the accepted states seen so far: it does not use the
-    right-hand side, whose meniscus speeds carry the stiff modes' solver noise, and it
-    cannot fire during a fast start, which the secant includes. For a monotone approach
-    to rest the present speed is below the secant, so the test is conservative. The positions
-    are physical, so the history outlives a change of the system that computes them.
+    For ``equilibrium``: drops that settle instead of leaving (both ends held, or held by an
+    effect). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus (of every
+    drop), with x(t/2) interpolated between the accepted states seen so far: it does not use the
+    right-hand side, whose meniscus speeds carry the stiff modes' solver noise, and it cannot
+    fire during a fast start, which the secant includes. For a monotone approach to rest the
+    present speed is below the secant, so the test is conservative. The positions are
+    physical, so the history outlives a change of resolution; when drops merge or leave it
+    starts again from there (:meth:`restart`), the half-run then measured from that time.
     """
 
-    def __init__(self, menisci: tuple[float, float], speed: float) -> None:
+    def __init__(self, positions: np.ndarray, speed: float, t0: float = 0.0) -> None:
         self.speed = speed
-        self.times, self.minus, self.plus = [0.0], [menisci[0]], [menisci[1]]
+        self.restart(t0, positions)
 
-    def __call__(self, t: float, menisci: tuple[float, float]) -> float:
-        x_minus, x_plus = menisci
+    def restart(self, t0: float, positions: np.ndarray) -> None:
+        """Watch from ``t0`` on, where the menisci are at ``positions``."""
+        self.t0 = float(t0)
+        self.times, self.history = [float(t0)], [np.array(positions, dtype=float)]
+
+    def __call__(self, t: float, positions: np.ndarray) -> float:
+        positions = np.asarray(positions, dtype=float)
         if t > self.times[-1]:  # the first call of a step is at its accepted end
             self.times.append(float(t))
-            self.minus.append(x_minus)
-            self.plus.append(x_plus)
-        if t <= 0.0:
+            self.history.append(positions)
+        if t <= self.t0:
             return np.inf
-        half = 0.5 * t
-        moved = max(abs(x_minus - self._at(half, self.minus)), abs(x_plus - self._at(half, self.plus)))
-        return moved / half - self.speed
+        half = self.t0 + 0.5 * (t - self.t0)
+        moved = float(np.max(np.abs(positions - self._at(half))))
+        return moved / (half - self.t0) - self.speed
 
-    def _at(self, t: float, x: list[float]) -> float:
-        """x(t) interpolated linearly between the recorded states (``t`` lies within them)."""
+    def _at(self, t: float) -> np.ndarray:
+        """The positions at ``t``, interpolated linearly between the recorded states."""
         k = bisect.bisect_right(self.times, t) - 1
         if k >= len(self.times) - 1:
-            return x[-1]
+            return self.history[-1]
         t0, t1 = self.times[k], self.times[k + 1]
-        return x[k] + (x[k + 1] - x[k]) * (t - t0) / (t1 - t0)
+        return self.history[k] + (self.history[k + 1] - self.history[k]) * ((t - t0) / (t1 - t0))

@@ -32,7 +32,7 @@ def integrate(system: System, settings: RunSettings, observers: Sequence[Observe
     resolvable system's spatial error is estimated at every step, and its resolution chosen
     by it if the control adapts (:mod:`~bendoframe.solver.resolution_control`).
     """
-    recorder = Recorder()
+    recorder = Recorder(drops=len(system.model.drops))
     profiles = ProfileRecord(settings.profiles, np.asarray(settings.profile_x, dtype=float), settings.t_end)
     own: list[Observer] = []
     if settings.max_volume_drift is not None and system.conserves_volume:

@@ -14,7 +14,12 @@ from bendoframe.interfaces.resolution import SpatialError
 @dataclass
 class RunArrays:
     """What a run computed: one entry per recorded state (every accepted step, every state
-    change), and the wall profiles h(profile_x) at the times ``profile_t``."""
+    change), and the wall profiles h(profile_x) at the times ``profile_t``.
+
+    ``x_minus``, ``x_plus``, their speeds and ``volume`` are the drop's (a train's: its
+    outermost menisci, and all its liquid); the ``drop_`` arrays hold every drop of the scene,
+    one column each in the scene's order, NaN where a drop no longer exists (merged into the
+    drop before it, or gone from the channel)."""
 
     t: np.ndarray
     x_minus: np.ndarray
@@ -24,12 +29,19 @@ class RunArrays:
     volume: np.ndarray
     min_gap: np.ndarray
     min_gap_x: np.ndarray
+    #: The deflection w = h - h0 where the gap is smallest (h0 the undeformed channel there).
+    min_gap_deflection: np.ndarray
     #: The scheme's resolution at each state (NaN for a scheme without one), and its own
     #: estimate of its relative spatial error there, of the rates and of the narrowest gap
     #: (NaN where the scheme makes none).
     resolution: np.ndarray
     rate_error: np.ndarray
     gap_error: np.ndarray
+    drop_x_minus: np.ndarray
+    drop_x_plus: np.ndarray
+    drop_dx_minus: np.ndarray
+    drop_dx_plus: np.ndarray
+    drop_volume: np.ndarray
     profile_t: np.ndarray
     profile_x: np.ndarray
     profile_h: np.ndarray
@@ -60,14 +72,17 @@ class Trajectory(RunArrays):
 
 
 _PATH = ("t", "x_minus", "x_plus", "dx_minus", "dx_plus", "volume", "min_gap", "min_gap_x",
-         "resolution", "rate_error", "gap_error")
+         "min_gap_deflection", "resolution", "rate_error", "gap_error")
+_DROPS = ("drop_x_minus", "drop_x_plus", "drop_dx_minus", "drop_dx_plus", "drop_volume")
 
 
 @dataclass
 class Recorder:
-    """Collects the path of :class:`RunArrays` while a run goes on."""
+    """Collects the path of :class:`RunArrays` while a run goes on, for a scene of ``drops`` drops."""
 
+    drops: int = 1
     columns: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in _PATH})
+    per_drop: dict[str, list[np.ndarray]] = field(default_factory=lambda: {name: [] for name in _DROPS})
 
     def state(self, system: System, t: float, y: np.ndarray, error: SpatialError | None = None) -> None:
         """Record the state ``y`` of ``system`` at ``t``, with the system's estimate of its
@@ -78,9 +93,20 @@ class Recorder:
         back, front = (float(np.real(v)) for v in system.meniscus_speeds(t, y))
         resolution = math.nan if system.resolution is None else float(system.resolution)
         rates, gaps = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
-        values = (float(t), xm, xp, back, front, system.volume(y), gap, where, resolution, rates, gaps)
+        deflection = gap - float(system.model.geometry.h0(np.array([where]))[0])
+        values = (float(t), xm, xp, back, front, system.volume(y), gap, where, deflection, resolution, rates, gaps)
         for name, value in zip(_PATH, values):
             c[name].append(value)
+        self._drops(system, t, y)
+
+    def _drops(self, system: System, t: float, y: np.ndarray) -> None:
+        """Every drop's menisci, speeds and volume, in its scene column (NaN for the others)."""
+        here = list(system.labels)
+        menisci, speeds, volumes = system.drop_menisci(y), system.drop_speeds(t, y), system.drop_volumes(y)
+        for name, values in zip(_DROPS, (menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], volumes)):
+            row = np.full(self.drops, np.nan)
+            row[here] = values
+            self.per_drop[name].append(row)
 
     @property
     def steps(self) -> int:
@@ -89,5 +115,6 @@ class Recorder:
 
     def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray) -> RunArrays:
         """The recorded path, with the wall profiles kept beside it."""
-        return RunArrays(**{name: np.array(v) for name, v in self.columns.items()},
+        drops = {name: np.array(rows).reshape(len(rows), self.drops) for name, rows in self.per_drop.items()}
+        return RunArrays(**{name: np.array(v) for name, v in self.columns.items()}, **drops,
                          profile_t=profile_t, profile_x=profile_x, profile_h=profile_h)

@@ -48,7 +48,7 @@ class Review:
     """The verdict on one accepted step: its estimate, and a new resolution (``None``: keep),
     to take the step again from its start (``redo``) or to go on from its end."""
 
-    error: SpatialError
+    error: SpatialError | None
     resolution: int | None = None
     redo: bool = False
 
@@ -68,7 +68,7 @@ class ResolutionControl:
         """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
         error = system.spatial_error(t, y)
         self.steps += 1
-        if not self.adapt or self.steps <= SETTLE_STEPS:
+        if error is None or not self.adapt or self.steps <= SETTLE_STEPS:
             return Review(error)
         excess = max(error.rates / self.accuracy, error.gap / self.gap_accuracy)
         low, high = system.resolution_range

@@ -51,7 +51,7 @@ class FiniteVolume(Discretiser):
     Params = FiniteVolumeParams
     settings = SchemeSettings(
         resolution="cells", method="BDF", rtol=1e-6, atol=1e-9,
-        ladder=Ladder(resolutions=(25, 35, 50, 70, 100), rtols=(1e-7, 1e-6), quick=(25, 35, 50)),
+        ladder=Ladder(resolutions=(25, 35, 50, 70, 100), rtols=(1e-7, 1e-6), quick=(25, 35, 50), order=2.0),
     )
     capabilities = Capabilities.everything()
 

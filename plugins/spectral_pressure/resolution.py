@@ -40,6 +40,7 @@ DEGREES = (8, 128)
 PLATEAU = 1e3 * np.finfo(float).eps
 _DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
 _SECANT_STEPS = 4
+_PROBE = 1e-3  # the pressure shift the secant's slope is measured over (the volume is nearly affine in it)
 
 
 @dataclass(frozen=True)
@@ -74,8 +75,10 @@ class ChangesDegree(Resolvable):
     def finest_below(self, n: float) -> int:
         return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
 
-    def spatial_error(self, t: float, y: np.ndarray) -> SpatialError:
+    def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         N = self.N
+        if N < DEGREES[0]:  # no companion of degree 4 or more to compare with
+            return None
         a = np.abs(self.cheb._coeffs @ y[: N + 1])
         envelope = np.maximum.accumulate(a[::-1])[::-1]  # the largest coefficient from k on
         if envelope[N] <= PLATEAU * envelope[0]:
@@ -126,17 +129,14 @@ def _hold_volume(system, t: float, y: np.ndarray, volume: float) -> np.ndarray:
     if held is not None:
         return held[0]
     N = system.N
-    shift, y = 0.0, y.copy()
+    y = y.copy()
     defect = system.volume(y) - volume
-    step = 1e-6
     for _ in range(_SECANT_STEPS):
         if defect == 0.0:
             break
-        trial = y.copy()
-        trial[: N + 1] += step
-        slope = (system.volume(trial) - volume - defect) / step
-        step = -defect / slope
-        y[: N + 1] += step
-        shift += step
+        probe = y.copy()
+        probe[: N + 1] += _PROBE
+        slope = (system.volume(probe) - volume - defect) / _PROBE
+        y[: N + 1] -= defect / slope
         defect = system.volume(y) - volume
     return y

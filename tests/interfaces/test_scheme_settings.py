@@ -41,7 +41,10 @@ def test_every_installed_scheme_declares_a_consistent_setting():
         low, high = cls.resolution_range()
         assert declared.resolution in cls.Params.model_fields
         assert all(low <= n <= high for n in declared.ladder.resolutions), name
-        assert low <= cls().resolution <= high
+        if cls().resolution is None:  # left to the run: chosen by error control to the declared accuracy
+            assert declared.accuracy is not None, name
+        else:
+            assert low <= cls().resolution <= high
 
 
 def test_a_ladder_and_a_resolution_come_together():

@@ -73,7 +73,9 @@ def test_t_X_from_a_crossing_matches_a_closed_form_path():
     dx = a * x**2 / 6
     zeros = np.zeros_like(t)
     result = Result(t=t, x_minus=x - 0.1, x_plus=x, dx_minus=dx, dx_plus=dx, volume=1 + zeros, min_gap=1 + zeros,
-                    min_gap_x=zeros, resolution=zeros + np.nan, rate_error=zeros + np.nan, gap_error=zeros + np.nan,
+                    min_gap_x=zeros, min_gap_deflection=zeros, resolution=zeros + np.nan, rate_error=zeros + np.nan, gap_error=zeros + np.nan,
+                    drop_x_minus=(x - 0.1)[:, None], drop_x_plus=x[:, None], drop_dx_minus=dx[:, None], drop_dx_plus=dx[:, None],
+                    drop_volume=1 + zeros[:, None],
                     profile_t=np.empty(0), profile_x=np.empty(0),
                     profile_h=np.empty((0, 0)), status=bf.Status.REACHED_X1)
     exact = 6 * (1 - 0.7) / (a * 0.7)

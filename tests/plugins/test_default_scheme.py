@@ -21,7 +21,8 @@ def test_a_scene_without_numerics_runs_spectral_pressure_at_its_own_defaults():
     scheme = default_plugins()["discretiser"].get("spectral-pressure")
     assert scene.numerics.discretiser.name == "spectral-pressure"
     declared = scheme.settings
-    assert scene.numerics.discretiser.create().resolution == scheme.Params().degree == 16
+    # the degree is left to the run, which chooses it by error control to six digits
+    assert scene.numerics.discretiser.create().resolution is None and declared.accuracy == 1e-6
     assert (scene.numerics.method, scene.numerics.rtol, scene.numerics.atol) == \
         (declared.method, declared.rtol, declared.atol)
     assert scene.numerics.method == "Radau"

@@ -82,6 +82,6 @@ def test_the_observers_value_is_in_the_json_summary(installed, tmp_path) -> None
     # the wetting drop closes the walls behind it; at the free end x = 0 the half-gap has fallen
     # from 1 to 0.249 by the time the drop leaves (t = 0.972, the end of the run)
     assert found["x"] == 0.0 and found["t"] == summary["t"]
-    # h0 is the wall at the start, which the spectral scheme's initial state holds flat to 5e-8
-    assert found["deflection"] == pytest.approx(1.0 - found["h"], abs=1e-7)
+    # w = h - h0 with h0 = 1, the parallel channel: the same evaluation, to round-off
+    assert found["deflection"] == pytest.approx(1.0 - found["h"], abs=1e-14)
     assert found["h"] == pytest.approx(0.249, abs=1e-3)

@@ -34,7 +34,9 @@ FULL = {
     "volumes": [float(v) for v in np.round(np.linspace(0.1, 0.55, 10), 3)],
     "touch_volumes": [float(v) for v in np.round(np.linspace(0.1, 0.55, 10), 3)],
     "nu_max": 10.0,
-    "levels": 7,
+    # bisection on (0, 10] to brackets of 10 / 2^10 = 0.0098 in nu: the curve to 0.01, each case
+    # at the default accuracy, which resolves the gap at the threshold to 1e-3 of it
+    "levels": 10,
 }
 QUICK = {
     "nus": [-1.0, -0.5, 0.5, 1.0],
@@ -129,6 +131,7 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
         "touch_x_plus0": TOUCH_X_PLUS0,
         "nu_max": grid["nu_max"],
         "bisection_levels": grid["levels"],
+        "touch_bracket_width": grid["nu_max"] / 2 ** grid["levels"],
         "touch_cases": len(touch_runs),
     }
     extra = {

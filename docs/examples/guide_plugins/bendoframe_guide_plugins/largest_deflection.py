@@ -1,10 +1,8 @@
 """An observer: the largest deflection of the wall over a run, with where and when.
 
-The deflection is w = h - h0, measured from the wall at the start of the run: the walls
-start flat (eq. S19; a scheme's initial state holds them flat to its accuracy), so that wall
-is the undeformed channel h0. After every accepted step
-the observer reads the wall at ``points`` positions on 0 <= x <= 1 and keeps the largest
-|h - h0| with its time and place.
+The deflection is w = h - h0, the wall against the undeformed channel h0 of the scene's
+geometry (``step.deflection``). After every accepted step the observer reads it at ``points``
+positions on 0 <= x <= 1 and keeps the largest |w| with its time and place.
 """
 
 import numpy as np
@@ -27,16 +25,15 @@ class LargestDeflection(Observer):
 
     def started(self, step: Step) -> None:
         self.x = np.linspace(0.0, 1.0, self.params.points)
-        self.h0 = step.wall(self.x)  # the flat initial wall: the undeformed channel
-        self.largest = {"deflection": 0.0, "h": float(self.h0[0]), "x": 0.0, "t": 0.0}
+        self.largest = {"deflection": 0.0, "h": float(step.wall(self.x[:1])[0]), "x": 0.0, "t": 0.0}
 
     def accepted(self, step: Step) -> Stop | None:
-        h = step.wall(self.x)
-        i = int(np.argmax(np.abs(h - self.h0)))
-        if abs(h[i] - self.h0[i]) > self.largest["deflection"]:
+        w = step.deflection(self.x)
+        i = int(np.argmax(np.abs(w)))
+        if abs(w[i]) > self.largest["deflection"]:
             self.largest = {
-                "deflection": float(abs(h[i] - self.h0[i])),
-                "h": float(h[i]),
+                "deflection": float(abs(w[i])),
+                "h": float(step.wall(self.x[i : i + 1])[0]),
                 "x": float(self.x[i]),
                 "t": float(step.t),
             }

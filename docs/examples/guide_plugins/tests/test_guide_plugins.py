@@ -62,7 +62,8 @@ def test_the_largest_deflection_of_a_leaving_drop_is_at_the_free_end_as_it_leave
     found = result.observers["largest-deflection"]
     last = result.profile_h[-1]
     assert found["t"] == result.t[-1] and found["x"] == 0.0
-    assert found["deflection"] == pytest.approx(np.max(np.abs(last - result.profile_h[0])), abs=1e-12)
+    # w = h - h0 with h0 = 1 (the parallel channel), read from the same last wall
+    assert found["deflection"] == pytest.approx(np.max(np.abs(last - 1.0)), abs=1e-12)
 
 
 def test_between_pins_the_drop_settles_at_the_centre() -> None:
