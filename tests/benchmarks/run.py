@@ -37,6 +37,9 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 import bendoframe as bf
+
+#: Each scheme's resolution parameter.
+RESOLUTION = {"finite-volume": "cells", "spectral-pressure": "degree"}
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.convergence.richardson import significant_digits
 

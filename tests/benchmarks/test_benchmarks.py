@@ -15,6 +15,9 @@ from __future__ import annotations
 import pytest
 
 import bendoframe as bf
+
+#: Each scheme's resolution parameter.
+RESOLUTION = {"finite-volume": "cells", "spectral-pressure": "degree"}
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.convergence.richardson import significant_digits
 
