@@ -67,8 +67,11 @@ class Controller:
         self.retired: list[Stepper] = []
 
     def _events(self) -> list[Event]:
-        """The terminal events of the system's present state (its modes may change them)."""
-        return standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
+        """The terminal events of the system's present state (its modes may change them); an
+        end a drop leaves by while others stay (a train's transition) ends nothing."""
+        left = {move.status for move in self.system.transitions() if move.status is not None}
+        events = standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
+        return [event for event in events if event.status not in left]
 
     def _new_stepper(self, t: float, y: np.ndarray, first_step: float | None = None) -> None:
         s = self.settings

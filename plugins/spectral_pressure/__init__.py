@@ -1,6 +1,9 @@
 """The pressure-unknown Chebyshev scheme (built-in plugin ``spectral-pressure``)."""
 
+import numpy as np
 from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
+from bendoframe_plugins.spectral_pressure.train.initial_state import flattest_train_state
+from bendoframe_plugins.spectral_pressure.train.system import SpectralTrainSystem
 from pydantic import Field
 
 from bendoframe.interfaces import Discretiser, Ladder, PluginParams, SchemeSettings
@@ -57,15 +60,23 @@ class SpectralPressure(Discretiser):
                       convergence="geometric"),
         accuracy=DEFAULT_ACCURACY,
     )
-    capabilities = Capabilities.everything()
+    capabilities = Capabilities.everything(trains=True)
 
     def check_settings(self, model: Model, rtol: float, atol: float) -> str | None:
         """Tolerances down to 1e-13 (the reference scene runs there in 1026 steps at N = 12)."""
         return tolerance_refusal(rtol, atol, min_rtol=MIN_RTOL)
 
-    def build(self, model: Model) -> SpectralPressureSystem:
-        """The system at the scene's degree, or at :data:`START_DEGREE` for the run to adapt."""
-        return SpectralPressureSystem(model, self.params.degree or START_DEGREE)
+    def build(self, model: Model) -> SpectralPressureSystem | SpectralTrainSystem:
+        """The system at the scene's degree, or at :data:`START_DEGREE` for the run to adapt: one
+        drop's, or a train's (:mod:`.train`)."""
+        degree = self.params.degree or START_DEGREE
+        if not model.is_train:
+            return SpectralPressureSystem(model, degree)
+        K = len(model.drops)
+        volumes = np.array([drop.volume for drop in model.drops])
+        train = SpectralTrainSystem(model, degree, tuple(range(K)), np.zeros(K * (degree + 3)), volumes)
+        train._y0 = flattest_train_state(train)
+        return train
 
 
 @hookimpl
