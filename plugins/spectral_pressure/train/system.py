@@ -119,8 +119,8 @@ class SpectralTrainSystem(TrainMoves, BalanceSystem):
     def response(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """How the gaps respond to the pressures at fixed menisci: dh/dp at every drop's
         quadrature points (K, Q, K (N + 1)) and d(h, h_x)/dp at every meniscus (K, 4, K (N + 1))."""
-        p, a, b = self.split(y)
-        Q, n, K = self.zq.size, self.N + 1, self.K
+        _, a, b = self.split(y)
+        n, K = self.N + 1, self.K
         strip = train_strip(self.model.conditions, a, b)
         lengths = strip.lengths
         ends_map = self.cheb.int4_end  # (4, n): p -> e
