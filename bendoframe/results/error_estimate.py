@@ -7,11 +7,11 @@ the end, is the error of the time the way takes. The smallest gap has two: the g
 relative estimate, its largest over the run up to when the gap was smallest (where the layer
 that limits it formed), and what the state inherits from the rates: a state off by a relative
 epsilon (the rates' error integrated over the run, as for the times) has its deflection
-w = h - h0 off by epsilon |w|, and the gap with it. The *temporal* part is the integrator's: its global error in the times is a measured
-multiple of its relative tolerance (:data:`~bendoframe.solver.settings.GLOBAL_ERROR_PER_RTOL`).
+w = h - h0 off by epsilon |w|, and the gap with it. The *temporal* part is the integrator's:
+its global error in the times is a measured multiple of its relative tolerance (:data:`~bendoframe.solver.settings.GLOBAL_ERROR_PER_RTOL`).
 A scheme that makes no estimate of its own (finite volume, point force) gets none: its error is
 set by its resolution and measured by refining it (a Richardson estimate,
-:mod:`bendoframe.studies.convergence`, or ``numerics.error_estimate = "richardson"``).
+:mod:`bendoframe.studies.convergence`, or ``numerics.richardson = true``).
 """
 
 from __future__ import annotations

@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -133,6 +134,35 @@ def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
             "default_cpu_s_max": float(np.max([r["default"]["cpu_s"] for r in rows]))}
 
 
+def markdown(summary: dict, thresholds: list[dict], command: str) -> str:
+    """The summary as the Markdown docs/accuracy.md includes."""
+    t_b, g_b = summary["t_estimate_bounds"], summary["gap_estimate_bounds"]
+    far = summary["status_differs_beyond_1e-3_of_a_threshold"]
+    rows = [
+        ("points (within 0.2 in ν of a threshold)", f"{summary['points']} ({summary['near_threshold_0.2']})",
+         "≥ 100 (≥ a third)"),
+        ("converged runs agreeing with degree 64 (1e-7 in t, same status)",
+         str(summary["converged_agrees_with_degree_64"]), "all"),
+        ("largest relative error of t₀.₇ (median)",
+         f"{summary['t_relative_error_max']:.1e} ({summary['t_relative_error_median']:.1e})", "1e-5"),
+        ("largest relative error of the smallest gap (median)",
+         f"{summary['gap_relative_error_max']:.1e} ({summary['gap_relative_error_median']:.1e})", "1 %"),
+        ("t₀.₇'s estimate bounds its error", f"{t_b[0]} of {t_b[1]} ({t_b[0] / t_b[1]:.0%})", "95 %"),
+        ("the gap's estimate bounds its error", f"{g_b[0]} of {g_b[1]} ({g_b[0] / g_b[1]:.0%})", "95 %"),
+        ("statuses differing beyond 1e-3 in ν of a threshold", str(len(far)), "0"),
+        ("the default's CPU time, median (largest)",
+         f"{summary['default_cpu_s_median']:.2f} s ({summary['default_cpu_s_max']:.1f} s)", ""),
+    ]
+    lines = [f"<!-- written by `{command}` -->", "", "| over the points | measured | asked for |",
+             "|---|--:|--:|", *(f"| {a} | {b} | {c} |" for a, b, c in rows),
+             "", "| V̂ | ν* at x₊(0) = 0.6 | ν* at x₊(0) = 0.7 |", "|---|--:|--:|"]
+    by = {(th["volume"], th["x_plus"]): th["threshold"] for th in thresholds}
+    for v in VOLUMES:
+        cells = [f"{by[(v, x)]:.4f}" if by.get((v, x)) is not None else "none ≤ 10.5" for x in STARTS]
+        lines.append(f"| {v:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", type=int, default=2)
@@ -140,17 +170,27 @@ def main(argv=None) -> None:
     ap.add_argument("--per-threshold", type=int, default=4, help="points near each threshold")
     ap.add_argument("--seed", type=int, default=74503)
     ap.add_argument("--json", help="write thresholds, points and the summary here")
+    ap.add_argument("--markdown", help="write the summary as Markdown here")
+    ap.add_argument("--from-json", help="summarise a study already written with --json instead of running one")
     args = ap.parse_args(argv)
-    with ProcessPoolExecutor(args.jobs) as pool:
-        thresholds = list(pool.map(threshold, [(v, x) for v in VOLUMES for x in STARTS]))
-        print("thresholds:", [(t["volume"], t["x_plus"], t["threshold"]) for t in thresholds], flush=True)
-        rows = list(pool.map(point, points(thresholds, args.random, args.per_threshold, args.seed)))
+    if args.from_json:
+        with open(args.from_json) as fh:
+            done = json.load(fh)
+        thresholds, rows, command = done["thresholds"], done["rows"], done["command"]
+    else:
+        command = "python tests/benchmarks/accuracy_map.py " + " ".join(argv if argv is not None else sys.argv[1:])
+        with ProcessPoolExecutor(args.jobs) as pool:
+            thresholds = list(pool.map(threshold, [(v, x) for v in VOLUMES for x in STARTS]))
+            print("thresholds:", [(t["volume"], t["x_plus"], t["threshold"]) for t in thresholds], flush=True)
+            rows = list(pool.map(point, points(thresholds, args.random, args.per_threshold, args.seed)))
     summary = summarise(rows, thresholds)
     print(json.dumps(summary, indent=1))
-    if args.json:
+    if args.json and not args.from_json:
         with open(args.json, "w") as fh:
-            json.dump({"command": "python tests/benchmarks/accuracy_map.py " + " ".join(argv or []),
-                       "thresholds": thresholds, "rows": rows, "summary": summary}, fh, indent=1)
+            json.dump({"command": command, "thresholds": thresholds, "rows": rows, "summary": summary}, fh, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w") as fh:
+            fh.write(markdown(summary, thresholds, command))
 
 
 if __name__ == "__main__":
