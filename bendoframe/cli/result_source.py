@@ -29,7 +29,7 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
     path = Path(args.result)
     if path.suffix.lower() in SCENE_SUFFIXES:
         scene = load_scene(path, args.overrides, plugins)
-        progress = FrontProgress(scene.x_minus0, scene.drop.x_plus, scene.run.t_end)
+        progress = FrontProgress(scene.x_minus0, scene.x_plus0, scene.run.t_end)
         try:
             return run_scene(scene, watchers=[Progress(progress)] if progress is not None else [])
         finally:

@@ -5,7 +5,8 @@ the run then ends ``walls_touch`` at t = 4e-9 without a word. A channel whose |n
 :data:`MAX_BENDABILITY` or whose V_hat is below :data:`MIN_RELATIVE_VOLUME` is refused;
 the message tries each field read in the units people most often mean instead (mm or um
 for a length, GPa for a modulus, mPa s, mN/m, m^3 for a volume) and names the first one
-that brings both groups back into range.
+that brings both groups back into range. Each drop of a train (``[[drops]]``) is checked
+the same way, its message naming its own field (:func:`check_drop_volume`).
 """
 
 from __future__ import annotations
@@ -97,3 +98,19 @@ def check_plausible(lab: Laboratory) -> None:
         f"V_hat >= {MIN_RELATIVE_VOLUME:g}): check the units (bare numbers are SI, the drop "
         f"volume in uL){'; ' + odd if odd else ''}"
     )
+
+
+def check_drop_volume(lab: Laboratory, volume: float, where: str) -> None:
+    """Raise ``ValueError`` naming ``where`` (``drops.1.volume``) when a drop of ``volume``
+    microlitres is shorter than any experiment's in ``lab``'s channel, with the likelier unit
+    when one brings it into range (as :func:`check_plausible` does for ``drop_volume``)."""
+    V = lab.relative_volume_of(volume)
+    if V >= MIN_RELATIVE_VOLUME:
+        return
+    lo, hi = _TYPICAL["drop_volume"]
+    for factor, unit in _LIKELY["drop_volume"]:
+        if lo <= volume * factor <= hi and lab.relative_volume_of(volume * factor) >= MIN_RELATIVE_VOLUME:
+            raise ValueError(f"{where} = {volume:g} uL gives V_hat = {V:.2g}: did you mean {volume:g} {unit}? "
+                             f"give \"{volume:g} {unit}\"")
+    raise ValueError(f"{where} = {volume:g} uL gives V_hat = {V:.2g}, outside any experiment "
+                     f"(V_hat >= {MIN_RELATIVE_VOLUME:g}): check the units (a bare number is in uL)")

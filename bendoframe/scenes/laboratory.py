@@ -8,7 +8,7 @@
 Each field is a number in its own unit or a string with units (``"27 mm"``, read by pint:
 :mod:`bendoframe.scenes.units`). The drop is given by its pipetted volume, by its measured length
 in the channel (``drop_length``: V_hat = drop_length / L), or by ``drop.volume`` (V_hat
-itself). A channel whose nu or V_hat is far outside any experiment is refused with a
+itself); each drop of a train by its own volume (``drops.N.volume``, read as ``drop_volume`` is). A channel whose nu or V_hat is far outside any experiment is refused with a
 guess at the unit mistake (:mod:`bendoframe.scenes.lab_plausibility`).
 """
 
@@ -104,7 +104,12 @@ class Laboratory(BaseModel):
             return self.drop_length / self.length
         if self.drop_volume is None:
             return None
-        return math.exp(math.log(self.drop_volume * 1e-9) - math.log(self.wall_separation)
+        return self.relative_volume_of(self.drop_volume)
+
+    def relative_volume_of(self, volume: float) -> float:
+        """V_hat = V / (2 H0 w L) of a drop of ``volume`` microlitres in this channel (each drop
+        of a train, ``[[drops]]``), computed through logarithms: no underflow or overflow."""
+        return math.exp(math.log(volume * 1e-9) - math.log(self.wall_separation)
                         - math.log(self.width) - math.log(self.length))
 
     @property

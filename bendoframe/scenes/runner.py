@@ -32,15 +32,18 @@ from bendoframe.solver.steppers import methods_for
 def build_model(scene: Scene) -> Model:
     """The :class:`Model` a scene describes, with each plugin created from its parameters.
 
-    A plugin refusing the scene raises :class:`~bendoframe.interfaces.PluginConfigError`,
-    reported as a scene error; any other exception is a bug and propagates as one.
+    Two drops or more are a train (``Model(train=...)``); one drop, given as ``[drop]`` or as
+    one ``[[drops]]`` table, is the single-drop model. A plugin refusing the scene raises
+    :class:`~bendoframe.interfaces.PluginConfigError`, reported as a scene error; any other
+    exception is a bug and propagates as one.
     """
     ch, ph = scene.channel, scene.physics
+    drops = scene.drops
+    placed = {"train": drops} if len(drops) > 1 else {"volume": drops[0].volume, "x_plus0": drops[0].x_plus0}
     try:
         return Model(
             bendability=scene.bendability,
-            volume=scene.volume,
-            x_plus0=scene.drop.x_plus,
+            **placed,
             support=ch.support.create(),
             geometry=ch.geometry.create(),
             wetting=ph.wetting.create(),

@@ -24,6 +24,8 @@ from pydantic import (
 
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces import Plugin, PluginParams
+from bendoframe.interfaces.model import DropAt
+from bendoframe.scenes.drops import Drop, TrainDrop, checked_train
 from bendoframe.scenes.laboratory import Laboratory
 
 
@@ -125,13 +127,6 @@ class Channel(_Strict):
     @classmethod
     def _geometry(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
         return _resolve(v, "geometry", info)
-
-
-class Drop(_Strict):
-    """The drop: its length V_hat = x_+(0) - x_-(0) and where its front starts."""
-
-    volume: float | None = Field(default=None, gt=0.0, le=1.0, description="V_hat = x_+(0) - x_-(0)")
-    x_plus: float = Field(gt=0.0, le=1.0, description="x_+(0), the front meniscus at t = 0")
 
 
 class Physics(_Strict):
@@ -295,36 +290,58 @@ class Run(_Strict):
 
 
 class Scene(_Strict):
-    """One run: channel, drop, physics, numerics and run control; optionally laboratory units."""
+    """One run: channel, the drop (``[drop]``) or a train of drops (``[[drops]]``), physics,
+    numerics and run control; optionally laboratory units.
+
+    The train is the field ``train``, written ``drops`` in a scene (and in its dump);
+    :attr:`drops` gives every drop of either kind as the model holds it.
+    """
+
+    # a train is written [[drops]]; the field's own name leaves `drops` to every drop
+    model_config = ConfigDict(serialize_by_alias=True)
 
     channel: Channel = Field(default_factory=dict)  # dicts: validated with the context
-    drop: Drop
+    drop: Drop | None = None
     physics: Physics = Field(default_factory=dict)
     numerics: Numerics = Field(default_factory=dict)
     run: Run = Field(default_factory=dict)
     laboratory: Laboratory | None = None
+    # after laboratory: a train's volumes are read in its units
+    train: list[TrainDrop] | None = Field(
+        default=None, alias="drops", description="a train of drops, the one nearest x = 0 first",
+    )
     _plugins: Plugins | None = PrivateAttr(default=None)
+
+    @field_validator("train")
+    @classmethod
+    def _train(cls, v: list[TrainDrop] | None, info: ValidationInfo) -> list[TrainDrop] | None:
+        if v is None or "laboratory" not in info.data:  # an invalid laboratory is reported already
+            return v
+        return checked_train(v, info.data["laboratory"])
 
     @model_validator(mode="after")
     def _parameters(self, info: ValidationInfo) -> Scene:
         self._plugins = _plugins(info)
+        if (self.drop is None) == (self.train is None):
+            raise ValueError("give one drop as [drop] or a train as [[drops]]"
+                             + (", not both" if self.drop is not None else ""))
         lab = self.laboratory
         if lab is None:
             if self.physics.bendability is None:
                 raise ValueError("physics.bendability is required (or give [laboratory])")
-            if self.drop.volume is None:
+            if self.drop is not None and self.drop.volume is None:
                 raise ValueError("drop.volume is required (or give [laboratory])")
         else:
             if self.physics.bendability is not None:
                 raise ValueError("with [laboratory], physics.bendability is derived: remove it")
-            if (lab.relative_volume is None) == (self.drop.volume is None):
+            if self.drop is not None and (lab.relative_volume is None) == (self.drop.volume is None):
                 raise ValueError(
                     "with [laboratory], V_hat is derived from laboratory.drop_volume or drop_length: "
                     "give one of them, or drop.volume (a measured V_hat) alone"
                 )
         if not math.isfinite(self.bendability):
             raise ValueError("physics.bendability must be finite")
-        if self.x_minus0 < 0.0:
+        if self.drop is not None and self.x_minus0 < 0.0:
             raise ValueError(
                 f"drop.x_plus - drop.volume = x_-(0) = {self.x_minus0:.6g} must be >= 0 "
                 "(the drop must fit between the clamp and x_+(0))"
@@ -346,13 +363,33 @@ class Scene(_Strict):
         return float(self.physics.bendability)
 
     @property
+    def drops(self) -> tuple[DropAt, ...]:
+        """Every drop, in order along the strip, as the model holds it: V_hat (derived in a
+        laboratory scene) and x_+(0). One for ``[drop]``."""
+        if self.train is None:
+            return (DropAt(self._single_volume(), self.drop.x_plus),)
+        lab = self.laboratory
+        return tuple(DropAt(d.volume if lab is None else lab.relative_volume_of(d.volume), d.x_plus)
+                     for d in self.train)
+
+    @property
     def volume(self) -> float:
-        """V_hat, given or derived."""
+        """V_hat, given or derived: the drop's, or all the train's liquid."""
+        if self.train is None:
+            return self._single_volume()
+        return math.fsum(d.volume for d in self.drops)
+
+    def _single_volume(self) -> float:
         if self.laboratory is not None and self.laboratory.relative_volume is not None:
             return self.laboratory.relative_volume
         return float(self.drop.volume)
 
     @property
     def x_minus0(self) -> float:
-        """x_-(0) = x_+(0) - V_hat."""
-        return self.drop.x_plus - self.volume
+        """x_-(0) = x_+(0) - V_hat: the drop's rear meniscus (a train's rearmost)."""
+        return self.drops[0].x_minus0
+
+    @property
+    def x_plus0(self) -> float:
+        """x_+(0): the drop's front meniscus (a train's foremost)."""
+        return self.drops[-1].x_plus0

@@ -161,15 +161,20 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
 
 
 def format_errors(error: ValidationError) -> str:
-    """One line per problem: ``field.path: message (got value)``, long values cut short."""
+    """One line per problem: ``field.path: message (got value)``, long values cut short
+    (tables and arrays are not echoed)."""
     lines = []
     for e in error.errors():
         where = shorten(".".join(str(p) for p in e["loc"]) or "scene")
         message = shorten(e["msg"].removeprefix("Value error, "), MAX_LINE)
         got = e.get("input")
-        shown = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {shorten(repr(got))})"
+        # a check that names a field inside this one ("drops.1.x_plus: ...") gives its value
+        # itself; a table or an array of them is not echoed, the message says what is wrong in it
+        inside = message.startswith(f"{where}.")
+        quiet = isinstance(got, (dict, list)) or inside or e["type"] == "missing"
+        shown = "" if quiet else f" (got {shorten(repr(got))})"
         # a model-level check that names its own field ("laboratory.length = ...") says it once
-        lead = "" if message.startswith((f"{where}.", f"{where}:")) else f"{where}: "
+        lead = "" if inside or message.startswith(f"{where}:") else f"{where}: "
         lines.append(f"{lead}{message}{shown}")
     return "\n".join(lines)
 

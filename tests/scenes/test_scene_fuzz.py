@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 import bendoframe as bf
 import bendoframe.scenes.runner as run_module
 from bendoframe.host.manager import default_plugins
+from bendoframe.scenes.drops import Drop
 
 # -- valid scenes -----------------------------------------------------------------------
 
@@ -181,7 +182,7 @@ _FIELDS = {
     name: set(model.model_fields)
     for name, model in {
         "channel": bf.Scene.model_fields["channel"].annotation,
-        "drop": bf.Scene.model_fields["drop"].annotation,
+        "drop": Drop,
         "physics": bf.Scene.model_fields["physics"].annotation,
         "numerics": bf.Scene.model_fields["numerics"].annotation,
         "run": bf.Scene.model_fields["run"].annotation,

@@ -160,7 +160,7 @@ class ModelTrack:
         t_f, x_f = self.factors(scene)
         t_needed = (self.track.t[-1] - t0) / t_f
         if t_needed <= 0.0:  # every measured time lies before the model's start
-            x_plus = np.full(self.track.t.size, scene.drop.x_plus * x_f)
+            x_plus = np.full(self.track.t.size, scene.x_plus0 * x_f)
             x_minus = None if self.track.x_minus is None else np.full(self.track.t.size, scene.x_minus0 * x_f)
             return Prediction(x_plus, x_minus, True, "not_started", "", None, t_f, x_f, t0)
         outcome = self.run(values, scene, t_needed)

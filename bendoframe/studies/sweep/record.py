@@ -149,7 +149,7 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
     try:
         scene = validate(case.scene, plugins)
         record.update(
-            {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.drop.x_plus}
+            {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.x_plus0}
         )
         # a record keeps no wall profiles, so the run computes none
         scene = scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
