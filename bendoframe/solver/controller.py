@@ -147,9 +147,11 @@ class Controller:
         return review
 
     def _resolve(self, t: float, y: np.ndarray, review: Review) -> None:
-        """Go on at the resolution ``review`` chose, from ``(t, y)``."""
+        """Go on at the resolution ``review`` chose, from ``(t, y)``: the same drops, so the
+        same labels (a train reduced to one drop keeps the name it had in the scene)."""
         old = self.system.resolution
         system, carried = self.system.at_resolution(t, y, review.resolution)
+        system.labels = tuple(self.system.labels)
         self._go_on_in(system, t, carried, {"kind": "resolution", "from": old, "to": review.resolution,
                                             "redo": review.redo})
 

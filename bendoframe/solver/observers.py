@@ -59,21 +59,32 @@ class ProfileKeeper(Observer):
 class VolumeGuard(Observer):
     """For a system that keeps the volume exactly, ends the run ``failed`` once its relative
     drift exceeds ``limit``: the drift is then round-off in the solves, and the path past it
-    cannot be trusted (the step is kept out of the path)."""
+    cannot be trusted (the step is kept out of the path).
+
+    The drift is measured from the liquid the system starts with. When the run goes on in
+    another system the measure starts again from the new system's start: a drop of a train
+    that leaves the channel takes its liquid with it, and the drops that stay are put back on
+    their own volumes there.
+    """
 
     name = "volume-guard"
 
     def __init__(self, limit: float) -> None:
         super().__init__()
         self.limit = limit
-        self.initial = 0.0
+        self.initial: float | None = 0.0
 
     def started(self, step: Step) -> None:
         self.initial = step.volume()
 
+    def changing(self) -> None:
+        self.initial = None  # the next step's start, in the system the run goes on in
+
     def accepted(self, step: Step) -> Stop | None:
         if step.restart or not step.system.conserves_volume:
             return None
+        if self.initial is None:
+            self.initial = step.system.volume(step.dense(step.t_old))
         drift = abs(step.volume() / self.initial - 1.0)
         if drift > self.limit:
             return Stop(Status.FAILED, f"volume would drift by {drift:.2g} at t={step.t:.6g}, beyond "
