@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bendoframe.interfaces.status import Status
-from bendoframe.results import error_estimate, result_view
+from bendoframe.results import drop_paths, error_estimate, result_view
 from bendoframe.results.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 from bendoframe.toolkit.roots import bracketed_root
@@ -53,7 +53,7 @@ class Result(Trajectory):
         """The end of the channel the drop reached, 0 or 1 (``None`` if it reached neither)."""
         return self.status.end
 
-    def t_X(self, X: float) -> float | None:
+    def t_X(self, X: float, drop: int | None = None) -> float | None:
         """Time for the drop's leading meniscus to go from X to 1 along its way out; ``None``
         if the drop did not reach an end from X.
 
@@ -63,31 +63,55 @@ class Result(Trajectory):
         from t = 0 when the run started at progress X (the paper's convention: the initial
         flat wall is out of equilibrium); otherwise from the last upward crossing of X,
         located on a cubic Hermite interpolant of the meniscus and its recorded speed.
+
+        ``drop`` names one drop of a train by its place in the scene (0 nearest x = 0): its
+        own path (:func:`~.drop_paths.drop_path`) up to its departure, by the end it left by
+        (the run's "left" events, :func:`~.drop_paths.events`). A drop that others merged into
+        keeps its label, and its path goes on as the merged drop's: the front jumps to the
+        other drop's front at the merge, and a jump across X sets out from X at the merge time.
+        A drop that merged into the one before it (the higher index of a merge) never left:
+        ``None``. Without ``drop``: the run's drop; for a train, the drop whose departure
+        ended the run (``None`` if the run ended otherwise).
         """
-        way = self.way_out(X)
+        way = self.way_out(X, drop)
         return None if way is None else way[1] - way[0]
 
-    def way_out(self, X: float) -> tuple[float, float] | None:
+    def way_out(self, X: float, drop: int | None = None) -> tuple[float, float] | None:
         """``(t_from, t_end)``: when the leading meniscus set out from X (0 for a run that started
         there) and when the drop reached its end, as :meth:`t_X` measures them; ``None`` if the
         drop did not reach an end from X."""
-        if self.end is None or not 0.0 < X < 1.0:
+        if not 0.0 < X < 1.0:
             return None
-        if self.end == 1:
-            s, v = self.x_plus, self.dx_plus
+        if drop is None and self.drop_x_plus.shape[1] > 1:  # a train: the drop that ended the run
+            last = [e for e in drop_paths.events(self) if e["kind"] == "left" and e["t"] == self.t[-1]]
+            if self.end is None or not last:
+                return None
+            drop = last[-1]["drops"][0]
+        if drop is None:
+            if self.end is None:
+                return None
+            t, t_end, end = self.t, float(self.t[-1]), self.end
+            path = drop_paths.DropPath(t, self.x_minus, self.x_plus, self.dx_minus, self.dx_plus)
         else:
-            s, v = 1.0 - self.x_minus, -self.dx_minus
-        t_end = float(self.t[-1])
-        if abs(s[0] - X) <= _START_TOL:
-            return 0.0, t_end
-        below = np.nonzero((s[:-1] < X) & (s[1:] >= X))[0]
-        if below.size == 0:
-            return None
-        k = int(below[-1])
-        t0, t1 = self.t[k], self.t[k + 1]
-        t_cross = bracketed_root(lambda t: result_view.hermite(t, t0, t1, s[k], s[k + 1], v[k], v[k + 1]) - X,
-                                 t0, t1, xtol=1e-15)
-        return float(t_cross), t_end
+            gone = drop_paths.departure(self, drop)
+            path = drop_paths.drop_path(self, drop)
+            if gone is None:
+                return None
+            t_end, end = gone
+        t_from = _set_out(path, end, X)
+        return None if t_from is None else (t_from, t_end)
+
+    def events(self) -> list[dict[str, Any]]:
+        """The merges and departures of the run in time order (:func:`.drop_paths.events`), each
+        departure with its drop's t_0.7 (:meth:`t_X`), ``"t_07"``."""
+        return [{**e, "t_07": self.t_X(0.7, e["drops"][0])} if e["kind"] == "left" else e
+                for e in drop_paths.events(self)]
+
+    def drops_at_end(self) -> list[dict[str, Any]]:
+        """Every drop on the strip at the run's end (:func:`.drop_paths.on_strip_at_end`):
+        ``{"index", "x_minus", "x_plus", "volume"}``, index its place in the scene."""
+        return [{"index": i, "x_minus": float(self.drop_x_minus[-1, i]), "x_plus": float(self.drop_x_plus[-1, i]),
+                 "volume": float(self.drop_volume[-1, i])} for i in drop_paths.on_strip_at_end(self)]
 
     def t_X_error(self, X: float) -> float | None:
         """The estimated error of :meth:`t_X` (:func:`.error_estimate.t_X_error`; ``None``
@@ -101,7 +125,10 @@ class Result(Trajectory):
 
     @property
     def volume_drift(self) -> float:
-        """The largest relative change of the drop volume over the run."""
+        """The largest relative change of the drop volume over the run; of a train, of any
+        drop's volume against the liquid it holds (:func:`.drop_paths.volume_drift`)."""
+        if self.drop_volume.shape[1] > 1:
+            return drop_paths.volume_drift(self)
         return float(np.max(np.abs(self.volume / self.volume[0] - 1.0)))
 
     def seconds(self, t: float | None) -> float | None:
@@ -130,6 +157,8 @@ class Result(Trajectory):
             "warnings": error_estimate.warnings(self),
             "steps": int(self.stats.get("steps", 0)),
             "wall_s": self.wall_s,
+            "drops": self.drops_at_end(),
+            "events": self.events(),
         }
         if self.state_changes:
             out["state_changes"] = self.state_changes
@@ -214,3 +243,21 @@ class Result(Trajectory):
         from bendoframe.results.plots.run_figure import draw
 
         return draw(self, path, snapshots=snapshots)
+
+
+def _set_out(path: drop_paths.DropPath, end: int, X: float) -> float | None:
+    """When a drop on ``path``, leaving by ``end``, set out from progress X: 0 if it started
+    there, else its last upward crossing of X (at a merge's jump, the merge time)."""
+    t = path.t
+    s, v = (path.x_plus, path.dx_plus) if end == 1 else (1.0 - path.x_minus, -path.dx_minus)
+    if abs(s[0] - X) <= _START_TOL:
+        return 0.0
+    below = np.nonzero((s[:-1] < X) & (s[1:] >= X))[0]
+    if below.size == 0:
+        return None
+    k = int(below[-1])
+    t0, t1 = t[k], t[k + 1]
+    if t1 <= t0:  # the front jumped at a merge
+        return float(t0)
+    return float(bracketed_root(lambda x: result_view.hermite(x, t0, t1, s[k], s[k + 1], v[k], v[k + 1]) - X,
+                                t0, t1, xtol=1e-15))

@@ -4,9 +4,9 @@ A :class:`~bendoframe.results.result.Result` keeps the meniscus paths at every a
 the wall h(x) at up to ``run.profiles`` times evenly spaced over the run plus its end
 (:mod:`bendoframe.solver.profile_record`). :func:`wall` draws the channel at any time from them:
 the profile is interpolated linearly in time between the two kept profiles around t
-(exact at those times, at t = 0 and at the end), the menisci by the cubic through the two
-recorded states around t with their recorded speeds (the model's, eq. S18), accurate to
-the fourth power of the step.
+(exact at those times, at t = 0 and at the end), the menisci (every drop's, each on its own
+path: :mod:`.drop_paths`) by the cubic through the two recorded states around t with their
+recorded speeds (the model's, eq. S18), accurate to the fourth power of the step.
 
 Why profiles and not states: a state means nothing without the discretised system that
 made it, and a result read from file would have to rebuild that system from its scene
@@ -23,6 +23,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bendoframe.results import drop_paths
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -31,10 +33,12 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Wall:
-    """The channel at one time: the strips at +-h(x) and the drop on x_- < x < x_+.
+    """The channel at one time: the strips at +-h(x) and the drop on x_- < x < x_+ (a train's
+    drops each on its own interval, :attr:`drops`).
 
     Lengths along the channel are in units of L, the half-gap in units of H0 (the
     channel is symmetric about its centre line: the upper strip is at +h, the lower at -h).
+    ``x_minus`` and ``x_plus`` are the drop's menisci, a train's outermost ones.
     """
 
     t: float
@@ -42,15 +46,22 @@ class Wall:
     h: np.ndarray
     x_minus: float
     x_plus: float
+    #: Every drop on the strip at t, in order along it: ``(drop, x_-, x_+)``, the drop named by
+    #: its place in the scene (one entry, ``(0, x_minus, x_plus)``, for a single drop).
+    drops: tuple[tuple[int, float, float], ...] = ()
 
     @property
     def wetted(self) -> np.ndarray:
-        """True on the points of :attr:`x` that lie inside the drop."""
-        return (self.x >= self.x_minus) & (self.x <= self.x_plus)
+        """True on the points of :attr:`x` that lie inside a drop."""
+        inside = np.zeros(self.x.shape, dtype=bool)
+        for _, x_minus, x_plus in self.drops or ((0, self.x_minus, self.x_plus),):
+            inside |= (self.x >= x_minus) & (self.x <= x_plus)
+        return inside
 
 
 def wall(result: Result, t: float) -> Wall:
-    """The strips and the drop at time ``t`` (units of tau_c), 0 <= t <= the run's end.
+    """The strips and the drop (every drop of a train) at time ``t`` (units of tau_c),
+    0 <= t <= the run's end.
 
     Raises
     ------
@@ -69,13 +80,32 @@ def wall(result: Result, t: float) -> Wall:
     else:
         s = (t - pt[k]) / (pt[k + 1] - pt[k])
         h = (1.0 - s) * ph[k] + s * ph[k + 1]
-    return Wall(
-        t=float(t),
-        x=result.profile_x,
-        h=h,
-        x_minus=on_path(t, t_run, result.x_minus, result.dx_minus),
-        x_plus=on_path(t, t_run, result.x_plus, result.dx_plus),
-    )
+    if result.drop_x_plus.shape[1] == 1:  # one drop: its own path
+        x_minus = on_path(t, t_run, result.x_minus, result.dx_minus)
+        x_plus = on_path(t, t_run, result.x_plus, result.dx_plus)
+        drops = ((0, x_minus, x_plus),)
+    else:
+        drops = tuple(drop_intervals(result, t))
+        x_minus, x_plus = min(d[1] for d in drops), max(d[2] for d in drops)
+    return Wall(t=float(t), x=result.profile_x, h=h, x_minus=x_minus, x_plus=x_plus, drops=drops)
+
+
+def drop_intervals(result: Result, t: float) -> list[tuple[int, float, float]]:
+    """``(drop, x_-, x_+)`` of every drop on the strip at ``t``, each meniscus on the Hermite
+    cubic of the drop's two recorded states around t (:func:`~.drop_paths.drop_path`). A drop
+    that merged into the one before it is there up to the merge, not at it; at the merge the
+    merged drop spans the rear of one and the front of the other."""
+    out = []
+    for drop in range(result.drop_x_plus.shape[1]):
+        path = drop_paths.drop_path(result, drop)
+        if path.t.size == 0 or t > path.t[-1] or (t == path.t[-1] and drop_paths.merged_away(result, drop)):
+            continue
+        if path.t.size == 1:
+            out.append((drop, float(path.x_minus[0]), float(path.x_plus[0])))
+        else:
+            out.append((drop, on_path(t, path.t, path.x_minus, path.dx_minus),
+                        on_path(t, path.t, path.x_plus, path.dx_plus)))
+    return out
 
 
 def hermite(t, t0, t1, x0, x1, v0, v1) -> float:
