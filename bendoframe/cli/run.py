@@ -58,7 +58,24 @@ def _resolution(used: dict | None) -> list[str]:
     return [f"{used['name'] or 'resolution':<13} {span}"]
 
 
-def _text(summary: dict, saved: Path | None) -> str:
+def _train(summary: dict) -> list[str]:
+    """A train's drops on the strip at the end and its merges and departures, a line each."""
+    num = _num
+    lines = [f"{'drop ' + str(d['index']):<13} x_-, x_+ {num(d['x_minus'])}, {num(d['x_plus'])}; "
+             f"volume {num(d['volume'])}" for d in summary["drops"]]
+    for event in summary["events"]:
+        drops = event["drops"]
+        if event["kind"] == "merged":
+            lines.append(f"{'merged':<13} t = {num(event['t'])}: drops {drops[0]} and {drops[1]}, "
+                         f"as drop {drops[0]}")
+        else:
+            lines.append(f"{'left':<13} t = {num(event['t'])}: drop {drops[0]} by x = {event['end']}; "
+                         f"its t_0.7 {num(event['t_07'])}")
+    return lines
+
+
+def _text(summary: dict, saved: Path | None, train: bool = False) -> str:
+    """The summary as aligned lines; a train's (``train``) with its drops and events."""
     num = _num
     lines = [
         f"status        {summary['status']}" + (f"  ({summary['message']})" if summary["message"] else ""),
@@ -66,6 +83,7 @@ def _text(summary: dict, saved: Path | None) -> str:
         f"t_0.7         {_estimated(summary['t_07'], summary['t_07_error'])}"
         + (f"  ({num(summary['t_07_s'])} s)" if "t_07_s" in summary else ""),
         f"x_-, x_+      {num(summary['x_minus'])}, {num(summary['x_plus'])}",
+        *(_train(summary) if train else []),
         f"volume drift  {num(summary['volume_drift'], '.2e')}",
         f"min gap       {_estimated(summary['min_gap'], summary['min_gap_error'])} at x = {num(summary['min_gap_x'])}",
         *_resolution(summary.get("resolution")),
@@ -118,7 +136,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     scene = load_scene(args.scene, args.overrides, plugins)
     target = output_path(args, scene.run.output)
     # a bar on a terminal for runs over a second; none with --json or into a pipe
-    progress = None if args.json else FrontProgress(scene.x_minus0, scene.drop.x_plus, scene.run.t_end)
+    progress = None if args.json else FrontProgress(scene.x_minus0, scene.x_plus0, scene.run.t_end)
     try:
         result = run_scene(scene, watchers=[Progress(progress)] if progress is not None else [])
     finally:
@@ -129,7 +147,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if args.json:
         print(json.dumps({**summary, "result": str(saved) if saved else None}))
     else:
-        print(_text(summary, saved))
+        print(_text(summary, saved, train=len(scene.drops) > 1))
     if result.status == Status.INTERRUPTED:
         kept = f"the path to t = {summary['t']:.6g} is saved in {saved}" if saved else "nothing was saved"
         return interrupts.report(f"{kept} (status interrupted)" + (f"; {problem}" if problem else ""))
