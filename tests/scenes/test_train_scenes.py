@@ -215,3 +215,38 @@ def test_the_same_keys_reach_a_train_in_every_setter():
     assert bf.validate(data).drops[1] == DropAt(0.1, 0.75)
     keywords = with_overrides(copy.deepcopy(TRAIN), None, {"drops__0__x_plus": 0.4})  # bf.run's spelling
     assert bf.validate(keywords).drops[0] == DropAt(0.2, 0.4)
+
+
+def test_one_drop_written_as_a_train_runs_as_the_drop_scene():
+    """[[drops]] with one table builds the single-drop model: every number of the summary
+    and every recorded array agree with the [drop] run's to 1e-10 (they are the same
+    computation; only the wall time differs)."""
+    as_drop = bf.run({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}})
+    as_train = bf.run(with_drops((0.3, 0.7)))
+    one, other = as_drop.summary(), as_train.summary()
+    assert set(one) == set(other)
+
+    def numbers(value, where):
+        if isinstance(value, dict):
+            for key, item in value.items():
+                yield from numbers(item, f"{where}.{key}")
+        elif isinstance(value, list):
+            for k, item in enumerate(value):
+                yield from numbers(item, f"{where}.{k}")
+        else:
+            yield where, value
+
+    theirs = dict(numbers(other, "summary"))
+    compared = 0
+    for where, value in numbers(one, "summary"):
+        if where == "summary.wall_s":
+            continue
+        if isinstance(value, float):
+            assert theirs[where] == pytest.approx(value, rel=0, abs=1e-10), where
+            compared += 1
+        else:
+            assert theirs[where] == value, where
+    assert compared >= 12  # t, x_-, x_+, t_07, drift, gap and its place and time, errors, the drop, its event
+    for name, array in as_drop.arrays().items():
+        np.testing.assert_allclose(getattr(as_train, name), array, rtol=0, atol=1e-10, err_msg=name)
+    assert as_train.transitions == as_drop.transitions
