@@ -1,4 +1,5 @@
-"""An animation of a run: both strips, the drop between them and a clock.
+"""An animation of a run: both strips, the drop between them (every drop of a train, and a
+note when drops merge or leave) and a clock.
 
 Frames are evenly spaced in time over the whole run (``fps * duration`` of them, the
 first at t = 0 and the last at the run's end), each drawn by :func:`.run_figure.draw_channel`
@@ -16,13 +17,17 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from bendoframe.results import drop_paths
 from bendoframe.results.plots.run_figure import draw_channel
+from bendoframe.results.plots.train_marks import EVENT_COLOUR, event_note, is_train
 from bendoframe.results.plots.units import axes_for
 from bendoframe.results.result import Result
 
 FORMATS = (".gif", ".mp4")
 #: Frames of 800 x 320 pixels: even sides, as H.264 in yuv420p needs.
 SIZE_IN, DPI = (8.0, 3.2), 100
+#: A train's merge or departure is noted for this many frames after it (a second at 10 fps).
+NOTE_FRAMES = 10
 
 
 def frame_times(result: Result, fps: float, duration: float) -> np.ndarray:
@@ -32,8 +37,12 @@ def frame_times(result: Result, fps: float, duration: float) -> np.ndarray:
 
 
 def frames(result: Result, times: np.ndarray):
-    """Each frame as an (height, width, 3) uint8 array: one figure, its artists updated."""
+    """Each frame as an (height, width, 3) uint8 array: one figure, its artists updated. A
+    train's merges and departures are noted in the frames that follow them, for
+    :data:`NOTE_FRAMES` frames."""
     units = axes_for(result)
+    events = drop_paths.events(result) if is_train(result) else []
+    window = NOTE_FRAMES * (times[-1] - times[0]) / max(times.size - 1, 1)
     gmax = float(np.max(result.profile_h)) * units.gap * 1.08
     fig = Figure(figsize=SIZE_IN, dpi=DPI)
     fig.subplots_adjust(left=0.09, right=0.98, bottom=0.16, top=0.96)
@@ -41,10 +50,12 @@ def frames(result: Result, times: np.ndarray):
     ax = fig.add_subplot()
     ax.set(xlim=(0.0, units.length), ylim=(-gmax, gmax), xlabel=units.length_label, ylabel=units.gap_label)
     clock = ax.text(0.02, 0.92, "", transform=ax.transAxes, fontsize=12, family="monospace", va="top")
+    note = ax.text(0.98, 0.92, "", transform=ax.transAxes, fontsize=10, ha="right", va="top", color=EVENT_COLOUR)
     for t in times:
         drawn = len(ax.lines), len(ax.collections)
         draw_channel(ax, result.wall(float(t)), units)
         clock.set_text(units.clock(float(t)))
+        note.set_text(event_note(events, float(t), window, units))
         canvas.draw()
         yield np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
         for artist in ax.lines[drawn[0]:] + ax.collections[drawn[1]:]:

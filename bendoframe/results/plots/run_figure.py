@@ -1,4 +1,5 @@
-"""One figure of a run: the meniscus paths, the drop's speed, and the channel at a few times.
+"""One figure of a run: the meniscus paths, the drop's speed, and the channel at a few times
+(every drop of a train, :mod:`.train_marks`).
 
 Drawn with matplotlib's object-oriented ``Figure`` on the Agg canvas (no pyplot state, no
 display); the file format follows the suffix (``.png``, ``.svg``, ``.pdf``).
@@ -12,6 +13,13 @@ import numpy as np
 from matplotlib.axes import Axes as MplAxes
 from matplotlib.figure import Figure
 
+from bendoframe.results.plots.train_marks import (
+    draw_paths,
+    draw_speeds,
+    drop_colour,
+    is_train,
+    mark_events,
+)
 from bendoframe.results.plots.units import Axes, axes_for
 from bendoframe.results.result import Result
 from bendoframe.results.result_view import Wall
@@ -22,13 +30,15 @@ STRIP_COLOUR = "0.15"
 
 
 def draw_channel(ax: MplAxes, wall: Wall, units: Axes) -> None:
-    """Both strips at +-h(x) and the drop shaded between them on x_- <= x <= x_+."""
+    """Both strips at +-h(x) and each drop shaded between them on its x_- <= x <= x_+ (a
+    train's drops each in its colour, :func:`.train_marks.drop_colour`)."""
     x, h = wall.x * units.length, wall.h * units.gap
     ax.plot(x, h, color=STRIP_COLOUR, lw=1.5)
     ax.plot(x, -h, color=STRIP_COLOUR, lw=1.5)
-    inside = np.linspace(wall.x_minus, wall.x_plus, 60)
-    h_in = np.interp(inside, wall.x, wall.h) * units.gap
-    ax.fill_between(inside * units.length, -h_in, h_in, color=DROP_COLOUR, alpha=0.55, lw=0)
+    for drop, x_minus, x_plus in wall.drops or ((0, wall.x_minus, wall.x_plus),):
+        inside = np.linspace(x_minus, x_plus, 60)
+        h_in = np.interp(inside, wall.x, wall.h) * units.gap
+        ax.fill_between(inside * units.length, -h_in, h_in, color=drop_colour(drop), alpha=0.55, lw=0)
     ax.axhline(0.0, color="0.7", lw=0.5, ls=":")
 
 
@@ -42,7 +52,9 @@ def draw(result: Result, path: str | Path | None = None, snapshots: int = 4) -> 
 
     Top left: x_-(t) and x_+(t) with the wetted length shaded. Top right: the speeds
     dx_+/dt (the kinematic condition, eq. S18) and dx_-/dt. Bottom: the channel at ``snapshots`` times
-    evenly spaced over the run, the drop shaded.
+    evenly spaced over the run, the drop shaded. A train's drops are drawn each in its own
+    colour over its own life, its merges and departures marked in the top panels
+    (:mod:`.train_marks`).
     """
     if path is not None and Path(path).suffix.lower() not in FORMATS:
         raise ValueError(f"{path}: a plot is {', '.join(FORMATS)} (by suffix)")
@@ -50,22 +62,21 @@ def draw(result: Result, path: str | Path | None = None, snapshots: int = 4) -> 
     n = max(snapshots, 2)
     fig = Figure(figsize=(2.4 * n, 6.0), layout="constrained")
     grid = fig.add_gridspec(2, n)
-    t = result.t * units.time
     paths = fig.add_subplot(grid[0, : n // 2])
-    paths.fill_between(t, result.x_minus * units.length, result.x_plus * units.length,
-                       color=DROP_COLOUR, alpha=0.25, lw=0, label="drop")
-    paths.plot(t, result.x_plus * units.length, color=DROP_COLOUR, label=r"$x_+$")
-    paths.plot(t, result.x_minus * units.length, color=DROP_COLOUR, ls="--", label=r"$x_-$")
+    speed = fig.add_subplot(grid[0, n // 2:])
+    scale = units.length / units.time
+    if is_train(result):
+        draw_paths(paths, result, units)
+        times, speeds = draw_speeds(speed, result, units, scale)
+        for ax in (paths, speed):
+            mark_events(ax, result, units)
+    else:
+        times, speeds = _single_drop(paths, speed, result, units, scale)
     paths.set(xlabel=units.time_label, ylabel=units.length_label, title="menisci")
     paths.legend(fontsize=8, loc="best")
-    speed = fig.add_subplot(grid[0, n // 2:])
-    back, front = result.speeds()
-    scale = units.length / units.time
-    speed.plot(t, front * scale, color="tab:red", label=r"$\dot x_+$")
-    speed.plot(t, back * scale, color="tab:red", ls="--", label=r"$\dot x_-$")
     unit = "mm/s" if units.time_unit == "s" else r"$L/\tau_c$"
     speed.set(xlabel=units.time_label, ylabel=f"speed ({unit})", title="drop speed")
-    _clip_start(speed, result.t, np.concatenate([front, back]) * scale)
+    _clip_start(speed, times, speeds)
     speed.legend(fontsize=8, loc="best")
     if result.profile_t.size:
         gmax = float(np.max(result.profile_h)) * units.gap * 1.08
@@ -82,10 +93,25 @@ def draw(result: Result, path: str | Path | None = None, snapshots: int = 4) -> 
     return fig
 
 
+def _single_drop(paths: MplAxes, speed: MplAxes, result: Result, units: Axes,
+                 scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """The drop's menisci and their speeds; the speeds drawn and their times."""
+    t = result.t * units.time
+    paths.fill_between(t, result.x_minus * units.length, result.x_plus * units.length,
+                       color=DROP_COLOUR, alpha=0.25, lw=0, label="drop")
+    paths.plot(t, result.x_plus * units.length, color=DROP_COLOUR, label=r"$x_+$")
+    paths.plot(t, result.x_minus * units.length, color=DROP_COLOUR, ls="--", label=r"$x_-$")
+    back, front = result.speeds()
+    speed.plot(t, front * scale, color="tab:red", label=r"$\dot x_+$")
+    speed.plot(t, back * scale, color="tab:red", ls="--", label=r"$\dot x_-$")
+    return np.concatenate([result.t, result.t]), np.concatenate([front, back]) * scale
+
+
 def _clip_start(ax: MplAxes, t: np.ndarray, values: np.ndarray) -> None:
     """Scale the speed axis to the run after its first 5 %: the flat initial wall is out
-    of equilibrium, and its brief transient would otherwise flatten the rest."""
-    late = np.concatenate([t, t]) >= t[0] + 0.05 * (t[-1] - t[0])
+    of equilibrium, and its brief transient would otherwise flatten the rest (``t``: the
+    time of each value, model units)."""
+    late = t >= t.min() + 0.05 * (t.max() - t.min())
     if late.sum() < 2:
         return
     lo, hi = float(values[late].min()), float(values[late].max())
@@ -98,7 +124,9 @@ def _clip_start(ax: MplAxes, t: np.ndarray, values: np.ndarray) -> None:
 
 def _scene_label(result: Result) -> str:
     nu = result.derived.get("bendability", result.scene.get("physics", {}).get("bendability"))
-    V = result.derived.get("relative_volume", result.scene.get("drop", {}).get("volume"))
+    if nu is not None and is_train(result):
+        return rf"$\nu = {nu:.3g}$, {result.drop_x_plus.shape[1]} drops"
+    V = result.derived.get("relative_volume", (result.scene.get("drop") or {}).get("volume"))
     if nu is None or V is None:
         return "run"
     return rf"$\nu = {nu:.3g}$, $\hat V = {V:.3g}$"
