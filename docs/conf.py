@@ -62,6 +62,7 @@ PAGE_ORDER = [
     "model",
     "scenes",
     "observers",
+    "trains",
     "sweep*",
     "plugin_guide",
     "plugin_hooks",
