@@ -63,13 +63,14 @@ def _train(summary: dict) -> list[str]:
     num = _num
     lines = [f"{'drop ' + str(d['index']):<13} x_-, x_+ {num(d['x_minus'])}, {num(d['x_plus'])}; "
              f"volume {num(d['volume'])}" for d in summary["drops"]]
+    tau = summary.get("capillary_time_s")  # a laboratory run's times in seconds too
     for event in summary["events"]:
         drops = event["drops"]
+        when = f"t = {num(event['t'])}" + ("" if tau is None else f" ({num(event['t'] * tau)} s)")
         if event["kind"] == "merged":
-            lines.append(f"{'merged':<13} t = {num(event['t'])}: drops {drops[0]} and {drops[1]}, "
-                         f"as drop {drops[0]}")
+            lines.append(f"{'merged':<13} {when}: drops {drops[0]} and {drops[1]}, as drop {drops[0]}")
         else:
-            lines.append(f"{'left':<13} t = {num(event['t'])}: drop {drops[0]} by x = {event['end']}; "
+            lines.append(f"{'left':<13} {when}: drop {drops[0]} by x = {event['end']}; "
                          f"its t_0.7 {num(event['t_07'])}")
     return lines
 

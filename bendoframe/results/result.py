@@ -79,7 +79,13 @@ class Result(Trajectory):
     def way_out(self, X: float, drop: int | None = None) -> tuple[float, float] | None:
         """``(t_from, t_end)``: when the leading meniscus set out from X (0 for a run that started
         there) and when the drop reached its end, as :meth:`t_X` measures them; ``None`` if the
-        drop did not reach an end from X."""
+        drop did not reach an end from X.
+
+        Raises
+        ------
+        ValueError
+            If ``drop`` names no drop of the scene.
+        """
         if not 0.0 < X < 1.0:
             return None
         if drop is None and self.drop_x_plus.shape[1] > 1:  # a train: the drop that ended the run
@@ -90,11 +96,11 @@ class Result(Trajectory):
         if drop is None:
             if self.end is None:
                 return None
-            t, t_end, end = self.t, float(self.t[-1]), self.end
-            path = drop_paths.DropPath(t, self.x_minus, self.x_plus, self.dx_minus, self.dx_plus)
+            t_end, end = float(self.t[-1]), self.end
+            path = drop_paths.DropPath(self.t, self.x_minus, self.x_plus, self.dx_minus, self.dx_plus)
         else:
+            path = drop_paths.drop_path(self, drop)  # ValueError for a drop the scene did not have
             gone = drop_paths.departure(self, drop)
-            path = drop_paths.drop_path(self, drop)
             if gone is None:
                 return None
             t_end, end = gone

@@ -79,3 +79,21 @@ def test_a_train_on_a_scheme_without_trains_is_refused_before_it_runs():
     scene = bf.load_scene(TWO, ["numerics.discretiser=finite-volume"])
     with pytest.raises(bf.SceneError, match="'finite-volume' runs one drop, not a train of 2"):
         bf.run_scene(scene)
+
+
+def test_a_laboratory_train_reports_its_events_in_seconds_too(tmp_path):
+    """Each drop's volume in microlitres; the events' times in tau_c and in seconds, tau_c =
+    mu L^2 / (gamma H0) = 0.048 * 0.027^2 / (0.022 * 215e-6) s by hand."""
+    lab = {"youngs_modulus": "63 GPa", "strip_thickness": "180 um", "wall_separation": "430 um",
+           "length": "27 mm", "width": "5 mm", "viscosity": "48 mPa s", "surface_tension": "22 mN/m",
+           "contact_angle": "0 deg"}
+    (tmp_path / "lab.json").write_text(json.dumps({
+        "laboratory": lab, "drops": [{"volume": "10 uL", "x_plus": 0.45}, {"volume": 10, "x_plus": 0.8}],
+        "numerics": {"discretiser": {"degree": 12}}}))
+    out = fork_cli(["run", "lab.json", "--no-save"], tmp_path, timeout=120)
+    assert out.status == 0, out.stderr
+    tau = 0.048 * 0.027**2 / (0.022 * 215e-6)
+    (first, *_) = [line for line in out.stdout.splitlines() if line.startswith("left ")]
+    t, seconds = (float(v) for v in first.split("t = ")[1].split(" s)")[0].split(" ("))
+    assert seconds == pytest.approx(t * tau, rel=1e-5)  # both printed to six digits
+    assert "drop 1 by x = 1" in first

@@ -188,3 +188,8 @@ def test_a_single_drop_file_written_before_trains_reads_as_one_drop(tmp_path):
     assert old.summary()["events"] == one.summary()["events"]
     assert old.summary()["drops"] == one.summary()["drops"]
     assert old.t_X(0.7, drop=0) == one.t_X(0.7)
+
+
+def test_a_drop_the_scene_did_not_have_is_an_error(merging):
+    with pytest.raises(ValueError, match="drop 2: the scene had drops 0 to 1"):
+        merging.t_X(0.7, drop=2)
