@@ -19,9 +19,9 @@ if TYPE_CHECKING:
 
 class FiniteVolumeParams(PluginParams):
     # Round-off in the fifth difference of the flux grows like n^5 (docs/accuracy.md): from
-    # about 140 cells it outweighs what refinement gains, and at 1600 the runs of
-    # tests/physics/test_hard_cases.py still finish. 2000 leaves that study room and refuses the
-    # 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
+    # about 140 cells it outweighs what refinement gains, and check_settings refuses a grid whose
+    # predicted noise swamps the drop's speed (1600 cells at the reference drop). 2000 refuses
+    # the 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
     cells: int = Field(100, ge=8, le=2000, description="cells across the drop (the paper's 100)")
     boundary_flux: Literal["conservative", "paper"] = Field(
         "conservative",

@@ -24,11 +24,12 @@ DEFAULT_ACCURACY = 1e-6
 
 
 class SpectralPressureParams(PluginParams):
-    # The error falls spectrally: N = 8..12 gives six digits of t_0.7, so 128 is far past any
-    # useful degree. Each step factorises dense (N + 1)-square matrices: 130 KiB at N = 128;
-    # the Chebyshev differentiation's round-off grows like N^2 (1.6e-12 at 128).
+    # The error falls spectrally: N = 8..12 gives six digits of t_0.7 on the reference scene,
+    # but a front whose gap closes to 1e-3 needs 160..192 for five digits of the gap (the
+    # pressure -nu/h_+ grows like 1/gap). Each step factorises dense (N + 1)-square matrices:
+    # 0.5 MiB at N = 256; the Chebyshev differentiation's round-off grows like N^2 (7e-12).
     degree: int | None = Field(
-        None, ge=4, le=128,
+        None, ge=4, le=256,
         description="the degree N of the pressure polynomial on the drop; left out, the run chooses it by "
                     "error control to numerics.accuracy (starting from 12)",
     )

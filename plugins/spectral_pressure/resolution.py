@@ -34,7 +34,8 @@ from bendoframe.interfaces.resolution import Resolvable, SpatialError
 #: that a run meets few degrees and builds each one's maps once.
 STEP_DOWN = 4
 #: The lowest and highest degree the run may choose: the comparison needs a companion of at
-#: least degree 4, and the Params field allows 128.
+#: least degree 4, and 128 resolves a gap closing to 1e-3 to 2e-4 of itself (a fixed degree
+#: may go to 256).
 DEGREES = (8, 128)
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).
 PLATEAU = 1e3 * np.finfo(float).eps

@@ -1,20 +1,25 @@
 """The default's accuracy where it is hard: the paper's map, a third of it near touching.
 
-    python tests/benchmarks/accuracy_map.py --jobs 2 --json tests/benchmarks/results/accuracy_map.json
+    python tests/benchmarks/accuracy_map.py --jobs 2 --json tests/benchmarks/results/accuracy_map.json \
+        --markdown docs/figures/accuracy_map.md
 
 1. The touching thresholds nu*(V_hat, x_+(0)): for each V_hat in 0.05 .. 0.5 and x_+(0) = 0.6,
-   0.7, bisection on nu in [4, 10.5] down to a bracket of 2e-4, every run converged
-   (spectral-pressure at degree 96, rtol 1e-10); where nothing touches up to 10.5 there is no
-   threshold.
+   0.7, bisection on nu in [4, 10.5] down to a bracket of 2e-4, every run at degree 96 and
+   rtol 1e-10 (its gap, at most 0.3 % off at 1e-3, moves nu* by less than 1e-4); where nothing
+   touches up to 10.5 there is no threshold.
 2. The points: nu uniform in [-10, 10.5] at random V_hat and x_+(0) (seeded), and, for every
    threshold, points at nu* +- delta with delta log-uniform in [1e-3, 0.2].
-3. At each point the converged run (degree 96, rtol 1e-10, checked against degree 64) and the
-   default (the scene without [numerics]): status, t_0.7 (t at the end where t_0.7 is
-   undefined), the smallest gap, and the default's own error estimates.
+3. At each point the converged run and the default (the scene without [numerics]): status,
+   t_0.7 (t at the end where t_0.7 is undefined), the smallest gap, and the default's own
+   error estimates. The converged run is degree 96 at rtol 1e-10, checked against degree 64;
+   where the two differ by more than 1e-7 in t or 1e-6 in the gap (relative), as they do once
+   the gap closes below ~3e-3, it is degree 192 checked against degree 160.
 
 The summary says, over the points: the default's largest relative errors in t and in the
 gap, how often its estimates bound the true errors, and whether every status agrees with the
-converged one except within 1e-3 in nu of a threshold.
+converged one except within 1e-3 in nu of a threshold. ``--reuse FILE`` takes the thresholds,
+the points and the converged runs from an earlier ``--json`` and runs the default (and any
+reference that needs the finer pair) again: for a change of the default alone.
 """
 
 from __future__ import annotations
@@ -30,8 +35,14 @@ import numpy as np
 
 import bendoframe as bf
 
-CONVERGED = {"discretiser": {"name": "spectral-pressure", "degree": 96}, "rtol": 1e-10, "atol": 1e-13}
-CHECK = {"discretiser": {"name": "spectral-pressure", "degree": 64}, "rtol": 1e-10, "atol": 1e-13}
+
+def _fixed(degree: int) -> dict:
+    return {"discretiser": {"name": "spectral-pressure", "degree": degree}, "rtol": 1e-10, "atol": 1e-13}
+
+
+CONVERGED, CHECK = _fixed(96), _fixed(64)
+FINE, FINE_CHECK = _fixed(192), _fixed(160)
+AGREE_T, AGREE_GAP = 1e-7, 1e-6  # a reference and its check agree within these, relative
 VOLUMES = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5]
 STARTS = [0.6, 0.7]
 NU_RANGE = (-10.0, 10.5)
@@ -73,10 +84,27 @@ def threshold(series: tuple[float, float]) -> dict:
     return {"volume": volume, "x_plus": x_plus, "threshold": 0.5 * (low + high), "bracket": [low, high]}
 
 
-def point(args: tuple[float, float, float]) -> dict:
-    nu, volume, x_plus = args
-    return {"nu": nu, "volume": volume, "x_plus": x_plus, "converged": measure(nu, volume, x_plus, CONVERGED),
-            "check": measure(nu, volume, x_plus, CHECK), "default": measure(nu, volume, x_plus, None)}
+def agree(run: dict, check: dict) -> bool:
+    """True when a reference and its check agree: the same status, t and gap within AGREE_*."""
+    return (run["status"] == check["status"]
+            and abs(_quantity(run) - _quantity(check)) <= AGREE_T * _quantity(run)
+            and abs(run["min_gap"] - check["min_gap"]) <= AGREE_GAP * run["min_gap"])
+
+
+def reference(nu: float, volume: float, x_plus: float, done: dict | None = None) -> dict:
+    """The converged run and its check: degree 96 against 64 (or ``done``'s), else 192 against 160."""
+    coarse = done or {"converged": measure(nu, volume, x_plus, CONVERGED),
+                      "check": measure(nu, volume, x_plus, CHECK), "reference_degree": 96}
+    if coarse["reference_degree"] == 192 or agree(coarse["converged"], coarse["check"]):
+        return {key: coarse[key] for key in ("converged", "check", "reference_degree")}
+    return {"converged": measure(nu, volume, x_plus, FINE), "check": measure(nu, volume, x_plus, FINE_CHECK),
+            "reference_degree": 192}
+
+
+def point(args: tuple) -> dict:
+    nu, volume, x_plus, done = args
+    return {"nu": nu, "volume": volume, "x_plus": x_plus, **reference(nu, volume, x_plus, done),
+            "default": measure(nu, volume, x_plus, None)}
 
 
 def points(thresholds: list[dict], n_random: int, per_threshold: int, seed: int) -> list[tuple[float, float, float]]:
@@ -106,10 +134,11 @@ def _quantity(m: dict) -> float:
 
 def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
     near = [r for r in rows if near_threshold(r, thresholds, 0.2)]
-    same, t_err, g_err, t_bound, g_bound, agree, disagree_far = [], [], [], [], [], [], []
+    same, t_err, g_err, t_bound, g_bound, agreed, spread, disagree_far = [], [], [], [], [], [], [], []
     for r in rows:
         c, d, k = r["converged"], r["default"], r["check"]
-        agree.append(abs(_quantity(c) - _quantity(k)) / _quantity(c) < 1e-7 and c["status"] == k["status"])
+        agreed.append(agree(c, k))
+        spread.append(abs(_quantity(c) - _quantity(k)) / _quantity(c))
         if c["status"] != d["status"]:
             if not near_threshold(r, thresholds, 1e-3):
                 disagree_far.append((r["nu"], r["volume"], r["x_plus"], c["status"], d["status"]))
@@ -125,7 +154,9 @@ def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
             g_bound.append(ge <= d["min_gap_error"])
     return {"points": len(rows), "near_threshold_0.2": len(near), "same_status": len(same),
             "status_differs_beyond_1e-3_of_a_threshold": disagree_far,
-            "converged_agrees_with_degree_64": int(np.sum(agree)),
+            "references_at_degree_192": sum(r["reference_degree"] == 192 for r in rows),
+            "references_agreeing_with_their_check": int(np.sum(agreed)),
+            "reference_t_spread_max": float(np.max(spread)),
             "t_relative_error_max": float(np.max(t_err)), "t_relative_error_median": float(np.median(t_err)),
             "gap_relative_error_max": float(np.max(g_err)), "gap_relative_error_median": float(np.median(g_err)),
             "t_estimate_bounds": [int(np.sum(t_bound)), len(t_bound)],
@@ -141,8 +172,9 @@ def markdown(summary: dict, thresholds: list[dict], command: str) -> str:
     rows = [
         ("points (within 0.2 in ν of a threshold)", f"{summary['points']} ({summary['near_threshold_0.2']})",
          "≥ 100 (≥ a third)"),
-        ("converged runs agreeing with degree 64 (1e-7 in t, same status)",
-         str(summary["converged_agrees_with_degree_64"]), "all"),
+        ("references agreeing with their check (1e-7 in t, 1e-6 in the gap, same status)",
+         f"{summary['references_agreeing_with_their_check']} ({summary['references_at_degree_192']} at degree 192)",
+         "all"),
         ("largest relative error of t₀.₇ (median)",
          f"{summary['t_relative_error_max']:.1e} ({summary['t_relative_error_median']:.1e})", "1e-5"),
         ("largest relative error of the smallest gap (median)",
@@ -172,6 +204,7 @@ def main(argv=None) -> None:
     ap.add_argument("--json", help="write thresholds, points and the summary here")
     ap.add_argument("--markdown", help="write the summary as Markdown here")
     ap.add_argument("--from-json", help="summarise a study already written with --json instead of running one")
+    ap.add_argument("--reuse", help="take thresholds, points and converged runs from this --json; run the rest")
     args = ap.parse_args(argv)
     if args.from_json:
         with open(args.from_json) as fh:
@@ -180,9 +213,16 @@ def main(argv=None) -> None:
     else:
         command = "python tests/benchmarks/accuracy_map.py " + " ".join(argv if argv is not None else sys.argv[1:])
         with ProcessPoolExecutor(args.jobs) as pool:
-            thresholds = list(pool.map(threshold, [(v, x) for v in VOLUMES for x in STARTS]))
-            print("thresholds:", [(t["volume"], t["x_plus"], t["threshold"]) for t in thresholds], flush=True)
-            rows = list(pool.map(point, points(thresholds, args.random, args.per_threshold, args.seed)))
+            if args.reuse:
+                with open(args.reuse) as fh:
+                    earlier = json.load(fh)
+                thresholds = earlier["thresholds"]
+                todo = [(r["nu"], r["volume"], r["x_plus"], {"reference_degree": 96, **r}) for r in earlier["rows"]]
+            else:
+                thresholds = list(pool.map(threshold, [(v, x) for v in VOLUMES for x in STARTS]))
+                print("thresholds:", [(t["volume"], t["x_plus"], t["threshold"]) for t in thresholds], flush=True)
+                todo = [(*p, None) for p in points(thresholds, args.random, args.per_threshold, args.seed)]
+            rows = list(pool.map(point, todo))
     summary = summarise(rows, thresholds)
     print(json.dumps(summary, indent=1))
     if args.json and not args.from_json:

@@ -223,7 +223,7 @@ def test_plugin_parameters_are_as_strict_as_the_core(tmp_path, effect, field):
 
 
 @pytest.mark.parametrize("discretiser, resolution", [("finite-volume", 100_000), ("spectral-pressure", 100_000),
-                                                     ("spectral-pressure", 129)])
+                                                     ("spectral-pressure", 257)])
 def test_each_discretiser_refuses_a_finer_resolution_than_it_can_use(tmp_path, discretiser, resolution):
     scene_file(tmp_path)
     name = numerics.RESOLUTION[discretiser]

@@ -145,10 +145,10 @@ def test_figure_command_rejects_bad_options(tmp_path, capsys):
     assert main(["figure", "fig4", "--quick", "--lab", "x.csv", "-o", str(tmp_path)]) == 2
     assert "fig3 only" in capsys.readouterr().err
     # --resolution is the chosen scheme's, checked against the range its parameter accepts
-    for options, words in [(["--resolution", "1"], "4..128 for spectral-pressure (its degree"),
+    for options, words in [(["--resolution", "1"], "4..256 for spectral-pressure (its degree"),
                            (["--discretiser", "finite-volume", "--resolution", "4"], "8..2000 for finite-volume (its cells"),
                            (["--discretiser", "point-force", "--resolution", "4"], "point-force has no resolution"),
-                           (["--resolution", "200"], "4..128")]:
+                           (["--resolution", "300"], "4..256")]:
         assert main(["figure", "fig3", *options, "-o", str(tmp_path)]) == 2
         err = capsys.readouterr().err
         assert "--resolution" in err and words in err and len(err.strip().splitlines()) == 1, err
