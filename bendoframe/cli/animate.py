@@ -1,4 +1,4 @@
-"""``bendoframe animate RESULT -o run.gif``: the strips and the drop moving, with a clock."""
+"""``bendoframe animate RESULT -o run.gif``: the strips and the drop moving, titled with nu, V_hat and the clock."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
+from bendoframe.cli.result_source import add_source, add_walls, load_or_run, without_profiles
 from bendoframe.host.manager import Plugins
 
 
@@ -17,6 +17,7 @@ def register(subparsers) -> None:
     p.add_argument("-o", "--output", help="animation file, .gif or .mp4 (default: RESULT.gif)")
     p.add_argument("--fps", type=float, default=10.0, help="frames per second (default 10)")
     p.add_argument("--duration", type=float, default=5.0, help="length of the animation in seconds (default 5)")
+    add_walls(p)
     p.set_defaults(func=main)
 
 
@@ -48,7 +49,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if without_profiles(result, "animate"):
         return 2
     try:
-        animate(result, out, fps=args.fps, duration=args.duration)
+        animate(result, out, fps=args.fps, duration=args.duration, walls=args.walls)
     except ImportError as exc:  # an MP4 without imageio-ffmpeg
         print(f"bendoframe: {exc}", file=sys.stderr)
         return 2

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
+from bendoframe.cli.result_source import add_source, add_walls, load_or_run, without_profiles
 from bendoframe.host.manager import Plugins
 
 
@@ -15,6 +15,7 @@ def register(subparsers) -> None:
     add_source(p)
     p.add_argument("-o", "--output", help="image file, .png, .svg or .pdf (default: RESULT.png)")
     p.add_argument("--snapshots", type=int, default=4, help="channel snapshots evenly spaced in time (default 4)")
+    add_walls(p)
     p.set_defaults(func=main)
 
 
@@ -36,7 +37,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         return 2
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
-        draw(result, out, snapshots=args.snapshots)
+        draw(result, out, snapshots=args.snapshots, walls=args.walls)
     except OSError as exc:
         print(f"bendoframe: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
         return 2

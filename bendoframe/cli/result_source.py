@@ -9,6 +9,7 @@ from pathlib import Path
 
 from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
+from bendoframe.results.plots.wall_view import VIEWS
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import SceneError, load_scene
@@ -22,6 +23,13 @@ def add_source(p: argparse.ArgumentParser) -> None:
     p.add_argument("result", metavar="RESULT", help="a result file (.npz), or a scene (.toml, .json, .yaml) to run first")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field when RESULT is a scene (repeatable)")
+
+
+def add_walls(p: argparse.ArgumentParser) -> None:
+    """``--walls``: the strips as the channel's half-gap, as their deflection, or chosen by size."""
+    p.add_argument("--walls", choices=VIEWS, default="auto",
+                   help="draw the strips as the half-gap +-h (gap) or as the deflection w = h - h0 "
+                        "(deflection); auto: the deflection where it is below 5%% of the gap (default)")
 
 
 def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:

@@ -79,7 +79,7 @@ def _text(summary: dict, saved: Path | None, train: bool = False) -> str:
     """The summary as aligned lines; a train's (``train``) with its drops and events."""
     num = _num
     lines = [
-        f"status        {summary['status']}" + (f"  ({summary['message']})" if summary["message"] else ""),
+        f"status        {summary['status']}  ({summary['message'] or Status(summary['status']).words()})",
         f"t             {num(summary['t'])}" + (f"  ({num(summary['t_s'])} s)" if "t_s" in summary else ""),
         f"t_0.7         {_estimated(summary['t_07'], summary['t_07_error'])}"
         + (f"  ({num(summary['t_07_s'])} s)" if "t_07_s" in summary else ""),

@@ -33,6 +33,14 @@ class EndConditions:
         object.__setattr__(self, "matrix", matrix)
         object.__setattr__(self, "rhs", rhs)
 
+    @property
+    def kind(self) -> str:
+        """How the end is held, from what its conditions fix: ``"clamped"`` (the deflection w and
+        the slope w_x), ``"pinned"`` (w, not w_x), ``"sliding"`` (w_x, not w) or ``"free"`` (neither)."""
+        fixes = [np.linalg.matrix_rank(np.vstack([self.matrix, row])) == 2 for row in (DEFLECTION, SLOPE)]
+        return {(True, True): "clamped", (True, False): "pinned", (False, True): "sliding"}.get(
+            tuple(fixes), "free")
+
 
 @dataclass(frozen=True)
 class SupportConditions:
@@ -40,6 +48,11 @@ class SupportConditions:
 
     at_0: EndConditions
     at_1: EndConditions
+
+    @property
+    def ends(self) -> tuple[str, str]:
+        """How the strip is held at x = 0 and at x = 1 (:attr:`EndConditions.kind`)."""
+        return self.at_0.kind, self.at_1.kind
 
 
 #: Carries a cubic's (w, w', w'', w''') at x = 0 to their values at x = 1 (the Taylor matrix).

@@ -4,7 +4,11 @@ The bytes go to a temporary file in the target's directory, are flushed to the d
 (``fsync``) and the temporary is renamed over the target (``os.replace`` is atomic on
 POSIX); the directory is then synced so the rename itself survives a power cut. The
 temporary is named ``.NAME.PID.XXXX.tmp``: a later write of the same name removes the
-temporaries whose process is gone (a ``kill -9`` mid-write), never a live one's.
+temporaries whose process is gone (a ``kill -9`` mid-write), never a live one's. The file
+then has the mode a plain ``open`` would give it, ``0o666 & ~umask`` (a temporary is made
+private, ``0o600``). Results, sweep tables and records, convergence tables, figures' data and
+animations are written here (:func:`replacing` serves a writer that opens its own file);
+what is written by a plain ``open``, such as a plot, has that mode already.
 
 Only regular files are replaced: an output path naming a directory, a device or a FIFO is
 refused (:class:`OutputPathError`), as is one whose directory cannot be written; the
@@ -19,7 +23,7 @@ import glob
 import os
 import stat
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
@@ -105,35 +109,48 @@ def check_output(path: str | Path, what: str = "output") -> Path:
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
     """Write ``path`` by calling ``write(fh)`` on a temporary, then rename it over ``path``.
 
-    The file gets the permissions the umask allows (a result is not private). On any
-    failure the temporary is removed and the old file, if any, is untouched; Ctrl-C and
-    SIGTERM wait until the file is in place (:mod:`.held_interrupts`).
+    The file gets the mode a plain ``open`` gives (:func:`shared_mode`: a result is not
+    private). On any failure the temporary is removed and the old file, if any, is
+    untouched; Ctrl-C and SIGTERM wait until the file is in place (:mod:`.held_interrupts`).
     """
-    with interrupts_held():
-        return _write_atomic(Path(path), write)
+    with interrupts_held(), replacing(path) as tmp, open(tmp, "wb") as fh:
+        write(fh)
+        fh.flush()
+        os.fsync(fh.fileno())
+    return Path(path)
 
 
-def _write_atomic(path: Path, write: Callable[[BinaryIO], None]) -> Path:
+@contextlib.contextmanager
+def replacing(path: str | Path) -> Iterator[Path]:
+    """A temporary path next to ``path`` for a writer that names its own file (pillow, ffmpeg),
+    renamed over ``path`` when the block ends, with the mode a plain ``open`` gives
+    (:func:`shared_mode`); on any failure it is removed and the old file is untouched.
+
+    The writer must not choose its format by the temporary's suffix (``.tmp``).
+    """
+    path = Path(path)
     if os.path.lexists(path) and not stat.S_ISREG(os.stat(path).st_mode if path.exists() else 0):
         raise OutputPathError(f"{path} is not a regular file; only regular files are replaced")
     path.parent.mkdir(parents=True, exist_ok=True)
     clean_stale(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_prefix(path) + f"{os.getpid()}.", suffix=".tmp")
+    os.close(fd)
     try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private
+        yield Path(tmp)
+        os.chmod(tmp, shared_mode())  # mkstemp makes it private
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
     _sync_directory(path.parent)
-    return path
+
+
+def shared_mode() -> int:
+    """``0o666 & ~umask``: the mode ``open`` gives a new file (the umask is read and restored)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
 
 
 def write_bytes_atomic(path: str | Path, data: bytes) -> Path:

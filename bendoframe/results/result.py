@@ -45,6 +45,10 @@ class Result(Trajectory):
     #: A Richardson estimate from a second run at half the resolution
     #: (``numerics.richardson``): ``{"resolutions", "order", "t_07", "min_gap"}``.
     richardson: dict[str, Any] | None = None
+    #: How the support holds the strip at x = 0 and at x = 1 (``"clamped"``, ``"pinned"``,
+    #: ``"sliding"``, ``"free"``: :attr:`~bendoframe.interfaces.SupportConditions.ends`), so a
+    #: figure can draw the clamps without the plugin (``None``: a file written before).
+    ends: tuple[str, str] | None = None
 
     # -- quantities ----------------------------------------------------------------------
 
@@ -201,6 +205,7 @@ class Result(Trajectory):
             "resolution_name": self.resolution_name,
             "accuracy": self.accuracy,
             "richardson": self.richardson,
+            "ends": self.ends,
         }
         arrays = self.arrays()
         write_atomic(path, lambda fh: np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays))
@@ -214,6 +219,8 @@ class Result(Trajectory):
             arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
         if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
             arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
+        if "profile_h0" not in arrays:  # written before h0 was kept: the wall at t = 0, undeformed
+            arrays["profile_h0"] = arrays["profile_h"][0] if len(arrays["profile_h"]) else np.empty(0)
         for name in ("min_gap_deflection", "resolution", "rate_error", "gap_error"):  # written before
             arrays.setdefault(name, np.full(arrays["t"].shape, np.nan))                # they were recorded
         for name, one in (("drop_x_minus", "x_minus"), ("drop_x_plus", "x_plus"), ("drop_dx_minus", "dx_minus"),
@@ -227,7 +234,8 @@ class Result(Trajectory):
             derived=meta["derived"], state_changes=meta.get("state_changes", []),
             observers=meta.get("observers", {}), transitions=meta.get("transitions", []),
             resolution_name=meta.get("resolution_name"), accuracy=meta.get("accuracy"),
-            richardson=meta.get("richardson"), **arrays,
+            richardson=meta.get("richardson"), ends=tuple(meta["ends"]) if meta.get("ends") else None,
+            **arrays,
         )
 
     # -- looking at the run (bendoframe.results.result_view, bendoframe.results.plots) --------------------
@@ -244,11 +252,12 @@ class Result(Trajectory):
         """The paths, one row per accepted step (needs pandas): :func:`.result_view.to_dataframe`."""
         return result_view.to_dataframe(self)
 
-    def plot(self, path: str | Path | None = None, snapshots: int = 4) -> Figure:
-        """The run in one figure (needs matplotlib): :func:`bendoframe.results.plots.run_figure.draw`."""
+    def plot(self, path: str | Path | None = None, snapshots: int = 4, walls: str = "auto") -> Figure:
+        """The run in one figure (needs matplotlib): :func:`bendoframe.results.plots.run_figure.draw`
+        (``walls``: ``"gap"``, ``"deflection"`` or ``"auto"``, :mod:`~bendoframe.results.plots.wall_view`)."""
         from bendoframe.results.plots.run_figure import draw
 
-        return draw(self, path, snapshots=snapshots)
+        return draw(self, path, snapshots=snapshots, walls=walls)
 
 
 def _set_out(path: drop_paths.DropPath, end: int, X: float) -> float | None:

@@ -146,7 +146,7 @@ def _run_once(scene: Scene, watchers: Sequence[Observer]) -> Result:
         status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
         state_changes=traj.state_changes, y_final=traj.y_final, transitions=traj.transitions,
         resolution_name=scene.numerics.discretiser.plugin_class.settings.resolution,
-        accuracy=chosen_accuracy(scene),
+        accuracy=chosen_accuracy(scene), ends=model.conditions.ends,
         observers={name: observer.value() for name, observer in named.items()},
         scene=scene.model_dump(mode="json"),
         provenance=provenance(scene.plugins),

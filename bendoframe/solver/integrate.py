@@ -47,7 +47,8 @@ def integrate(system: System, settings: RunSettings, observers: Sequence[Observe
                          resolution=resolution).run()
     profiles.finish(outcome.system, recorder.columns["t"][-1], outcome.y_final)
     arrays = recorder.arrays(np.array(profiles.t), profiles.x,
-                             np.array(profiles.h).reshape(len(profiles.t), profiles.x.size))
+                             np.array(profiles.h).reshape(len(profiles.t), profiles.x.size),
+                             np.asarray(system.model.geometry.h0(profiles.x), dtype=float))
     return Trajectory(
         **{name: getattr(arrays, name) for name in arrays.names()},
         status=outcome.status, message=outcome.message, stats={"steps": recorder.steps, **outcome.stats},

@@ -14,7 +14,8 @@ from bendoframe.interfaces.resolution import SpatialError
 @dataclass
 class RunArrays:
     """What a run computed: one entry per recorded state (every accepted step, every state
-    change), and the wall profiles h(profile_x) at the times ``profile_t``.
+    change), and the wall profiles h(profile_x) at the times ``profile_t`` beside the
+    undeformed half-gap h0(profile_x) they deflect from (the geometry's).
 
     ``x_minus``, ``x_plus``, their speeds and ``volume`` are the drop's (a train's: its
     outermost menisci, and all its liquid); the ``drop_`` arrays hold every drop of the scene,
@@ -45,6 +46,8 @@ class RunArrays:
     profile_t: np.ndarray
     profile_x: np.ndarray
     profile_h: np.ndarray
+    #: The undeformed half-gap h0 at ``profile_x``: w = profile_h - profile_h0 is the deflection.
+    profile_h0: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -113,8 +116,9 @@ class Recorder:
         """States recorded after the initial one."""
         return len(self.columns["t"]) - 1
 
-    def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray) -> RunArrays:
-        """The recorded path, with the wall profiles kept beside it."""
+    def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray,
+               profile_h0: np.ndarray) -> RunArrays:
+        """The recorded path, with the wall profiles kept beside it and the undeformed half-gap."""
         drops = {name: np.array(rows).reshape(len(rows), self.drops) for name, rows in self.per_drop.items()}
         return RunArrays(**{name: np.array(v) for name, v in self.columns.items()}, **drops,
-                         profile_t=profile_t, profile_x=profile_x, profile_h=profile_h)
+                         profile_t=profile_t, profile_x=profile_x, profile_h=profile_h, profile_h0=profile_h0)

@@ -1,5 +1,6 @@
-"""An animation of a run: both strips, the drop between them (every drop of a train, and a
-note when drops merge or leave) and a clock.
+"""An animation of a run: both strips (or the strip's deflection, :mod:`.wall_view`), the drop
+between them (every drop of a train, and a note when drops merge or leave), the support's
+clamps (:mod:`~bendoframe.results.plots.supports`) and, on top of every frame, nu, V_hat and the clock.
 
 Frames are evenly spaced in time over the whole run (``fps * duration`` of them, the
 first at t = 0 and the last at the run's end), each drawn by :func:`.run_figure.draw_channel`
@@ -9,8 +10,7 @@ by the ffmpeg binary that the imageio-ffmpeg package ships (the ``video`` extra)
 
 from __future__ import annotations
 
-import os
-import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -18,9 +18,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from bendoframe.results import drop_paths
+from bendoframe.results.atomic_file import replacing
 from bendoframe.results.plots.run_figure import draw_channel
+from bendoframe.results.plots.supports import draw_supports, x_limits
+from bendoframe.results.plots.titles import frame_title
 from bendoframe.results.plots.train_marks import EVENT_COLOUR, event_note, is_train
 from bendoframe.results.plots.units import axes_for
+from bendoframe.results.plots.wall_view import wall_view
 from bendoframe.results.result import Result
 
 FORMATS = (".gif", ".mp4")
@@ -36,37 +40,52 @@ def frame_times(result: Result, fps: float, duration: float) -> np.ndarray:
     return np.linspace(float(result.t[0]), float(result.t[-1]), count)
 
 
-def frames(result: Result, times: np.ndarray):
-    """Each frame as an (height, width, 3) uint8 array: one figure, its artists updated. A
-    train's merges and departures are noted in the frames that follow them, for
-    :data:`NOTE_FRAMES` frames."""
+def frame_figure(result: Result, window: float, walls: str = "auto") -> tuple[Figure, Callable[[float], None]]:
+    """The animation's figure and the function that redraws it as the frame at a time t: the
+    strips as ``walls`` asks (:mod:`.wall_view`) with the support's marks, titled with nu, V_hat
+    and t. A train's merges and departures are noted for ``window`` (model time) after them."""
     units = axes_for(result)
+    view = wall_view(result, units, walls)
     events = drop_paths.events(result) if is_train(result) else []
-    window = NOTE_FRAMES * (times[-1] - times[0]) / max(times.size - 1, 1)
-    gmax = float(np.max(result.profile_h)) * units.gap * 1.08
     fig = Figure(figsize=SIZE_IN, dpi=DPI)
-    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.16, top=0.96)
-    canvas = FigureCanvasAgg(fig)
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.16, top=0.88)
     ax = fig.add_subplot()
-    ax.set(xlim=(0.0, units.length), ylim=(-gmax, gmax), xlabel=units.length_label, ylabel=units.gap_label)
-    clock = ax.text(0.02, 0.92, "", transform=ax.transAxes, fontsize=12, family="monospace", va="top")
+    ax.set(xlim=x_limits(result, units), ylim=view.limits, xlabel=units.length_label, ylabel=view.label)
+    draw_supports(ax, result, units, view)
+    title = ax.set_title("", fontsize=11)
     note = ax.text(0.98, 0.92, "", transform=ax.transAxes, fontsize=10, ha="right", va="top", color=EVENT_COLOUR)
+    kept = len(ax.lines), len(ax.collections)  # the supports' marks stay; the rest is the frame's
+
+    def show(t: float) -> None:
+        for artist in ax.lines[kept[0]:] + ax.collections[kept[1]:]:
+            artist.remove()
+        draw_channel(ax, result.wall(t), units, view)
+        title.set_text(frame_title(result, units, t))
+        note.set_text(event_note(events, t, window, units))
+
+    return fig, show
+
+
+def frames(result: Result, times: np.ndarray, walls: str = "auto"):
+    """Each frame as an (height, width, 3) uint8 array: one figure (:func:`frame_figure`)
+    redrawn at each time. A train's merges and departures are noted in the frames that follow
+    them, for :data:`NOTE_FRAMES` frames."""
+    window = NOTE_FRAMES * (times[-1] - times[0]) / max(times.size - 1, 1)
+    fig, show = frame_figure(result, window, walls)
+    canvas = FigureCanvasAgg(fig)
     for t in times:
-        drawn = len(ax.lines), len(ax.collections)
-        draw_channel(ax, result.wall(float(t)), units)
-        clock.set_text(units.clock(float(t)))
-        note.set_text(event_note(events, float(t), window, units))
+        show(float(t))
         canvas.draw()
         yield np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
-        for artist in ax.lines[drawn[0]:] + ax.collections[drawn[1]:]:
-            artist.remove()
 
 
-def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float = 5.0) -> Path:
+def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float = 5.0,
+            walls: str = "auto") -> Path:
     """Write the animation of ``result`` to ``path`` (``.gif`` or ``.mp4``); returns the path.
 
-    The file is written next to ``path`` under a temporary name and renamed into place,
-    so a reader never sees a half-written animation.
+    The file is written next to ``path`` under a temporary name and renamed into place with
+    the mode a plain ``open`` gives (:func:`~bendoframe.results.atomic_file.replacing`), so a
+    reader never sees a half-written animation.
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -80,15 +99,8 @@ def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float
     if suffix == ".mp4":
         _ffmpeg()  # fail before drawing a frame
     times = frame_times(result, fps, duration)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
-    os.close(fd)
-    try:
-        writer(frames(result, times), Path(tmp), fps)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with replacing(path) as tmp:
+        writer(frames(result, times, walls), tmp, fps)
     return path
 
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from matplotlib.axes import Axes as MplAxes
 
 from bendoframe.results import drop_paths
@@ -46,18 +45,13 @@ def draw_paths(ax: MplAxes, result: Result, units: Axes) -> None:
         ax.plot(t, path.x_minus * units.length, color=colour, ls="--")
 
 
-def draw_speeds(ax: MplAxes, result: Result, units: Axes, scale: float) -> tuple[np.ndarray, np.ndarray]:
-    """Each drop's dx_+/dt (solid) and dx_-/dt (dashed) in its colour; the values drawn and
-    their times (model units)."""
-    times, drawn = [], []
+def draw_speeds(ax: MplAxes, result: Result, units: Axes, scale: float) -> None:
+    """Each drop's dx_+/dt (solid) and dx_-/dt (dashed) in its colour."""
     for drop in range(result.drop_x_plus.shape[1]):
         path = drop_paths.drop_path(result, drop)
         t, colour = path.t * units.time, drop_colour(drop)
         ax.plot(t, path.dx_plus * scale, color=colour, label=rf"$\dot x_+$ {drop}")
         ax.plot(t, path.dx_minus * scale, color=colour, ls="--")
-        times += [path.t, path.t]
-        drawn += [path.dx_plus * scale, path.dx_minus * scale]
-    return np.concatenate(times), np.concatenate(drawn)
 
 
 def event_label(event: dict[str, Any]) -> str:

@@ -8,16 +8,16 @@ say why (the "omissions" of a work-precision study are part of its result).
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from bendoframe.results.atomic_file import write_bytes_atomic
 from bendoframe.studies.convergence.richardson import RichardsonEstimate, Value
 from bendoframe.studies.convergence.settings import Setting
 
@@ -199,8 +199,9 @@ class ConvergenceTable:
 
     def to_csv(self, path: str | Path) -> Path:
         """One line per setting (a wall shape's value column holds its narrowest gap)."""
-        records = [r.record() for r in self.rows]
-        return _atomic(path, lambda fh: _write_csv(fh, records))
+        text = io.StringIO(newline="")
+        _write_csv(text, [r.record() for r in self.rows])
+        return write_bytes_atomic(path, text.getvalue().encode())
 
     def to_dict(self) -> dict[str, Any]:
         """Everything, JSON-ready: rows with full values, reference, orders, scene, versions."""
@@ -242,8 +243,7 @@ class ConvergenceTable:
         })
 
     def to_json(self, path: str | Path) -> Path:
-        text = json.dumps(self.to_dict(), indent=1, allow_nan=False)
-        return _atomic(path, lambda fh: fh.write(text))
+        return write_bytes_atomic(path, json.dumps(self.to_dict(), indent=1, allow_nan=False).encode())
 
 
 def _describe(value: Value) -> str:
@@ -280,20 +280,3 @@ def _write_csv(fh, records: list[dict[str, Any]]) -> None:
     for rec in records:
         writer.writerow({k: ("" if v is None else v) for k, v in _clean(rec).items()})
 
-
-def _atomic(path: str | Path, write) -> Path:
-    """Write through a temporary file in the same directory, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="" if path.suffix == ".csv" else None) as fh:
-            write(fh)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a table is for sharing
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
