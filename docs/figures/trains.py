@@ -29,10 +29,12 @@ def main() -> None:
     draw(result, HERE / "trains.png")
     merge = next(e["t"] for e in result.events() if e["kind"] == "merged")
     times = frame_times(result, fps=10, duration=5)  # the animate command's defaults
-    after = times[int(np.searchsorted(times, merge))][None]
-    Image.fromarray(next(frames(result, after))).save(HERE / "trains_frame.png")
+    k = int(np.searchsorted(times, merge))
+    # drawn with the frame before it: the note's window is ten frames of the animation's spacing
+    _, after = frames(result, times[k - 1 : k + 1])
+    Image.fromarray(after).save(HERE / "trains_frame.png")
     print(f"{result.status.value}: merged at t = {merge:.4g}, left at t = {result.t[-1]:.4g}, "
-          f"frame at t = {after[0]:.4g}")
+          f"frame at t = {times[k]:.4g}")
 
 
 if __name__ == "__main__":
