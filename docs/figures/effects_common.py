@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import bendoframe as bf
 
 NU, V, X = 5.0, 0.3, 0.7
-NUMERICS = {"cells": 25, "rtol": 1e-5, "atol": 1e-9}
+NUMERICS = {"discretiser": {"name": "finite-volume", "cells": 25}, "rtol": 1e-5, "atol": 1e-9}
 
 
 def run(physics: dict, *, nu: float = NU, volume: float = V, numerics: dict = NUMERICS,

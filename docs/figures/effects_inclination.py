@@ -34,7 +34,7 @@ def main() -> Path:
     numeric = np.array([np.nan if (t := t07(v)) is None else t for v in g])
     fine = np.linspace(g[0], g[-1], 200)
     fig, ax = plt.subplots(figsize=(5, 3.5))
-    ax.plot(g, numeric, "o-", label=f"finite volume ({NUMERICS['cells']} cells)")
+    ax.plot(g, numeric, "o-", label=f"finite volume ({NUMERICS['discretiser']['cells']} cells)")
     ax.plot(fine, [small_drop(v) for v in fine], "k--", label="small-drop law (V << 1)")
     ax.set(
         xlabel=r"Bo sin$\beta$",

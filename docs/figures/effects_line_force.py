@@ -13,7 +13,7 @@ CASES = ((5.0, 0.3, 25), (1.0, 0.1, 10))  # (nu, V, cells)
 
 
 def t07(nu: float, volume: float, cells: int, ratio: float) -> float:
-    numerics = {"cells": cells, "rtol": 1e-6, "atol": 1e-9}
+    numerics = {"discretiser": {"name": "finite-volume", "cells": cells}, "rtol": 1e-6, "atol": 1e-9}
     effects = [{"name": "line-force", "ratio": ratio}]
     return run({"effects": effects}, nu=nu, volume=volume, numerics=numerics).t_X(X)
 

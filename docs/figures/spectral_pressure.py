@@ -25,10 +25,10 @@ NUS = (2.0, 5.0, -2.0)
 FV_CONTINUUM = 0.972075  # finite-volume extrapolation from 20..50 cells (docs/accuracy.md)
 
 
-def t07(volume: float, nu: float, cells: int, rtol: float) -> float:
+def t07(volume: float, nu: float, degree: int, rtol: float) -> float:
     scene = bf.validate({
         "drop": {"volume": volume, "x_plus": 0.7}, "physics": {"bendability": nu},
-        "numerics": {"discretiser": "spectral-pressure", "cells": cells, "rtol": rtol, "atol": rtol * 1e-3},
+        "numerics": {"discretiser": {"name": "spectral-pressure", "degree": degree}, "rtol": rtol, "atol": rtol * 1e-3},
         "run": {"t_end": 1e5},
     })
     return bf.run_scene(scene).t_X(0.7)

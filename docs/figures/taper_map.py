@@ -52,7 +52,8 @@ def scene(nu: float, alpha: float, discretiser: str) -> bf.Scene:
             "channel": {"geometry": {"name": "linear-taper", "alpha": float(alpha)}},
             "drop": {"volume": VOLUME, "x_plus": X_PLUS},
             "physics": {"bendability": float(nu)},
-            "numerics": {"discretiser": discretiser, "cells": 16, "rtol": 1e-6, "atol": 1e-9},
+            "numerics": {"discretiser": {"name": "finite-volume", "cells": 16} if discretiser == "finite-volume" else discretiser,
+                         "rtol": 1e-6, "atol": 1e-9},
             "run": {"t_end": 1000.0},
         }
     )
