@@ -8,11 +8,16 @@ import json
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import SceneError, apply_overrides, read_mapping, validate
+
+if TYPE_CHECKING:  # the fitting machinery loads only when a fit runs (see main)
+    from bendoframe.studies.fit.fit_track import TrackFit
+    from bendoframe.studies.fit.workers import Workers
 
 
 def register(subparsers) -> None:
@@ -35,11 +40,17 @@ def register(subparsers) -> None:
                         "this machine's cores, at most the independent runs a fit has at once; 1: here)")
     p.add_argument("--no-profile", action="store_true", help="skip the profile-likelihood intervals")
     p.add_argument("--plot", metavar="PNG", help="draw the data, the best fit and the residuals here")
-    p.add_argument("--posterior", action="store_true", help="also sample the posterior with emcee (fit extra)")
-    p.add_argument("--steps", type=int, default=300, help="posterior: steps per walker (default 300)")
-    p.add_argument("--burn", type=int, default=100, help="posterior: steps discarded first (default 100)")
+    p.add_argument("--posterior", action="store_true",
+                   help="also sample the posterior with emcee (fit extra): medians, 68%% and 95%% credible "
+                        "intervals, and whether the chain is long enough")
+    # the defaults are those of bendoframe.studies.fit.posterior (not imported here: it loads scipy)
+    p.add_argument("--steps", type=int, default=None, help="posterior: steps per walker (default 500)")
+    p.add_argument("--burn", type=int, default=None, help="posterior: steps discarded first (default 50)")
     p.add_argument("--walkers", type=int, default=None, help="posterior: walkers (default max(8, 4 k))")
-    p.add_argument("--corner", metavar="PNG", help="posterior: draw a corner plot here")
+    p.add_argument("--corner", metavar="PNG", help="posterior: draw a corner plot here (plots extra)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="posterior: show its progress and time left on stderr (default: when stderr is a "
+                        "terminal; --progress also writes it to a log)")
     p.add_argument("--json", action="store_true", help="print the report as one JSON object")
     p.set_defaults(func=main)
 
@@ -49,11 +60,12 @@ def default_jobs(starts: int, n_free: int, walkers: int = 0) -> int:
 
     At any time a fit has at most max(starts, 2 k) runs that do not wait for each other
     (the starts, the 2 k perturbed runs of the covariance's Jacobian, the 2 k sides of
-    the profiles; the grid has more but is brief), or ``walkers`` with a posterior: more
-    workers than that would only start and idle.
+    the profiles; the grid has more but is brief), or half the ``walkers`` with a
+    posterior (emcee moves one half of the ensemble at a time): more workers than that
+    would only start and idle.
     """
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
-    return max(1, min(cores, max(starts, 2 * n_free, walkers)))
+    return max(1, min(cores, max(starts, 2 * n_free, walkers // 2)))
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
@@ -78,36 +90,24 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     from bendoframe.studies.fit.workers import Workers
 
     for name, value, minimum in (("--jobs", args.jobs, 1), ("--starts", args.starts, 1),
-                                 ("--steps", args.steps, 2), ("--f-scale", args.f_scale, 1e-300)):
+                                 ("--f-scale", args.f_scale, 1e-300)):
         if value is not None and not value >= minimum:
             raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
-    if args.posterior and importlib.util.find_spec("emcee") is None:
-        raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
+    _check_extras(args)
+    free = parse_free(args.free)
+    chain = _chain_options(args, len(free)) if args.posterior else {}
     raw = apply_overrides(read_mapping(args.scene), list(args.overrides))
     mapping = fit_mapping(raw, validate(raw, plugins))
-    free = parse_free(args.free)
     tracks = read_tracks(args.track)
     models = [make_model(t, mapping, free, plugins, tuple(args.plugin)) for t in tracks]
     reports, fits = [], []
-    walkers = (args.walkers or max(8, 4 * len(free))) if args.posterior else 0
-    with Workers(args.jobs or default_jobs(args.starts, len(free), walkers)) as workers:
+    with Workers(args.jobs or default_jobs(args.starts, len(free), chain.get("walkers", 0))) as workers:
         for model in models:
             fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
                                starts=args.starts, profile=not args.no_profile)
             report = track_report(fitted)
             if args.posterior:
-                from bendoframe.studies.fit.posterior import sample
-
-                variance = 1.0 if model.track.has_uncertainties else fitted.uncertainty.residual_variance
-                post = sample(model, fitted.best.x, fitted.uncertainty.standard_errors, variance, workers,
-                              steps=args.steps, burn=args.burn, walkers=args.walkers)
-                report["posterior"] = post.as_dict()
-                if args.corner:
-                    from bendoframe.studies.fit.plot import plot_corner
-
-                    corner = _numbered(args.corner, model.track.name, len(models))
-                    plot_corner(post.samples, post.keys, corner, truths=fitted.best.x)
-                    report["posterior"]["corner"] = str(corner)
+                report["posterior"] = _posterior(fitted, workers, chain, args, len(models))
             fits.append(fitted)
             reports.append(report)
     out: dict = {"scene": str(args.scene), "free": [k for k, _, _ in free], "tracks": reports}
@@ -126,6 +126,59 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
         if "plot" in out:
             print(f"\nplot {out['plot']}")
     return 0
+
+
+def _check_extras(args: argparse.Namespace) -> None:
+    """Refuse, before any run, what an option needs but is not installed or not asked for."""
+    from bendoframe.studies.fit.errors import FitInputError
+
+    if args.corner and not args.posterior:
+        raise FitInputError("--corner draws the posterior's samples: add --posterior")
+    if args.posterior and importlib.util.find_spec("emcee") is None:
+        raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
+    for name in ("--plot", "--corner"):
+        if getattr(args, name[2:]) and importlib.util.find_spec("matplotlib") is None:
+            raise FitInputError(f"{name} needs matplotlib: pip install 'bendoframe[plots]'")
+
+
+def _chain_options(args: argparse.Namespace, n_free: int) -> dict:
+    """``--steps``, ``--burn`` and ``--walkers`` checked, with the sampler's defaults."""
+    from bendoframe.studies.fit.errors import FitInputError
+    from bendoframe.studies.fit.posterior import BURN, STEPS, default_walkers, least_walkers
+
+    steps = STEPS if args.steps is None else args.steps
+    burn = BURN if args.burn is None else args.burn
+    walkers = default_walkers(n_free) if args.walkers is None else args.walkers
+    if burn < 0:
+        raise FitInputError(f"--burn must be >= 0 (got {burn})")
+    if not steps > burn:
+        raise FitInputError(f"--steps must be > --burn, to keep a chain after the burn-in (got --steps {steps}, "
+                            f"--burn {burn})")
+    least = least_walkers(n_free)
+    if walkers < least:
+        raise FitInputError(f"--walkers must be >= {least} for {n_free} free parameter(s): twice the "
+                            f"parameters and at least 4 (got {walkers})")
+    return {"steps": steps, "burn": burn, "walkers": walkers}
+
+
+def _posterior(fitted: TrackFit, workers: Workers, chain: dict, args: argparse.Namespace, n_tracks: int) -> dict:
+    """Sample one track's posterior (with a progress bar) and draw its corner plot: its report."""
+    from bendoframe.cli.chain_progress import ChainProgress
+    from bendoframe.studies.fit.posterior import sample_fit
+
+    name = fitted.track.name
+    progress = ChainProgress(chain["steps"], f"posterior {name}" if n_tracks > 1 else "posterior", args.progress)
+    try:
+        post = sample_fit(fitted, workers, **chain, on_step=progress)
+    finally:
+        progress.close()
+    out = post.as_dict()
+    if args.corner:
+        from bendoframe.studies.fit.plot import plot_corner
+
+        out["corner"] = str(plot_corner(post.samples, post.keys, _numbered(args.corner, name, n_tracks),
+                                        best=fitted.best.x))
+    return out
 
 
 def _numbered(path: str, name: str, count: int) -> Path:

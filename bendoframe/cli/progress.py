@@ -34,13 +34,9 @@ class FrontProgress:
         except ImportError:
             return
         delay = float(os.environ.get("BENDOFRAME_PROGRESS_DELAY", DELAY_S))
-        # a terminal that reports no size (0 x 0) gets 80 x 24, as shutil assumes: tqdm
-        # would otherwise hide its bar "below the screen"
-        size = os.get_terminal_size(stream.fileno())
-        fallback = shutil.get_terminal_size()
+        ncols, nrows = bar_size(stream)
         self.bar = tqdm(total=_STEPS, file=stream, delay=delay, leave=False, unit="",
-                        ncols=min(size.columns or fallback.columns, 100), nrows=size.lines or fallback.lines,
-                        bar_format="{l_bar}{bar}| {elapsed}{postfix}")
+                        ncols=ncols, nrows=nrows, bar_format="{l_bar}{bar}| {elapsed}{postfix}")
 
     def __call__(self, t: float, x_minus: float, x_plus: float) -> None:
         if self.bar is None:
@@ -58,3 +54,14 @@ class FrontProgress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+def bar_size(stream: IO[str]) -> tuple[int, int]:
+    """Columns (at most 100) and lines of the terminal ``stream`` for a tqdm bar.
+
+    A terminal that reports no size (0 x 0) gets 80 x 24, as shutil assumes: tqdm would
+    otherwise hide its bar "below the screen".
+    """
+    size = os.get_terminal_size(stream.fileno())
+    fallback = shutil.get_terminal_size()
+    return min(size.columns or fallback.columns, 100), size.lines or fallback.lines

@@ -102,9 +102,10 @@ def test_the_profile_interval_matches_the_standard_error(rng) -> None:
 
 def test_an_offset_alone_costs_one_run_and_its_posterior_agrees(rng) -> None:
     """t0 moves only the clock, so a t0-only fit and a posterior over it reuse one run; the
-    posterior's 16-84 % width is 2 SE for a Gaussian likelihood linear in t0 (emcee, 16
-    walkers x 150 steps: the width is estimated to ~10 %, hence 30 %)."""
-    from bendoframe.studies.fit.posterior import sample
+    posterior's 16-84 % width is 2 SE / s for a Gaussian likelihood linear in t0 with the
+    track's sigmas (the SE carries the residual variance s^2, the likelihood does not;
+    emcee, 16 walkers x 100 kept steps: the width is estimated to ~10 %, hence 30 %)."""
+    from bendoframe.studies.fit.posterior import sample_fit
 
     track = noisy_track(rng, with_sigma=True)
     model = make_model(track, mapping(), [("t0", -0.5, 0.5)], PLUGINS)
@@ -112,12 +113,12 @@ def test_an_offset_alone_costs_one_run_and_its_posterior_agrees(rng) -> None:
     assert model.remembered() == 1
     t0, se = fitted.best.x[0], fitted.uncertainty.standard_errors[0]
     assert abs(t0 - T0) < 2 * se
-    variance = fitted.uncertainty.residual_variance  # the same noise estimate as the SE's
-    post = sample(model, fitted.best.x, fitted.uncertainty.standard_errors, variance, Workers(1),
-                  steps=150, burn=50, walkers=16)
-    low, mid, high = post.quantiles["t0"]
-    assert mid == pytest.approx(t0, abs=0.3 * se)
-    assert high - low == pytest.approx(2 * se, rel=0.3)
+    post = sample_fit(fitted, Workers(1), steps=150, burn=50, walkers=16)
+    assert model.remembered() == 1
+    low, high = post.intervals[0.68][0]
+    width = 2 * se / math.sqrt(fitted.uncertainty.residual_variance)
+    assert post.median[0] == pytest.approx(t0, abs=0.15 * width)
+    assert high - low == pytest.approx(width, rel=0.3)
 
 
 # Young's modulus E and the strip thickness b enter the model only through the bending

@@ -9,6 +9,7 @@
 - :mod:`~bendoframe.studies.fit.profile` - profile-likelihood intervals
 - :mod:`~bendoframe.studies.fit.fit_track` - one track's whole analysis, and the repetitions' spread
 - :mod:`~bendoframe.studies.fit.posterior` - emcee posterior (the ``fit`` extra)
+- :mod:`~bendoframe.studies.fit.posterior_summary` - its medians, credible intervals and chain length
 - :mod:`~bendoframe.studies.fit.report`, :mod:`~bendoframe.studies.fit.plot` - the report and its figures
 - :mod:`~bendoframe.studies.fit.synthetic` - tracks made by the model, for tests and examples
 """

@@ -1,13 +1,16 @@
-"""Figures of a fit (matplotlib, the ``figures`` extra): the track against the best-fit
+"""Figures of a fit (matplotlib, the ``plots`` extra): the track against the best-fit
 model with the residuals below, and a corner plot of a posterior sample."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
+from scipy.ndimage import gaussian_filter
 
 from bendoframe.studies.fit.fit_track import TrackFit
+from bendoframe.studies.fit.posterior_summary import LEVELS, credible_intervals
 
 
 def _pyplot():
@@ -56,11 +59,18 @@ def plot_fit(fits: list[TrackFit], path: str | Path) -> Path:
     return path
 
 
-def plot_corner(samples: np.ndarray, keys: list[str], path: str | Path, truths: np.ndarray | None = None) -> Path:
-    """Histograms of each parameter on the diagonal, 2-D histograms of each pair below it."""
+def plot_corner(samples: np.ndarray, keys: list[str], path: str | Path, best: np.ndarray | None = None) -> Path:
+    """Histograms of each parameter on the diagonal, 2-D histograms of each pair below it.
+
+    The diagonal marks the median (solid), the equal-tailed 68 % (dashed) and 95 % (dotted)
+    credible intervals and titles each parameter with its median and 68 % errors; the
+    pairs show the regions of highest density that hold 68 % and 95 % of the samples.
+    ``best`` (the least-squares fit) is marked in red on every panel.
+    """
     plt = _pyplot()
+    median, intervals = credible_intervals(samples)
     k = samples.shape[1]
-    fig, axes = plt.subplots(k, k, figsize=(2.4 * k + 0.6, 2.4 * k + 0.6), squeeze=False)
+    fig, axes = plt.subplots(k, k, figsize=(2.6 * k + 0.6, 2.6 * k + 0.6), squeeze=False)
     for i in range(k):
         for j in range(k):
             ax = axes[i, j]
@@ -68,14 +78,28 @@ def plot_corner(samples: np.ndarray, keys: list[str], path: str | Path, truths: 
                 ax.set_visible(False)
                 continue
             if i == j:
-                ax.hist(samples[:, i], bins=30, color="C0", histtype="stepfilled", alpha=0.7)
+                ax.hist(samples[:, i], bins=30, color="C0", histtype="stepfilled", alpha=0.6)
+                ax.axvline(median[i], color="k", lw=1.2, label="median")
+                for level, style in zip(LEVELS, _STYLES):
+                    for n, v in enumerate(intervals[level][i]):
+                        ax.axvline(v, color="k", lw=1.0, ls=style,
+                                   label=f"{round(100 * level)} % interval" if n == 0 else None)
+                lo, hi = intervals[LEVELS[0]][i]
+                ax.set_title(f"{keys[i]}\n{_with_errors(median[i], median[i] - lo, hi - median[i])}",
+                             fontsize="small")
                 ax.set_yticks([])
+                if best is not None:
+                    ax.axvline(best[i], color="C3", lw=1.2, label="best fit")
             else:
-                ax.hist2d(samples[:, j], samples[:, i], bins=30, cmap="Blues")
-                if truths is not None:
-                    ax.plot(truths[j], truths[i], "+", color="C3", ms=10)
-            if truths is not None and i == j:
-                ax.axvline(truths[i], color="C3")
+                counts, xe, ye, _ = ax.hist2d(samples[:, j], samples[:, i], bins=30, cmap="Blues")
+                # the regions of the histogram smoothed over a bin (corner.py's `smooth`):
+                # the raw counts of a few thousand samples would give ragged islands
+                density = gaussian_filter(counts, 1.0)
+                ax.contour(0.5 * (xe[1:] + xe[:-1]), 0.5 * (ye[1:] + ye[:-1]), density.T,
+                           levels=_density_levels(density), colors="k", linewidths=1.0,
+                           linestyles=_STYLES[::-1])
+                if best is not None:
+                    ax.plot(best[j], best[i], "+", color="C3", ms=10, mew=1.5)
             if i == k - 1:
                 ax.set_xlabel(keys[j], fontsize="small")
             else:
@@ -85,7 +109,36 @@ def plot_corner(samples: np.ndarray, keys: list[str], path: str | Path, truths: 
             elif j > 0:
                 ax.set_yticklabels([])
     fig.tight_layout()
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if k > 1:  # in the empty upper right
+        fig.legend(handles, labels, fontsize="small", loc="upper right", bbox_to_anchor=(0.97, 0.97),
+                   frameon=False)
+    else:  # beside the one panel
+        axes[0, 0].legend(handles, labels, fontsize="small", loc="center left", bbox_to_anchor=(1.02, 0.5),
+                          frameon=False)
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+#: Line styles of the 68 % and 95 % intervals.
+_STYLES = ("--", ":")
+
+
+def _density_levels(density: np.ndarray) -> list[float]:
+    """The densities above which the densest bins hold 95 % and 68 % of the samples (rising)."""
+    flat = np.sort(density.ravel())[::-1]
+    held = np.cumsum(flat) / flat.sum()
+    levels = [flat[min(np.searchsorted(held, level), flat.size - 1)] for level in LEVELS[::-1]]
+    # contour needs rising levels: a sample so narrow that both fall on one density gets one line
+    return levels if levels[0] < levels[1] else [levels[1]]
+
+
+def _with_errors(value: float, minus: float, plus: float) -> str:
+    """``value^{+plus}_{-minus}`` in mathtext, all to the smaller error's second significant digit."""
+    smallest = min(minus, plus)
+    if not smallest > 0:  # a sample without spread on one side
+        return f"${value:.6g}^{{+{plus:.2g}}}_{{-{minus:.2g}}}$"
+    digits = max(0, 1 - math.floor(math.log10(smallest)))
+    return f"${value:.{digits}f}^{{+{plus:.{digits}f}}}_{{-{minus:.{digits}f}}}$"

@@ -4,38 +4,54 @@ The likelihood is Gaussian in the weighted residuals, ``log L = -chi^2 / (2 s^2)
 ``s^2 = 1`` when the track states its uncertainties and otherwise the residual variance of
 the best fit (the noise is estimated once, then held fixed). The prior is uniform inside
 each parameter's bounds (improper where unbounded); a parameter vector whose scene is
-invalid or whose run fails has zero posterior. The walkers start in a small ball around
-the least-squares fit, so the chain spends its first steps (``burn``) spreading out.
+invalid or whose run fails has zero posterior.
+
+The walkers start from the fit's Laplace approximation, the Gaussian with the fit's
+covariance around the best fit, so that a short burn-in suffices where the posterior is
+near Gaussian. They move by emcee's differential-evolution moves (``MOVES``).
 """
 
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from bendoframe.studies.fit.errors import FitInputError
+from bendoframe.studies.fit.fit_track import TrackFit
 from bendoframe.studies.fit.model_track import ModelTrack
+from bendoframe.studies.fit.parameters import FreeParameter
+from bendoframe.studies.fit.posterior_summary import AUTOCORR_TOL, Posterior
 from bendoframe.studies.fit.workers import Workers
 
+#: Steps per walker, steps discarded first, and walkers per free parameter (at least
+#: ``MIN_WALKERS``). With ``MOVES`` the benchmark's two-parameter posterior (nu and t0,
+#: correlated by 0.98) has an autocorrelation time of 7 steps (8 on a Gaussian of that
+#: shape), so the 450 steps kept are the 50 tau emcee asks for with a margin: 4008 runs
+#: (docs/fitting.md).
+STEPS, BURN, WALKERS_PER_PARAMETER, MIN_WALKERS = 500, 50, 4, 8
+#: emcee's differential-evolution moves (weights 0.8, 0.2, the mix emcee's tutorial on
+#: moves uses): on a two-parameter Gaussian correlated by 0.98 with 8 walkers their
+#: autocorrelation time is 8 steps against 32 for emcee's default stretch move, which
+#: would need four times the runs for a chain of the same worth.
+MOVES = (("DEMove", 0.8), ("DESnookerMove", 0.2))
+#: Draws of the start from the Laplace approximation before a walker outside the bounds
+#: is clipped into them.
+_REDRAWS = 20
 
-@dataclass
-class Posterior:
-    """The chain after burn-in, flattened, and per-parameter quantiles (16, 50, 84 %)."""
 
-    keys: list[str]
-    samples: np.ndarray
-    acceptance: float
-    autocorrelation_time: list[float]
-    quantiles: dict[str, tuple[float, float, float]]
+def default_walkers(n_free: int) -> int:
+    """The walkers of a chain over ``n_free`` parameters unless told (``--walkers``)."""
+    return max(MIN_WALKERS, WALKERS_PER_PARAMETER * n_free)
 
-    def as_dict(self) -> dict:
-        return {
-            "samples": int(self.samples.shape[0]),
-            "acceptance": self.acceptance,
-            "autocorrelation_time": [t if math.isfinite(t) else None for t in self.autocorrelation_time],
-            "quantiles_16_50_84": {k: list(q) for k, q in self.quantiles.items()},
-        }
+
+def least_walkers(n_free: int) -> int:
+    """The fewest walkers the moves work with: emcee's red-blue moves need twice the
+    parameters, and a differential-evolution move a pair in each half (4)."""
+    return max(4, 2 * n_free)
 
 
 @dataclass(frozen=True)
@@ -66,35 +82,92 @@ class _Pool:
         return self.workers.map(fn, items)
 
 
+def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
+    """The posterior of a fitted track around its best fit (``options``: those of :func:`sample`)."""
+    model, unc = fitted.model, fitted.uncertainty
+    variance = 1.0 if model.track.has_uncertainties else unc.residual_variance
+    if not variance > 0:
+        raise FitInputError("--posterior: the best fit leaves no residuals, so without stated "
+                            "uncertainties (sigma columns) the noise, and the posterior's width, is unknown")
+    # the fit's covariance carries its residual variance; the likelihood's carries `variance`
+    ratio = variance / unc.residual_variance if unc.residual_variance > 0 else math.nan
+    laplace = unc.covariance * ratio
+    return sample(_LogProbability(model, variance), model.free, fitted.best.x, laplace, workers, **options)
+
+
 def sample(
-    model: ModelTrack,
-    best: np.ndarray,
-    standard_errors: np.ndarray,
-    variance: float,
+    log_probability: Callable[[np.ndarray], float],
+    free: Sequence[FreeParameter],
+    center: np.ndarray,
+    covariance: np.ndarray,
     workers: Workers,
     *,
-    steps: int = 300,
-    burn: int = 100,
+    steps: int = STEPS,
+    burn: int = BURN,
     walkers: int | None = None,
     seed: int = 0,
+    on_step: Callable[[int], None] | None = None,
 ) -> Posterior:
-    """Run emcee's affine-invariant ensemble sampler from around ``best``."""
+    """Run emcee's ensemble sampler from the Gaussian ``N(center, covariance)``.
+
+    ``log_probability`` must be picklable when ``workers`` has a pool; ``on_step`` is
+    called with the steps done after each step (a progress bar).
+    """
     import emcee  # the fit extra: only for --posterior
 
-    ndim = model.n_free
-    nwalkers = walkers or max(8, 4 * ndim)
+    ndim = len(free)
+    nwalkers = walkers or default_walkers(ndim)
     rng = np.random.default_rng(seed)
-    spread = np.array([se if math.isfinite(se) and se > 0 else 1e-2 * p.scale
-                       for se, p in zip(standard_errors, model.free)])
-    lower = np.array([p.lower for p in model.free])
-    upper = np.array([p.upper for p in model.free])
-    start = np.clip(best + 0.1 * spread * rng.standard_normal((nwalkers, ndim)), lower, upper)
-    sampler = emcee.EnsembleSampler(nwalkers, ndim, _LogProbability(model, variance),
+    start = _start(np.asarray(center, float), np.asarray(covariance, float), free, nwalkers, rng)
+    moves = [(getattr(emcee.moves, name)(), weight) for name, weight in MOVES]
+    sampler = emcee.EnsembleSampler(nwalkers, ndim, log_probability, moves=moves,
                                     pool=_Pool(workers) if workers.jobs > 1 else None)
     sampler.random_state = np.random.RandomState(seed).get_state()  # reproducible moves
-    sampler.run_mcmc(start, steps, progress=False)
-    chain = sampler.get_chain(discard=min(burn, steps - 1), flat=True)
-    tau = sampler.get_autocorr_time(discard=min(burn, steps - 1), quiet=True, tol=0)
-    keys = model.keys
-    quantiles = {k: tuple(float(q) for q in np.percentile(chain[:, i], [16, 50, 84])) for i, k in enumerate(keys)}
-    return Posterior(keys, chain, float(np.mean(sampler.acceptance_fraction)), [float(t) for t in tau], quantiles)
+    wall0, cpu0, worker0 = time.perf_counter(), time.process_time(), workers.worker_cpu_s
+    for done, _ in enumerate(sampler.sample(start, iterations=steps), start=1):
+        if on_step is not None:
+            on_step(done)
+    wall_s = time.perf_counter() - wall0
+    cpu_s = time.process_time() - cpu0 + workers.worker_cpu_s - worker0
+    try:
+        tau = sampler.get_autocorr_time(discard=burn, tol=AUTOCORR_TOL)
+        trusted = True
+    except emcee.autocorr.AutocorrError as exc:
+        # shorter than AUTOCORR_TOL tau: the error carries the estimate that quiet=True
+        # would return (with a logged warning: the report says so instead)
+        tau, trusted = exc.tau, False
+    tau = np.asarray(tau, float)
+    return Posterior(
+        keys=[p.key for p in free], samples=sampler.get_chain(discard=burn, flat=True),
+        walkers=nwalkers, steps=steps, burn=burn,
+        acceptance=float(np.mean(sampler.acceptance_fraction)),
+        autocorrelation_time=tau, long_enough=trusted and bool(np.all(np.isfinite(tau))),
+        evaluations=nwalkers * (steps + 1), wall_s=wall_s, cpu_s=cpu_s,
+    )
+
+
+def _start(center: np.ndarray, covariance: np.ndarray, free: Sequence[FreeParameter], nwalkers: int,
+           rng: np.random.Generator) -> np.ndarray:
+    """Walkers drawn from ``N(center, covariance)`` inside the bounds.
+
+    A covariance that is not finite and positive definite (a degenerate or undetermined
+    parameter) is replaced by independent spreads: the standard error where it is finite,
+    else a hundredth of the parameter's size. A draw outside the bounds is drawn again.
+    """
+    lower = np.array([p.lower for p in free])
+    upper = np.array([p.upper for p in free])
+    try:
+        factor = np.linalg.cholesky(covariance)
+    except np.linalg.LinAlgError:  # not positive definite
+        factor = np.full_like(covariance, np.nan)
+    if not np.all(np.isfinite(factor)):
+        var = np.diag(covariance)
+        ok = np.isfinite(var) & (var > 0)
+        factor = np.diag(np.where(ok, np.sqrt(np.where(ok, var, 1.0)), [1e-2 * p.scale for p in free]))
+    walkers = center + rng.standard_normal((nwalkers, len(free))) @ factor.T
+    for _ in range(_REDRAWS):
+        out = np.any((walkers < lower) | (walkers > upper), axis=1)
+        if not out.any():
+            break
+        walkers[out] = center + rng.standard_normal((int(out.sum()), len(free))) @ factor.T
+    return np.clip(walkers, lower, upper)

@@ -85,7 +85,38 @@ def text(report: dict[str, Any]) -> str:
     if report["model_t_07"] is not None:
         lines.append(f"  best-fit model t_0.7 = {report['model_t_07']:.4g} {report['units']['time']}")
     lines += [f"  warning: {w}" for w in report["warnings"]]
+    if "posterior" in report:
+        lines += posterior_lines(report["posterior"])
     return "\n".join(lines)
+
+
+def posterior_lines(post: dict[str, Any]) -> list[str]:
+    """The posterior's part of the table: per parameter the median, the equal-tailed 68 % and
+    95 % credible intervals and the autocorrelation time; then whether the chain is long enough."""
+    chain = post["chain"]
+    lines = [(f"  posterior (emcee): {post['walkers']} walkers x {post['steps']} steps, the first "
+              f"{post['burn']} discarded: {post['samples']} samples, {post['evaluations']} evaluations "
+              f"in {post['wall_s']:.0f} s (CPU {post['cpu_s']:.0f} s)")]
+    width = max(len(k) for k in post["parameters"])
+    lines.append(f"  {'parameter':<{width}}  {'median':>12}  {'68% credible interval':<27}  "
+                 f"{'95% credible interval':<27}  tau (steps)")
+    for key, p in post["parameters"].items():
+        i68, i95 = (f"[{lo:.6g}, {hi:.6g}]" for lo, hi in (p["interval_68"], p["interval_95"]))
+        tau = "nan" if p["autocorrelation_time"] is None else f"{p['autocorrelation_time']:.3g}"
+        lines.append(f"  {key:<{width}}  {p['median']:12.6g}  {i68:<27}  {i95:<27}  {tau}")
+    lines.append(f"  acceptance fraction {post['acceptance']:.3f} (mean over walkers)")
+    needed = "an autocorrelation time that is not finite" if chain["steps_needed"] is None else \
+        f"{chain['tol']} tau = {chain['steps_needed']}"
+    if chain["long_enough"]:
+        lines.append(f"  chain long enough: {chain['steps_kept']} steps after the burn-in >= {needed}")
+    else:
+        more = "" if chain["steps_needed"] is None else f" --steps {chain['steps_needed'] + post['burn']} or more"
+        lines.append(f"  chain too short: {chain['steps_kept']} steps after the burn-in, need >= {needed} "
+                     f"(emcee's criterion; tau is estimated anyway from this chain, so take it as a "
+                     f"rough guide: run{more or ' a longer chain'})")
+    if "corner" in post:
+        lines.append(f"  corner plot {post['corner']}")
+    return lines
 
 
 def spread_text(spread: dict[str, dict[str, float]]) -> str:

@@ -1,0 +1,212 @@
+"""``bendoframe fit --posterior``: the sampler against known posteriors, its report, plot and progress.
+
+A linear model with Gaussian noise and a flat prior has a Gaussian posterior, known exactly:
+the sampler, fed its log-probability, must give back its median and credible intervals.
+The fit's own model is nearly linear in the time offset t0, so there the posterior must
+agree with the fit's Laplace approximation (best fit +/- standard error). Chains are
+short and the model cheap (t0 alone costs one run: moving it only re-reads that run).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+import bendoframe as bf
+from bendoframe.host.manager import default_plugins
+from bendoframe.studies.fit.fit_track import fit_track, make_model
+from bendoframe.studies.fit.model_track import fit_mapping
+from bendoframe.studies.fit.parameters import FreeParameter
+from bendoframe.studies.fit.posterior import sample, sample_fit
+from bendoframe.studies.fit.posterior_summary import LEVELS
+from bendoframe.studies.fit.report import posterior_lines
+from bendoframe.studies.fit.synthetic import synthetic_track, write_track
+from bendoframe.studies.fit.workers import Workers
+
+pytest.importorskip("emcee")
+
+PLUGINS = default_plugins()
+REFERENCE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
+SCENE = '[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n'
+TIMES = np.linspace(0.1, 0.95, 25)
+#: The toy posterior: the benchmark's (nu, t0) shape, standard deviations 0.007 and 0.005
+#: correlated by +0.978 (tests/benchmarks/test_fit_benchmarks.py).
+MEAN = np.array([5.0, 0.001])
+SD = np.array([0.007, 0.005])
+COV = np.outer(SD, SD) * np.array([[1.0, 0.978], [0.978, 1.0]])
+FREE = (FreeParameter("a", 1.0, 20.0, 5.0, 5.0), FreeParameter("b", -0.5, 0.5, 0.0, 0.1))
+
+
+@dataclass(frozen=True)
+class Gaussian:
+    """The log posterior of a linear model with Gaussian noise and a flat prior: a Gaussian."""
+
+    mean: np.ndarray
+    precision: np.ndarray
+
+    def __call__(self, x: np.ndarray) -> float:
+        d = x - self.mean
+        return -0.5 * float(d @ self.precision @ d)
+
+
+def _toy(steps: int, burn: int, walkers: int = 8, seed: int = 0, center=MEAN):
+    """A chain on the toy posterior, started from its own Laplace approximation (it is exact)."""
+    return sample(Gaussian(MEAN, np.linalg.inv(COV)), FREE, center, COV, Workers(1), steps=steps, burn=burn,
+                  walkers=walkers, seed=seed)
+
+
+def test_a_gaussian_posterior_is_given_back_with_its_credible_intervals() -> None:
+    """16 walkers x 1000 kept steps at tau ~ 8 steps are n ~ 2000 independent samples. The
+    median's error is then 1.25 sd / sqrt(n) = 0.03 sd, each end of the 68 % interval's
+    sqrt(0.16 * 0.84 / n) / phi(1) = 0.034 sd and of the 95 % interval's 0.06 sd: the
+    tolerances (0.15 sd, 8 % of a width) are four or more of those errors."""
+    post = _toy(steps=1050, burn=50, walkers=16)
+    assert post.long_enough
+    for i in range(2):
+        assert post.median[i] == pytest.approx(MEAN[i], abs=0.15 * SD[i])
+        for level, z in zip(LEVELS, (0.994458, 1.959964)):  # the normal quantiles of 84 % and 97.5 %
+            lo, hi = post.intervals[level][i]
+            assert hi - lo == pytest.approx(2 * z * SD[i], rel=0.08)
+            assert 0.5 * (lo + hi) == pytest.approx(MEAN[i], abs=0.15 * SD[i])
+    assert 0.2 < post.acceptance < 0.8
+    assert np.all(post.autocorrelation_time < 15)  # differential evolution: ~8 steps here
+
+
+def test_the_intervals_nest_and_hold_the_median_in_the_report() -> None:
+    post = _toy(steps=80, burn=20).as_dict()
+    for p in post["parameters"].values():
+        (lo68, hi68), (lo95, hi95) = p["interval_68"], p["interval_95"]
+        assert lo95 < lo68 < p["median"] < hi68 < hi95
+    assert post["samples"] == 8 * 60
+    json.dumps(post, allow_nan=False)  # the --json report's entry as it is
+
+
+def test_a_short_chain_is_reported_too_short_with_the_steps_it_needs() -> None:
+    post = _toy(steps=30, burn=5)
+    assert not post.long_enough
+    assert post.steps_needed == math.ceil(50 * max(post.autocorrelation_time)) > 25
+    text = "\n".join(posterior_lines(post.as_dict()))
+    assert f"chain too short: 25 steps after the burn-in, need >= 50 tau = {post.steps_needed}" in text
+    assert f"--steps {post.steps_needed + 5} or more" in text
+
+
+def test_walkers_start_inside_the_bounds_even_at_a_bound(rng) -> None:
+    """A best fit on a bound: half the Laplace draws fall outside and are drawn again (a
+    walker outside would start at zero posterior)."""
+    from bendoframe.studies.fit.posterior import _start
+
+    walkers = _start(np.array([5.0, 0.5]), COV, FREE, 64, rng)
+    assert np.all(walkers[:, 1] <= 0.5) and np.unique(walkers[:, 1]).size == 64  # none clipped
+    spread = _start(MEAN, np.full((2, 2), np.nan), FREE, 64, rng)  # no covariance: a hundredth of each size
+    assert np.std(spread, axis=0) == pytest.approx([0.05, 0.001], rel=0.3)
+
+
+def _fitted_offset(rng):
+    raw = REFERENCE
+    mapping = fit_mapping(raw, bf.validate(raw))
+    track = synthetic_track(mapping, TIMES, t0=0.05, noise=0.002, rng=rng)
+    model = make_model(track, mapping, [("t0", -0.5, 0.5)], PLUGINS)
+    return fit_track(model, Workers(1), starts=1, profile=False)
+
+
+def test_the_fits_posterior_in_t0_is_its_laplace_approximation(rng) -> None:
+    """The model is linear in t0 over a few standard errors, and without stated sigmas the
+    likelihood's noise is the fit's residual variance: the posterior is the Gaussian
+    best fit +/- SE. 8 walkers x 300 kept steps at tau ~ 5 (one parameter) are n ~ 500
+    samples: the median's error is 1.25 / sqrt(n) = 0.06 SE, the 68 % interval's width's
+    sqrt(2) x 0.07 = 0.1 SE and the 95 % one's sqrt(2) x 0.12 = 0.17 SE; the tolerances
+    are 3.5 to 4 of those."""
+    fitted = _fitted_offset(rng)
+    best, se = fitted.best.x[0], fitted.uncertainty.standard_errors[0]
+    post = sample_fit(fitted, Workers(1), steps=350, burn=50)
+    assert fitted.model.remembered() == 1  # every evaluation re-read the one run
+    assert post.median[0] == pytest.approx(best, abs=0.2 * se)
+    lo, hi = post.intervals[0.68][0]
+    assert hi - lo == pytest.approx(2 * se, abs=0.4 * se)
+    lo, hi = post.intervals[0.95][0]
+    assert hi - lo == pytest.approx(2 * 1.96 * se, abs=0.6 * se)
+
+
+def test_the_cli_prints_the_posterior_and_the_corner_plots_path(rng, tmp_path, monkeypatch, capsys) -> None:
+    pytest.importorskip("matplotlib")
+    from bendoframe.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.toml").write_text(SCENE)
+    mapping = fit_mapping(REFERENCE, bf.validate(REFERENCE))
+    write_track(synthetic_track(mapping, TIMES, t0=0.05, noise=0.002, rng=rng), tmp_path / "track.csv")
+    common = ["fit", "scene.toml", "track.csv", "--free", "t0=-0.5:0.5", "-j", "1", "--no-profile",
+              "--posterior", "--steps", "40", "--burn", "10"]
+    assert main([*common, "--corner", "corner.png"]) == 0
+    out, err = capsys.readouterr()
+    assert "posterior (emcee): 8 walkers x 40 steps, the first 10 discarded: 240 samples" in out
+    assert "68% credible interval" in out and "95% credible interval" in out
+    assert "acceptance fraction" in out and "chain too short: 30 steps" in out
+    assert "corner plot corner.png" in out
+    assert (tmp_path / "corner.png").stat().st_size > 0
+    assert err == ""  # stderr is no terminal here: no progress unless asked
+
+    assert main([*common, "--json", "--progress"]) == 0
+    out, err = capsys.readouterr()
+    post = json.loads(out)["tracks"][0]["posterior"]
+    assert set(post["parameters"]["t0"]) == {"median", "interval_68", "interval_95", "autocorrelation_time"}
+    assert post["chain"]["long_enough"] is False and post["chain"]["tol"] == 50
+    assert "posterior: step 40/40" in err  # asked for: plain lines on a non-terminal
+
+
+@pytest.mark.parametrize(("args", "words"), [
+    (["--corner", "c.png"], "--corner draws the posterior's samples: add --posterior"),
+    (["--posterior", "--steps", "40"], "--steps must be > --burn"),
+    (["--posterior", "--burn", "-1"], "--burn must be >= 0"),
+    (["--posterior", "--walkers", "3"], "--walkers must be >= 4"),
+])
+def test_bad_chain_options_exit_2_with_one_line(args, words, tmp_path, monkeypatch, capsys) -> None:
+    from bendoframe.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.toml").write_text(SCENE)
+    (tmp_path / "track.csv").write_text("t,x_plus\n0,0.70\n0.1,0.72\n0.2,0.73\n")
+    assert main(["fit", "scene.toml", "track.csv", "--free", "physics.bendability", *args]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and words in err, err
+
+
+def test_the_commands_help_gives_the_samplers_defaults(capsys) -> None:
+    """The command line does not import the sampler (it loads scipy), so it states its defaults itself."""
+    from bendoframe.cli import main
+    from bendoframe.studies.fit.posterior import BURN, STEPS
+
+    with pytest.raises(SystemExit):
+        main(["fit", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert f"steps per walker (default {STEPS})" in text and f"discarded first (default {BURN})" in text
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_is_plain_lines_without_tqdm_and_nothing_unasked_off_a_terminal(monkeypatch) -> None:
+    from bendoframe.cli import chain_progress
+    from bendoframe.cli.chain_progress import ChainProgress
+
+    monkeypatch.setattr(chain_progress, "EVERY_S", 0.0)
+    log = io.StringIO()
+    for show in (None, False):
+        quiet = ChainProgress(4, "posterior", show, log)
+        quiet(4)
+    assert log.getvalue() == ""
+    monkeypatch.setitem(__import__("sys").modules, "tqdm", None)  # tqdm not installed
+    terminal = _Terminal()
+    progress = ChainProgress(4, "posterior", None, terminal)
+    for done in range(1, 5):
+        progress(done)
+    progress.close()
+    lines = terminal.getvalue().splitlines()
+    assert len(lines) == 4 and lines[1].startswith("posterior: step 2/4, ") and lines[1].endswith(" s left")
