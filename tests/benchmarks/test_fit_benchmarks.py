@@ -4,7 +4,8 @@
     python -m pytest tests/benchmarks/test_fit_benchmarks.py -m benchmark --benchmark-only --benchmark-json out.json
 
 Targets (docs/fitting.md): a one-parameter fit under 10 s, a two-parameter fit under 30 s
-(median wall time, with the profile-likelihood intervals). Each fit is the whole analysis:
+(median wall time, with the profile-likelihood intervals), and a two-parameter fit with its
+posterior (``bendoframe fit --posterior -j 2`` with the default chain) under 2 minutes. Each fit is the whole analysis:
 coarse grid, two trust-region starts, covariance and profiles, on the reference case
 nu = 5, V_hat = 0.3 from x_+(0) = 0.6 with the fit's fast scheme (spectral-pressure,
 degree 8, rtol 1e-6). Every fit is timed with ``jobs`` = 1 (in this process) and 2 (a
@@ -101,3 +102,31 @@ def test_fit_with_time_offset(benchmark, free, jobs):
     model = make_model(_track(), _start(physics={"bendability": 4.0}), free, PLUGINS)
     fitted = benchmark.pedantic(_fit, args=(model, jobs), rounds=3, iterations=1)
     _record(benchmark, fitted)
+
+
+def _fit_and_sample(model):
+    """``bendoframe fit --posterior -j 2``: the fit, then its posterior with the default chain."""
+    from bendoframe.studies.fit.posterior import sample_fit
+
+    model.forget()
+    c0 = time.process_time()
+    with Workers(2) as workers:
+        fitted = fit_track(model, workers)
+        post = sample_fit(fitted, workers)
+    CPU_S.append(time.process_time() - c0 + workers.worker_cpu_s)
+    return fitted, post
+
+
+# three rounds of a ~2 minute analysis, longer on a loaded machine: past the suite's 300 s a test
+@pytest.mark.timeout(3600)
+def test_posterior_two_parameters(benchmark):
+    """nu and t0 with the default chain (8 walkers x 500 steps, 50 discarded) on two workers:
+    4008 runs, one per evaluation (t0 alone would re-read a run, but every move changes nu)."""
+    pytest.importorskip("emcee")
+    model = make_model(_track(), _start(physics={"bendability": 4.0}),
+                       [("physics.bendability", 1.0, 20.0), ("t0", -0.5, 0.5)], PLUGINS)
+    fitted, post = benchmark.pedantic(_fit_and_sample, args=(model,), rounds=3, iterations=1)
+    _record(benchmark, fitted)
+    benchmark.extra_info["posterior"] = {k: v for k, v in post.as_dict().items() if k != "parameters"}
+    benchmark.extra_info["autocorrelation_time"] = [float(t) for t in post.autocorrelation_time]
+    assert post.long_enough
