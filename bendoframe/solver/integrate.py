@@ -8,6 +8,7 @@ import numpy as np
 
 from bendoframe.interfaces import System
 from bendoframe.interfaces.observer import Observer
+from bendoframe.solver.blas_threads import one_blas_thread
 from bendoframe.solver.controller import Controller
 from bendoframe.solver.observers import (
     PathRecorder,
@@ -43,8 +44,9 @@ def integrate(system: System, settings: RunSettings, observers: Sequence[Observe
         limits.append(StepLimit(settings.max_steps))
     if settings.max_wall_s is not None:
         limits.append(WallClock(settings.max_wall_s))
-    outcome = Controller(system, settings, observers=own + list(observers), limits=limits,
-                         resolution=resolution).run()
+    with one_blas_thread():
+        outcome = Controller(system, settings, observers=own + list(observers), limits=limits,
+                             resolution=resolution).run()
     profiles.finish(outcome.system, recorder.columns["t"][-1], outcome.y_final)
     arrays = recorder.arrays(np.array(profiles.t), profiles.x,
                              np.array(profiles.h).reshape(len(profiles.t), profiles.x.size),

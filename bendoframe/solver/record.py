@@ -100,13 +100,16 @@ class Recorder:
         values = (float(t), xm, xp, back, front, system.volume(y), gap, where, deflection, resolution, rates, gaps)
         for name, value in zip(_PATH, values):
             c[name].append(value)
-        self._drops(system, t, y)
+        if len(system.labels) == 1:  # the drop is the system: its columns are the path's
+            self._drops(system, [[xm], [xp], [back], [front], [values[5]]])
+        else:
+            menisci, speeds = system.drop_menisci(y), system.drop_speeds(t, y)
+            self._drops(system, [menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], system.drop_volumes(y)])
 
-    def _drops(self, system: System, t: float, y: np.ndarray) -> None:
+    def _drops(self, system: System, columns: list) -> None:
         """Every drop's menisci, speeds and volume, in its scene column (NaN for the others)."""
         here = list(system.labels)
-        menisci, speeds, volumes = system.drop_menisci(y), system.drop_speeds(t, y), system.drop_volumes(y)
-        for name, values in zip(_DROPS, (menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], volumes)):
+        for name, values in zip(_DROPS, columns):
             row = np.full(self.drops, np.nan)
             row[here] = values
             self.per_drop[name].append(row)

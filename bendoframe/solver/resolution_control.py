@@ -7,7 +7,9 @@ asks for an accuracy: the rates to ``accuracy`` (what t_X and the paths inherit)
 to ``gap_accuracy``. A step whose estimate exceeds either is taken again from its start at the
 resolution the estimate's decay says is needed (with a margin); a run whose estimate stays far
 below both for a while steps down, so that an easy stretch does not pay for a hard one. A fixed
-resolution only records the estimate.
+resolution only records the estimate. (An estimate made only every few steps while it stays far
+below misses the growth near touching and near the end: there the error rises by 500 in four
+steps.)
 
 The first steps are not reviewed: the walls start flat, out of equilibrium (eq. S19), and the
 rates of that layer, tiny and set by round-off, say nothing of the resolution the motion needs.
@@ -32,6 +34,7 @@ STEP_DOWN_BELOW = 1.0 / 64.0
 PATIENCE, STEP_DOWN = 8, 0.8
 #: At most this many redone steps at one time (then the step is kept at the finest resolution tried).
 MAX_REDOS = 3
+
 #: The gap is asked for this multiple of the rates' relative accuracy (at most 1 %): near
 #: touching its pressure layer needs far more resolution than the times, and 1e-3 of the gap
 #: tells a touch from a near miss except within 1e-3 of the threshold.
@@ -66,30 +69,39 @@ class ResolutionControl:
 
     def review(self, system: Resolvable, t_old: float, t: float, y) -> Review:
         """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
-        error = system.spatial_error(t, y)
         self.steps += 1
-        if error is None or not self.adapt or self.steps <= SETTLE_STEPS:
+        error = system.spatial_error(t, y)
+        if error is None or self.steps <= SETTLE_STEPS:
             return Review(error)
         excess = max(error.rates / self.accuracy, error.gap / self.gap_accuracy)
-        low, high = system.resolution_range
-        n = system.resolution
-        if excess > 1.0:
-            self.quiet = 0
-            if n >= high:
-                self.at_limit = True
-                return Review(error)
-            redos = self.redos_at[1] + 1 if self.redos_at[0] == t_old else 1
-            if redos > MAX_REDOS:
-                return Review(error)
-            self.redos_at = (t_old, redos)
-            raised = system.coarsest_above(max(n + _needed(excess, error.decay), LEAST_RAISE * n))
-            return Review(error, raised, redo=True)
         self.quiet = self.quiet + 1 if excess < STEP_DOWN_BELOW else 0
-        if self.quiet >= PATIENCE and n > low:
-            self.quiet = 0
-            lowered = system.finest_below(STEP_DOWN * n)
-            return Review(error, lowered) if lowered < n else Review(error)
-        return Review(error)
+        if not self.adapt:
+            return Review(error)
+        if excess > 1.0:
+            return self._raised(system, t_old, error, excess)
+        return self._stepped_down(system, error) or Review(error)
+
+    def _raised(self, system: Resolvable, t_old: float, error: SpatialError, excess: float) -> Review:
+        """The step taken again at the resolution the estimate's decay says is needed, unless
+        the scheme has none finer or the step was taken again MAX_REDOS times already."""
+        n = system.resolution
+        if n >= system.resolution_range[1]:
+            self.at_limit = True
+            return Review(error)
+        redos = self.redos_at[1] + 1 if self.redos_at[0] == t_old else 1
+        if redos > MAX_REDOS:
+            return Review(error)
+        self.redos_at = (t_old, redos)
+        return Review(error, system.coarsest_above(max(n + _needed(excess, error.decay), LEAST_RAISE * n)), redo=True)
+
+    def _stepped_down(self, system: Resolvable, error: SpatialError) -> Review | None:
+        """A step down once the estimate has stayed quiet for PATIENCE steps (else ``None``)."""
+        n = system.resolution
+        if not self.adapt or self.quiet < PATIENCE or n <= system.resolution_range[0]:
+            return None
+        self.quiet = 0
+        lowered = system.finest_below(STEP_DOWN * n)
+        return Review(error, lowered) if lowered < n else None
 
 
 def _needed(excess: float, decay: float) -> int:

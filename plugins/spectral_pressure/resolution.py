@@ -33,10 +33,12 @@ from bendoframe.interfaces.resolution import Resolvable, SpatialError
 #: Degrees the comparison steps down by, and the rungs a run chooses from: multiples of it, so
 #: that a run meets few degrees and builds each one's maps once.
 STEP_DOWN = 4
-#: The lowest and highest degree the run may choose: the comparison needs a companion of at
-#: least degree 4, and 128 resolves a gap closing to 1e-3 to 2e-4 of itself (a fixed degree
-#: may go to 256).
-DEGREES = (8, 128)
+#: The lowest and highest degree the run may choose. A step costs nearly the same up to degree
+#: 20 (its Python overhead outweighs the algebra), so a run goes no lower than the degree it
+#: starts at; 128 resolves a gap closing to 1e-3 to 2e-4 of itself (a fixed degree may go to 256).
+DEGREES = (12, 128)
+#: The lowest degree whose error is estimated: its companion N - 4 must have degree 4 or more.
+ESTIMATED_FROM = 8
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).
 PLATEAU = 1e3 * np.finfo(float).eps
 _DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
@@ -78,7 +80,7 @@ class ChangesDegree(Resolvable):
 
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         N = self.N
-        if N < DEGREES[0]:  # no companion of degree 4 or more to compare with
+        if N < ESTIMATED_FROM:  # no companion of degree 4 or more to compare with
             return None
         a = np.abs(self.cheb._coeffs @ y[: N + 1])
         envelope = np.maximum.accumulate(a[::-1])[::-1]  # the largest coefficient from k on

@@ -12,6 +12,9 @@ from bendoframe.host.manager import load_plugins
 
 #: The front drop leaves by x = 1 at t = 0.43; the rear one follows at t = 10.1.
 FRONT_FIRST = [(0.1, 0.5), (0.1, 0.9)]
+#: A larger rear drop: left alone after the front one leaves (t = 0.44), it needs a finer
+#: degree as it nears its own end (t = 7.5).
+LEFT_ALONE = [(0.3, 0.4), (0.1, 0.9)]
 PLUGINS = load_plugins((str(SUPPORT_PLUGINS / "end_supports.py"),))
 
 
@@ -35,8 +38,8 @@ def test_a_drop_that_leaves_takes_its_liquid_without_tripping_the_volume_guard()
 def test_the_drop_left_alone_keeps_its_label_through_changes_of_degree():
     """The mirrored train on the mirrored strip: the drop nearest x = 0 leaves first, by x = 0,
     and drop 1 goes on alone; its column is the one that goes on, whatever degree the run
-    chooses for it after (the run changes degree right after the departure)."""
-    result = run([(v, 1.0 - x + v) for v, x in reversed(FRONT_FIRST)], support="free-clamped")
+    chooses for it after (the run raises its degree as the drop nears x = 0)."""
+    result = run([(v, 1.0 - x + v) for v, x in reversed(LEFT_ALONE)], support="free-clamped")
     assert result.status is bf.Status.REACHED_X0, result.message
     (left,) = [e for e in result.transitions if e["kind"] == "left"]
     assert (left["drops"], left["end"]) == ([0], 0)
