@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from bendoframe.interfaces import SupportConditions
-from bendoframe.toolkit.matching import dry_cubic, transported
+from bendoframe.toolkit.matching import dry_cubic, taylor_matrix, transported
 
 _SHEAR = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -55,3 +55,43 @@ def deflection(support: SupportConditions, a: float, force: float, x: np.ndarray
     left, right = point_load(support, a, force)
     x = np.asarray(x, dtype=float)
     return np.where(x < a, dry_cubic(left, a, x), dry_cubic(right, a, x))
+
+
+def point_loads(support: SupportConditions, at: np.ndarray, forces: np.ndarray) -> np.ndarray:
+    """The deflection's (w, w', w'', w''') just left of each of several loads, ``forces[k]``
+    at ``at[k]`` (increasing), and just right of the last: rows 0..K.
+
+    The strip is one cubic between neighbouring loads, so the values just left of load k are
+    the Taylor matrix's transport of those just right of load k - 1 (eq. S16 across the
+    unloaded stretch), and each load adds ``forces[k] e_3`` (eq. S39). Written through ``c``,
+    the values just left of the first load, the values just right of the last are
+
+        T(a_K - a_1) c + sum_k F_k T(a_K - a_k) e_3,
+
+    and the support's conditions at x = 0 (on ``c``) and at x = 1 (on these) are four
+    equations for ``c``; one load is :func:`point_load`'s system. Holomorphic in the loads'
+    places and sizes (a complex step passes through).
+    """
+    at, forces = np.asarray(at), np.asarray(forces)
+    R0, r0 = transported(support.at_0, 0.0, at[0])
+    R1, r1 = transported(support.at_1, 1.0, at[-1])
+    carried = sum(forces[k] * taylor_matrix(at[-1] - at[k])[:, 3] for k in range(at.size))
+    matrix = np.vstack([R0, R1 @ taylor_matrix(at[-1] - at[0])])
+    c = np.linalg.solve(matrix, np.concatenate([r0, r1 - R1 @ carried]))
+    rows = np.empty((at.size + 1, 4), dtype=c.dtype)
+    rows[0] = c
+    for k in range(1, at.size):
+        rows[k] = taylor_matrix(at[k] - at[k - 1]) @ (rows[k - 1] + forces[k - 1] * _SHEAR)
+    rows[-1] = rows[-2] + forces[-1] * _SHEAR
+    return rows
+
+
+def deflections(support: SupportConditions, at: np.ndarray, forces: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """w(x) on the whole strip under the loads ``forces`` at ``at`` (:func:`point_loads`)."""
+    at, forces = np.asarray(at, dtype=float), np.asarray(forces, dtype=float)
+    left = point_loads(support, at, forces)
+    right = left[:-1] + forces[:, None] * _SHEAR  # just right of each load
+    x = np.asarray(x, dtype=float)
+    k = np.searchsorted(at, x, side="right") - 1  # the load at or left of x (-1: none)
+    values = np.where((k < 0)[..., None], left[0], right[np.maximum(k, 0)])
+    return dry_cubic(values, at[np.maximum(k, 0)], x)
