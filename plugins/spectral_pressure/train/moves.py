@@ -12,7 +12,8 @@ the integrator's first step puts the merged drop's end pressures on the wetting 
 
 **Leaving.** A drop whose meniscus reaches x = 1 (or x = 0) leaves the channel: its load goes,
 the others keep their pressures and menisci, and each remaining drop's pressure is shifted by
-its own constant so that it keeps its volume: the quasi-static strip re-balances at once.
+its own constant so that it keeps its volume: the quasi-static strip re-balances at once. When
+none is left the run ends.
 
 **Another degree.** Each drop's polynomial is carried to the new degree as for one drop
 (:mod:`..resolution`), and every drop keeps its volume.
@@ -111,6 +112,8 @@ class TrainMoves(Resolvable):
     def _left(self, t: float, y: np.ndarray, k: int, end: int):
         p, a, b = self.split(y)
         keep = [j for j in range(self.K) if j != k]
+        if not keep:  # the last drop left: the run ends
+            return None, None, {"drops": [self.labels[k]], "end": end}
         drops = [self._current(y)[j] for j in keep]
         state = np.concatenate([np.concatenate([p[j] for j in keep]), np.ravel([(a[j], b[j]) for j in keep])])
         system, held = train_system(_with_drops(self.model, drops), self.N, [self.labels[j] for j in keep],

@@ -1,22 +1,32 @@
 """The strip under a train of drops: one deflection through every drop and every dry gap.
 
-On drop k, mapped to z = (x - a_k) / l_k with l_k = b_k - a_k, the deflection is the exact
-four-fold integral of its pressure polynomial plus a cubic, w = l_k^4 I4[p_k](z) + c_k(z),
-as for one drop. Between the drops, and outside them, the strip is unloaded and the
-deflection is a cubic (eqs. S12, S14); continuity of w, w', w'', w''' at every meniscus
-(eq. S16) carries the values at b_k across the dry gap to a_(k+1) by the Taylor matrix
-T(a_(k+1) - b_k). With the support's two conditions at x = 0 (carried to a_1) and at x = 1
-(carried from b_K) that is 4 K linear equations for the 4 K coefficients of the cubics:
+Write v(x) = (w, w', w'', w''') for the deflection's x-derivatives. On drop k, mapped to
+z = (x - a_k) / l_k with l_k = b_k - a_k, the deflection is the exact four-fold integral of its
+pressure polynomial plus a cubic, w = l_k^4 I4[p_k](z) + c_k(z), as for one drop. I4 and its
+first three derivatives vanish at z = 0, so the cubic is the Taylor polynomial of v(a_k), and
+across the drop
 
-    rows 0-1:            A_0 T(-a_1) S_1 c_1 = r_0,
-    rows 4k-2 .. 4k+1:   T(a_(k+1) - b_k) (B_k c_k + l_k^4 F_k e_k) - S_(k+1) c_(k+1) = 0,
-    rows 4K-2, 4K-1:     A_1 T(1 - b_K) (B_K c_K + l_K^4 F_K e_K) = r_1,
+    v(b_k) = T(l_k) v(a_k) + f_k,     f_k = (l^4 I4, l^3 I4_z, l^2 I4_zz, l I4_zzz)(z = 1),
 
-with S_k the x-derivatives (c0, c1 / l, 2 c2 / l^2, 6 c3 / l^3) of the cubic at z = 0 (where
-I4 and its first three derivatives vanish), B_k and F_k its and I4's x-derivatives at z = 1,
-and e_k = (I4, I4_z, I4_zz, I4_zzz)(z = 1) linear in p_k. One drop gives the single-drop
-scheme's 4 x 4 system (:mod:`..support_rows`). Every map is holomorphic in the menisci, so a
-complex step differentiates through it.
+with T(d) the Taylor matrix (:func:`bendoframe.toolkit.matching.taylor_matrix`) and f_k linear
+in p_k. Between the drops, and outside them, the strip is unloaded and the deflection is a cubic
+(eqs. S12, S14): continuity of w, w', w'', w''' at every meniscus (eq. S16) carries v(b_k) to
+v(a_(k+1)) = T(a_(k+1) - b_k) v(b_k). Since T(d) T(d') = T(d + d'), every value on the strip is
+the unloaded strip's continuation of v(a_1) plus each drop's f_k carried from its front, and
+with g_j = T(a_1 - b_j) f_j each drop's load carried back to a_1,
+
+    v(a_k) = T(a_k - a_1) (v(a_1) + sum_(j < k) g_j).
+
+The support's two conditions at each end, A_0 v(0) = r_0 and A_1 v(1) = r_1, are then four
+equations for v(a_1) alone:
+
+    [A_0 T(-a_1); A_1 T(1 - a_1)] v(a_1) = [r_0; r_1 - A_1 T(1 - a_1) sum_k g_k].
+
+This is the superposition of every drop's load on the one strip: a 4 x 4 solve whatever the
+number of drops, and the carried values one array operation over the drops. One drop gives the
+single-drop scheme's system (:mod:`..support_rows`) in other unknowns. Every function takes the
+menisci of several states at once, a stack of shape (S, 2K) (a Radau step's stages, a
+Jacobian's complex steps), and every map is holomorphic in them.
 """
 
 from __future__ import annotations
@@ -24,63 +34,92 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from bendoframe_plugins.spectral_pressure.support_rows import TAYLOR_AT_1
 
-from bendoframe.toolkit.matching import taylor_matrix
+_LENGTH_POWERS = np.arange(5)
+_FACTORIALS = np.array([1.0, 1.0, 2.0, 6.0])  # k!, and d^k/dz^k z^k at z = 0
+_IDENTITY = np.eye(4)
 
-_FACTORIALS = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j at z = 0
 
-
-def _scales(length):
-    """diag(1, 1/l, 1/l^2, 1/l^3): z-derivatives to x-derivatives."""
-    inv = 1.0 / length
-    return np.array([1.0, inv, inv * inv, inv * inv * inv])
+def taylor_matrices(d: np.ndarray) -> np.ndarray:
+    """T(d) for every entry of ``d`` (shape d.shape + (4, 4)): (w, w', w'', w''') at a point to
+    their values a distance d away."""
+    out = np.zeros(d.shape + (4, 4), dtype=np.result_type(d, float))
+    out[...] = _IDENTITY
+    half_square = 0.5 * d * d
+    out[..., 0, 1] = out[..., 1, 2] = out[..., 2, 3] = d
+    out[..., 0, 2] = out[..., 1, 3] = half_square
+    out[..., 0, 3] = half_square * d / 3.0
+    return out
 
 
 @dataclass
 class TrainStrip:
-    """The strip's linear system for given menisci: ``matrix @ c = rhs - drop_rows @ e``.
+    """The strips of S states for given menisci: how every v(a_k) and v(b_k) follow from the
+    drops' loads.
 
-    ``matrix`` (4K x 4K) acts on the cubics' coefficients; ``drop_rows`` (4K x 4K) on the
-    drops' I4 end values e (4 per drop), which are linear in the pressures."""
+    ``base`` (S, 4) is v(a_1) of the unloaded strip (the support's right-hand side; ``None``
+    for a passive support, whose unloaded strip is straight) and ``back`` (S, 4, 4) what the
+    loads carried to a_1 take from it, the inverse of the support's system times A_1 T(1 - a_1);
+    ``to_first`` (S, K, 4, 4) is T(a_1 - b_k), ``from_first`` T(a_k - a_1), ``across`` T(l_k);
+    ``load_scales`` (S, K, 4) takes the drops' I4 end values e to f, ``to_cubic`` (S, K, 4)
+    takes v(a_k) to the drop's cubic's coefficients."""
 
-    matrix: np.ndarray
-    drop_rows: np.ndarray
-    rhs: np.ndarray
+    base: np.ndarray | None
+    back: np.ndarray
+    to_first: np.ndarray
+    from_first: np.ndarray
+    across: np.ndarray
     lengths: np.ndarray
+    load_scales: np.ndarray
+    to_cubic: np.ndarray
+
+    def values(self, e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """v(a_k) and v(b_k) (each (S, K, 4)) for the drops' I4 end values ``e`` (S, K, 4); for
+        columns of them (``e`` of shape (S, K, 4, m)) the maps' columns, without ``base`` (the
+        pressures' share of v)."""
+        columns = e.ndim == 4
+        f = self.load_scales[..., None] * e if columns else (self.load_scales * e)[..., None]
+        g = self.to_first @ f  # (S, K, 4, m): each load carried back to a_1
+        before = np.cumsum(g, axis=1)
+        first = -(self.back @ before[:, -1])  # v(a_1): every load's share
+        if not columns and self.base is not None:
+            first += self.base[..., None]
+        before[:, 1:], before[:, 0] = before[:, :-1] + first[:, None], first  # v(a_1) and the loads behind each drop
+        starts = self.from_first @ before
+        fronts = self.across @ starts + f
+        return (starts, fronts) if columns else (starts[..., 0], fronts[..., 0])
 
 
-def train_strip(conditions, a: np.ndarray, b: np.ndarray) -> TrainStrip:
-    """Assemble the strip's system for drops on [a_k, b_k] (eq. S16 across every gap)."""
-    K = a.size
-    dtype = np.result_type(a, b, float)
-    lengths = b - a
-    M = np.zeros((4 * K, 4 * K), dtype=dtype)
-    D = np.zeros((4 * K, 4 * K), dtype=dtype)
-    start = [np.diag(_scales(lengths[k]) * _FACTORIALS) for k in range(K)]
-    end_c = [_scales(lengths[k])[:, None] * TAYLOR_AT_1 for k in range(K)]
-    end_e = [np.diag(_scales(lengths[k]) * lengths[k] ** 4) for k in range(K)]
-    M[0:2, 0:4] = conditions.at_0.matrix @ taylor_matrix(-a[0]) @ start[0]
-    for k in range(K - 1):
-        carry = taylor_matrix(a[k + 1] - b[k])
-        rows = slice(4 * k + 2, 4 * k + 6)
-        M[rows, 4 * k : 4 * k + 4] = carry @ end_c[k]
-        D[rows, 4 * k : 4 * k + 4] = carry @ end_e[k]
-        M[rows, 4 * k + 4 : 4 * k + 8] = -start[k + 1]
-    last = conditions.at_1.matrix @ taylor_matrix(1.0 - b[-1])
-    M[4 * K - 2 :, 4 * K - 4 :] = last @ end_c[-1]
-    D[4 * K - 2 :, 4 * K - 4 :] = last @ end_e[-1]
-    rhs = np.zeros(4 * K, dtype=dtype)
-    rhs[0:2], rhs[4 * K - 2 :] = conditions.at_0.rhs, conditions.at_1.rhs
-    return TrainStrip(M, D, rhs, lengths)
+class StripBuilder:
+    """Builds the :class:`TrainStrip` of K drops on one support from their menisci."""
 
+    def __init__(self, conditions, K: int) -> None:
+        self.K = K
+        self.at_0, self.at_1 = conditions.at_0.matrix, conditions.at_1.matrix
+        rhs = np.concatenate([conditions.at_0.rhs, conditions.at_1.rhs])
+        self.rhs = rhs if np.any(rhs) else None
+        # The distances the Taylor matrices carry over, an affine map of the menisci
+        # (a_1, b_1, ..., a_K, b_K): -a_1, 1 - a_1, a_1 - b_k, a_k - a_1, l_k = b_k - a_k.
+        drops = np.arange(K)
+        self._distances = np.zeros((2 * K, 3 * K + 2))
+        self._distances[0, :2] = -1.0
+        self._distances[0, 2 : K + 2] += 1.0
+        self._distances[2 * drops + 1, 2 + drops] -= 1.0
+        self._distances[2 * drops, K + 2 + drops] += 1.0
+        self._distances[0, K + 2 : 2 * K + 2] -= 1.0
+        self._distances[2 * drops + 1, 2 * K + 2 + drops] += 1.0
+        self._distances[2 * drops, 2 * K + 2 + drops] -= 1.0
+        self._offsets = np.zeros(3 * K + 2)
+        self._offsets[1] = 1.0
 
-def end_values(strip: TrainStrip, k: int, c: np.ndarray, e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(w, w', w'', w''') of drop ``k``'s deflection at x = a_k and at x = b_k, from its cubic
-    ``c`` and its I4 end values ``e`` (or columns of them, the four values first): where the dry
-    cubics on either side start."""
-    length = strip.lengths[k]
-    scales = _scales(length)
-    shape = (4,) + (1,) * (np.ndim(c) - 1)  # columns of coefficients broadcast along the rest
-    return ((scales * _FACTORIALS).reshape(shape) * c,
-            scales.reshape(shape) * (TAYLOR_AT_1 @ c + length**4 * e))
+    def __call__(self, menisci: np.ndarray) -> TrainStrip:
+        """The strips of the states whose menisci are the rows of ``menisci`` (S, 2K)."""
+        K = self.K
+        taylor = taylor_matrices(menisci @ self._distances + self._offsets)
+        end_rows = self.at_1 @ taylor[:, 1]
+        inverse = np.linalg.inv(np.concatenate([self.at_0 @ taylor[:, 0], end_rows], axis=1))
+        lengths = menisci[:, 1::2] - menisci[:, 0::2]
+        powers = lengths[..., None] ** _LENGTH_POWERS  # l^0 .. l^4
+        return TrainStrip(None if self.rhs is None else inverse @ self.rhs, inverse[..., 2:] @ end_rows,
+                          taylor[:, 2 : K + 2], taylor[:, K + 2 : 2 * K + 2], taylor[:, 2 * K + 2 :], lengths,
+                          powers[..., :0:-1], powers[..., :4] / _FACTORIALS)
