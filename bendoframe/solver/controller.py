@@ -80,10 +80,11 @@ class Controller:
         self.events = self._events()
         self.moves = self.system.transitions()
 
-    def _go_on_in(self, system: System, t: float, y: np.ndarray, record: dict) -> None:
-        """The run goes on in ``system`` from ``(t, y)`` (the same motion in another state
-        layout): the observers are told, the change is logged, a stepper starts there with the
-        step the last one would have taken."""
+    def _go_on_in(self, system: System, t: float, y: np.ndarray, record: dict, same_motion: bool = True) -> None:
+        """The run goes on in ``system`` from ``(t, y)``: the observers are told, the change is
+        logged, and a stepper starts there, with the step the last one would have taken if the
+        motion is the same in another state layout (a new resolution), with a step of its own
+        choosing if it is not (drops merged or left: the strip re-balances, and a layer follows)."""
         for observer in self.observers:
             observer.changing()
         self.transitions.append({"t": float(t), **record})
@@ -92,7 +93,7 @@ class Controller:
         self.system, self.y = system, y
         if self.switching is not None:
             self.switching.follow(system)
-        self._new_stepper(t, y, first_step=step)
+        self._new_stepper(t, y, first_step=step if same_motion else None)
 
     def run(self) -> Outcome:
         """Integrate, and say how the run ended."""
@@ -214,7 +215,9 @@ class Controller:
             self.y = y
             self.transitions.append({"t": float(t), "kind": move.kind, **record})
             return True, Stop(move.status, record.get("message", ""))
-        self._go_on_in(system, t, carried, {"kind": move.kind, **record})
+        self._go_on_in(system, t, carried, {"kind": move.kind, **record}, same_motion=False)
+        if self.resolution is not None:
+            self.resolution.settle()
         if self.rest is not None:
             self.rest.restart(t, system.drop_menisci(carried).ravel())
         return True, None

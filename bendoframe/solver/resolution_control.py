@@ -11,6 +11,8 @@ resolution only records the estimate.
 
 The first steps are not reviewed: the walls start flat, out of equilibrium (eq. S19), and the
 rates of that layer, tiny and set by round-off, say nothing of the resolution the motion needs.
+Nor are the first steps after drops merge or leave (:meth:`ResolutionControl.settle`): the
+strip re-balances at once and the drops it carries relax to it in a layer of their own.
 """
 
 from __future__ import annotations
@@ -63,6 +65,11 @@ class ResolutionControl:
         self.quiet = 0  # steps in a row well below the targets
         self.redos_at: tuple[float, int] = (-math.inf, 0)
         self.at_limit = False  # a step needed more than the scheme's finest resolution
+
+    def settle(self) -> None:
+        """The run goes on in a train that changed (drops merged or left): its first steps are
+        a layer, as at t = 0, and are not reviewed."""
+        self.steps = self.quiet = 0
 
     def review(self, system: Resolvable, t_old: float, t: float, y) -> Review:
         """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
