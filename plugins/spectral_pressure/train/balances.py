@@ -74,8 +74,11 @@ class TrainBalances:
         return phi, self._frames(frame_tested), force
 
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Phi alone: the tested masses (zero on the meniscus rows, as in :meth:`balance`)."""
         g = self.gaps(y)
-        return (g.lengths[:, None] * (g.h @ self.test)).ravel()
+        phi = np.zeros(self.P + 2 * self.K)
+        phi[: self.P] = (g.lengths[:, None] * (g.h @ self.test)).ravel()
+        return phi
 
     def response(self, y: np.ndarray, shifts: bool = False):
         """How the gaps respond to the pressures at fixed menisci: dh/dp at every drop's
