@@ -61,6 +61,8 @@ PAGE_ORDER = [
     "looking-at-a-run",
     "model",
     "scenes",
+    "trains",
+    "trains-model",
     "observers",
     "sweep*",
     "plugin_guide",
