@@ -26,14 +26,14 @@ class TrainBalances:
     stack, their Jacobian, and every drop's volume put back by its own pressure shift."""
 
     def _laws(self, t, a, b, ends) -> tuple[np.ndarray, np.ndarray]:
-        """The wetting law's pressure at every rear and every front meniscus, arrays of the
-        menisci's shape ``a`` (..., K); ``t`` broadcasts against them, ``ends`` is (..., K, 4)."""
-        nu = self.model.bendability
-        t = np.broadcast_to(np.asarray(t, dtype=float)[..., None], a.shape).ravel()
-        law = self.model.wetting.pressures
-        minus = law(Side.MINUS, t, a.ravel(), ends[..., 0].ravel(), ends[..., 1].ravel(), nu)
-        plus = law(Side.PLUS, t, b.ravel(), ends[..., 2].ravel(), ends[..., 3].ravel(), nu)
-        return np.reshape(minus, a.shape), np.reshape(plus, b.shape)
+        """The wetting law's pressure at every rear and every front meniscus, flat over the
+        menisci of ``a`` and ``b`` (..., K); ``t`` (one per state) broadcasts against them,
+        ``ends`` is (..., K, 4)."""
+        nu, law = self.model.bendability, self.model.wetting.pressures
+        t = np.repeat(np.asarray(t, dtype=float), a.size // np.size(t))
+        ends = ends.reshape(-1, 4)
+        return (law(Side.MINUS, t, a.reshape(-1), ends[:, 0], ends[:, 1], nu),
+                law(Side.PLUS, t, b.reshape(-1), ends[:, 2], ends[:, 3], nu))
 
     def _rows_of(self, t, Y: np.ndarray, g):
         """``(Phi, F, frame weights)`` of every state in the stack ``Y`` (S, P + 2K), whose strip
@@ -47,8 +47,8 @@ class TrainBalances:
         minus_flux = (self.mobility / g.lengths)[..., None] * (g.h * g.h * g.h * g.p_z)
         force[:, :P] = -(minus_flux @ self.test_z).reshape(S, P)
         minus, plus = self._laws(t, a, b, g.ends)
-        force[:, P::2] = p[..., 0] - minus
-        force[:, P + 1 :: 2] = p[..., -1] - plus
+        force[:, P::2] = p[..., 0] - minus.reshape(S, -1)
+        force[:, P + 1 :: 2] = p[..., -1] - plus.reshape(S, -1)
         return phi, force, tested[..., n:]
 
     def _frames(self, frame_tested: np.ndarray) -> np.ndarray:
@@ -121,18 +121,16 @@ class TrainBalances:
 
     def _pressure_columns(self, t: float, y: np.ndarray, g, ends_p: np.ndarray) -> np.ndarray:
         """dF/dp of the meniscus rows, p_end - p_law(h, h_x) (2K, P): the law's slopes in h and
-        h_x by complex steps, the gaps' response to p from ``ends_p``."""
+        in h_x by complex steps (both at once, as two states), the gaps' response to p from
+        ``ends_p``."""
         K, n, P = self.K, self.N + 1, self.P
         _, a, b = self.split(y)
-        ends = g.ends.astype(complex)
-        slopes = []
-        for j in (0, 1):  # in h, then in h_x
-            stepped = ends.copy()
-            stepped[:, j::2] += 1j * _STEP
-            minus, plus = self._laws(t, a, b, stepped)
-            slopes.append(np.stack([minus, plus], axis=1).imag / _STEP)  # (K, 2): rear, front
-        dh, dhx = slopes
-        rows = -(dh[..., None] * ends_p[:, 0::2] + dhx[..., None] * ends_p[:, 1::2])  # (K, 2, P)
+        stepped = np.stack([g.ends, g.ends]).astype(complex)  # step h in the first, h_x in the second
+        stepped[0, :, 0::2] += 1j * _STEP
+        stepped[1, :, 1::2] += 1j * _STEP
+        minus, plus = self._laws(np.array([t, t]), np.stack([a, a]), np.stack([b, b]), stepped)
+        slopes = np.stack([minus.reshape(2, K), plus.reshape(2, K)], axis=2).imag / _STEP  # (h | h_x, K, rear | front)
+        rows = -(slopes[0, ..., None] * ends_p[:, 0::2] + slopes[1, ..., None] * ends_p[:, 1::2])  # (K, 2, P)
         rows = rows.reshape(2 * K, P)
         rows[np.arange(2 * K), n * np.repeat(np.arange(K), 2) + np.tile([0, n - 1], K)] += 1.0
         return rows
