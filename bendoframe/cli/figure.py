@@ -10,12 +10,13 @@ from bendoframe.cli import interrupts
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.discretiser import Discretiser
 
-NAMES = ("fig3", "fig4", "small-volume", "trapping")
+NAMES = ("fig3", "fig4", "small-volume", "trapping", "train")
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("figure", help="make one of the paper's figures (PNG + data)")
-    p.add_argument("name", choices=NAMES, help="fig3, fig4, small-volume (the supplement's) or trapping (PRF 2021)")
+    p.add_argument("name", choices=NAMES, help="fig3, fig4, small-volume (the supplement's), trapping (PRF 2021) or train "
+                   "(drop trains)")
     p.add_argument(
         "-o", "--output", default="figures", help="output directory (default: ./figures)"
     )

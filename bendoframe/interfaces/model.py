@@ -38,7 +38,7 @@ class Model:
         and the initial position of the meniscus nearer x = 1.
     train
         Several drops on the one strip instead, ordered along it (:class:`DropAt`, the rear
-        drop first); then ``volume`` and ``x_plus0`` are left out.
+        drop first); then ``volume`` and ``x_plus0`` are left out (a train of one sets them).
     """
 
     bendability: float
@@ -58,6 +58,9 @@ class Model:
             raise ValueError("a model holds one drop (volume, x_plus0) or a train, not both")
         drops = self.train or (DropAt(self.volume, self.x_plus0),)
         object.__setattr__(self, "drops", tuple(drops))
+        if len(self.train) == 1:  # a train of one is one drop, as every scheme builds it
+            object.__setattr__(self, "volume", self.train[0].volume)
+            object.__setattr__(self, "x_plus0", self.train[0].x_plus0)
         conditions = self.support.conditions()
         check_well_posed(conditions)
         object.__setattr__(self, "conditions", conditions)
