@@ -130,7 +130,10 @@ def _draw(table: pd.DataFrame, clamped: pd.DataFrame, full_name: str) -> Figure:
         rows = ratio[ratio["scheme"] == name].sort_values("ratio")
         ax_r.plot(rows["ratio"], rows["gain_front"], style + "o", ms=3, color="C0", label=f"front, {name}")
         ax_r.plot(rows["ratio"], rows["gain_rear"], style + "s", ms=3, mfc="none", color="C1", label=f"rear, {name}")
-    ax_r.set(xscale="log", xlabel=r"$\hat V_{rear} / \hat V_{front}$", ylabel="gain",
+    ax_r.set_xscale("log")
+    ax_r.set_xticks(sorted(set(ratio["ratio"])), [f"{r:g}" for r in sorted(set(ratio["ratio"]))])
+    ax_r.minorticks_off()
+    ax_r.set(xlabel=r"$\hat V_{rear} / \hat V_{front}$", ylabel="gain",
              title=rf"(b) $\hat V_{{front}} = {ratio['V_front'].iloc[0]:g}$, $s = {ratio['distance'].iloc[0]:g}$")
     ax_r.legend(fontsize=6)
     for (name, v), rows in clamped.groupby(["scheme", "V_hat"]):
