@@ -151,3 +151,13 @@ def test_the_last_drop_leaving_a_train_of_one_ends_the_run():
     traj = run_train(train, rtol=1e-7)
     assert traj.status is Status.REACHED_X1
     assert traj.x_plus[-1] == pytest.approx(1.0, abs=1e-12)
+
+
+def test_after_a_drop_leaves_the_run_goes_on_from_a_step_of_its_own():
+    """The strip springs back when a drop leaves, and the drop left relaxes to it in a layer a
+    thousand times shorter than the last step: a stepper started with that step halves it a
+    dozen times, failing Newton each time (14 failures, measured, before the run went on with a
+    first step of its own choosing); now none, or a stray one."""
+    traj = run_train(_train(ClampedFree(), [(0.1, 0.45), (0.1, 0.75)], 5.0, degree=8), rtol=1e-5)
+    assert [kind for kind, *_ in events(traj)] == ["left"]
+    assert traj.stats["newton_failures"] <= 2

@@ -90,3 +90,15 @@ def test_a_fixed_resolution_only_measures():
     for k in range(30):
         review = control.review(scheme, float(k), k + 1.0, None)
         assert review.resolution is None and review.error is scheme.error
+
+
+def test_after_drops_merge_or_leave_the_layer_is_not_reviewed():
+    """A train that changed relaxes to its new strip in a layer, as at t = 0: ``settle`` leaves
+    the next steps unreviewed, and the control acts again after them."""
+    scheme = _Scheme(16, SpatialError(rates=4e-6, gap=0.0, decay=0.8))
+    control = ResolutionControl(1e-6, 1e-3)
+    settled(control, scheme)
+    assert control.review(scheme, 10.0, 11.0, None).redo
+    control.settle()
+    settled(control, scheme)
+    assert control.review(scheme, 20.0, 21.0, None).redo
