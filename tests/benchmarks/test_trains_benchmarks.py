@@ -14,15 +14,17 @@ the train and then that drop, so both see the same spells of a shared machine; t
 on the medians over the rounds (``extra_info``: both medians, their ratio, the steps, the
 event times and their errors, the machine's load).
 
-One BLAS thread (``OPENBLAS_NUM_THREADS=1``, set before the interpreter starts): the ten-drop
-train's Newton matrices (110-150 rows at degrees 8-12) are past OpenBLAS's threading threshold,
-and on a shared two-core machine its threads cost a hundredfold (a 350 x 350 LU factorisation,
-measured: 160 ms wall with them, 0.7 ms on one).
+One BLAS thread (``OPENBLAS_NUM_THREADS=1``, set before the interpreter starts; without it the
+module is skipped): the ten-drop train's Newton matrices (110-150 rows at degrees 8-12) are past
+OpenBLAS's threading threshold, and on a shared two-core machine its threads cost a hundredfold
+(a 350 x 350 LU factorisation, measured: 160 ms wall with them, 0.7 ms on one; the ten-drop
+train 10.3 s against 0.49 s). That measures the machine, not the scheme.
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import statistics
 import time
 from pathlib import Path
@@ -32,6 +34,10 @@ import pytest
 from bendoframe_plugins.clamped_free import ClampedFree
 from bendoframe_plugins.spectral_pressure import DEFAULT_ACCURACY, SpectralPressure
 from trains import events, run_train, train_model
+
+if os.environ.get("OPENBLAS_NUM_THREADS") != "1":
+    pytest.skip("set OPENBLAS_NUM_THREADS=1 before the interpreter starts: OpenBLAS's threads on "
+                "a shared machine cost the larger trains a hundredfold", allow_module_level=True)
 
 NU = 5.0
 #: (id, the train's drops as (volume, x_+(0)), rear first; the ratio it must keep to its rear
@@ -43,7 +49,7 @@ TRAINS = [
     ("two-apart", ((0.1, 0.45), (0.1, 0.75)), 2.5),
     ("ten", tuple((0.02, 0.1 + 0.09 * k) for k in range(10)), 15.0),
 ]
-#: The pair that does not merge misses the target (measured 3.0-3.2 times its rear drop, 1.6
+#: The pair that does not merge misses the target (measured 3.0-3.3 times its rear drop, 1.5-1.6
 #: times the two drops' runs together): its run is two journeys, the front drop's approach to
 #: the free end with both drops on the strip (63 steps at 0.8 ms, against 0.45 ms for one drop)
 #: and then the rear drop's own (54 steps, as many as it takes alone); and the flat start's
