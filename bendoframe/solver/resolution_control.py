@@ -104,7 +104,7 @@ class ResolutionControl:
     def _stepped_down(self, system: Resolvable, error: SpatialError) -> Review | None:
         """A step down once the estimate has stayed quiet for PATIENCE steps (else ``None``)."""
         n = system.resolution
-        if not self.adapt or self.quiet < PATIENCE or n <= system.resolution_range[0]:
+        if self.quiet < PATIENCE or n <= system.resolution_range[0]:
             return None
         self.quiet = 0
         lowered = system.finest_below(STEP_DOWN * n)

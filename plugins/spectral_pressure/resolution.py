@@ -66,9 +66,8 @@ def carry_map(n: int, m: int) -> np.ndarray:
     return out
 
 
-class ChangesDegree(Resolvable):
-    """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`:
-    the degree as a resolution the run may change (:class:`~bendoframe.interfaces.resolution.Resolvable`)."""
+class DegreeRungs(Resolvable):
+    """The degrees a run chooses from: multiples of STEP_DOWN within DEGREES."""
 
     resolution_range = DEGREES
 
@@ -77,6 +76,11 @@ class ChangesDegree(Resolvable):
 
     def finest_below(self, n: float) -> int:
         return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
+
+
+class ChangesDegree(DegreeRungs):
+    """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`:
+    the degree as a resolution the run may change (:class:`~bendoframe.interfaces.resolution.Resolvable`)."""
 
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         N = self.N

@@ -27,17 +27,18 @@ from types import MappingProxyType
 
 import numpy as np
 from bendoframe_plugins.spectral_pressure.resolution import (
-    DEGREES,
+    ESTIMATED_FROM,
     PLATEAU,
     STEP_DOWN,
     CarriedState,
+    DegreeRungs,
     carry_map,
 )
 from numpy.polynomial import chebyshev as C
 
 from bendoframe.interfaces.events import Transition
 from bendoframe.interfaces.model import DropAt, Model
-from bendoframe.interfaces.resolution import Resolvable, SpatialError
+from bendoframe.interfaces.resolution import SpatialError
 from bendoframe.interfaces.status import Status
 
 _DECAY_CAP = 0.9
@@ -68,10 +69,8 @@ def _with_drops(model: Model, drops: list[DropAt]) -> Model:
                  geometry=model.geometry, wetting=model.wetting, effects=model.effects)
 
 
-class TrainMoves(Resolvable):
+class TrainMoves(DegreeRungs):
     """Mixed into :class:`~.system.SpectralTrainSystem`: its transitions and its degree."""
-
-    resolution_range = DEGREES
 
     def transitions(self) -> list[Transition]:
         """Every dry gap between neighbours closing, and the outermost menisci reaching an end."""
@@ -122,17 +121,11 @@ class TrainMoves(Resolvable):
 
     # -- the degree --------------------------------------------------------------------
 
-    def coarsest_above(self, n: float) -> int:
-        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * -(-n // STEP_DOWN))))
-
-    def finest_below(self, n: float) -> int:
-        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
-
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         """The single-drop estimate (:mod:`..resolution`) for every drop; the train's is the
         largest."""
         N = self.N
-        if N < DEGREES[0]:
+        if N < ESTIMATED_FROM:  # no companion of degree 4 or more
             return None
         p, _, _ = self.split(y)
         a = np.abs(p @ self.cheb._coeffs.T)
