@@ -1,5 +1,20 @@
 """The ``bendoframe`` command line: :func:`main`, and one module per subcommand with ``register(subparsers)``."""
 
-from bendoframe.cli.main import main
+import os
 
-__all__ = ["main"]
+#: The BLAS libraries' thread settings (OpenBLAS, OpenMP, MKL, Accelerate).
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")
+
+
+def blas_environment() -> None:
+    """One BLAS thread for every process the command starts, unless the environment says
+    otherwise (bendoframe.solver.blas_threads says why). It must run before numpy loads."""
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
+
+
+blas_environment()
+
+from bendoframe.cli.main import main  # noqa: E402  (after the BLAS environment is set)
+
+__all__ = ["blas_environment", "main"]

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bendoframe.interfaces.status import Status
+from bendoframe.solver.gap_tolerance import gap_factor
 from bendoframe.solver.settings import GLOBAL_ERROR_PER_RTOL
 
 if TYPE_CHECKING:
@@ -62,7 +63,16 @@ def t_X_error(result: Result, X: float) -> float | None:
 def min_gap_error(result: Result) -> float | None:
     """The estimated error of the smallest gap: its largest relative estimate up to when it was
     smallest times the gap, plus the relative error the state inherits from the rates (spatial
-    and temporal) times the deflection there (or a run's Richardson estimate)."""
+    and temporal) times the deflection there, plus what the steps may have stepped over (or a
+    run's Richardson estimate).
+
+    The smallest gap is the smallest at the accepted steps; between two of them the gap may dip
+    lower, by as much as the integrator's tolerance on it (a dip that small does not change the
+    state it controls: a non-wetting drop's walls dip by 1e-8 at t ~ 1e-11, inside the default's
+    first step), and, where the smallest is at a step inside the run, by as much as the larger
+    rise to its neighbours (a smooth minimum is missed by at most a quarter of that rise; the
+    walls' first response to a larger non-wetting drop, 1e-5 at t ~ 1e-6 where the first steps
+    grow by three each, is bounded where a parabola through the three steps is not)."""
     if result.richardson is not None:
         return result.richardson["min_gap"]
     if not _estimated(result):
@@ -73,7 +83,17 @@ def min_gap_error(result: Result) -> float | None:
     t, rates = result.t[: i + 1], np.nan_to_num(result.rate_error[: i + 1], nan=0.0)
     inherited = float(np.sum(0.5 * (rates[1:] + rates[:-1]) * np.diff(t))) / t[-1] if i > 0 else 0.0
     deflection = abs(float(np.nan_to_num(result.min_gap_deflection[i], nan=1.0)))
-    return own * gap + (inherited + _temporal(result)) * deflection
+    return own * gap + (inherited + _temporal(result)) * deflection + _stepped_over(result, i)
+
+
+def _stepped_over(result: Result, i: int) -> float:
+    """How much lower than ``result.min_gap[i]``, the smallest, the gap may have been between steps."""
+    gaps = result.min_gap
+    numerics = result.scene.get("numerics", {})
+    factor = gap_factor(gaps[i]) if result.accuracy is not None else 1.0  # the tolerances there
+    tolerance = factor * (float(numerics.get("rtol", 0.0)) * gaps[i] + float(numerics.get("atol", 0.0)))
+    rise = 0.0 if i == 0 or i == gaps.size - 1 else max(gaps[i - 1], gaps[i + 1]) - gaps[i]
+    return float(max(tolerance, rise))
 
 
 def richardson(fine: Result, coarse: Result, resolutions: tuple[int, int], order: float) -> dict[str, Any]:

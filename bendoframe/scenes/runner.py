@@ -81,7 +81,7 @@ def run_settings(scene: Scene) -> RunSettings:
     return RunSettings(
         t_end=ctl.t_end, method=num.method, rtol=num.rtol, atol=num.atol, touch_gap=ctl.touch_gap,
         rest_speed=ctl.equilibrium_speed, max_steps=num.max_steps, max_wall_s=ctl.max_wall_s,
-        max_volume_drift=num.max_volume_drift, profiles=ctl.profiles,
+        max_volume_drift=num.max_volume_drift, profiles=ctl.profiles, follow_gap=chosen_accuracy(scene) is not None,
         profile_x=np.linspace(0.0, 1.0, ctl.profile_points) if ctl.profiles else np.empty(0),
     )
 

@@ -67,10 +67,7 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
         self.nfev = self.njev = self.nlu = 0
         self.rejected_steps = self.newton_failures = self.newton_iterations = 0
         self.order_steps = [0] * (MAX_ORDER + 1)  # accepted steps at each order
-        # Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),
-        # less at tight tolerances, where its errors over hundreds of steps would add up to
-        # the truncation error (at 3 %, t_0.7 at rtol 1e-8 lost 0.3 of its 6.7 digits).
-        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.25))
+        self.newton_tol = self.newton_tolerance(rtol)
         n = self.y.size
         self.order = 1
         self.n_equal_steps = 0
@@ -92,6 +89,13 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
         # that is no extrapolation, NDF1's kappa term would shrink the step by 1 - kappa_1.
         self._started = False
         self._last = None
+
+    @staticmethod
+    def newton_tolerance(rtol: float) -> float:
+        """Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),
+        less at tight tolerances, where its errors over hundreds of steps would add up to the
+        truncation error (at 3 %, t_0.7 at rtol 1e-8 lost 0.3 of its 6.7 digits)."""
+        return max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.25))
 
     def _balance(self, t: float, y: np.ndarray):
         self.nfev += 1

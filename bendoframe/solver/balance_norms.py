@@ -25,6 +25,11 @@ class BalanceNorms:
         self._n_rows = self._rows.size
         self._norm_size = self._n_rows + self.measured.size
 
+    def retune(self, rtol: float, atol: float) -> None:
+        """Go on at other tolerances (the integrator's ``newton_tolerance`` follows them)."""
+        self.rtol, self.atol = rtol, atol
+        self.newton_tol = self.newton_tolerance(rtol)
+
     def _scale(self, y: np.ndarray) -> np.ndarray:
         return self.atol + self.rtol * np.abs(y)
 

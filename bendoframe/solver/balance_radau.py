@@ -70,7 +70,7 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self.status = "running"
         self.nfev = self.njev = self.nlu = 0
         self.rejected_steps = self.newton_failures = self.newton_iterations = 0
-        self.newton_tol = max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
+        self.newton_tol = self.newton_tolerance(rtol)
         self.phi, self.frame, self.force = self._balance(self.t, self.y)
         self._volume = self._volume_of(self.phi)
         # a run that goes on in another system of the same motion (a new resolution) goes on
@@ -81,6 +81,12 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         self._rate: float | None = None  # Newton's last contraction rate with these matrices
         self._last: CollocationDense | None = None
         self._h_old = self._error_old = None
+
+    @staticmethod
+    def newton_tolerance(rtol: float) -> float:
+        """The Newton tolerance of scipy's Radau (Hairer & Wanner's): a fraction of the local
+        error scale that shrinks as rtol**0.5."""
+        return max(10.0 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
 
     def _balance(self, t: float, y: np.ndarray):
         self.nfev += 1

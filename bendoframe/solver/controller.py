@@ -19,6 +19,7 @@ from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.gap_tolerance import GapTolerance
 from bendoframe.solver.resolution_control import ResolutionControl, Review
 from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import Stepper, make_stepper
@@ -65,6 +66,7 @@ class Controller:
         self.rest = (None if settings.rest_speed is None
                      else MeanSpeedWatch(system.drop_menisci(system.y0).ravel(), settings.rest_speed))
         self.retired: list[Stepper] = []
+        self.gap_tolerance = GapTolerance(settings.rtol, settings.atol) if settings.follow_gap else None
 
     def _events(self) -> list[Event]:
         """The terminal events of the system's present state (its modes may change them); an
@@ -77,6 +79,8 @@ class Controller:
         s = self.settings
         self.stepper = make_stepper(self.system, t, y, s.t_end, method=s.method, rtol=s.rtol, atol=s.atol,
                                     first_step=first_step)
+        if self.gap_tolerance is not None:
+            self.gap_tolerance.follow(self.stepper, self.system)
         self.events = self._events()
         self.moves = self.system.transitions()
 
@@ -198,6 +202,8 @@ class Controller:
         stop = self._observe(step, self.limits)
         if stop is None and review is not None and review.resolution is not None:
             self._resolve(t_stop, y, review)
+        elif stop is None and self.gap_tolerance is not None:
+            self.gap_tolerance.follow(self.stepper, self.system)
         return stop
 
     def _transition_until(self, dense, t_from: float, t_to: float, y_to: np.ndarray) -> tuple[bool, Stop | None]:

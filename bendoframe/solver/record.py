@@ -100,7 +100,10 @@ class Recorder:
         values = (float(t), xm, xp, back, front, system.volume(y), gap, where, deflection, resolution, rates, gaps)
         for name, value in zip(_PATH, values):
             c[name].append(value)
-        if len(system.labels) == 1:  # the drop is the system: its columns are the path's
+        if self.drops == 1:  # the drop is the system: its columns are the path's
+            for name, value in zip(_DROPS, (xm, xp, back, front, values[5])):
+                self.per_drop[name].append((value,))
+        elif len(system.labels) == 1:
             self._drops(system, [[xm], [xp], [back], [front], [values[5]]])
         else:
             menisci, speeds = system.drop_menisci(y), system.drop_speeds(t, y)

@@ -11,8 +11,10 @@ resolution only records the estimate. (An estimate made only every few steps whi
 below misses the growth near touching and near the end: there the error rises by 500 in four
 steps.)
 
-The first steps are not reviewed: the walls start flat, out of equilibrium (eq. S19), and the
-rates of that layer, tiny and set by round-off, say nothing of the resolution the motion needs.
+The first steps are not reviewed (nor estimated): the walls start flat, out of equilibrium
+(eq. S19), and the rates of that layer, tiny and set by round-off, say nothing of the resolution
+the motion needs; the layer lasts a few 1e-6 of the times a run reports, so its share of their
+errors is negligible.
 Nor are the first steps after drops merge or leave (:meth:`ResolutionControl.settle`): the
 strip re-balances at once and the drops it carries relax to it in a layer of their own.
 """
@@ -29,7 +31,7 @@ SETTLE_STEPS = 10
 #: Resolution added beyond what the estimate's decay says the target needs, and the least
 #: factor a raise multiplies the resolution by (an error that grows as a front closes the
 #: gap would otherwise cross the target again a few steps later).
-MARGIN, LEAST_RAISE = 2, 1.25
+MARGIN, LEAST_RAISE = 2, 1.5
 #: Steps down once the estimate has stayed below the targets over this factor ...
 STEP_DOWN_BELOW = 1.0 / 64.0
 #: ... for this many steps in a row, to the resolution this factor below.
@@ -77,8 +79,10 @@ class ResolutionControl:
     def review(self, system: Resolvable, t_old: float, t: float, y) -> Review:
         """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
         self.steps += 1
+        if self.steps <= SETTLE_STEPS:
+            return Review(None)
         error = system.spatial_error(t, y)
-        if error is None or self.steps <= SETTLE_STEPS:
+        if error is None:
             return Review(error)
         excess = max(error.rates / self.accuracy, error.gap / self.gap_accuracy)
         self.quiet = self.quiet + 1 if excess < STEP_DOWN_BELOW else 0

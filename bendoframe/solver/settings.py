@@ -7,10 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 #: The integrators' global error in a run's times (t_X), relative, per unit of rtol: the
-#: largest measured over ten cases of the paper's map (docs/accuracy.md) against runs at rtol
-#: 1e-11, with a margin. Radau IIA: 0.17 at rtol 1e-7 to 1e-5 (1.06 once at 1e-4, a front that
-#: closes the gap); the NDF/BDF: 340 at rtol 1e-8 to 1e-6.
-GLOBAL_ERROR_PER_RTOL = {"Radau": 0.5, "BDF": 400.0}
+#: largest measured, with a margin. Radau IIA: 0.17 at rtol 1e-7 to 1e-5 over ten cases of the
+#: paper's map against runs at rtol 1e-11, and up to 0.86 at the default's rtol 1e-5 over the
+#: accuracy map's near-touching points, whose tolerances follow the gap
+#: (:mod:`~bendoframe.solver.gap_tolerance`; docs/accuracy.md); the NDF/BDF: 340 at rtol 1e-8 to 1e-6.
+GLOBAL_ERROR_PER_RTOL = {"Radau": 1.0, "BDF": 400.0}
 
 
 @dataclass(frozen=True)
@@ -24,6 +25,9 @@ class RunSettings:
     method, rtol, atol
         ``BDF`` or ``Radau`` (which the system's form allows: :mod:`~bendoframe.solver.steppers`)
         and its tolerances.
+    follow_gap
+        Tighten the tolerances where a front closes the gap (:mod:`~bendoframe.solver.gap_tolerance`):
+        a run that asks for an accuracy.
     touch_gap
         ``walls_touch`` fires when the smallest half-gap on 0 <= x <= 1 falls to this.
     rest_speed
@@ -48,6 +52,7 @@ class RunSettings:
     atol: float = 1e-9
     touch_gap: float = 1e-3
     rest_speed: float | None = 1e-7
+    follow_gap: bool = False
     max_steps: int | None = None
     max_wall_s: float | None = None
     max_volume_drift: float | None = None

@@ -55,6 +55,10 @@ class Stepper(ABC):
     def counts(self) -> dict[str, int]:
         """The work done so far: evaluations, Jacobians, LU decompositions."""
 
+    @abstractmethod
+    def retune(self, rtol: float, atol: float) -> None:
+        """Take the next steps at these tolerances (the step history is kept)."""
+
     @property
     def step_size(self) -> float | None:
         """The size of the next step the stepper would try (``None`` where it does not say)."""
@@ -84,6 +88,9 @@ class NDFStepper(Stepper):
 
     def project(self, y: np.ndarray) -> np.ndarray:
         return self.solver.project(y)
+
+    def retune(self, rtol: float, atol: float) -> None:
+        self.solver.retune(rtol, atol)
 
     def counts(self) -> dict[str, int]:
         grouped = self.jacobian.evaluations * len(self.jacobian.groups) if self.jacobian else 0
@@ -123,6 +130,11 @@ class ScipyStepper(Stepper):
 
     def dense_output(self) -> Dense:
         return self.solver.dense_output()
+
+    def retune(self, rtol: float, atol: float) -> None:
+        # scipy's Radau reads rtol, atol and newton_tol (set from rtol as in its __init__) at every step
+        s = self.solver
+        s.rtol, s.atol, s.newton_tol = rtol, atol, BalanceRadau.newton_tolerance(rtol)
 
     def counts(self) -> dict[str, int]:
         s = self.solver

@@ -43,9 +43,10 @@ class SpectralPressure(Discretiser):
     ``numerics.discretiser.degree`` is the degree N of the pressure polynomial (N + 1
     unknowns plus the two menisci). The flux is a first derivative of the unknowns rather than a fifth
     difference of the state, so drops of any length run in double precision and the error
-    falls geometrically with N (N = 16 with Radau IIA at rtol 1e-5, the default, gives six
-    digits of t_0.7 for the reference scene and resolves the pressure layer at a front whose
-    gap closes as it leaves, across the paper's map; docs/performance.md, docs/stability.md).
+    falls geometrically with N. Left out, N is chosen during the run by error control to
+    ``numerics.accuracy`` (:mod:`.resolution`, :mod:`bendoframe.solver.resolution_control`):
+    12 to 20 give six digits of t_0.7 for the reference scene with Radau IIA at rtol 1e-5,
+    and a front whose gap closes to 1e-3 as it leaves takes it to 192 (docs/accuracy.md).
     The system is an index-1 DAE advanced by :class:`bendoframe.solver.balance_radau.BalanceRadau`
     (``numerics.method = "Radau"``, the default) or :class:`bendoframe.solver.balance_bdf.BalanceBDF`
     (``"BDF"``). Effects enter as in the finite-volume scheme (body force

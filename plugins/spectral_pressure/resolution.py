@@ -35,8 +35,9 @@ from bendoframe.interfaces.resolution import Resolvable, SpatialError
 STEP_DOWN = 4
 #: The lowest and highest degree the run may choose. A step costs nearly the same up to degree
 #: 20 (its Python overhead outweighs the algebra), so a run goes no lower than the degree it
-#: starts at; 128 resolves a gap closing to 1e-3 to 2e-4 of itself (a fixed degree may go to 256).
-DEGREES = (12, 128)
+#: starts at; 192 resolves a gap closing to 1e-3 to 1e-5 of itself and t_0.7 to 1e-6 there,
+#: where 128 left it 4e-5 off (the accuracy map, docs/accuracy.md). A fixed degree may go to 256.
+DEGREES = (12, 192)
 #: The lowest degree whose error is estimated: its companion N - 4 must have degree 4 or more.
 ESTIMATED_FROM = 8
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).

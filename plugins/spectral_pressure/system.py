@@ -81,6 +81,7 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Changes
         # Contact-angle hysteresis: None unless the wetting law pins.
         self.modes: dict[Side, MeniscusMode] | None = None
         self._last_gap: tuple[bytes, tuple[float, float]] | None = None
+        self._last_speeds: tuple[tuple[float, bytes], tuple[float, float]] | None = None
         self._last_gaps: tuple[bytes, float, Gaps] | None = None
         if state is not None:  # the run goes on at this degree (:mod:`.resolution`)
             self._y0, self.modes, self.initial_modes = state.y, state.modes, state.initial_modes
@@ -104,7 +105,18 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Changes
 
     def meniscus_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
         """dx/dt = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18), less the
-        volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+)."""
+        volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+); zero where
+        pinned. The last state's are kept: the error estimate and the record ask for the same."""
+        if y.dtype != float:
+            speeds = self._free_speeds(t, y)
+        else:
+            key = (t if self.effects is not None else 0.0, y.tobytes())
+            if self._last_speeds is None or self._last_speeds[0] != key:
+                self._last_speeds = (key, self._free_speeds(t, y))
+            speeds = self._last_speeds[1]
+        return tuple(0.0 if self.is_pinned(side) else v for side, v in zip(Side, speeds))
+
+    def _free_speeds(self, t: float, y: np.ndarray) -> tuple[float, float]:
         g = self.gaps(y, t)
         ends = g.ends.tolist()  # Python scalars for the arithmetic of two numbers
         h = (ends[0], ends[2])
@@ -118,8 +130,7 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Changes
                 q = [qk + self.mobility * hk**3 * bk for qk, hk, bk in zip(q, h, body)]
             if self.effects.loss:
                 losses = self.effects.losses(state)
-        speeds = (float((q[0] + losses[0]) / h[0]), float((q[1] - losses[1]) / h[1]))
-        return tuple(0.0 if self.is_pinned(side) else v for side, v in zip(Side, speeds))
+        return float((q[0] + losses[0]) / h[0]), float((q[1] - losses[1]) / h[1])
 
     def volume(self, y: np.ndarray) -> float:
         g = self.gaps(y)

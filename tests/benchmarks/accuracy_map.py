@@ -132,13 +132,24 @@ def _quantity(m: dict) -> float:
     return m["t_07"] if m["t_07"] is not None else m["t"]
 
 
+def resolves_the_default(r: dict) -> bool:
+    """True when a reference is known well enough to test the default's estimates: it is within
+    a tenth of them of its check (where the default made them)."""
+    c, d, k = r["converged"], r["default"], r["check"]
+    t_ok = d["t_07_error"] is None or abs(_quantity(c) - _quantity(k)) <= 0.1 * d["t_07_error"]
+    gap_ok = d["min_gap_error"] is None or abs(c["min_gap"] - k["min_gap"]) <= 0.1 * d["min_gap_error"]
+    return t_ok and gap_ok
+
+
 def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
     near = [r for r in rows if near_threshold(r, thresholds, 0.2)]
     same, t_err, g_err, t_bound, g_bound, agreed, spread, disagree_far = [], [], [], [], [], [], [], []
+    gap_spread = []
     for r in rows:
         c, d, k = r["converged"], r["default"], r["check"]
         agreed.append(agree(c, k))
         spread.append(abs(_quantity(c) - _quantity(k)) / _quantity(c))
+        gap_spread.append(abs(c["min_gap"] - k["min_gap"]) / c["min_gap"])
         if c["status"] != d["status"]:
             if not near_threshold(r, thresholds, 1e-3):
                 disagree_far.append((r["nu"], r["volume"], r["x_plus"], c["status"], d["status"]))
@@ -156,7 +167,8 @@ def summarise(rows: list[dict], thresholds: list[dict]) -> dict:
             "status_differs_beyond_1e-3_of_a_threshold": disagree_far,
             "references_at_degree_192": sum(r["reference_degree"] == 192 for r in rows),
             "references_agreeing_with_their_check": int(np.sum(agreed)),
-            "reference_t_spread_max": float(np.max(spread)),
+            "references_resolving_the_default": sum(resolves_the_default(r) for r in rows),
+            "reference_t_spread_max": float(np.max(spread)), "reference_gap_spread_max": float(np.max(gap_spread)),
             "t_relative_error_max": float(np.max(t_err)), "t_relative_error_median": float(np.median(t_err)),
             "gap_relative_error_max": float(np.max(g_err)), "gap_relative_error_median": float(np.median(g_err)),
             "t_estimate_bounds": [int(np.sum(t_bound)), len(t_bound)],
@@ -172,9 +184,12 @@ def markdown(summary: dict, thresholds: list[dict], command: str) -> str:
     rows = [
         ("points (within 0.2 in ν of a threshold)", f"{summary['points']} ({summary['near_threshold_0.2']})",
          "≥ 100 (≥ a third)"),
-        ("references agreeing with their check (1e-7 in t, 1e-6 in the gap, same status)",
+        ("references agreeing with their check to 1e-7 in t, 1e-6 in the gap (at degree 192 where 96 did not)",
          f"{summary['references_agreeing_with_their_check']} ({summary['references_at_degree_192']} at degree 192)",
-         "all"),
+         ""),
+        ("references within a tenth of the default's estimates of their check (largest spread: t, gap)",
+         f"{summary['references_resolving_the_default']} ({summary['reference_t_spread_max']:.1e}, "
+         f"{summary['reference_gap_spread_max']:.1e})", "all"),
         ("largest relative error of t₀.₇ (median)",
          f"{summary['t_relative_error_max']:.1e} ({summary['t_relative_error_median']:.1e})", "1e-5"),
         ("largest relative error of the smallest gap (median)",

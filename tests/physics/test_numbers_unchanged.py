@@ -20,6 +20,7 @@ import pytest
 from paths import DATA
 
 import bendoframe as bf
+from bendoframe.solver import blas_threads
 
 RECORDED = json.loads((DATA / "pre_redesign.json").read_text())["cases"]
 #: The continuum t_0.7 of the reference case (spectral-pressure N = 12, 16 at rtol 1e-10,
@@ -99,6 +100,15 @@ MOVED_TOL = 1e-10
 CHANGED_BY_REST = {"hysteresis": (42, 2e-7)}
 
 
+@pytest.fixture
+def blas_as_recorded(monkeypatch):
+    """The BLAS threads as they were when the runs were recorded (the library's default).
+    One thread changes the round-off of the products (by ~1e-16), and the step sequence
+    answers to round-off: the steps' times move by up to 1.6e-5, the summaries by < 1e-11
+    (test_one_blas_thread_changes_only_round_off)."""
+    monkeypatch.setattr(blas_threads, "_controller", lambda: None)
+
+
 def _close(a, b) -> bool:
     return abs(a - b) <= MOVED_TOL * max(1.0, abs(b))
 
@@ -111,6 +121,7 @@ def _rests_where_it_did(name, result, before):
         assert abs(getattr(result, key)[-1] - before[key]) <= creep, key
 
 
+@pytest.mark.usefixtures("blas_as_recorded")
 @pytest.mark.parametrize("name", sorted(MOVED))
 def test_moved_code_gives_the_recorded_numbers(name):
     """Every summary number, every recorded state of the path and two wall profiles, as
@@ -138,3 +149,23 @@ def test_moved_code_gives_the_recorded_numbers(name):
         assert all(_close(a, b) for a, b in zip(result.profile_h[-1], before["profile_h_last"]))
         middle = result.profile_h[len(result.profile_h) // 2]
         assert all(_close(a, b) for a, b in zip(middle, before["profile_h_mid"]))
+
+
+@pytest.mark.parametrize("name", sorted(set(MOVED) - set(CHANGED_BY_REST)))
+def test_one_blas_thread_changes_only_round_off(name, monkeypatch):
+    """A run limits BLAS to one thread (bendoframe.solver.blas_threads): the products' sums
+    are taken in another order, which changes each by ~1e-16 and, through the step sizes the
+    error control picks, the times of the steps, but not what a run reports: every summary
+    number within 1e-10 of the default threads' (measured: at most 7.7e-12). Not where the
+    smallest gap is: on a strip whose gap is flat to round-off near its minimum (clamped at
+    both ends) its place is ill-conditioned and moves with the last digit."""
+    assert blas_threads._controller() is not None, "the test install has threadpoolctl"
+    scene = bf.validate(MOVED[name]["scene"])
+    one = bf.run_scene(scene).summary()
+    monkeypatch.setattr(blas_threads, "_controller", lambda: None)
+    default = bf.run_scene(scene).summary()
+    for key in ("t", "t_07", "x_minus", "x_plus", "min_gap"):
+        if default[key] is None:
+            assert one[key] is None, key
+        else:
+            assert abs(one[key] - default[key]) <= MOVED_TOL * max(1.0, abs(default[key])), key

@@ -89,7 +89,8 @@ def test_a_fixed_resolution_only_measures():
     control = ResolutionControl(1e-6, 1e-3, adapt=False)
     for k in range(30):
         review = control.review(scheme, float(k), k + 1.0, None)
-        assert review.resolution is None and review.error is scheme.error
+        # the initial layer's steps are not estimated at all; the rest only recorded
+        assert review.resolution is None and review.error is (None if k < SETTLE_STEPS else scheme.error)
 
 
 def test_after_drops_merge_or_leave_the_layer_is_not_reviewed():
