@@ -15,6 +15,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.results.result import Result
 from bendoframe.scenes import runner, scene_io
@@ -122,7 +123,8 @@ def sweep(
     ``if __name__ == "__main__":``). Further keywords override the base scene as in
     :func:`run`. Needs the ``sweep`` extra.
     """
-    from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
+    with needs("bendoframe.sweep", "sweep"):
+        from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 
     data = with_overrides(scene_mapping(base), None, keywords)
     with tempfile.TemporaryDirectory(prefix="bendoframe-sweep-") as scratch:

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import re
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
 
 _FENCE = re.compile(
@@ -120,9 +121,11 @@ def _instrument(code: str, first_line: int) -> tuple[str, dict[int, str]]:
     return "\n".join(lines) + "\n", claims
 
 
-def run_page(page: Path, with_slow: bool = False) -> int:
+def run_page(page: Path, with_slow: bool = False, before_block: Callable[[str], None] | None = None) -> int:
     """Run ``page``'s blocks in one namespace, checking every claimed print; return the
-    number of claims checked (a claimed line that never printed is an error too)."""
+    number of claims checked (a claimed line that never printed is an error too).
+    ``before_block`` is called with the page's text up to the end of each block before it
+    runs (:mod:`docs_extras` grants there the extras the text has named)."""
     text = page.read_text()
     claims: dict[int, str] = {}
     calls: dict[int, int] = defaultdict(int)
@@ -142,6 +145,8 @@ def run_page(page: Path, with_slow: bool = False) -> int:
     for block in blocks(text):
         if block["marker"] == "skip" or (block["marker"] == "slow" and not with_slow):
             continue
+        if before_block is not None:
+            before_block(text[: block.end("code")])
         line = text[: block.start("code")].count("\n") + 1
         code, found = _instrument(block["code"], line)
         claims.update(found)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
+from bendoframe.extras import needs, require
 from bendoframe.host.manager import Plugins
 
 
@@ -38,20 +39,17 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if problem:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
-    try:  # matplotlib loads only for this command
+    if out.suffix.lower() == ".mp4":  # said before a scene is run, not after
+        require("bendoframe animate to an MP4", "imageio_ffmpeg", extra="video", instead="or write a .gif")
+    with needs("bendoframe animate", "plots"):  # matplotlib loads only for this command
         from bendoframe.results.plots.animation import animate
-    except ImportError as exc:
-        print(f"bendoframe: animate needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
-        return 2
 
     result = load_or_run(args, plugins)
     if without_profiles(result, "animate"):
         return 2
     try:
-        animate(result, out, fps=args.fps, duration=args.duration)
-    except ImportError as exc:  # an MP4 without imageio-ffmpeg
-        print(f"bendoframe: {exc}", file=sys.stderr)
-        return 2
+        with needs("bendoframe animate", "plots"):  # pillow writes the GIF
+            animate(result, out, fps=args.fps, duration=args.duration)
     except OSError as exc:
         print(f"bendoframe: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)
         return 2

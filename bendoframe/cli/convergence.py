@@ -17,6 +17,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import load_scene
 from bendoframe.studies.convergence.quantities import SPECS, parse_quantity
@@ -113,10 +114,8 @@ def register(subparsers) -> None:
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
-    try:  # tqdm and matplotlib: only for this command
+    with needs("bendoframe convergence", "convergence"):  # tqdm, matplotlib: only for this command
         from bendoframe.studies.convergence import study, work_precision
-    except ImportError as exc:
-        raise ImportError(f"{exc}; install them with: pip install 'bendoframe[convergence]'") from None
     scene = load_scene(args.scene, args.overrides, plugins)
     try:
         table = study(

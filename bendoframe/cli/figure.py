@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from bendoframe.cli import interrupts
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.discretiser import Discretiser
 
@@ -80,11 +81,8 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if problem:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
-    from bendoframe.studies.figures import (  # matplotlib loads only for this command
-        FIGURES,
-        Settings,
-        scheme_of,
-    )
+    with needs("bendoframe figure", "figures"):  # pandas, matplotlib: only for this command
+        from bendoframe.studies.figures import FIGURES, Settings, scheme_of
 
     settings = Settings(
         quick=args.quick,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import os
 import sys
@@ -11,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bendoframe.extras import require
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import SceneError, apply_overrides, read_mapping, validate
 
@@ -81,8 +81,10 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
                                  ("--steps", args.steps, 2), ("--f-scale", args.f_scale, 1e-300)):
         if value is not None and not value >= minimum:
             raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
-    if args.posterior and importlib.util.find_spec("emcee") is None:
-        raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
+    if args.posterior:  # said now, not after the fit's minutes
+        require("bendoframe fit --posterior", "emcee", extra="fit")
+    if args.plot or args.corner:
+        require(f"bendoframe fit {'--plot' if args.plot else '--corner'}", "matplotlib", extra="plots")
     raw = apply_overrides(read_mapping(args.scene), list(args.overrides))
     mapping = fit_mapping(raw, validate(raw, plugins))
     free = parse_free(args.free)

@@ -1,18 +1,22 @@
 """The ``bendoframe`` command line.
 
 Bad input exits with status 2 and one line naming the file, the field or the flag, never a
-traceback. An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what
-was kept; a closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything
-else is a bug: its traceback, then one line naming the plugin or module it came from, and
-exit status 1.
+traceback; so does a missing optional package (:mod:`bendoframe.extras`: the line names
+the feature, the package and the extra to install), and an input file that is not there.
+An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what was kept; a
+closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything else is a
+bug, any other ``ImportError`` too: its traceback, then one line naming the plugin or
+module it came from, and exit status 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import stat
 import sys
 import traceback
+from pathlib import Path
 
 from pydantic import ValidationError
 
@@ -29,11 +33,14 @@ from bendoframe.cli import (
     run,
     sweep,
 )
+from bendoframe.cli.result_source import ResultFileError
+from bendoframe.extras import OptionalDependencyError
 from bendoframe.host.blame import culprit
 from bendoframe.host.manager import PluginImportError, Plugins, load_plugins
 from bendoframe.host.provenance import package_version
 from bendoframe.host.registry import DuplicatePluginError, UnknownPluginError
 from bendoframe.results.atomic_file import OutputPathError
+from bendoframe.scenes.input_limits import shorten
 from bendoframe.scenes.scene_io import SceneError, format_errors, one_line, scene_file
 
 #: Each module adds its parser with ``register(subparsers)``; its handler is ``set_defaults(func=...)``.
@@ -74,14 +81,29 @@ def _error(message: str) -> int:
     return 2
 
 
+def _input_file(argument: str) -> Path:
+    """The file a scene, result or sweep argument names (``example:NAME`` resolved): one
+    that does not exist, or a directory, is said to be so, not called an invalid scene."""
+    path = scene_file(argument)
+    try:
+        found = path.stat()
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{shorten(argument)}: no such file") from None
+    except (OSError, ValueError):  # a NUL, a name too long, no permission: the reader says which
+        return path
+    if stat.S_ISDIR(found.st_mode):
+        raise IsADirectoryError(f"{shorten(argument)}: a directory, not a file")
+    return path
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     interrupts.install()
     plugins = None
     try:
-        for name in ("scene", "result"):  # a packaged example, example:NAME, is its file from here on
+        for name in ("scene", "result", "sweep"):  # a packaged example, example:NAME, is its file from here on
             if isinstance(getattr(args, name, None), str):
-                setattr(args, name, str(scene_file(getattr(args, name))))
+                setattr(args, name, str(_input_file(getattr(args, name))))
         plugins = load_plugins(tuple(args.plugin))
         status = args.func(args, plugins)
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below
@@ -90,7 +112,8 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"invalid scene: {exc}")
     except ValidationError as exc:
         return _error(f"invalid input: {format_errors(exc)}")
-    except (OutputPathError, DuplicatePluginError, UnknownPluginError, PluginImportError, ImportError, FileNotFoundError) as exc:
+    except (OutputPathError, ResultFileError, DuplicatePluginError, UnknownPluginError, PluginImportError,
+            OptionalDependencyError, FileNotFoundError, IsADirectoryError) as exc:
         return _error(str(exc))
     except BrokenPipeError:
         # the reader went away (``| head``): nothing more to say, and nobody to say it to

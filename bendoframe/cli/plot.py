@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from bendoframe.cli.result_source import add_source, load_or_run, without_profiles
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 
 
@@ -19,11 +20,8 @@ def register(subparsers) -> None:
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
-    try:  # matplotlib loads only for this command
+    with needs("bendoframe plot", "plots"):  # matplotlib loads only for this command
         from bendoframe.results.plots.run_figure import FORMATS, draw
-    except ImportError as exc:
-        print(f"bendoframe: plot needs matplotlib: pip install 'bendoframe[plots]' ({exc})", file=sys.stderr)
-        return 2
     out = Path(args.output or Path(args.result).with_suffix(".png").name)
     if out.suffix.lower() not in FORMATS:
         print(f"bendoframe: --output: a plot is {', '.join(FORMATS)} (got {out.name!r})", file=sys.stderr)

@@ -11,10 +11,14 @@ from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
 from bendoframe.results.result import Result
 from bendoframe.scenes.runner import run_scene
-from bendoframe.scenes.scene_io import SceneError, load_scene
+from bendoframe.scenes.scene_io import load_scene
 from bendoframe.solver.observers import Progress
 
 SCENE_SUFFIXES = (".toml", ".json", ".yaml", ".yml")
+
+
+class ResultFileError(ValueError):
+    """RESULT names no readable result file (or ``--set`` was given for one): one line, exit 2."""
 
 
 def add_source(p: argparse.ArgumentParser) -> None:
@@ -35,13 +39,13 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
         finally:
             progress.close()
     if args.overrides:
-        raise SceneError(f"--set applies to a scene, not to the result file {path.name}")
+        raise ResultFileError(f"--set applies to a scene, not to the result file {path.name}")
     if not path.is_file():
-        raise SceneError(f"{args.result}: no such result file")
+        raise ResultFileError(f"{args.result}: not a regular file")
     try:
         return Result.load(path)
     except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
-        raise SceneError(f"{path.name}: not a bendoframe result file ({type(exc).__name__})") from None
+        raise ResultFileError(f"{path.name}: not a bendoframe result file ({type(exc).__name__})") from None
 
 
 def without_profiles(result: Result, task: str) -> bool:

@@ -75,8 +75,26 @@ def _train(summary: dict) -> list[str]:
     return lines
 
 
-def _text(summary: dict, saved: Path | None, train: bool = False) -> str:
-    """The summary as aligned lines; a train's (``train``) with its drops and events."""
+def _gaps(summary: dict, opens: bool) -> list[str]:
+    """The smallest gap, where and when (a start-up transient shows as a tiny t); for strips
+    that open (nu < 0, where the smallest gap is the undeformed one) the widest too."""
+    num = _num
+
+    def when(t: float) -> str:
+        seconds = None if t is None or "capillary_time_s" not in summary else t * summary["capillary_time_s"]
+        return f"t = {num(t)}" + ("" if seconds is None else f" ({num(seconds)} s)")
+
+    smallest = _estimated(summary["min_gap"], summary["min_gap_error"])
+    lines = [f"min gap       {smallest} at x = {num(summary['min_gap_x'])}, {when(summary['min_gap_t'])}"]
+    if opens and summary.get("max_gap") is not None:
+        lines.append(f"max gap       {num(summary['max_gap'])} at x = {num(summary['max_gap_x'])}, "
+                     f"{when(summary['max_gap_t'])}  (of the kept profiles: nu < 0 opens the strips)")
+    return lines
+
+
+def _text(summary: dict, saved: Path | None, train: bool = False, opens: bool = False) -> str:
+    """The summary as aligned lines; a train's (``train``) with its drops and events; for
+    strips that open (``opens``: nu < 0) with the widest gap."""
     num = _num
     lines = [
         f"status        {summary['status']}" + (f"  ({summary['message']})" if summary["message"] else ""),
@@ -86,7 +104,7 @@ def _text(summary: dict, saved: Path | None, train: bool = False) -> str:
         f"x_-, x_+      {num(summary['x_minus'])}, {num(summary['x_plus'])}",
         *(_train(summary) if train else []),
         f"volume drift  {num(summary['volume_drift'], '.2e')}",
-        f"min gap       {_estimated(summary['min_gap'], summary['min_gap_error'])} at x = {num(summary['min_gap_x'])}",
+        *_gaps(summary, opens),
         *_resolution(summary.get("resolution")),
         f"wall time     {num(summary['wall_s'], '.3f')} s ({summary['steps']} steps)",
         *(f"warning       {w}" for w in summary.get("warnings", [])),
@@ -148,7 +166,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if args.json:
         print(json.dumps({**summary, "result": str(saved) if saved else None}))
     else:
-        print(_text(summary, saved, train=len(scene.drops) > 1))
+        print(_text(summary, saved, train=len(scene.drops) > 1, opens=scene.bendability < 0))
     if result.status == Status.INTERRUPTED:
         kept = f"the path to t = {summary['t']:.6g} is saved in {saved}" if saved else "nothing was saved"
         return interrupts.report(f"{kept} (status interrupted)" + (f"; {problem}" if problem else ""))

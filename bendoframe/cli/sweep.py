@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from bendoframe.cli import interrupts
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import one_line
 
@@ -44,12 +45,9 @@ def register(subparsers) -> None:
 
 
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
-    from bendoframe.studies.sweep import (  # pandas, pyarrow: only for this command
-        SweepError,
-        load_sweep,
-        run_sweep,
-    )
-    from bendoframe.studies.sweep.record import ERROR
+    with needs("bendoframe sweep", "sweep"):  # pandas, pyarrow, tqdm: only for this command
+        from bendoframe.studies.sweep import SweepError, load_sweep, run_sweep
+        from bendoframe.studies.sweep.record import ERROR
 
     if args.jobs is not None and args.jobs < 1:
         print(f"bendoframe: --jobs must be >= 1 (got {args.jobs})", file=sys.stderr)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from bendoframe.extras import needs
 from bendoframe.interfaces.status import Status
 from bendoframe.results import drop_paths, error_estimate, result_view
 from bendoframe.results.atomic_file import write_atomic
@@ -157,6 +158,7 @@ class Result(Trajectory):
             "min_gap": float(self.min_gap[i]),
             "min_gap_x": float(self.min_gap_x[i]),
             "min_gap_t": float(self.t[i]),
+            **result_view.widest_gap(self),
             "t_07_error": self.t_X_error(0.7),
             "min_gap_error": self.min_gap_error,
             "resolution": error_estimate.resolutions_used(self),
@@ -246,7 +248,8 @@ class Result(Trajectory):
 
     def plot(self, path: str | Path | None = None, snapshots: int = 4) -> Figure:
         """The run in one figure (needs matplotlib): :func:`bendoframe.results.plots.run_figure.draw`."""
-        from bendoframe.results.plots.run_figure import draw
+        with needs("Result.plot", "plots"):
+            from bendoframe.results.plots.run_figure import draw
 
         return draw(self, path, snapshots=snapshots)
 

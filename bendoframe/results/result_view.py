@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bendoframe.extras import needs
 from bendoframe.results import drop_paths
 
 if TYPE_CHECKING:
@@ -108,6 +109,18 @@ def drop_intervals(result: Result, t: float) -> list[tuple[int, float, float]]:
     return out
 
 
+def widest_gap(result: Result) -> dict[str, float | None]:
+    """The largest half-gap h among the kept wall profiles, where and when: the number to
+    read for a drop that does not wet (nu < 0), whose pressure pushes the strips apart, so
+    that the smallest gap is the undeformed one at the clamp, or a start-up transient just
+    below it. ``None`` each when the run kept no profiles."""
+    if result.profile_t.size == 0:
+        return {"max_gap": None, "max_gap_x": None, "max_gap_t": None}
+    k, j = np.unravel_index(int(np.argmax(result.profile_h)), result.profile_h.shape)
+    return {"max_gap": float(result.profile_h[k, j]), "max_gap_x": float(result.profile_x[j]),
+            "max_gap_t": float(result.profile_t[k])}
+
+
 def hermite(t, t0, t1, x0, x1, v0, v1) -> float:
     """The cubic through (t0, x0) and (t1, x1) with slopes v0 and v1, at t."""
     dt = t1 - t0
@@ -147,12 +160,8 @@ def to_dataframe(result: Result) -> pd.DataFrame:
     ``min_gap``, ``min_gap_x``; for a laboratory run also ``t_s`` (seconds) and
     ``x_minus_mm``, ``x_plus_mm``.
     """
-    try:
+    with needs("Result.to_dataframe", "sweep"):
         import pandas as pd
-    except ImportError:
-        raise ImportError(
-            "Result.to_dataframe needs pandas: pip install 'bendoframe[sweep]'"
-        ) from None
     back, front = speeds(result)
     table = pd.DataFrame(
         {

@@ -111,7 +111,7 @@ def _read(drop: TrainDrop, i: int, lab: Laboratory | None) -> tuple[TrainDrop, f
             raise ValueError(f"{where} = {drop.volume:.6g}: V_hat must lie in (0, 1]")
         return drop, drop.volume
     try:
-        volume = to_unit(drop.volume, "uL", "a volume")
+        volume = to_unit(drop.volume, "uL", "a volume", where)
     except ValueError as exc:
         raise ValueError(f"{where}: {exc}") from None
     if volume <= 0.0:

@@ -5,13 +5,18 @@ the run then ends ``walls_touch`` at t = 4e-9 without a word. A channel whose |n
 :data:`MAX_BENDABILITY` or whose V_hat is below :data:`MIN_RELATIVE_VOLUME` is refused;
 the message tries each field read in the units people most often mean instead (mm or um
 for a length, GPa for a modulus, mPa s, mN/m, m^3 for a volume) and names the first one
-that brings both groups back into range. Each drop of a train (``[[drops]]``) is checked
-the same way, its message naming its own field (:func:`check_drop_volume`).
+that brings both groups back into range. A drop longer than the channel (V_hat > 1) cannot
+be placed at all: ``drop_volume = "2 ml"`` for 2 uL gives V_hat = 34 in the paper's channel,
+and the run would end in ``x_-(0) = -33.8 must be >= 0``; it is refused naming the field,
+and when V_hat is beyond :data:`SLIP_RELATIVE_VOLUME` the volume a thousandth as large
+(mL typed for uL, or a bare number in nL) is offered. Each drop of a train (``[[drops]]``)
+is checked the same way, its message naming its own field (:func:`check_drop_volume`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -21,6 +26,11 @@ if TYPE_CHECKING:
 MAX_BENDABILITY = 1e4
 #: V_hat below this is a drop shorter than 1e-4 of the channel
 MIN_RELATIVE_VOLUME = 1e-4
+#: V_hat above this is a drop longer than the channel, which it cannot fit in
+MAX_RELATIVE_VOLUME = 1.0
+#: V_hat above this is no drop measured a little long but a unit slip: a factor of 1000
+#: (mL for uL) takes the paper's drops (V_hat 0.05 to 0.5) to 50 to 500
+SLIP_RELATIVE_VOLUME = 10.0
 
 #: field -> [(factor from what was typed to the field's unit, how it would be written)]
 _LIKELY = {
@@ -33,6 +43,12 @@ _LIKELY = {
     "viscosity": [(1e-3, "mPa s")],
     "drop_volume": [(1e9, "m^3"), (1e-3, "nL")],
     "drop_length": [(1e-3, "mm"), (1e-6, "um")],
+}
+#: the drop's field -> [(factor to the value likely meant, its unit, that unit in the field's)]:
+#: what a drop far longer than the channel was likely meant to be
+_SMALLER = {
+    "drop_volume": [(1e-3, "uL", 1.0), (1e-6, "uL", 1.0)],  # mL, L typed for uL (or bare nL, pL)
+    "drop_length": [(1e-3, "mm", 1e-3)],  # a bare number in mm (m is the field's unit)
 }
 _BARE_UNIT = {"length": "m", "width": "m", "strip_thickness": "m", "wall_separation": "m",
               "youngs_modulus": "Pa", "surface_tension": "N/m", "viscosity": "Pa s",
@@ -52,7 +68,8 @@ def _groups(lab: Laboratory) -> tuple[float, float | None]:
 
 
 def _plausible(nu: float, V: float | None) -> bool:
-    return math.isfinite(nu) and abs(nu) <= MAX_BENDABILITY and (V is None or V >= MIN_RELATIVE_VOLUME)
+    return math.isfinite(nu) and abs(nu) <= MAX_BENDABILITY and (
+        V is None or MIN_RELATIVE_VOLUME <= V <= MAX_RELATIVE_VOLUME)
 
 
 def _suspects(lab: Laboratory) -> list[str]:
@@ -81,6 +98,11 @@ def check_plausible(lab: Laboratory) -> None:
                          f"did you mean {gamma:g} mN/m? give \"{gamma:g} mN/m\"")
     if _plausible(nu, V):
         return
+    drop = "drop_volume" if lab.drop_volume is not None else "drop_length"
+    if V is not None and V > MAX_RELATIVE_VOLUME and not set(_suspects(lab)) - {drop}:
+        # the channel is a bench's: the drop's own field is the one to blame
+        V_of = lab.relative_volume_of if drop == "drop_volume" else (lambda length: length / lab.length)
+        raise _too_long(f"laboratory.{drop}", getattr(lab, drop), _BARE_UNIT[drop], V_of, _SMALLER[drop])
     bad_nu = not (math.isfinite(nu) and abs(nu) <= MAX_BENDABILITY)
     problem = f"nu = {nu:.2g}" if bad_nu else f"V_hat = {V:.2g}"
     for name in _suspects(lab):
@@ -95,16 +117,35 @@ def check_plausible(lab: Laboratory) -> None:
                     f"{_TYPICAL[n][0]:g} .. {_TYPICAL[n][1]:g}" for n in _suspects(lab))
     raise ValueError(
         f"laboratory: {problem} is outside any experiment (|nu| <= {MAX_BENDABILITY:g}, "
-        f"V_hat >= {MIN_RELATIVE_VOLUME:g}): check the units (bare numbers are SI, the drop "
-        f"volume in uL){'; ' + odd if odd else ''}"
+        f"{MIN_RELATIVE_VOLUME:g} <= V_hat <= {MAX_RELATIVE_VOLUME:g}): check the units (bare numbers "
+        f"are SI, the drop volume in uL){'; ' + odd if odd else ''}"
     )
+
+
+def _too_long(where: str, value: float, unit: str, V_of: Callable[[float], float],
+              smaller: list[tuple[float, str, float]]) -> ValueError:
+    """The refusal of a drop of ``value`` (in ``unit``) longer than the channel: V_hat =
+    ``V_of(value)`` > 1; beyond :data:`SLIP_RELATIVE_VOLUME`, with the first of ``smaller``
+    that makes it a drop of the bench."""
+    V = V_of(value)
+    said = (f"{where} = {value:g} {unit} gives V_hat = {V:.3g}: a drop {V:.3g} times as long as the "
+            f"channel, which holds at most {1.0 / V_of(1.0):.3g} {unit}")
+    if V > SLIP_RELATIVE_VOLUME:
+        for factor, meant, size in smaller:
+            if MIN_RELATIVE_VOLUME <= V_of(value * factor) <= MAX_RELATIVE_VOLUME:
+                text = f"{value * factor / size:g} {meant}"
+                return ValueError(f"{said}; did you mean {text}? give \"{text}\"")
+    return ValueError(f"{said} (V_hat <= {MAX_RELATIVE_VOLUME:g})")
 
 
 def check_drop_volume(lab: Laboratory, volume: float, where: str) -> None:
     """Raise ``ValueError`` naming ``where`` (``drops.1.volume``) when a drop of ``volume``
-    microlitres is shorter than any experiment's in ``lab``'s channel, with the likelier unit
-    when one brings it into range (as :func:`check_plausible` does for ``drop_volume``)."""
+    microlitres is shorter than any experiment's in ``lab``'s channel, or longer than the
+    channel, with the likelier unit when one brings it into range (as :func:`check_plausible`
+    does for ``drop_volume``)."""
     V = lab.relative_volume_of(volume)
+    if V > MAX_RELATIVE_VOLUME:
+        raise _too_long(where, volume, "uL", lab.relative_volume_of, _SMALLER["drop_volume"])
     if V >= MIN_RELATIVE_VOLUME:
         return
     lo, hi = _TYPICAL["drop_volume"]

@@ -61,7 +61,7 @@ class Laboratory(BaseModel):
         if value is None and info.field_name in ("drop_volume", "drop_length"):
             return None
         unit, what = UNITS[info.field_name]
-        return to_unit(value, unit, what)
+        return to_unit(value, unit, what, f"laboratory.{info.field_name}")
 
     @model_validator(mode="after")
     def _consistent(self) -> Laboratory:

@@ -14,6 +14,8 @@ import tokenize
 from functools import lru_cache
 from typing import Any
 
+from bendoframe.extras import needs
+
 #: Longest string read as a quantity: a quantity is short, and an error echoes it.
 MAX_CHARS = 64
 
@@ -21,17 +23,12 @@ MAX_CHARS = 64
 @lru_cache(maxsize=1)
 def registry():
     """pint's unit registry (built once: building it takes a few tenths of a second)."""
-    try:
+    with needs("a quantity with units", "units"):
         import pint
-    except ImportError:
-        raise ValueError(
-            "a quantity with units needs pint: pip install 'bendoframe[units]' "
-            "(or give a bare number in the field's unit)"
-        ) from None
     return pint.UnitRegistry()
 
 
-def to_unit(value: Any, unit: str, what: str) -> float:
+def to_unit(value: Any, unit: str, what: str, field: str = "a quantity") -> float:
     """``value`` in ``unit``: a finite number as it is, a string with units converted.
 
     Parameters
@@ -42,18 +39,23 @@ def to_unit(value: Any, unit: str, what: str) -> float:
         The field's unit, in pint's spelling (``"m"``, ``"Pa*s"``, ``"uL"``, ``"degree"``).
     what
         The field's quantity, for messages (``"a length"``).
+    field
+        The field's name, for the message when pint is missing (``"laboratory.length"``).
 
     Raises
     ------
     ValueError
         For a boolean, a string without units, a string pint cannot read, the wrong
         dimensions, or a value that is not finite; the message says which.
+    OptionalDependencyError
+        For a string with units when pint is not installed: not a ``ValueError``, so that
+        validation stops at the first such field and says it once, not once per field.
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         # ValueError, not TypeError: pydantic reports a validator's ValueError against the field
         raise ValueError(f"expected a number in {unit} or a string with units, not {type(value).__name__}")  # noqa: TRY004
     if isinstance(value, str):
-        value = _parse(value, unit, what)
+        value = _parse(value, unit, what, field)
     number = float(value)
     if not math.isfinite(number):
         raise ValueError(f"must be finite, in {unit}")
@@ -64,7 +66,7 @@ def to_unit(value: Any, unit: str, what: str) -> float:
 _QUANTITY = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z\u00b5\u03bc\u00b0\u2126][\w\u00b5\u03bc\u00b0\u2126 */^\u00b7]*?)?\s*")
 
 
-def _parse(text: str, unit: str, what: str) -> float:
+def _parse(text: str, unit: str, what: str, field: str) -> float:
     if len(text) > MAX_CHARS:
         raise ValueError(f"a quantity is at most {MAX_CHARS} characters, e.g. '{_example(unit)}'")
     match = _QUANTITY.fullmatch(text)
@@ -73,8 +75,10 @@ def _parse(text: str, unit: str, what: str) -> float:
     number, unit_text = match.groups()
     if unit_text is None:
         raise ValueError(f"{text!r} has no unit: give a bare number (in {unit}) or a string such as '{_example(unit)}'")
-    ureg = registry()
-    import pint
+    with needs(f"{field} = {text!r}", "units", instead="or give bare numbers: SI, the drop volume in uL, "
+               "the contact angle in degrees"):
+        ureg = registry()
+        import pint
 
     try:
         given = ureg.parse_units(unit_text)

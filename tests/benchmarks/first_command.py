@@ -8,7 +8,9 @@ temporary file) and takes its wall time, start-up included; with ``--against`` t
 interpreters (two installs, e.g. the commit before and after a change) run alternately, so
 that a slow spell of a shared machine slows both alike. Bytecode is written and kept
 (``PYTHONDONTWRITEBYTECODE`` unset), as in an installed package; the first run of each is a
-warm-up and not counted. Reports the median and the quartiles.
+warm-up and not counted. Reports the median and the quartiles, with the repeats and the
+machine's load average before and after (on a shared machine the load decides much of the
+time: compare two installs with ``--against``, not two reports taken at different loads).
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     pythons = [args.python] + ([args.against] if args.against else [])
     times: dict[str, list[float]] = {python: [] for python in pythons}
+    print(f"{args.repeats} repeats (after a warm-up) of each of {len(pythons)} interpreter(s); {_load()}")
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "reference.npz"
         for python in pythons:
@@ -52,7 +55,14 @@ def main(argv: list[str] | None = None) -> int:
     for python, walls in times.items():
         q1, median, q3 = statistics.quantiles(walls, n=4) if len(walls) > 1 else walls * 3
         print(f"{python}: median {median:.2f} s (quartiles {q1:.2f}-{q3:.2f} s, {len(walls)} runs)")
+    print(f"after: {_load()}")
     return 0
+
+
+def _load() -> str:
+    """The load average over 1, 5 and 15 minutes, and the cores it is shared by."""
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f}, {five:.2f}, {fifteen:.2f} on {os.cpu_count()} cores"
 
 
 if __name__ == "__main__":

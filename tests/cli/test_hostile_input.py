@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bendoframe.cli  # imported before the children fork, so each starts warm
-import bendoframe.studies.sweep  # noqa: F401 - pandas and pyarrow too, for the sweep cases
+import bendoframe.studies.sweep.runner  # noqa: F401 - with pandas, pyarrow and tqdm, for the sweep cases
 from bendoframe.host.manager import default_plugins
 
 default_plugins()  # the plugin scan (seconds), done once here rather than in every child

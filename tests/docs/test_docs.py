@@ -2,21 +2,27 @@
 
 * Every hook in :mod:`bendoframe.interfaces.hookspecs`, and every one of its arguments, is on
   ``docs/plugin_hooks.md`` under a heading of its own (as datasette checks its hooks).
-* Every page's ``python`` blocks run, and every value a comment says a line prints is
-  checked to the digits shown (:mod:`docs_harness` has the rules and the markers).
+* Every page's ``python`` blocks, and the README's, run, and every value a comment says a
+  line prints is checked to the digits shown (:mod:`docs_harness` has the rules and the
+  markers), each page in a child process that has only the extras its text has named by
+  then (:mod:`docs_extras`): a block that needs matplotlib without saying so fails.
 """
 
 from __future__ import annotations
 
 import inspect
 import re
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import pytest
+from docs_extras import importable, named_extras, run_hiding
 from docs_harness import ClaimError, blocks, check_claim, run_page
-from paths import DOCS
+from paths import DOCS, ROOT
 
+from bendoframe.extras import EXTRAS
 from bendoframe.interfaces import hookspecs
+from bendoframe.studies.sweep.local import pool_context
 
 HOOKS_PAGE = DOCS / "plugin_hooks.md"
 
@@ -63,25 +69,53 @@ def test_every_documented_hook_exists() -> None:
 
 
 def pages() -> list[Path]:
-    return sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts)
+    return [ROOT / "README.md", *sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts)]
 
 
 def page_params():
     """One test per page with code; a page with slow blocks gets a second, slow, test."""
     for page in pages():
         markers = [b["marker"] for b in blocks(page.read_text())]
-        name = page.relative_to(DOCS).as_posix()
+        name = page.relative_to(DOCS if DOCS in page.parents else ROOT).as_posix()
         if any(m != "skip" for m in markers):
             yield pytest.param(page, False, id=name)
         if "slow" in markers:
             yield pytest.param(page, True, id=f"{name}-with-slow-blocks", marks=pytest.mark.slow)
 
 
+@pytest.fixture(scope="module")
+def page_process():
+    """One child per page, forked from the sweep's fork server (bendoframe and its plugins
+    imported, no optional package): a page costs a fork, not an interpreter's start."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=pool_context(), max_tasks_per_child=1) as pool:
+        yield pool
+
+
 @pytest.mark.parametrize(("page", "with_slow"), list(page_params()))
-def test_code_blocks_run_and_print_what_they_claim(page: Path, with_slow: bool, tmp_path, monkeypatch) -> None:
-    monkeypatch.chdir(tmp_path)  # a page may write files
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    run_page(page, with_slow)
+def test_code_blocks_run_and_print_what_they_claim(page: Path, with_slow: bool, tmp_path, page_process) -> None:
+    # in tmp_path: a page may write files
+    failure = page_process.submit(run_hiding, str(page), with_slow, str(tmp_path)).result()
+    assert failure is None, failure
+
+
+def test_an_extra_is_granted_once_the_text_names_it():
+    assert named_extras("pip install -e '.[plots,sweep]'") == {"plots", "sweep"}
+    assert named_extras("python -m pip install 'bendoframe[units]'") == {"units"}
+    assert named_extras('pip install -e ".[test]" runs the suite') == set()  # a tool, not a feature
+    assert named_extras("pip install 'bendoframe[all]'") == set(EXTRAS) - {"all"}
+    # an extra brings what its packages need: convergence's matplotlib brings pillow
+    assert {"matplotlib", "PIL", "tqdm"} <= importable(frozenset({"convergence"}))
+    assert "pandas" not in importable(frozenset({"convergence"}))
+
+
+def test_a_page_that_draws_without_naming_an_extra_fails(tmp_path: Path, page_process) -> None:
+    page = tmp_path / "draws.md"
+    page.write_text("```python\nimport bendoframe as bf\nprint(bf.__version__)  # ...\n```\n"
+                    "Drawing:\n\n```python\nimport matplotlib\n```\n")
+    failure = page_process.submit(run_hiding, str(page), False, str(tmp_path)).result()
+    assert failure is not None and "ModuleNotFoundError" in failure and "matplotlib" in failure
+    page.write_text(page.read_text().replace("Drawing:", "Drawing needs `pip install 'bendoframe[plots]'`:"))
+    assert page_process.submit(run_hiding, str(page), False, str(tmp_path)).result() is None
 
 
 def test_marker_syntax_is_understood() -> None:

@@ -194,6 +194,10 @@ def test_a_laboratory_train_gives_each_volume_with_units():
         ((2.0,), {"drop_length": "8 mm"}, "drops: V_hat is given twice, by laboratory.drop_length"),
         ((2.0, 50.0), {}, "drops.1.x_plus: x_plus - V_hat = x_-(0)"),  # 50 uL: V_hat = 0.86 > x_+(0) = 0.75
         ((2.0, 40.0), {}, "drops.1.x_plus: its rear meniscus"),  # V_hat = 0.69: x_-(0) = 0.06, behind drop 0
+        # millilitres for microlitres: a drop 34 channels long, named with the volume meant
+        (("2 uL", "2 ml"), {}, ('drops.1.volume = 2000 uL gives V_hat = 34.5: a drop 34.5 times as long as '
+                               'the channel, which holds at most 58.1 uL; did you mean 2 uL? give "2 uL"')),
+        ((70.0,), {}, "drops.0.volume = 70 uL gives V_hat = 1.21: a drop 1.21 times as long"),  # no slip to guess
     ],
 )
 def test_a_bad_laboratory_train_is_refused_naming_the_drop(volumes, lab, message):

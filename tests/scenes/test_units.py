@@ -100,6 +100,28 @@ def test_implausible_channels_are_refused_with_a_unit_hint(field, value, hint):
         lab_scene(**{field: value})
 
 
+@pytest.mark.parametrize(
+    ("field", "value", "start", "end"),
+    [
+        # mL typed for uL: V_hat = 34 would end the run in "x_-(0) = -33.8 must be >= 0"
+        ("drop_volume", "2 ml", ("laboratory.drop_volume = 2000 uL gives V_hat = 34.5: a drop 34.5 times as long "
+                                "as the channel, which holds at most 58.1 uL"), '; did you mean 2 uL? give "2 uL"'),
+        ("drop_volume", "20 mL", "laboratory.drop_volume = 20000 uL gives V_hat = 345:", 'did you mean 20 uL? give "20 uL"'),
+        ("drop_volume", 15000, "laboratory.drop_volume = 15000 uL gives", "did you mean 15 uL? give \"15 uL\""),  # bare nL
+        # a little long is not a unit slip: no guess, the channel's capacity instead
+        ("drop_volume", "70 uL", ("laboratory.drop_volume = 70 uL gives V_hat = 1.21: a drop 1.21 times as long as "
+                                 "the channel, which holds at most 58.1 uL"), " (V_hat <= 1)"),
+        ("drop_length", 8.1, "laboratory.drop_length = 8.1 m gives V_hat = 300:", 'did you mean 8.1 mm? give "8.1 mm"'),
+    ],
+)
+def test_a_drop_longer_than_the_channel_names_its_field_and_the_unit_meant(field, value, start, end):
+    lab = {k: v for k, v in WITH_UNITS.items() if k != "drop_volume"} | {field: value}
+    with pytest.raises(bf.SceneError) as err:
+        bf.validate({"laboratory": lab, "drop": {"x_plus": 0.7}})
+    message = str(err.value)
+    assert message.startswith(start) and message.endswith(end) and "\n" not in message, message
+
+
 def test_a_measured_drop_length_or_V_hat_replaces_the_volume():
     no_volume = {k: v for k, v in WITH_UNITS.items() if k != "drop_volume"}
     by_length = bf.validate({"laboratory": {**no_volume, "drop_length": "8.1 mm"}, "drop": {"x_plus": 0.7}})
@@ -112,12 +134,16 @@ def test_a_measured_drop_length_or_V_hat_replaces_the_volume():
         lab_scene(drop_length="8 mm")
 
 
-def test_a_string_without_pint_says_which_extra_to_install(monkeypatch):
+def test_a_string_without_pint_says_which_extra_to_install_once(monkeypatch):
     units.registry.cache_clear()
     monkeypatch.setitem(sys.modules, "pint", None)  # import pint now raises ImportError
     try:
-        with pytest.raises(bf.SceneError, match=r"bendoframe\[units\]"):
+        # the first field with a unit stops validation: the hint is said once, not per field
+        with pytest.raises(bf.OptionalDependencyError) as raised:
             lab_scene()
+        assert str(raised.value) == (
+            "laboratory.youngs_modulus = '63 GPa' needs pint: pip install 'bendoframe[units]' "
+            "(or give bare numbers: SI, the drop volume in uL, the contact angle in degrees)")
         # bare numbers need no pint
         assert bf.validate({"laboratory": SI, "drop": {"x_plus": 0.7}}).bendability > 0
     finally:

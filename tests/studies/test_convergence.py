@@ -382,3 +382,22 @@ def test_each_setting_sets_the_schemes_own_resolution_parameter():
     direct = bf.run_scene(bf.load_scene(REFERENCE, ["run.t_end=0.05", "numerics.discretiser.cells=12",
                                                     "numerics.rtol=1e-5", "numerics.atol=1e-7"]))
     assert row.value == direct.x_plus[-1]  # the same run: the same number, to the last bit
+
+
+def test_the_table_shows_the_reference_row_as_the_reference_not_as_an_error_of_zero():
+    """A geometric scheme's reference is its finest row: that row reads "ref", not
+    ``0.00e+00`` and infinite digits; the others keep their errors, the JSON its numbers."""
+    from bendoframe.studies.convergence.geometric import finest_estimate
+    from bendoframe.studies.convergence.reference import measure
+    from bendoframe.studies.convergence.table import ConvergenceTable
+
+    series = ("spectral-pressure", "Radau", 1e-10)
+    rows = [Row(Setting(*series, 1e-13, n, "degree"), "ok", value=v, summary=v, wall_s=0.1, stats={"steps": 9})
+            for n, v in ((8, 0.9720727394), (12, 0.9720732797))]
+    ref = finest_estimate(rows)
+    measure(rows, ref)
+    table = ConvergenceTable("t_X:0.7", "t_0.7", rows, ref, series, [], {}, {})
+    coarse, finest = table.format().splitlines()[3:5]
+    assert coarse.split()[6:8] == ["5.40e-07", "6.0"]
+    assert finest.split()[6:8] == ["ref", "-"] and "inf" not in finest
+    assert table.to_dict()["rows"][1]["error"] == 0.0  # the numbers themselves are unchanged

@@ -14,14 +14,17 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.results import drop_paths
 from bendoframe.results.plots.run_figure import draw_channel
 from bendoframe.results.plots.train_marks import EVENT_COLOUR, event_note, is_train
 from bendoframe.results.plots.units import axes_for
 from bendoframe.results.result import Result
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
 FORMATS = (".gif", ".mp4")
 #: Frames of 800 x 320 pixels: even sides, as H.264 in yuv420p needs.
@@ -93,7 +96,8 @@ def animate(result: Result, path: str | Path, fps: float = 10.0, duration: float
 
 
 def _write_gif(images, path: Path, fps: float) -> None:
-    from PIL import Image
+    with needs("a GIF animation", "plots"):
+        from PIL import Image
 
     pictures = [Image.fromarray(a) for a in images]
     # GIF delays are whole hundredths of a second: a frame shows for round(100 / fps) of them
@@ -103,10 +107,8 @@ def _write_gif(images, path: Path, fps: float) -> None:
 
 
 def _ffmpeg():
-    try:
+    with needs("an MP4 animation", "video", instead="or write a .gif"):
         import imageio_ffmpeg
-    except ImportError:
-        raise ImportError("an MP4 needs ffmpeg: pip install 'bendoframe[video]' (or write a .gif)") from None
     return imageio_ffmpeg
 
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from matplotlib.axes import Axes as MplAxes
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.results.plots.train_marks import (
     draw_paths,
     draw_speeds,
@@ -23,6 +22,10 @@ from bendoframe.results.plots.train_marks import (
 from bendoframe.results.plots.units import Axes, axes_for
 from bendoframe.results.result import Result
 from bendoframe.results.result_view import Wall
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.axes import Axes as MplAxes
+    from matplotlib.figure import Figure
 
 FORMATS = (".png", ".svg", ".pdf")
 DROP_COLOUR = "tab:blue"

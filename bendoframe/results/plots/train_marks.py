@@ -12,11 +12,14 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from matplotlib.axes import Axes as MplAxes
 
+from bendoframe.extras import needs
 from bendoframe.results import drop_paths
 from bendoframe.results.plots.units import Axes
 from bendoframe.results.result import Result
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.axes import Axes as MplAxes
 
 #: One colour per drop, by its place in the scene: the single drop's blue first; no red
 #: (the speed panel's) and no grey (the strips').

@@ -9,27 +9,44 @@
 - :mod:`.quantities` the quantities of interest (``t_X:0.7``, ``x_plus_final``,
   ``touch_time``, ``wall_shape:T``).
 
-:func:`study` needs tqdm and :func:`work_precision` matplotlib (the ``convergence`` extra);
-they are imported when first used, so the rest works without them.
+:func:`study` needs tqdm and :func:`work_precision` matplotlib (the ``convergence`` extra).
+Every name loads on first use: the rest works without them, and the command line, which
+reads :mod:`.quantities` to describe its options, starts without the study machinery.
 """
 
-from bendoframe.studies.convergence.quantities import Quantity, QuantityUndefined, parse_quantity
-from bendoframe.studies.convergence.richardson import (
-    RichardsonEstimate,
-    observed_order,
-    richardson,
-    significant_digits,
-)
-from bendoframe.studies.convergence.settings import Setting
-from bendoframe.studies.convergence.table import ConvergenceTable, Row, SeriesOrder
+from __future__ import annotations
 
-_LAZY = {"study": ".studies", "work_precision": ".plot"}
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from bendoframe.studies.convergence.plot import work_precision
+    from bendoframe.studies.convergence.quantities import (
+        Quantity,
+        QuantityUndefined,
+        parse_quantity,
+    )
+    from bendoframe.studies.convergence.richardson import (
+        RichardsonEstimate,
+        observed_order,
+        richardson,
+        significant_digits,
+    )
+    from bendoframe.studies.convergence.settings import Setting
+    from bendoframe.studies.convergence.studies import study
+    from bendoframe.studies.convergence.table import ConvergenceTable, Row, SeriesOrder
+
+#: Each name and the module (of this package) that defines it.
+_LAZY = {
+    "Quantity": ".quantities", "QuantityUndefined": ".quantities", "parse_quantity": ".quantities",
+    "RichardsonEstimate": ".richardson", "observed_order": ".richardson", "richardson": ".richardson",
+    "significant_digits": ".richardson", "Setting": ".settings", "ConvergenceTable": ".table",
+    "Row": ".table", "SeriesOrder": ".table", "study": ".studies", "work_precision": ".plot",
+}
 
 
-def __getattr__(name: str):
+def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        from importlib import import_module
-
         value = getattr(import_module(_LAZY[name], __name__), name)
         globals()[name] = value  # later look-ups find it without __getattr__
         return value

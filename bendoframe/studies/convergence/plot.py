@@ -13,12 +13,15 @@ import math
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.ticker import NullLocator
 
+from bendoframe.extras import needs
 from bendoframe.studies.convergence.richardson import magnitude
 from bendoframe.studies.convergence.table import ConvergenceTable
+
+with needs("bendoframe.studies.convergence.work_precision", "convergence"):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.ticker import NullLocator
 
 _MARKERS = "osD^vP*X<>"
 

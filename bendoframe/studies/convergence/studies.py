@@ -32,8 +32,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from tqdm import tqdm
-
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.discretiser import Discretiser
@@ -68,6 +67,9 @@ from bendoframe.studies.convergence.table import (
     ConvergenceTable,
     Row,
 )
+
+with needs("bendoframe.studies.convergence.study", "convergence"):
+    from tqdm import tqdm
 
 
 class _OverBudget(Exception):

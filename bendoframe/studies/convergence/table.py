@@ -153,9 +153,12 @@ class ConvergenceTable:
         lines = [f"quantity {self.label} ({self.quantity})", head, "-" * len(head)]
         for r in self.rows:
             s = r.setting
+            # the row the reference is (a geometric scheme's finest) says so, not "error 0, inf digits"
+            error, digits = ("ref".rjust(9), "-".rjust(6)) if self._is_reference(r) else \
+                (_fmt(r.error, "9.2e"), _fmt(r.digits, "6.1f"))
             lines.append(
                 f"{s.discretiser:<22} {s.method:<6} {s.rtol:>7.0e} {s.resolution:>{w}d} {r.status:<9} "
-                f"{_fmt(r.summary, '14.10g')} {_fmt(r.error, '9.2e')} {_fmt(r.digits, '6.1f')} "
+                f"{_fmt(r.summary, '14.10g')} {error} {digits} "
                 f"{_fmt(r.wall_s, '8.3f')} {_fmt(r.stats.get('steps'), '6d')}"
             )
         lines += ["", self._reference_line()]
@@ -179,6 +182,10 @@ class ConvergenceTable:
                 lines.append(f"  {s.discretiser} {s.method} rtol={s.rtol:.0e} {s.resolution_label}: "
                              f"{r.status}: {r.message}")
         return "\n".join(lines)
+
+    def _is_reference(self, row: Row) -> bool:
+        """Whether ``row``'s value is the reference itself (not an extrapolation from it)."""
+        return row.ok and row.error == 0.0 and row.setting.series == self.reference_series
 
     def _reference_line(self) -> str:
         """The reference, where it comes from and its observed order, in one line."""

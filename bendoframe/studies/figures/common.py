@@ -17,14 +17,16 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
-from matplotlib.figure import Figure
-
+from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, load_plugins
 from bendoframe.interfaces.discretiser import Discretiser
 from bendoframe.scenes.scene import Numerics
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.sweep.store import atomic_write_bytes
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)

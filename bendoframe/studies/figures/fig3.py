@@ -13,13 +13,16 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.scenes.laboratory import Laboratory
 from bendoframe.studies.figures.asymptotics import small_volume_prefactor, small_volume_t_X
 from bendoframe.studies.figures.common import FigureData, Settings, finish, run_grid
 from bendoframe.studies.sweep import t_X_column
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 X = 0.7
 FULL = {"volumes": [0.2, 0.3, 0.4, 0.5], "nus": [float(v) for v in np.geomspace(0.25, 10.0, 12)]}

@@ -13,12 +13,15 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.studies.figures.asymptotics import small_volume_prefactor
 from bendoframe.studies.figures.common import FigureData, Settings, finish, run_grid
 from bendoframe.studies.sweep import t_X_column
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 X = 0.7
 FULL = {"nus": [4.0, 5.0, 6.0, 7.0, 8.0, 9.0], "volumes": [0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5]}

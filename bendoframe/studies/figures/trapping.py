@@ -22,9 +22,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.host.manager import default_plugins
 from bendoframe.scenes.runner import build_model
 from bendoframe.scenes.scene_io import validate
@@ -32,6 +31,10 @@ from bendoframe.studies.figures.common import FigureData, Settings, finish
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.trapping import largest_resting_front
 from bendoframe.studies.trapping.authors import NUMERICS, VOLUME, authors_law, authors_scene
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 NU = 2.0  # the lambda map's bendability
 LAMBDA = 0.02  # the nu map's hysteresis

@@ -1,4 +1,4 @@
-"""Figures of a fit (matplotlib, the ``figures`` extra): the track against the best-fit
+"""Figures of a fit (matplotlib, the ``plots`` extra): the track against the best-fit
 model with the residuals below, and a corner plot of a posterior sample."""
 
 from __future__ import annotations
@@ -7,14 +7,16 @@ from pathlib import Path
 
 import numpy as np
 
+from bendoframe.extras import needs
 from bendoframe.studies.fit.fit_track import TrackFit
 
 
 def _pyplot():
-    import matplotlib
+    with needs("a fit's plots (bendoframe fit --plot, --corner)", "plots"):
+        import matplotlib
 
-    matplotlib.use("Agg")  # files only: no display is needed or wanted
-    import matplotlib.pyplot as plt
+        matplotlib.use("Agg")  # files only: no display is needed or wanted
+        import matplotlib.pyplot as plt
 
     return plt
 

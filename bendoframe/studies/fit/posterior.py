@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bendoframe.extras import needs
 from bendoframe.studies.fit.model_track import ModelTrack
 from bendoframe.studies.fit.workers import Workers
 
@@ -79,7 +80,8 @@ def sample(
     seed: int = 0,
 ) -> Posterior:
     """Run emcee's affine-invariant ensemble sampler from around ``best``."""
-    import emcee  # the fit extra: only for --posterior
+    with needs("a posterior (bendoframe fit --posterior)", "fit"):
+        import emcee
 
     ndim = model.n_free
     nwalkers = walkers or max(8, 4 * ndim)

@@ -5,7 +5,7 @@ a finite-difference Jacobian, the sides of the profiles and the walkers of a pos
 sample are independent model runs. With ``jobs > 1`` they go to a
 ``ProcessPoolExecutor`` started by :func:`bendoframe.studies.sweep.local.pool_context` (a fork
 server with bendoframe and its plugins preloaded), kept for the whole fit so workers start
-once. The pool needs the ``sweep`` extra; one job needs nothing.
+once. Neither needs an extra.
 """
 
 from __future__ import annotations
@@ -42,9 +42,7 @@ class Workers:
         if self.jobs == 1 or len(items) <= 1:
             return [fn(item) for item in items]
         if self._pool is None:
-            from bendoframe.studies.sweep.local import (
-                pool_context,  # the sweep extra, only when parallel
-            )
+            from bendoframe.studies.sweep.local import pool_context  # only when parallel
 
             self._pool = ProcessPoolExecutor(max_workers=self.jobs, mp_context=pool_context())
         out = list(self._pool.map(partial(_timed, fn), items))

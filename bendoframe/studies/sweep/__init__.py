@@ -9,25 +9,39 @@
 
 Optional dependencies (the ``sweep`` extra): pyarrow writes the Parquet table, pandas
 reads it back, tqdm draws the progress bar, dask[distributed] runs cases on a cluster.
+The names below load on first use, so that the pool of :mod:`.local` (a fit's workers
+use it) needs none of them.
 """
 
-from bendoframe.studies.sweep.cases import Case, expand
-from bendoframe.studies.sweep.record import run_case, t_X_column
-from bendoframe.studies.sweep.runner import SweepOutcome, run_sweep
-from bendoframe.studies.sweep.spec import SweepError, SweepSpec, load_sweep, sweep_from_mapping
-from bendoframe.studies.sweep.store import SweepStore, load_results
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from bendoframe.studies.sweep.cases import Case, expand
+    from bendoframe.studies.sweep.record import run_case, t_X_column
+    from bendoframe.studies.sweep.runner import SweepOutcome, run_sweep
+    from bendoframe.studies.sweep.spec import SweepError, SweepSpec, load_sweep, sweep_from_mapping
+    from bendoframe.studies.sweep.store import SweepStore, load_results
+
+#: Each name and the module (of this package) that defines it.
+_LAZY = {
+    "Case": ".cases", "expand": ".cases", "run_case": ".record", "t_X_column": ".record",
+    "SweepOutcome": ".runner", "run_sweep": ".runner", "SweepError": ".spec", "SweepSpec": ".spec",
+    "load_sweep": ".spec", "sweep_from_mapping": ".spec", "SweepStore": ".store", "load_results": ".store",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value  # later look-ups find it without __getattr__
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
-    "Case",
-    "SweepError",
-    "SweepOutcome",
-    "SweepSpec",
-    "SweepStore",
-    "expand",
-    "load_results",
-    "load_sweep",
-    "run_case",
-    "run_sweep",
-    "sweep_from_mapping",
-    "t_X_column",
+    "Case", "SweepError", "SweepOutcome", "SweepSpec", "SweepStore", "expand", "load_results",
+    "load_sweep", "run_case", "run_sweep", "sweep_from_mapping", "t_X_column",
 ]

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import socket
 
+from bendoframe.extras import needs
 from bendoframe.studies.sweep.cases import Case
 from bendoframe.studies.sweep.local import OnRecord
 from bendoframe.studies.sweep.record import lost_record, run_case
@@ -28,9 +29,10 @@ CONNECT_TIMEOUT_S = 10.0
 
 def connect(address: str, timeout: float = CONNECT_TIMEOUT_S):
     """A ``dask.distributed.Client`` of the scheduler at ``address``, or :class:`SweepError`."""
-    from dask.distributed import Client  # optional dependency: the sweep extra
-    from distributed.comm import parse_address
-    from distributed.comm.addressing import parse_host_port
+    with needs("a sweep on a Dask cluster (--scheduler)", "sweep"):
+        from dask.distributed import Client
+        from distributed.comm import parse_address
+        from distributed.comm.addressing import parse_host_port
 
     try:
         scheme, location = parse_address(address)
@@ -50,7 +52,8 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT_S):
 
 def run_dask(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, client) -> None:
     """Run the cases on the cluster of ``client`` (from :func:`connect`)."""
-    from dask.distributed import as_completed
+    with needs("a sweep on a Dask cluster (--scheduler)", "sweep"):
+        from dask.distributed import as_completed
 
     futures = client.map(
         run_case,

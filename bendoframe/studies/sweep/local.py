@@ -22,8 +22,10 @@ import signal
 import threading
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from multiprocessing import forkserver, resource_tracker
 from typing import Any
 
+from bendoframe.results.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import Case
 from bendoframe.studies.sweep.record import lost_record, run_case
 
@@ -41,13 +43,36 @@ def pool_context() -> multiprocessing.context.BaseContext:
 
     Both start workers from a clean, single-threaded process (``fork`` from a process with
     threads is unsafe); the fork server pays the imports and the plugin scan once per
-    program, not once per worker and sweep.
+    program, not once per worker and sweep. The fork server is started here, deaf to
+    Ctrl-C (:func:`_start_fork_server`).
     """
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
         context.set_forkserver_preload(["bendoframe.studies.sweep.warm"])
+        _start_fork_server()
         return context
     return multiprocessing.get_context("spawn")
+
+
+def _start_fork_server() -> None:
+    """Start the fork server (if it is not running) with SIGINT blocked.
+
+    Ctrl-C goes to the terminal's whole process group. The fork server takes a second or
+    two to import what it preloads, and a worker a moment to reach :func:`_worker_init`;
+    a Ctrl-C then raised ``KeyboardInterrupt`` in them and printed their tracebacks after
+    the sweep's own "interrupted" line. A blocked signal is inherited across the fork
+    server's exec and by every worker forked from it, so neither ever sees SIGINT (the
+    workers ignore it anyway, and are stopped by :func:`stop`); here the interrupt waits
+    until the server is started. The resource tracker is started first: starting it
+    unblocks SIGINT, whatever the mask was before.
+    """
+    resource_tracker.ensure_running()
+    with interrupts_held():
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            forkserver.ensure_running()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
 
 
 #: Pools tried for the cases of dead workers before they are handed over as ``lost``.
@@ -80,7 +105,11 @@ def _run_pool(
     )
     lost = []
     try:
-        pending: dict[Future, Case] = {pool.submit(run_case, c, plugin_modules): c for c in cases}
+        # the workers start as the cases are submitted: a Ctrl-C waits until each is started
+        # and known to the pool, which :func:`stop` then ends (a worker started after the
+        # interrupt would find the pool's queues gone, and say so with a traceback)
+        with interrupts_held():
+            pending: dict[Future, Case] = {pool.submit(run_case, c, plugin_modules): c for c in cases}
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:

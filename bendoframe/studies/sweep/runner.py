@@ -18,8 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
+from bendoframe.extras import needs
 from bendoframe.results.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import expand
 from bendoframe.studies.sweep.distributed import connect, run_dask
@@ -28,6 +27,9 @@ from bendoframe.studies.sweep.lock import DirectoryBusy, DirectoryLock
 from bendoframe.studies.sweep.record import LOST
 from bendoframe.studies.sweep.spec import SweepError, SweepSpec
 from bendoframe.studies.sweep.store import SweepStore
+
+with needs("bendoframe.studies.sweep", "sweep"):
+    from tqdm import tqdm
 
 
 @dataclass

@@ -29,13 +29,15 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
-import pyarrow as pa
-import pyarrow.parquet as pq
-
+from bendoframe.extras import needs
 from bendoframe.results.atomic_file import write_bytes_atomic
 from bendoframe.studies.sweep.cases import Case
 from bendoframe.studies.sweep.record import ERROR, FLOAT_FIELDS
+
+with needs("bendoframe.studies.sweep", "sweep"):
+    import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
 
 FORMAT = "bendoframe-sweep/1"
 #: Fields every stored record has (a part without them is invalid).
