@@ -14,7 +14,8 @@ from bendoframe.interfaces.resolution import SpatialError
 @dataclass
 class RunArrays:
     """What a run computed: one entry per recorded state (every accepted step, every state
-    change), and the wall profiles h(profile_x) at the times ``profile_t``.
+    change), and the wall profiles h(profile_x) at the times ``profile_t`` beside the
+    undeformed half-gap h0(profile_x) they deflect from (the geometry's).
 
     ``x_minus``, ``x_plus``, their speeds and ``volume`` are the drop's (a train's: its
     outermost menisci, and all its liquid); the ``drop_`` arrays hold every drop of the scene,
@@ -45,6 +46,8 @@ class RunArrays:
     profile_t: np.ndarray
     profile_x: np.ndarray
     profile_h: np.ndarray
+    #: The undeformed half-gap h0 at ``profile_x``: w = profile_h - profile_h0 is the deflection.
+    profile_h0: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -97,13 +100,16 @@ class Recorder:
         values = (float(t), xm, xp, back, front, system.volume(y), gap, where, deflection, resolution, rates, gaps)
         for name, value in zip(_PATH, values):
             c[name].append(value)
-        self._drops(system, t, y)
+        if len(system.labels) == 1:  # the drop is the system: its columns are the path's
+            self._drops(system, [[xm], [xp], [back], [front], [values[5]]])
+        else:
+            menisci, speeds = system.drop_menisci(y), system.drop_speeds(t, y)
+            self._drops(system, [menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], system.drop_volumes(y)])
 
-    def _drops(self, system: System, t: float, y: np.ndarray) -> None:
+    def _drops(self, system: System, columns: list) -> None:
         """Every drop's menisci, speeds and volume, in its scene column (NaN for the others)."""
         here = list(system.labels)
-        menisci, speeds, volumes = system.drop_menisci(y), system.drop_speeds(t, y), system.drop_volumes(y)
-        for name, values in zip(_DROPS, (menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], volumes)):
+        for name, values in zip(_DROPS, columns):
             row = np.full(self.drops, np.nan)
             row[here] = values
             self.per_drop[name].append(row)
@@ -113,8 +119,9 @@ class Recorder:
         """States recorded after the initial one."""
         return len(self.columns["t"]) - 1
 
-    def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray) -> RunArrays:
-        """The recorded path, with the wall profiles kept beside it."""
+    def arrays(self, profile_t: np.ndarray, profile_x: np.ndarray, profile_h: np.ndarray,
+               profile_h0: np.ndarray) -> RunArrays:
+        """The recorded path, with the wall profiles kept beside it and the undeformed half-gap."""
         drops = {name: np.array(rows).reshape(len(rows), self.drops) for name, rows in self.per_drop.items()}
         return RunArrays(**{name: np.array(v) for name, v in self.columns.items()}, **drops,
-                         profile_t=profile_t, profile_x=profile_x, profile_h=profile_h)
+                         profile_t=profile_t, profile_x=profile_x, profile_h=profile_h, profile_h0=profile_h0)

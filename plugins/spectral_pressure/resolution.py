@@ -33,9 +33,12 @@ from bendoframe.interfaces.resolution import Resolvable, SpatialError
 #: Degrees the comparison steps down by, and the rungs a run chooses from: multiples of it, so
 #: that a run meets few degrees and builds each one's maps once.
 STEP_DOWN = 4
-#: The lowest and highest degree the run may choose: the comparison needs a companion of at
-#: least degree 4, and the Params field allows 128.
-DEGREES = (8, 128)
+#: The lowest and highest degree the run may choose. A step costs nearly the same up to degree
+#: 20 (its Python overhead outweighs the algebra), so a run goes no lower than the degree it
+#: starts at; 128 resolves a gap closing to 1e-3 to 2e-4 of itself (a fixed degree may go to 256).
+DEGREES = (12, 128)
+#: The lowest degree whose error is estimated: its companion N - 4 must have degree 4 or more.
+ESTIMATED_FROM = 8
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).
 PLATEAU = 1e3 * np.finfo(float).eps
 _DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
@@ -63,9 +66,8 @@ def carry_map(n: int, m: int) -> np.ndarray:
     return out
 
 
-class ChangesDegree(Resolvable):
-    """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`:
-    the degree as a resolution the run may change (:class:`~bendoframe.interfaces.resolution.Resolvable`)."""
+class DegreeRungs(Resolvable):
+    """The degrees a run chooses from: multiples of STEP_DOWN within DEGREES."""
 
     resolution_range = DEGREES
 
@@ -75,9 +77,14 @@ class ChangesDegree(Resolvable):
     def finest_below(self, n: float) -> int:
         return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
 
+
+class ChangesDegree(DegreeRungs):
+    """Mixed into :class:`~bendoframe_plugins.spectral_pressure.system.SpectralPressureSystem`:
+    the degree as a resolution the run may change (:class:`~bendoframe.interfaces.resolution.Resolvable`)."""
+
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         N = self.N
-        if N < DEGREES[0]:  # no companion of degree 4 or more to compare with
+        if N < ESTIMATED_FROM:  # no companion of degree 4 or more to compare with
             return None
         a = np.abs(self.cheb._coeffs @ y[: N + 1])
         envelope = np.maximum.accumulate(a[::-1])[::-1]  # the largest coefficient from k on

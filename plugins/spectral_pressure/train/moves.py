@@ -12,7 +12,8 @@ the integrator's first step puts the merged drop's end pressures on the wetting 
 
 **Leaving.** A drop whose meniscus reaches x = 1 (or x = 0) leaves the channel: its load goes,
 the others keep their pressures and menisci, and each remaining drop's pressure is shifted by
-its own constant so that it keeps its volume: the quasi-static strip re-balances at once.
+its own constant so that it keeps its volume: the quasi-static strip re-balances at once. When
+none is left the run ends.
 
 **Another degree.** Each drop's polynomial is carried to the new degree as for one drop
 (:mod:`..resolution`), and every drop keeps its volume.
@@ -26,17 +27,18 @@ from types import MappingProxyType
 
 import numpy as np
 from bendoframe_plugins.spectral_pressure.resolution import (
-    DEGREES,
+    ESTIMATED_FROM,
     PLATEAU,
     STEP_DOWN,
     CarriedState,
+    DegreeRungs,
     carry_map,
 )
 from numpy.polynomial import chebyshev as C
 
 from bendoframe.interfaces.events import Transition
 from bendoframe.interfaces.model import DropAt, Model
-from bendoframe.interfaces.resolution import Resolvable, SpatialError
+from bendoframe.interfaces.resolution import SpatialError
 from bendoframe.interfaces.status import Status
 
 _DECAY_CAP = 0.9
@@ -67,10 +69,8 @@ def _with_drops(model: Model, drops: list[DropAt]) -> Model:
                  geometry=model.geometry, wetting=model.wetting, effects=model.effects)
 
 
-class TrainMoves(Resolvable):
+class TrainMoves(DegreeRungs):
     """Mixed into :class:`~.system.SpectralTrainSystem`: its transitions and its degree."""
-
-    resolution_range = DEGREES
 
     def transitions(self) -> list[Transition]:
         """Every dry gap between neighbours closing, and the outermost menisci reaching an end."""
@@ -111,6 +111,8 @@ class TrainMoves(Resolvable):
     def _left(self, t: float, y: np.ndarray, k: int, end: int):
         p, a, b = self.split(y)
         keep = [j for j in range(self.K) if j != k]
+        if not keep:  # the last drop left: the run ends
+            return None, None, {"drops": [self.labels[k]], "end": end}
         drops = [self._current(y)[j] for j in keep]
         state = np.concatenate([np.concatenate([p[j] for j in keep]), np.ravel([(a[j], b[j]) for j in keep])])
         system, held = train_system(_with_drops(self.model, drops), self.N, [self.labels[j] for j in keep],
@@ -119,17 +121,11 @@ class TrainMoves(Resolvable):
 
     # -- the degree --------------------------------------------------------------------
 
-    def coarsest_above(self, n: float) -> int:
-        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * -(-n // STEP_DOWN))))
-
-    def finest_below(self, n: float) -> int:
-        return int(min(DEGREES[1], max(DEGREES[0], STEP_DOWN * (n // STEP_DOWN))))
-
     def spatial_error(self, t: float, y: np.ndarray) -> SpatialError | None:
         """The single-drop estimate (:mod:`..resolution`) for every drop; the train's is the
         largest."""
         N = self.N
-        if N < DEGREES[0]:
+        if N < ESTIMATED_FROM:  # no companion of degree 4 or more
             return None
         p, _, _ = self.split(y)
         a = np.abs(p @ self.cheb._coeffs.T)
