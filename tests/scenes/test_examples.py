@@ -20,6 +20,14 @@ def test_every_packaged_example_validates_and_says_what_it_runs():
         bf.load_scene(f"{examples.PREFIX}{name}")
 
 
+def test_each_example_opens_with_a_one_line_summary():
+    """``bendoframe examples`` shows each first comment line: a whole sentence, not a line cut
+    mid-sentence."""
+    for name in examples.names():
+        summary = examples.summary(name)
+        assert summary.endswith(".") and len(summary) <= 100, (name, summary)
+
+
 def test_an_unknown_example_is_a_scene_error_listing_the_known_ones():
     with pytest.raises(bf.SceneError, match="example:reference"):
         bf.load_scene("example:nope")
