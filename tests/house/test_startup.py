@@ -16,10 +16,9 @@ from paths import EXAMPLES
 #: Packages that no step of a default run needs: fits, Radau, profile tables and the trapping
 #: analysis import them when used, ODE systems (finite volume, point force) scipy.sparse when
 #: built, and YAML scenes PyYAML when read; the command line describes the convergence study's
-#: options from its quantities alone, not its tables and extrapolation.
+#: options from its quantities alone, not its tables.
 NOT_FOR_A_RUN = ("scipy.optimize", "scipy.interpolate", "scipy.integrate", "scipy.sparse", "yaml",
-                 "bendoframe.studies.fit", "bendoframe.studies.sweep", "bendoframe.studies.convergence.table",
-                 "bendoframe.studies.convergence.richardson")
+                 "bendoframe.studies.fit", "bendoframe.studies.sweep", "bendoframe.studies.convergence.table")
 
 _PROBE = """
 import importlib.metadata, json, sys

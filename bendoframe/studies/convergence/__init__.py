@@ -10,14 +10,24 @@
   ``touch_time``, ``wall_shape:T``).
 
 :func:`study` needs tqdm and :func:`work_precision` matplotlib (the ``convergence`` extra).
-Every name loads on first use: the rest works without them, and the command line, which
-reads :mod:`.quantities` to describe its options, starts without the study machinery.
+The names load on first use (:mod:`bendoframe.studies.lazy_names`), those of
+:mod:`.richardson` aside: the rest works without the extra, and the command line, which reads
+:mod:`.quantities` to describe its options, starts without the study machinery.
 """
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+# loaded now, not on first use: the function richardson shares its name with its submodule,
+# which any import of the submodule would otherwise leave in its place (numpy only: cheap)
+from bendoframe.studies.convergence.richardson import (
+    RichardsonEstimate,
+    observed_order,
+    richardson,
+    significant_digits,
+)
+from bendoframe.studies.lazy_names import lazy_getattr
 
 if TYPE_CHECKING:
     from bendoframe.studies.convergence.plot import work_precision
@@ -26,32 +36,15 @@ if TYPE_CHECKING:
         QuantityUndefined,
         parse_quantity,
     )
-    from bendoframe.studies.convergence.richardson import (
-        RichardsonEstimate,
-        observed_order,
-        richardson,
-        significant_digits,
-    )
     from bendoframe.studies.convergence.settings import Setting
     from bendoframe.studies.convergence.studies import study
     from bendoframe.studies.convergence.table import ConvergenceTable, Row, SeriesOrder
 
-#: Each name and the module (of this package) that defines it.
-_LAZY = {
+__getattr__ = lazy_getattr(__name__, {
     "Quantity": ".quantities", "QuantityUndefined": ".quantities", "parse_quantity": ".quantities",
-    "RichardsonEstimate": ".richardson", "observed_order": ".richardson", "richardson": ".richardson",
-    "significant_digits": ".richardson", "Setting": ".settings", "ConvergenceTable": ".table",
-    "Row": ".table", "SeriesOrder": ".table", "study": ".studies", "work_precision": ".plot",
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(import_module(_LAZY[name], __name__), name)
-        globals()[name] = value  # later look-ups find it without __getattr__
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
+    "Setting": ".settings", "ConvergenceTable": ".table", "Row": ".table", "SeriesOrder": ".table",
+    "study": ".studies", "work_precision": ".plot",
+})
 
 __all__ = [
     "ConvergenceTable", "Quantity", "QuantityUndefined", "RichardsonEstimate", "Row",

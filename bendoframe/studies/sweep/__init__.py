@@ -15,8 +15,9 @@ use it) needs none of them.
 
 from __future__ import annotations
 
-from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from bendoframe.studies.lazy_names import lazy_getattr
 
 if TYPE_CHECKING:
     from bendoframe.studies.sweep.cases import Case, expand
@@ -25,21 +26,11 @@ if TYPE_CHECKING:
     from bendoframe.studies.sweep.spec import SweepError, SweepSpec, load_sweep, sweep_from_mapping
     from bendoframe.studies.sweep.store import SweepStore, load_results
 
-#: Each name and the module (of this package) that defines it.
-_LAZY = {
+__getattr__ = lazy_getattr(__name__, {
     "Case": ".cases", "expand": ".cases", "run_case": ".record", "t_X_column": ".record",
     "SweepOutcome": ".runner", "run_sweep": ".runner", "SweepError": ".spec", "SweepSpec": ".spec",
     "load_sweep": ".spec", "sweep_from_mapping": ".spec", "SweepStore": ".store", "load_results": ".store",
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(import_module(_LAZY[name], __name__), name)
-        globals()[name] = value  # later look-ups find it without __getattr__
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
+})
 
 __all__ = [
     "Case", "SweepError", "SweepOutcome", "SweepSpec", "SweepStore", "expand", "load_results",
