@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import os
 import sys
@@ -12,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bendoframe.extras import require
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import SceneError, apply_overrides, read_mapping, validate
 
@@ -134,11 +134,11 @@ def _check_extras(args: argparse.Namespace) -> None:
 
     if args.corner and not args.posterior:
         raise FitInputError("--corner draws the posterior's samples: add --posterior")
-    if args.posterior and importlib.util.find_spec("emcee") is None:
-        raise FitInputError("--posterior needs emcee: pip install 'bendoframe[fit]'")
+    if args.posterior:  # said now, not after the fit's minutes
+        require("bendoframe fit --posterior", "emcee", extra="fit")
     for name in ("--plot", "--corner"):
-        if getattr(args, name[2:]) and importlib.util.find_spec("matplotlib") is None:
-            raise FitInputError(f"{name} needs matplotlib: pip install 'bendoframe[plots]'")
+        if getattr(args, name[2:]):
+            require(f"bendoframe fit {name}", "matplotlib", extra="plots")
 
 
 def _chain_options(args: argparse.Namespace, n_free: int) -> dict:

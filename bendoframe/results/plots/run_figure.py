@@ -13,9 +13,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from matplotlib.axes import Axes as MplAxes
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.results.plots.speed_scale import fit_speeds
 from bendoframe.results.plots.supports import draw_supports, x_limits
 from bendoframe.results.plots.titles import figure_title
@@ -30,6 +29,10 @@ from bendoframe.results.plots.units import Axes, axes_for
 from bendoframe.results.plots.wall_view import STRIP_COLOUR, WallView, wall_view
 from bendoframe.results.result import Result
 from bendoframe.results.result_view import Wall
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.axes import Axes as MplAxes
+    from matplotlib.figure import Figure
 
 FORMATS = (".png", ".svg", ".pdf")
 DROP_COLOUR = "tab:blue"

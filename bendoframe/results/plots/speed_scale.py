@@ -15,7 +15,11 @@ leaves by, with an arrow and its peak value; where none does, the axis is matplo
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.axes import Axes as MplAxes
+
+from bendoframe.extras import needs
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.axes import Axes as MplAxes
 
 #: The percentiles, over the run's time, of the band of speeds the axis is built on.
 BULK = (5.0, 95.0)

@@ -9,12 +9,14 @@ written before the ends were recorded is drawn without marks.
 
 from __future__ import annotations
 
-from matplotlib.axes import Axes as MplAxes
-from matplotlib.patches import Rectangle
-
+from bendoframe.extras import needs
 from bendoframe.results.plots.units import Axes
 from bendoframe.results.plots.wall_view import STRIP_COLOUR, WallView
 from bendoframe.results.result import Result
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.axes import Axes as MplAxes
+    from matplotlib.patches import Rectangle
 
 #: Room beyond a held end for its mark, as a fraction of the strip's length.
 BEYOND = 0.04

@@ -19,13 +19,16 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
-from matplotlib.colors import ListedColormap, LogNorm
-from matplotlib.figure import Figure
-from matplotlib.patches import Patch
 
+from bendoframe.extras import needs
 from bendoframe.studies.figures.common import FigureData, Settings, finish, run_grid
 from bendoframe.studies.sweep import t_X_column
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.colors import ListedColormap, LogNorm
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
 X = 0.7
 TOUCH_X_PLUS0 = 0.6

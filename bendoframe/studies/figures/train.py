@@ -25,11 +25,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
-from matplotlib.figure import Figure
 
+from bendoframe.extras import needs
 from bendoframe.studies.figures.common import FigureData, Settings, finish
 from bendoframe.studies.figures.train_runs import Case, run_cases
+
+with needs("bendoframe.studies.figures", "figures"):
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 NU = 5.0
 FRONT = 0.75

@@ -9,15 +9,17 @@ from pathlib import Path
 import numpy as np
 from scipy.ndimage import gaussian_filter
 
+from bendoframe.extras import needs
 from bendoframe.studies.fit.fit_track import TrackFit
 from bendoframe.studies.fit.posterior_summary import LEVELS, credible_intervals
 
 
 def _pyplot():
-    import matplotlib
+    with needs("a fit's plots (bendoframe fit --plot, --corner)", "plots"):
+        import matplotlib
 
-    matplotlib.use("Agg")  # files only: no display is needed or wanted
-    import matplotlib.pyplot as plt
+        matplotlib.use("Agg")  # files only: no display is needed or wanted
+        import matplotlib.pyplot as plt
 
     return plt
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bendoframe.extras import needs
 from bendoframe.studies.fit.errors import FitInputError
 from bendoframe.studies.fit.fit_track import TrackFit
 from bendoframe.studies.fit.model_track import ModelTrack
@@ -113,7 +114,8 @@ def sample(
     ``log_probability`` must be picklable when ``workers`` has a pool; ``on_step`` is
     called with the steps done after each step (a progress bar).
     """
-    import emcee  # the fit extra: only for --posterior
+    with needs("a posterior (bendoframe fit --posterior)", "fit"):
+        import emcee
 
     ndim = len(free)
     nwalkers = walkers or default_walkers(ndim)
