@@ -33,7 +33,8 @@ extensions = [
 ]
 source_suffix = {".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "**/_build", "README.md"]
+# figures/*.md are fragments that pages include (a generated table), not pages
+exclude_patterns = ["_build", "**/_build", "README.md", "figures/*.md"]
 
 # MyST: $...$ and $$...$$ math, \begin{align} blocks, ::: fences, definition lists, and
 # anchors on headings down to ### so pages can link to a hook's section.
@@ -88,11 +89,11 @@ _PLACEHOLDER = "% pages: filled in by docs/conf.py (PAGE_ORDER)"
 
 
 def on_disk(docs: Path = DOCS) -> list[str]:
-    """Every page's docname (``effects/index``) under ``docs``."""
+    """Every page's docname (``effects/index``) under ``docs`` (not the fragments in figures/)."""
     return sorted(
         p.relative_to(docs).with_suffix("").as_posix()
         for p in docs.rglob("*.md")
-        if "_build" not in p.parts and p.name != "README.md"
+        if "_build" not in p.parts and p.name != "README.md" and p.parent != docs / "figures"
     )
 
 

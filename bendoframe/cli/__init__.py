@@ -15,6 +15,6 @@ def blas_environment() -> None:
 
 blas_environment()
 
-from bendoframe.cli.main import main  # noqa: E402  (after the BLAS environment is set)
+from bendoframe.cli.main import main  # after the BLAS environment is set
 
 __all__ = ["blas_environment", "main"]

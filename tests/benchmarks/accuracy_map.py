@@ -188,8 +188,8 @@ def markdown(summary: dict, thresholds: list[dict], command: str) -> str:
          f"{summary['references_agreeing_with_their_check']} ({summary['references_at_degree_192']} at degree 192)",
          ""),
         ("references within a tenth of the default's estimates of their check (largest spread: t, gap)",
-         f"{summary['references_resolving_the_default']} ({summary['reference_t_spread_max']:.1e}, "
-         f"{summary['reference_gap_spread_max']:.1e})", "all"),
+         (f"{summary['references_resolving_the_default']} ({summary['reference_t_spread_max']:.1e}, "
+          f"{summary['reference_gap_spread_max']:.1e})"), "all"),
         ("largest relative error of t₀.₇ (median)",
          f"{summary['t_relative_error_max']:.1e} ({summary['t_relative_error_median']:.1e})", "1e-5"),
         ("largest relative error of the smallest gap (median)",
