@@ -40,10 +40,10 @@ def train_model(support, drops, nu: float, geometry=None, wetting=None) -> Model
 
 def run_train(system, t_end: float = 1e5, rtol: float = 1e-8, accuracy: float | None = None, **settings):
     """``system`` integrated with Radau (the error control adapting the resolution to
-    ``accuracy`` if one is given)."""
+    ``accuracy``, and the tolerances following the gap, if one is given: a scene's run)."""
     control = None if accuracy is None else ResolutionControl(accuracy, gap_accuracy(accuracy))
-    return integrate(system, RunSettings(t_end=t_end, method="Radau", rtol=rtol, atol=rtol * 1e-3, **settings),
-                     resolution=control)
+    return integrate(system, RunSettings(t_end=t_end, method="Radau", rtol=rtol, atol=rtol * 1e-3,
+                                         follow_gap=accuracy is not None, **settings), resolution=control)
 
 
 def events(traj) -> list[tuple[str, tuple[int, ...], float]]:

@@ -8,8 +8,9 @@ rates (the mobility is h^3) and t_X inherit that. At the default's rtol 1e-5, fr
 rtol 1e-10), where the spatial error was below 1e-6. A run that asks for an accuracy
 (``numerics.accuracy``) therefore takes its steps at its tolerances times g / (1 - g), the gap
 over the deflection that closes it, wherever that is below one (and at least :data:`FLOOR`):
-the front's gap keeps its relative accuracy, and a run whose gap stays above one half, such as
-the reference scene, is untouched. The 27 points then have t_0.7 within 8.6e-6.
+the front's gap keeps its relative accuracy, and the 27 points have t_0.7 within 8.6e-6. A run
+whose gap stays above one half is untouched; the reference scene's closes to 0.25 in its last
+steps, which are taken three times tighter.
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@ estimate that knows a resolved state from an unresolved one.
 
 Independent checks: a polynomial of degree N is a polynomial of every higher degree, so carrying
 a state up changes nothing; the volume is the drop's liquid, which no change of resolution may
-create or destroy; the near-touching case converges to values found at degree 96 and rtol 1e-10
-(agreeing with degree 64 to 1e-6 in t and 1e-4 in the gap; docs/accuracy.md).
+create or destroy; the near-touching case converges to values found at degree 160 and 192 at
+rtol 1e-10 (agreeing to 2e-8 in t and 9e-6 of the gap; docs/accuracy.md).
 """
 
 from __future__ import annotations
@@ -15,8 +15,9 @@ from bendoframe_plugins.spectral_pressure.resolution import carry_map
 
 import bendoframe as bf
 from bendoframe.scenes.runner import build_model, build_system
+from bendoframe.solver.gap_tolerance import GapTolerance
 
-#: nu = 7.9, V_hat = 0.5, x_+(0) = 0.6 converged (degree 96, rtol 1e-10): the front reaches
+#: nu = 7.9, V_hat = 0.5, x_+(0) = 0.6 converged (degree 192, rtol 1e-10): the front reaches
 #: x = 1 at t = 0.7712394 (t_0.7 = 0.3924096) with the smallest gap 0.0049629 there.
 NEAR_TOUCH = {"drop": {"volume": 0.5, "x_plus": 0.6}, "physics": {"bendability": 7.9}}
 NEAR_TOUCH_T, NEAR_TOUCH_T07, NEAR_TOUCH_GAP = 0.7712394, 0.3924096, 0.0049629
@@ -84,6 +85,29 @@ def test_the_default_resolves_the_near_touching_case():
     # its own estimates bound its errors (the converged values are known to 1e-7 and 1e-7)
     assert abs(result.t_X(0.7) - NEAR_TOUCH_T07) <= result.t_X_error(0.7) + 1e-7
     assert abs(float(np.min(result.min_gap)) - NEAR_TOUCH_GAP) <= result.min_gap_error + 1e-7
+
+
+def test_near_touching_the_tolerances_follow_the_gap(monkeypatch):
+    """The issue's accuracy, t_0.7 within 1e-5, holds near touching because the integrator's
+    tolerances tighten as the gap closes: at the scene's rtol 1e-5 throughout the front's gap
+    is held to rtol/gap and t_0.7 ends 1.9e-5 off (measured), beyond its own estimate."""
+    followed = bf.run(NEAR_TOUCH)
+    assert abs(followed.t_X(0.7) - NEAR_TOUCH_T07) <= 1e-5 * NEAR_TOUCH_T07  # measured 7.3e-6
+    monkeypatch.setattr(GapTolerance, "follow", lambda self, stepper, system: None)
+    fixed = bf.run(NEAR_TOUCH)
+    assert abs(fixed.t_X(0.7) - NEAR_TOUCH_T07) > max(1e-5 * NEAR_TOUCH_T07, fixed.t_X_error(0.7))
+
+
+def test_the_gap_estimate_covers_a_transient_the_steps_step_over():
+    """A non-wetting drop's walls first dip below the flat start (by 2.04e-5 at t ~ 1e-6,
+    degree 96 at rtol 1e-10), faster than the default's first steps grow: it records a dip of
+    1.49e-5. Its estimate of the smallest gap bounds that (the rise to the neighbouring steps).
+    The converged value here is degree 24 at rtol 1e-9, 8e-8 from degree 96 at rtol 1e-10."""
+    scene = {"drop": {"volume": 0.4, "x_plus": 0.6}, "physics": {"bendability": -6.7033}}
+    converged = bf.run(scene, {"numerics.discretiser.degree": 24, "numerics.rtol": 1e-9, "numerics.atol": 1e-12})
+    default = bf.run(scene)
+    error = abs(float(np.min(default.min_gap)) - float(np.min(converged.min_gap)))
+    assert 1e-6 < error <= default.min_gap_error
 
 
 def test_a_fixed_degree_stays_and_still_reports_its_error():
