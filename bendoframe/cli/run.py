@@ -53,8 +53,9 @@ def _estimated(value, error) -> str:
 def _resolution(used: dict | None) -> list[str]:
     if not used:
         return []
+    changes = f"{used['changes']} change" + ("s" if used["changes"] != 1 else "")
     span = str(used["first"]) if used["smallest"] == used["largest"] else \
-        f"{used['smallest']} to {used['largest']} ({used['changes']} changes, last {used['last']})"
+        f"{used['smallest']} to {used['largest']} ({changes}, last {used['last']})"
     return [f"{used['name'] or 'resolution':<13} {span}"]
 
 
