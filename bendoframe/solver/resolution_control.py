@@ -11,10 +11,11 @@ resolution only records the estimate. (An estimate made only every few steps whi
 below misses the growth near touching and near the end: there the error rises by 500 in four
 steps.)
 
-The first steps are not reviewed (nor estimated): the walls start flat, out of equilibrium
-(eq. S19), and the rates of that layer, tiny and set by round-off, say nothing of the resolution
-the motion needs; the layer lasts a few 1e-6 of the times a run reports, so its share of their
-errors is negligible.
+The first SETTLE_STEPS steps are neither estimated nor reviewed: the walls start flat, out of
+equilibrium (eq. S19), and in that layer the pressure relaxes from a state that no degree
+resolves, so its estimates say nothing of the resolution the motion needs. The ten steps cover
+t < 1.4e-4 of the reference scene's 0.97, so their share of a reported time's error is
+negligible.
 Nor are the first steps after drops merge or leave (:meth:`ResolutionControl.settle`): the
 strip re-balances at once and the drops it carries relax to it in a layer of their own.
 """
