@@ -47,7 +47,7 @@ class ChebyshevMaps:
         return C.chebval(2.0 * z.T - 1.0, self._i4 @ p.T, tensor=False).T
 
 
-@functools.lru_cache(maxsize=64)  # every rung up to degree 128, and a few more
+@functools.lru_cache(maxsize=64)  # every rung of the error control (12 to 192 by 4), and a few more
 def maps_of_degree(n: int) -> ChebyshevMaps:
     """The maps for degree ``n``, built once per process (they depend on ``n`` alone)."""
     return ChebyshevMaps(n)

@@ -68,6 +68,31 @@ def test_a_train_of_one_is_the_single_drop_scheme(support, geometry, rng):
     assert np.allclose(runs[0].y_final, runs[1].y_final, rtol=SAME, atol=SAME * np.max(np.abs(runs[1].y_final)))
 
 
+@pytest.mark.parametrize(("support", "geometry"), CASES, ids=["clamped-free", "clamped-clamped-taper"])
+def test_a_train_of_one_draws_the_single_drops_wall(support, geometry, rng):
+    """The train's wall profiles, all states in one pass, are the single-drop scheme's for a
+    train of one; for three drops they are the strip's own gaps at every drop's quadrature
+    points (computed by another route, the integrals' end values and the cubic's powers), the
+    clamp's h = h0 at x = 0, and continuous at every meniscus (eq. S16)."""
+    single, train = _one(support, geometry)
+    x = np.concatenate([np.linspace(0.0, 1.0, 101), single.menisci(single.y0)])
+    states = single.y0 + 1e-3 * rng.standard_normal((3, single.y0.size))
+    assert np.allclose(train.profiles(states, x), single.profiles(states, x), rtol=SAME, atol=SAME)
+    three = _train(support, [(0.1, 0.3), (0.15, 0.6), (0.1, 0.9)], 5.0, geometry=geometry)
+    states = three.y0 + 1e-3 * rng.standard_normal((4, three.y0.size)) * (np.arange(three.y0.size) < three.P)
+    g = three.gaps_of(states)
+    _, a, _ = three.split(states)
+    for s, state in enumerate(states):
+        at_nodes = (a[s][:, None] + g.lengths[s][:, None] * three.zq).ravel()
+        assert np.allclose(three.profile(state, at_nodes), g.h[s].ravel(), rtol=0.0, atol=SAME)
+    menisci = three.drop_menisci(three.y0).ravel()
+    x = np.concatenate([[0.0], menisci - 1e-9, menisci + 1e-9])
+    h = three.profiles(states, x)
+    assert np.allclose(h[:, 0], geometry.h0(np.zeros(1)), rtol=0.0, atol=SAME)  # clamped at x = 0
+    # either side of a meniscus, 2e-9 apart: equal to the slope's share, |h_x| 2e-9 < 1e-8
+    assert np.allclose(h[:, 1:7], h[:, 7:], rtol=0.0, atol=1e-8)
+
+
 @pytest.mark.parametrize(("support", "drops", "nu"), [
     (ClampedFree(), [(0.2, 0.45), (0.2, 0.75)], 5.0),  # they merge, then the merged drop leaves
     (ClampedFree(), [(0.1, 0.3), (0.05, 0.5), (0.1, 0.8)], -5.0),  # the front two leave in turn

@@ -157,20 +157,31 @@ class SpectralTrainSystem(TrainMoves, TrainBalances, BalanceSystem):
         return float(self.drop_volumes(y).sum())
 
     def profile(self, y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """h on the strip: each drop's l^4 I4[p] + cubic, the dry cubics between and beyond."""
         x = np.asarray(x, dtype=float)
-        flat = x.ravel()
-        g = self.gaps(y)
-        p, a, b = self.split(y)
-        w = dry_cubic(g.dry[0, :4], a[0], flat)  # before the first drop
-        for k in range(self.K):
-            on = (flat >= a[k]) & (flat <= b[k])
-            z = (flat[on] - a[k]) / g.lengths[k]
-            w[on] = (g.lengths[k] ** 4 * self.cheb.int4_of_many(p[k : k + 1], z[None, :])[0]
-                     + cubic_at(g.c[k : k + 1], z[None, :])[0])
-            after = flat > b[k]
-            w[after] = dry_cubic(g.dry[k, 4:], b[k], flat[after])
-        return (self.model.geometry.h0(flat) + w).reshape(x.shape)
+        return self.profiles(np.asarray(y)[None, :], x.ravel())[0].reshape(x.shape)
+
+    def profiles(self, states: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """h = h0 + w on the strip for each state: each drop's l^4 I4[p] + cubic on
+        a_k <= x <= b_k, the dry cubics (eq. S16) before the first drop and after each; all
+        states and drops in one pass."""
+        states, x = np.asarray(states, dtype=float), np.asarray(x, dtype=float).ravel()
+        if states.shape[0] == 0:
+            return np.empty((0, x.size))
+        S, K, n = states.shape[0], self.K, self.N + 1
+        g = self.gaps_of(states)
+        p, a, b = self.split(states)
+        a_, b_, lengths = a[..., None], b[..., None], g.lengths[..., None]  # (S, K, 1) against x
+        z = np.clip((x - a_) / lengths, 0.0, 1.0)  # beyond a drop: its ends, then discarded
+        on_drop = (lengths**4 * self.cheb.int4_of_many(p.reshape(S * K, n), z.reshape(S * K, -1)).reshape(z.shape)
+                   + cubic_at(g.c.reshape(S * K, 4), z.reshape(S * K, -1)).reshape(z.shape))
+        after = dry_cubic(g.dry[:, :, None, 4:], b_, x)  # (S, K, X): the dry cubic after drop k
+        before = dry_cubic(g.dry[:, 0, None, :4], a[:, :1], x)  # (S, X)
+        started, ended = np.sum(x >= a_, axis=1), np.sum(x > b_, axis=1)  # drops begun and ended at x
+        on = started > ended  # on drop started - 1; else past drop ended - 1, or before the first
+        w = np.where(on, np.take_along_axis(on_drop, np.maximum(started - 1, 0)[:, None], axis=1)[:, 0],
+                     np.where(ended == 0, before,
+                              np.take_along_axis(after, np.maximum(ended - 1, 0)[:, None], axis=1)[:, 0]))
+        return self.model.geometry.h0(x) + w
 
     def min_gap(self, y: np.ndarray) -> tuple[float, float]:
         """The narrowest half-gap: every drop's quadrature points and menisci, every dry cubic
