@@ -141,6 +141,11 @@ def _exit_with(parent: multiprocessing.process.BaseProcess) -> None:
     os._exit(1)
 
 
+#: How long an interrupted sweep waits for the pool's manager thread to end (it ends as soon as
+#: it sees its workers gone, in milliseconds; the bound only keeps a wedged pool from holding the exit).
+MANAGER_JOIN_S = 5.0
+
+
 def stop(pool: ProcessPoolExecutor) -> None:
     """Cancel the queued cases and end the running ones now, not after their case.
 
@@ -151,8 +156,15 @@ def stop(pool: ProcessPoolExecutor) -> None:
     if terminate is not None:
         terminate()
         return
-    # before 3.14 there is no public API; shutdown() forgets the processes, so take them first
+    # before 3.14 there is no public API; shutdown() forgets the processes and the thread that
+    # manages them, so take them first
     processes = list((pool._processes or {}).values())
+    manager = pool._executor_manager_thread
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         process.terminate()
+    # The manager closes its wake-up pipe as it ends; at exit, Python's own hook wakes every
+    # manager still registered, and one that closes the pipe in between makes that write fail
+    # with a traceback (concurrent.futures before 3.12). Once it has ended, the hook skips it.
+    if manager is not None:
+        manager.join(timeout=MANAGER_JOIN_S)
