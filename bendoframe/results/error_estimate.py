@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from bendoframe.interfaces.status import Status
+from bendoframe.results import drop_paths
 from bendoframe.solver.gap_tolerance import gap_factor
 from bendoframe.solver.settings import GLOBAL_ERROR_PER_RTOL
 
@@ -45,19 +46,33 @@ def _estimated(result: Result) -> bool:
 def t_X_error(result: Result, X: float) -> float | None:
     """The estimated error of ``result.t_X(X)``: the rates' relative error integrated over the
     way from X to the end (trapezoids on the recorded steps), plus the temporal part; for a
-    run with a Richardson estimate, that estimate of t_0.7."""
+    run with a Richardson estimate, that estimate of t_0.7.
+
+    Errors made before the way out only shift a drop's path in time, which t_X, a duration
+    along it, does not see. Not where the way sets out at a merge (the merged drop's front
+    jumped across X): t_X is then the difference of two event times, and each carries what the
+    run accumulated until it (the two drops of ``example:two_drops``: the merge 1.8e-7 early,
+    the end 1.0e-6 late, t_0.7 off by 1.2e-6 where the way alone gives 5.5e-7)."""
     way = result.way_out(X)
     if result.richardson is not None and X == 0.7:
         return result.richardson["t_07"]
     if way is None or not _estimated(result):
         return None
     t_from, t_end = way
+    if any(e["kind"] == "merged" and e["t"] == t_from for e in drop_paths.events(result)):
+        return _accumulated(result, 0.0, t_end) + _accumulated(result, 0.0, t_from)
+    return _accumulated(result, t_from, t_end)
+
+
+def _accumulated(result: Result, t_from: float, t_to: float) -> float:
+    """The error a time measured from ``t_from`` to ``t_to`` accumulates: the rates' relative
+    error integrated between them, plus the integrator's share."""
     t, rates = result.t, np.nan_to_num(result.rate_error, nan=0.0)
-    inside = t >= t_from
-    times = np.concatenate([[t_from], t[inside]])
-    values = np.concatenate([[np.interp(t_from, t, rates)], rates[inside]])
+    inside = (t > t_from) & (t < t_to)
+    times = np.concatenate([[t_from], t[inside], [t_to]])
+    values = np.interp(times, t, rates)
     spatial = float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(times)))
-    return spatial + _temporal(result) * (t_end - t_from)
+    return spatial + _temporal(result) * (t_to - t_from)
 
 
 def min_gap_error(result: Result) -> float | None:

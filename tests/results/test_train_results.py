@@ -193,3 +193,19 @@ def test_a_single_drop_file_written_before_trains_reads_as_one_drop(tmp_path):
 def test_a_drop_the_scene_did_not_have_is_an_error(merging):
     with pytest.raises(ValueError, match="drop 2: the scene had drops 0 to 1"):
         merging.t_X(0.7, drop=2)
+
+
+#: MERGING converged (degree 48, rtol 1e-11; rtol 1e-10 agrees to 1e-12): t_0.7 of the merged
+#: drop, which sets out from the merge (its front jumps across 0.7 there) and leaves at the end.
+MERGING_T07 = 0.0534219386
+
+
+def test_a_way_that_sets_out_at_a_merge_carries_both_event_times_errors(merging):
+    """t_0.7 measured from a merge is a difference of two event times whose errors do not cancel
+    (the merge 1.8e-7 early, the end 1.0e-6 late): its estimate bounds the error where the way
+    alone (5.5e-7) does not."""
+    way = merging.way_out(0.7)
+    assert any(e["kind"] == "merged" and e["t"] == way[0] for e in merging.events())
+    error = abs(merging.t_X(0.7) - MERGING_T07)
+    assert error > 1e-6  # measured 1.2e-6: the case the way alone misses
+    assert error <= merging.t_X_error(0.7)
