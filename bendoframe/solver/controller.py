@@ -19,6 +19,7 @@ from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import GapTolerance
 from bendoframe.solver.resolution_control import ResolutionControl, Review
 from bendoframe.solver.settings import RunSettings
@@ -110,13 +111,28 @@ class Controller:
         self.y = y0
         stop = self._initial_check()
         try:
-            while stop is None:
-                stop = self._advance()
+            # an overflow or an invalid operation is a numerical failure of the step that made
+            # it (FloatingPointError, an ArithmeticError), never a warning printed to the user
+            with np.errstate(divide="raise", over="raise", invalid="raise", under="ignore"):
+                while stop is None:
+                    stop = self._advance()
+                stop = self._borne_out(stop)
         except KeyboardInterrupt:
             stop = Stop(Status.INTERRUPTED, f"interrupted at t={self.y_time:.6g}")
         return Outcome(status=stop.status, message=stop.message, y_final=np.asarray(self.y), system=self.system,
                        state_changes=self._state_changes(), stats=self._stats(),
                        wall_s=time.perf_counter() - start, transitions=self.transitions)
+
+    def _borne_out(self, stop: Stop) -> Stop:
+        """``stop``, if the state the run ends in is one a drop can have
+        (:func:`~bendoframe.solver.final_state.implausible`); else a failure saying why."""
+        if stop.status in (Status.FAILED, Status.INTERRUPTED):
+            return stop
+        reason = implausible(self.system, self.y, stop.status, self.settings.touch_gap)
+        if reason is None:
+            return stop
+        return Stop(Status.FAILED, f"the run would end {stop.status.value}, but {reason}: the steps were "
+                                   "accepted at tolerances that do not resolve this drop")
 
     @property
     def y_time(self) -> float:
@@ -218,6 +234,10 @@ class Controller:
         stop = self._observe(Step(t_from, t, y, dense, self.system, restart=True), self.observers)
         if stop is not None:
             return True, stop
+        reason = implausible(self.system, y, None, self.settings.touch_gap)
+        if reason is not None:  # a drop merging or leaving from a state no drop can have
+            self.y = y
+            return True, Stop(Status.FAILED, f"{move.kind} at t={t:.6g}, but {reason}")
         system, carried, record = move.make(t, y)
         if system is None:
             self.y = y
