@@ -42,6 +42,20 @@ class Discretiser(Plugin):
         """
         return tolerance_refusal(rtol, atol)
 
+    def smallest_volume(self, x_plus0: float, rtol: float, atol: float) -> tuple[float, str]:
+        """The shortest drop (V_hat, its length) the scheme resolves at these tolerances, and why.
+
+        The default is the integrator's: every scheme carries the menisci x_-, x_+ among its
+        unknowns, and each step keeps their error within atol + rtol |x| <= atol + rtol on
+        0 <= x <= 1. A drop :data:`POSITION_MARGIN` times longer keeps its length, and the
+        pressure difference that drives it, within the tolerance asked; a shorter one is
+        refused when the scene is validated. A scheme with a limit of its own (round-off
+        growing with the resolution) returns the larger of the two.
+        """
+        why = (f"{POSITION_MARGIN:g} x (numerics.atol + numerics.rtol): a shorter drop is within the error the "
+               "tolerances allow a meniscus position; tighten them, or use a longer drop")
+        return POSITION_MARGIN * (atol + rtol), why
+
     @property
     def resolution(self) -> int | None:
         """The value of the resolution parameter (``None`` for a scheme without one)."""
@@ -69,6 +83,13 @@ class Discretiser(Plugin):
             raise ValueError(f"{self.name!r} has no resolution to set")
         return type(self)(self.Params.model_validate({**self.params.model_dump(), name: resolution}))
 
+
+#: How many times the error a step allows in a meniscus position (atol + rtol) a drop's length must be.
+#: Measured on the reference channel (nu = 5, x_+(0) = 0.7, spectral-pressure at rtol 1e-5,
+#: atol 1e-8: atol + rtol = 1.0e-5), x_+ after t = 200 against rtol 1e-8: V_hat = 3e-4 (30 times)
+#: agrees to 1e-6, below rtol; 1e-4 (10 times) to 2e-5, 3e-5 to 2e-4, 1e-5 (once) to 2e-3, and
+#: V_hat = 1e-7 ends "at rest" at t = 4e-16 (docs/scenes.md, "The smallest drop").
+POSITION_MARGIN = 30.0
 
 #: The tightest relative tolerance any scheme is asked for by default: 450 units of round-off. Below
 #: it the error estimate of every step is noise and a BDF step size collapses.

@@ -27,6 +27,7 @@ from bendoframe.interfaces import Plugin, PluginParams
 from bendoframe.interfaces.model import DropAt
 from bendoframe.scenes.drops import Drop, TrainDrop, checked_train
 from bendoframe.scenes.laboratory import Laboratory
+from bendoframe.scenes.scene_limits import profile_refusal, volume_refusal
 
 
 class _Strict(BaseModel):
@@ -188,10 +189,8 @@ class Numerics(_Strict):
     )
     max_volume_drift: float = Field(
         default=1e-6, gt=0.0, le=1.0,
-        description=(
-            "end with status failed when a scheme that conserves volume exactly drifts by "
-            "more than this (relative): its linear solves have lost accuracy"
-        ),
+        description="end with status failed when a scheme that conserves volume exactly drifts by "
+        "more than this (relative): its linear solves have lost accuracy",
     )
 
     @model_validator(mode="before")
@@ -199,12 +198,10 @@ class Numerics(_Strict):
     def _no_cells(cls, data: Any) -> Any:
         """``numerics.cells`` named the resolution of every scheme; it is the scheme's own now."""
         if isinstance(data, dict) and "cells" in data:
-            raise ValueError(
-                "numerics.cells: the resolution is the discretiser's own parameter now: "
-                "numerics.discretiser.degree for spectral-pressure, numerics.discretiser.cells for "
-                "finite-volume (e.g. [numerics.discretiser] name = \"spectral-pressure\", degree = 16, "
-                "or --set numerics.discretiser.degree=16)"
-            )
+            raise ValueError("numerics.cells: the resolution is the discretiser's own parameter now: "
+                             "numerics.discretiser.degree for spectral-pressure, numerics.discretiser.cells for "
+                             "finite-volume (e.g. [numerics.discretiser] name = \"spectral-pressure\", "
+                             "degree = 16, or --set numerics.discretiser.degree=16)")
         return data
 
     @field_validator("discretiser", mode="before")
@@ -280,13 +277,18 @@ class Run(_Strict):
             raise ValueError(f"an observer is listed twice: {names}")
         return [_resolve(spec, "observer", info) for spec in v]
 
-
     @field_validator("output")
     @classmethod
     def _output(cls, v: str | None) -> str | None:
         if v is not None and ("\0" in v or not v.strip()):
             raise ValueError("a file name: not blank, and without NUL characters")
         return v
+
+    @model_validator(mode="after")
+    def _held(self) -> Run:
+        if (refusal := profile_refusal(self.profiles, self.profile_points)) is not None:
+            raise ValueError(refusal)
+        return self
 
 
 class Scene(_Strict):
@@ -346,6 +348,8 @@ class Scene(_Strict):
                 f"drop.x_plus - drop.volume = x_-(0) = {self.x_minus0:.6g} must be >= 0 "
                 "(the drop must fit between the clamp and x_+(0))"
             )
+        if (refusal := volume_refusal(self)) is not None:
+            raise ValueError(refusal)
         return self
 
     @property

@@ -43,6 +43,12 @@ def finest_cells(volume: float, x_plus0: float) -> int:
     return int((MAX_RATIO * speed / NOISE_PER_ULP) ** 0.2 * volume)
 
 
+def shortest_drop(cells: int, x_plus0: float) -> float:
+    """The smallest V_hat whose predicted ratio at ``cells`` is at most :data:`MAX_RATIO`:
+    the ratio falls like V_hat^-6, so V_hat = (noise constant * 6 n^5 / (nu_m MAX_RATIO x_+^2))^(1/6)."""
+    return (NOISE_PER_ULP * 6.0 * cells**5 / (MEASURED_AT_NU * MAX_RATIO * x_plus0**2)) ** (1.0 / 6.0)
+
+
 def refusal(cells: int, volume: float, bendability: float, x_plus0: float) -> str | None:
     """Why the finite-volume scheme cannot run these settings in double precision, or ``None``."""
     if abs(bendability) > MAX_BENDABILITY:
@@ -55,5 +61,6 @@ def refusal(cells: int, volume: float, bendability: float, x_plus0: float) -> st
                else "use spectral-pressure (or point-force for a drop this short)")
         return (f"numerics.discretiser.cells = {cells}: at drop.volume = {volume:g} the finite-volume round-off "
                 f"in the meniscus speed would be {ratio:.2g} times the speed "
-                f"(limit {MAX_RATIO:g}, it grows like (cells / V_hat)^5); {fix}")
+                f"(limit {MAX_RATIO:g}, it grows like (cells / V_hat)^5; the smallest drop.volume {cells} cells "
+                f"resolve here is {shortest_drop(cells, x_plus0):.3g}); {fix}")
     return None

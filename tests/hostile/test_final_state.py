@@ -9,13 +9,16 @@ one valid run whose status and numbers the check leaves alone.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 import bendoframe as bf
 from bendoframe.interfaces import Status
+from bendoframe.scenes.runner import build_system, resolution_control, run_settings
 from bendoframe.solver.final_state import implausible
+from bendoframe.solver.integrate import integrate
 
 TOUCH = 1e-3
 
@@ -79,21 +82,30 @@ SCENE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}
          "run": {"profiles": 0}}
 
 
+def _run_past_validation(**settings):
+    """The scene run with solver settings its validation refuses (a drop shorter than the
+    tolerances resolve): what the controller reports, not the refusal, is tested."""
+    scene = bf.validate(SCENE)
+    system = build_system(scene, bf.build_model(scene))
+    return integrate(system, replace(run_settings(scene), **settings),
+                     resolution=resolution_control(scene, system))
+
+
 def test_a_run_whose_menisci_crossed_ends_failed_not_walls_touch():
     """BDF at atol = 0.9, nearly the whole channel: its steps let x_- pass x_+ (found by the
     hostile runs; the interpolant then crosses touch_gap). The run is failed, with the path."""
-    result = bf.run(SCENE, {"numerics.method": "BDF", "numerics.atol": 0.9})
-    assert result.status is Status.FAILED
-    assert "would end walls_touch" in result.message and "crossed" in result.message
-    assert result.t.size >= 2  # the path so far is kept
+    traj = _run_past_validation(method="BDF", atol=0.9)
+    assert traj.status is Status.FAILED
+    assert "would end walls_touch" in traj.message and "crossed" in traj.message
+    assert traj.t.size >= 2  # the path so far is kept
 
 
 def test_an_overflow_in_a_step_is_a_failure_not_a_warning(recwarn):
     """atol = 0.5 at the default scheme: a step overflows; that is the run's failure, and no
     RuntimeWarning reaches the user (numpy's default is to warn; the run raises inside)."""
     with np.errstate(all="warn"):
-        result = bf.run(SCENE, {"numerics.atol": 0.5})
-    assert result.status is Status.FAILED and "overflow" in result.message
+        traj = _run_past_validation(atol=0.5)
+    assert traj.status is Status.FAILED and "overflow" in traj.message
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
 
 

@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 import bendoframe as bf
 import bendoframe.scenes.runner as run_module
 from bendoframe.host.manager import default_plugins
+from bendoframe.interfaces.discretiser import POSITION_MARGIN
 from bendoframe.scenes.drops import Drop
 
 # -- valid scenes -----------------------------------------------------------------------
@@ -30,7 +31,9 @@ from bendoframe.scenes.drops import Drop
 @st.composite
 def valid_scenes(draw) -> dict[str, Any]:
     """A scene that validates: the paper's model with drawn numbers."""
-    volume = draw(st.floats(0.01, 0.6))
+    rtol, atol = draw(st.floats(1e-10, 1e-3)), draw(st.floats(1e-14, 1e-6))
+    # a drop the tolerances resolve: POSITION_MARGIN times the error allowed a meniscus position
+    volume = draw(st.floats(max(0.01, POSITION_MARGIN * (rtol + atol)), 0.6))
     x_plus = draw(st.floats(volume + 1e-3, 1.0))
     return {
         "channel": {"support": draw(st.sampled_from(["clamped-free", "clamped-clamped"]))},
@@ -39,8 +42,8 @@ def valid_scenes(draw) -> dict[str, Any]:
         "numerics": {
             "discretiser": {"name": "finite-volume", "cells": draw(st.integers(8, 400))},
             "method": draw(st.sampled_from(["BDF", "Radau"])),
-            "rtol": draw(st.floats(1e-10, 1e-3)),
-            "atol": draw(st.floats(1e-14, 1e-6)),
+            "rtol": rtol,
+            "atol": atol,
         },
         "run": {"t_end": draw(st.floats(1e-3, 1e4)), "touch_gap": draw(st.floats(1e-6, 0.5))},
     }
