@@ -1,4 +1,9 @@
-"""``bendoframe animate RESULT -o run.gif``: the strips and the drop moving, titled with nu, V_hat and the clock."""
+"""``bendoframe animate RESULT -o run.gif``: the strips and the drop moving, titled with nu, V_hat and the clock.
+
+The output is checked before a scene is run (writable, not RESULT itself); Ctrl-C or
+SIGTERM while a scene runs draws nothing and exits 130 (143), and the animation is written
+whole or not at all.
+"""
 
 from __future__ import annotations
 
@@ -7,9 +12,18 @@ import math
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, add_walls, load_or_run, without_profiles
+from bendoframe.cli import interrupts
+from bendoframe.cli.result_source import (
+    SCENE_SUFFIXES,
+    add_source,
+    add_walls,
+    load_or_run,
+    without_profiles,
+)
 from bendoframe.extras import needs, require
 from bendoframe.host.manager import Plugins
+from bendoframe.interfaces.status import Status
+from bendoframe.results.atomic_file import check_output
 
 
 def register(subparsers) -> None:
@@ -45,7 +59,11 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     with needs("bendoframe animate", "plots"):  # matplotlib loads only for this command
         from bendoframe.results.plots.animation import animate
 
+    check_output(out, "--output", reads=(args.result,))  # before a scene is run, not after
     result = load_or_run(args, plugins)
+    ran = Path(args.result).suffix.lower() in SCENE_SUFFIXES
+    if ran and result.status == Status.INTERRUPTED:  # a scene run cut short: no animation of half a run
+        return interrupts.report(f"the run stopped at t = {result.t[-1]:.6g}; nothing was drawn")
     if without_profiles(result, "animate"):
         return 2
     try:

@@ -6,7 +6,9 @@ significant digits, wall time), the observed orders (a spectral scheme: its geom
 and the omitted settings, and writes ``convergence.csv``, ``convergence.json`` and
 ``work_precision.png`` to ``--out``. By default it climbs the discretiser's own ladder of
 resolutions and tolerances within a wall-clock budget (``--budget``, 120 s); when the
-budget is spent, or on Ctrl-C, it stops, and writes the finished rows all the same.
+budget is spent, or on Ctrl-C, it stops, and writes the finished rows all the same. The
+files are checked writable before the first run; a study where every setting gave no value
+writes nothing and exits 1.
 """
 
 from __future__ import annotations
@@ -19,9 +21,13 @@ from pathlib import Path
 
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
+from bendoframe.results.atomic_file import check_output_files
 from bendoframe.scenes.scene_io import load_scene
 from bendoframe.studies.convergence.quantities import SPECS, parse_quantity
 from bendoframe.studies.convergence.settings import parse_discretiser
+
+#: What the study writes in ``--out``, each checked before any run.
+FILES = ("convergence.csv", "convergence.json", "work_precision.png")
 
 
 def _list_of(kind: Callable, check: Callable[[object], bool], allowed: str):
@@ -117,6 +123,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     with needs("bendoframe convergence", "convergence"):  # tqdm, matplotlib: only for this command
         from bendoframe.studies.convergence import study, work_precision
     scene = load_scene(args.scene, args.overrides, plugins)
+    out = check_output_files(args.out or f"convergence-{Path(args.scene).stem}", FILES, "--out", reads=(args.scene,))
     try:
         table = study(
             scene, resolutions=args.resolutions, rtols=args.rtol, quick=args.quick, quantity=args.quantity,
@@ -127,9 +134,13 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     except ValueError as exc:  # a scheme with nothing to refine, or one given its resolution
         print(f"bendoframe: {exc}", file=sys.stderr)
         return 2
-    out = Path(args.out or f"convergence-{Path(args.scene).stem}")
-    files = [table.to_csv(out / "convergence.csv"), table.to_json(out / "convergence.json")]
-    png = out / "work_precision.png"
+    if table.rows and len(table.omissions) == len(table.rows):
+        print(table.format())
+        print(f"bendoframe: every one of the {len(table.rows)} settings gave no value (see omitted above); "
+              "nothing was written", file=sys.stderr)
+        return 130 if "Ctrl-C" in (table.stopped or "") else 1
+    files = [table.to_csv(out / FILES[0]), table.to_json(out / FILES[1])]
+    png = out / FILES[2]
     work_precision(table, png, cost=args.cost)
     files.append(png)
     if args.json:

@@ -1,4 +1,8 @@
-"""``bendoframe figure NAME``: compute one of the paper's figures; PNG, CSV and JSON out."""
+"""``bendoframe figure NAME``: compute one of the paper's figures; PNG, CSV and JSON out.
+
+The files and the sweeps' directory are checked writable before any case runs; a figure
+whose every case failed writes nothing and exits 1, one with some failed says how many.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +14,7 @@ from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.discretiser import Discretiser
+from bendoframe.results.atomic_file import check_output_files
 
 NAMES = ("fig3", "fig4", "small-volume", "trapping", "train")
 
@@ -84,6 +89,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         return 2
     with needs("bendoframe figure", "figures"):  # pandas, matplotlib: only for this command
         from bendoframe.studies.figures import FIGURES, Settings, scheme_of
+        from bendoframe.studies.figures.common import EveryCaseFailed, failed_cases
 
     settings = Settings(
         quick=args.quick,
@@ -102,13 +108,21 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
     options = {"lab": args.lab} if args.lab else {}
+    reads = [args.lab] if args.lab else []
+    check_output_files(args.output, [f"{args.name}.{suffix}" for suffix in ("png", "csv", "json")], "-o", reads)
+    check_output_files(Path(args.work or Path(args.output) / "sweeps") / args.name, ["results.parquet"], "--work", reads)
     try:
         made = FIGURES[args.name](args.output, settings, **options)
     except ValueError as exc:  # a laboratory CSV that does not parse
         print(f"bendoframe: {exc}", file=sys.stderr)
         return 2
+    except EveryCaseFailed as exc:
+        print(f"bendoframe: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         work = args.work or Path(args.output) / "sweeps"
         return interrupts.report(f"the finished cases are kept in {work}; the same command resumes")
-    print(f"{made.name}: {len(made.table)} cases in {made.wall_s:.1f} s -> {made.png}, {made.data}")
+    failed = failed_cases(made.table)
+    print(f"{made.name}: {len(made.table)} cases in {made.wall_s:.1f} s -> {made.png}, {made.data}"
+          + (f" ({failed} of them failed: see the status and message columns)" if failed else ""))
     return 0

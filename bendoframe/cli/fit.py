@@ -6,11 +6,11 @@ import argparse
 import json
 import os
 import sys
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bendoframe.cli.fit_checks import chain_refusal, check_numbers, check_outputs, numbered
 from bendoframe.extras import require
 from bendoframe.host.manager import Plugins
 from bendoframe.scenes.scene_io import SceneError, apply_overrides, read_mapping, validate
@@ -89,22 +89,32 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     from bendoframe.studies.fit.track import read_tracks
     from bendoframe.studies.fit.workers import Workers
 
-    for name, value, minimum in (("--jobs", args.jobs, 1), ("--starts", args.starts, 1),
-                                 ("--f-scale", args.f_scale, 1e-300)):
-        if value is not None and not value >= minimum:
-            raise FitInputError(f"{name} must be >= {minimum:g} (got {value})")
+    problem = check_numbers(args)
+    if problem is not None:
+        raise FitInputError(problem)
     _check_extras(args)
     free = parse_free(args.free)
     chain = _chain_options(args, len(free)) if args.posterior else {}
     raw = apply_overrides(read_mapping(args.scene), list(args.overrides))
     mapping = fit_mapping(raw, validate(raw, plugins))
     tracks = read_tracks(args.track)
+    check_outputs(args, [t.name for t in tracks])
     models = [make_model(t, mapping, free, plugins, tuple(args.plugin)) for t in tracks]
     reports, fits = [], []
     with Workers(args.jobs or default_jobs(args.starts, len(free), chain.get("walkers", 0))) as workers:
         for model in models:
             fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
                                starts=args.starts, profile=not args.no_profile)
+            failed = sum(not start.ok for start in fitted.starts)
+            if failed == len(fitted.starts):  # its report says why; no plot, no posterior of a failed run
+                print(text(track_report(fitted)))
+                print(f"bendoframe fit: every one of the {failed} starts on track {fitted.track.name} ended on a "
+                      "failed run or an invalid scene (see the warnings above); nothing was written",
+                      file=sys.stderr)
+                return 1
+            if failed:
+                print(f"bendoframe fit: {failed} of the {len(fitted.starts)} starts on track {fitted.track.name} "
+                      "ended on a failed run or an invalid scene", file=sys.stderr)
             report = track_report(fitted)
             if args.posterior:
                 report["posterior"] = _posterior(fitted, workers, chain, args, len(models))
@@ -142,22 +152,16 @@ def _check_extras(args: argparse.Namespace) -> None:
 
 
 def _chain_options(args: argparse.Namespace, n_free: int) -> dict:
-    """``--steps``, ``--burn`` and ``--walkers`` checked, with the sampler's defaults."""
+    """``--steps``, ``--burn`` and ``--walkers`` checked together, with the sampler's defaults."""
     from bendoframe.studies.fit.errors import FitInputError
     from bendoframe.studies.fit.posterior import BURN, STEPS, default_walkers, least_walkers
 
     steps = STEPS if args.steps is None else args.steps
     burn = BURN if args.burn is None else args.burn
     walkers = default_walkers(n_free) if args.walkers is None else args.walkers
-    if burn < 0:
-        raise FitInputError(f"--burn must be >= 0 (got {burn})")
-    if not steps > burn:
-        raise FitInputError(f"--steps must be > --burn, to keep a chain after the burn-in (got --steps {steps}, "
-                            f"--burn {burn})")
-    least = least_walkers(n_free)
-    if walkers < least:
-        raise FitInputError(f"--walkers must be >= {least} for {n_free} free parameter(s): twice the "
-                            f"parameters and at least 4 (got {walkers})")
+    problem = chain_refusal(steps, burn, walkers, n_free, least_walkers(n_free))
+    if problem is not None:
+        raise FitInputError(problem)
     return {"steps": steps, "burn": burn, "walkers": walkers}
 
 
@@ -176,15 +180,9 @@ def _posterior(fitted: TrackFit, workers: Workers, chain: dict, args: argparse.N
     if args.corner:
         from bendoframe.studies.fit.plot import plot_corner
 
-        out["corner"] = str(plot_corner(post.samples, post.keys, _numbered(args.corner, name, n_tracks),
+        out["corner"] = str(plot_corner(post.samples, post.keys, numbered(args.corner, name, n_tracks),
                                         best=fitted.best.x))
     return out
-
-
-def _numbered(path: str, name: str, count: int) -> Path:
-    """``corner.png`` for one track; ``corner-NAME.png`` for each of several."""
-    p = Path(path)
-    return p if count == 1 else p.with_name(f"{p.stem}-{Path(name).stem}{p.suffix}")
 
 
 def _json_default(value):

@@ -1,4 +1,9 @@
-"""``bendoframe plot RESULT``: one figure of a run (paths, speed, channel snapshots)."""
+"""``bendoframe plot RESULT``: one figure of a run (paths, speed, channel snapshots).
+
+The output is checked before a scene is run (:func:`~bendoframe.results.atomic_file.check_output`:
+writable, not RESULT itself). Ctrl-C or SIGTERM while a scene runs draws nothing and exits
+130 (143); the figure is written whole or not at all.
+"""
 
 from __future__ import annotations
 
@@ -6,9 +11,18 @@ import argparse
 import sys
 from pathlib import Path
 
-from bendoframe.cli.result_source import add_source, add_walls, load_or_run, without_profiles
+from bendoframe.cli import interrupts
+from bendoframe.cli.result_source import (
+    SCENE_SUFFIXES,
+    add_source,
+    add_walls,
+    load_or_run,
+    without_profiles,
+)
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
+from bendoframe.interfaces.status import Status
+from bendoframe.results.atomic_file import check_output
 
 
 def register(subparsers) -> None:
@@ -30,11 +44,14 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if not 2 <= args.snapshots <= 12:
         print(f"bendoframe: --snapshots must lie in 2 <= N <= 12 (got {args.snapshots})", file=sys.stderr)
         return 2
+    check_output(out, "--output", reads=(args.result,))  # before a scene is run, not after
     result = load_or_run(args, plugins)
+    ran = Path(args.result).suffix.lower() in SCENE_SUFFIXES
+    if ran and result.status == Status.INTERRUPTED:  # a scene run cut short: no figure of half a run
+        return interrupts.report(f"the run stopped at t = {result.t[-1]:.6g}; nothing was drawn")
     if without_profiles(result, "draw"):
         return 2
     try:
-        out.parent.mkdir(parents=True, exist_ok=True)
         draw(result, out, snapshots=args.snapshots, walls=args.walls)
     except OSError as exc:
         print(f"bendoframe: cannot write {out}: {exc.strerror or exc}", file=sys.stderr)

@@ -124,17 +124,18 @@ def output_path(args: argparse.Namespace, scene_output: str | None) -> Path | No
     """Where the result goes (checked writable), or ``None`` with ``--no-save``."""
     if args.no_save:
         return None
+    reads = (args.scene,)  # the result must not overwrite the scene
     if args.output is not None:
-        return check_output(args.output, "-o")
+        return check_output(args.output, "-o", reads)
     if scene_output is None:
-        return check_output(Path(args.scene).with_suffix(".npz").name, "the result")
+        return check_output(Path(args.scene).with_suffix(".npz").name, "the result", reads)
     home = Path(args.scene).resolve().parent
     target = (home / scene_output).resolve()
     if not target.is_relative_to(home):
         raise OutputPathError(
             f"run.output {scene_output[:80]!r} leaves the scene's directory {home}; "
             "name a file inside it, or give -o on the command line")
-    return check_output(target, "run.output")
+    return check_output(target, "run.output", reads)
 
 
 def save(result: Result, target: Path) -> tuple[Path | None, str]:

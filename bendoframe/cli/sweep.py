@@ -1,14 +1,23 @@
-"""``bendoframe sweep SWEEP``: run a scene over the axes of a sweep file, resumably."""
+"""``bendoframe sweep SWEEP``: run a scene over the axes of a sweep file, resumably.
+
+The record directory is checked writable before any case runs. A sweep whose every case
+failed exits 1; one with some failed exits 0 and says how many.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
+from bendoframe.results.atomic_file import check_output_files
 from bendoframe.scenes.scene_io import one_line
+
+#: The consolidated table a sweep writes in its record directory.
+TABLE = "results.parquet"
 
 
 def register(subparsers) -> None:
@@ -44,6 +53,15 @@ def register(subparsers) -> None:
     p.set_defaults(func=main)
 
 
+def _failed(table: Path) -> tuple[int, int]:
+    """(cases that failed, cases) in a sweep's consolidated table, those run before included."""
+    from bendoframe.studies.sweep import load_results
+    from bendoframe.studies.sweep.record import ERROR, LOST
+
+    statuses = load_results(table)["status"] if table.is_file() else []
+    return sum(status in ("failed", ERROR, LOST) for status in statuses), len(statuses)
+
+
 def main(args: argparse.Namespace, plugins: Plugins) -> int:
     with needs("bendoframe sweep", "sweep"):  # pandas, pyarrow, tqdm: only for this command
         from bendoframe.studies.sweep import SweepError, load_sweep, run_sweep
@@ -56,6 +74,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     try:
         spec = load_sweep(args.sweep, args.output)
         spec = spec.model_copy(update={"set": [*spec.set, *args.overrides]})
+        check_output_files(spec.output, [TABLE], "-o" if args.output else "sweep.output", reads=(args.sweep,))
         outcome = run_sweep(
             spec,
             jobs=args.jobs,
@@ -74,6 +93,14 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
             f"the finished cases are in {spec.output} (results.parquet), and the same command resumes"
         )
     print(outcome)
+    failed, cases = _failed(outcome.table)
+    if cases and failed == cases:
+        print(f"bendoframe: every one of the {cases} cases failed (see the message column of {outcome.table})",
+              file=sys.stderr)
+        return 1
+    if failed:
+        print(f"bendoframe: {failed} of {cases} cases failed (see the message column of {outcome.table})",
+              file=sys.stderr)
     errors = outcome.statuses.get(ERROR, 0)
     if outcome.lost or errors:
         print(f"bendoframe: {outcome.lost} cases lost their worker and {errors} raised an internal "

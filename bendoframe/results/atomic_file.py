@@ -23,7 +23,7 @@ import glob
 import os
 import stat
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
@@ -69,13 +69,22 @@ def _existing_ancestor(path: Path) -> Path:
     return parent
 
 
-def check_output(path: str | Path, what: str = "output") -> Path:
+def _same_file(path: Path, source: str | Path) -> bool:
+    try:
+        return os.path.samefile(path, source)
+    except (OSError, ValueError):  # one of them does not exist (yet): compare where they lead
+        return path.resolve() == Path(source).resolve()
+
+
+def check_output(path: str | Path, what: str = "output", reads: Iterable[str | Path] = ()) -> Path:
     """``path`` if a result can be written there, else :class:`OutputPathError` naming why.
 
     Refused: an empty path, a NUL, an existing path that is not a regular file (a
     directory, a device, a FIFO), a parent that is a file, a name longer than the file
-    system allows, and a directory this process cannot create files in (read-only, no
-    permission: tested by creating and removing a temporary, which also holds for root).
+    system allows, a directory this process cannot create files in (read-only, no
+    permission: tested by creating and removing a temporary, which also holds for root),
+    and a file the command ``reads`` (its scene, its result, its track: the output would
+    overwrite its own input). A missing directory is created when the file is written.
     """
     text = str(path)
     shown = text if len(text) <= 80 else f"{text[:80]}..."
@@ -103,7 +112,24 @@ def check_output(path: str | Path, what: str = "output") -> Path:
         raise OutputPathError(f"{what} {shown!r}: cannot create files in {ancestor}: {exc.strerror}") from None
     os.close(fd)
     os.unlink(probe)
+    for source in reads:
+        if _same_file(path, source):
+            raise OutputPathError(f"{what} {shown!r} is the input {str(source)[:80]!r}: writing it would "
+                                  "overwrite what the command reads; name another file")
     return path
+
+
+def check_output_files(directory: str | Path, names: Iterable[str], what: str,
+                       reads: Iterable[str | Path] = ()) -> Path:
+    """``directory`` if each of the files ``names`` can be written in it (:func:`check_output`;
+    the directory may not exist yet), else :class:`OutputPathError` naming the first that cannot."""
+    directory = Path(directory)
+    reads = list(reads)
+    if os.path.lexists(directory) and not directory.is_dir():
+        raise OutputPathError(f"{what} {str(directory)[:80]!r} is not a directory; name a directory")
+    for name in names:
+        check_output(directory / name, what, reads)
+    return directory
 
 
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from bendoframe.extras import needs
+from bendoframe.results.atomic_file import replacing
 from bendoframe.results.plots.speed_scale import fit_speeds
 from bendoframe.results.plots.supports import draw_supports, x_limits
 from bendoframe.results.plots.titles import figure_title
@@ -105,8 +106,9 @@ def draw(result: Result, path: str | Path | None = None, snapshots: int = 4, wal
             if i == 0:
                 ax.set_ylabel(view.label)
     fig.suptitle(figure_title(result, units), fontsize=9)
-    if path is not None:
-        fig.savefig(path, dpi=120)
+    if path is not None:  # whole or not at all: an interrupted save leaves the old file
+        with replacing(path) as tmp:
+            fig.savefig(tmp, dpi=120, format=Path(path).suffix.lstrip(".").lower() or None)
     return fig
 
 

@@ -110,6 +110,19 @@ def _plugins(modules: tuple[str, ...]) -> Plugins:
     return load_plugins(modules)
 
 
+#: The statuses of a case that gave the figure nothing (a failed run, an internal error).
+NOTHING = ("failed", "error", "lost")
+
+
+class EveryCaseFailed(RuntimeError):
+    """Every case of a figure failed: there is nothing to draw, and nothing is written."""
+
+
+def failed_cases(table: pd.DataFrame) -> int:
+    """How many cases of ``table`` gave the figure nothing (:data:`NOTHING`)."""
+    return int(table["status"].isin(NOTHING).sum()) if "status" in table else 0
+
+
 @dataclass
 class FigureData:
     """A made figure: the table behind it and the files written."""
@@ -172,7 +185,12 @@ def finish(
     notes: dict[str, Any],
     extra: dict[str, pd.DataFrame] | None = None,
 ) -> FigureData:
-    """Write ``NAME.png``, ``NAME.csv`` (and ``NAME-<key>.csv`` for ``extra``) and ``NAME.json``."""
+    """Write ``NAME.png``, ``NAME.csv`` (and ``NAME-<key>.csv`` for ``extra``) and ``NAME.json``;
+    nothing, :class:`EveryCaseFailed`, when every case failed."""
+    if len(table) and failed_cases(table) == len(table):
+        first = table["message"].iloc[0] if "message" in table else ""
+        raise EveryCaseFailed(f"{name}: every one of the {len(table)} cases failed"
+                              + (f" (the first: {first})" if first else "") + "; nothing was written")
     if settings.quick and fig.axes:  # a quick figure says so on its face, not only in its JSON
         ax = fig.axes[0]
         ax.set_title(f"{ax.get_title()}\nquick: a few cases on a coarse mesh", fontsize=10)

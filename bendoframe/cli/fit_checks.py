@@ -1,0 +1,70 @@
+"""``bendoframe fit``'s options checked before any run: their ranges and the files it writes.
+
+The posterior's sampler is emcee's ensemble (its red-blue moves: the ensemble is split in
+two halves, each moved using the other), which needs at least twice as many walkers as free
+parameters and a pair in each half for the differential-evolution move
+(:func:`~bendoframe.studies.fit.posterior.least_walkers`); emcee 3 splits an odd ensemble
+into unequal halves, so an odd count is accepted. A chain keeps steps x walkers x k values.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from bendoframe.results.arguments import JOBS, Range
+from bendoframe.results.atomic_file import check_output
+
+#: Trust-region fits from the best coarse-grid points: each is a few dozen runs.
+STARTS = Range(1, 1000)
+#: The robust loss's scale, in units of sigma (or of length): positive and finite.
+F_SCALE = Range(0.0, None, integer=False, open_low=True)
+#: Steps per walker, and those discarded first: a chain of 10^6 steps is days of runs.
+STEPS = Range(1, 1_000_000)
+BURN = Range(0, 999_999)
+#: Walkers: from twice the free parameters (emcee's moves) to 10^4.
+MOST_WALKERS = 10_000
+
+
+def check_numbers(args: argparse.Namespace) -> str | None:
+    """What is wrong with ``--jobs``, ``--starts``, ``--f-scale`` and the posterior's options, or ``None``."""
+    for name, value, limit in (("--jobs", args.jobs, JOBS), ("--starts", args.starts, STARTS),
+                               ("--f-scale", args.f_scale, F_SCALE), ("--steps", args.steps, STEPS),
+                               ("--burn", args.burn, BURN), ("--walkers", args.walkers, Range(1, MOST_WALKERS))):
+        if value is not None and (problem := limit.refusal(value, name)) is not None:
+            return problem
+    if not args.posterior:
+        given = [name for name in ("steps", "burn", "walkers") if getattr(args, name) is not None]
+        if given:
+            return f"--{given[0]} sets the posterior's chain: add --posterior"
+    return None
+
+
+def chain_refusal(steps: int, burn: int, walkers: int, n_free: int, least: int) -> str | None:
+    """Why a chain of ``steps`` (``burn`` discarded) with ``walkers`` cannot sample ``n_free``
+    parameters (``least``: the fewest walkers the moves work with), or ``None``."""
+    if not steps > burn:
+        return (f"--steps must be > --burn, to keep a chain after the burn-in (got --steps {steps}, "
+                f"--burn {burn})")
+    if not least <= walkers <= MOST_WALKERS:
+        return (f"--walkers must lie in {least} <= --walkers <= {MOST_WALKERS} for {n_free} free parameter(s): "
+                f"emcee's moves need twice the parameters and at least 4 (got {walkers})")
+    return None
+
+
+def check_outputs(args: argparse.Namespace, track_names: list[str]) -> None:
+    """``--plot`` and ``--corner`` (one per track of several: ``corner-NAME.png``) checked
+    writable and not an input (:func:`~bendoframe.results.atomic_file.check_output`)."""
+    track = Path(args.track)
+    reads = [args.scene, *(sorted(track.iterdir()) if track.is_dir() else [track])]
+    if args.plot:
+        check_output(args.plot, "--plot", reads)
+    if args.corner:
+        for name in track_names:
+            check_output(numbered(args.corner, name, len(track_names)), "--corner", reads)
+
+
+def numbered(path: str, name: str, count: int) -> Path:
+    """``corner.png`` for one track; ``corner-NAME.png`` for each of several."""
+    p = Path(path)
+    return p if count == 1 else p.with_name(f"{p.stem}-{Path(name).stem}{p.suffix}")

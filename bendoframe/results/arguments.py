@@ -1,0 +1,100 @@
+"""The limits of the arguments the command line and the Python API share, defined once.
+
+Each limit is a range; :meth:`Range.refusal` says what is wrong with a value in one line
+naming the argument as the caller calls it (``--snapshots`` on the command line,
+``snapshots`` in Python), and :meth:`Range.check` raises it: :class:`TypeError` for a value
+of the wrong kind (a string, a bool or a float where a whole number belongs), else
+:class:`ValueError`. The command line prints the same line and exits 2.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Range:
+    """A closed range of numbers, whole (``integer``) or real and finite; ``high`` None: unbounded."""
+
+    low: float
+    high: float | None = None
+    integer: bool = True
+    #: the lower end itself is excluded (a tolerance, a time: > 0)
+    open_low: bool = False
+
+    def words(self, name: str) -> str:
+        """The range in words, ``2 <= snapshots <= 12``."""
+        shown = (lambda x: str(int(x))) if self.integer else (lambda x: f"{x:g}")
+        low = f"{shown(self.low)} {'<' if self.open_low else '<='} {name}"
+        return f"{low} <= {shown(self.high)}" if self.high is not None else low
+
+    def refusal(self, value: Any, name: str) -> str | None:
+        """Why ``value`` is not in the range, or ``None``."""
+        kind = numbers.Integral if self.integer else numbers.Real
+        if isinstance(value, bool) or not isinstance(value, kind):
+            what = "a whole number" if self.integer else "a number"
+            return f"{name} must be {what} in {self.words(name)} (got {type(value).__name__} {value!r:.40})"
+        low_ok = value > self.low if self.open_low else value >= self.low
+        if not (math.isfinite(value) and low_ok and (self.high is None or value <= self.high)):
+            return f"{name} must lie in {self.words(name)} (got {value:g})"
+        return None
+
+    def check(self, value: Any, name: str) -> Any:
+        """``value``, or :class:`TypeError` / :class:`ValueError` saying why not."""
+        problem = self.refusal(value, name)
+        if problem is None:
+            return value
+        kind = numbers.Integral if self.integer else numbers.Real
+        wrong_kind = isinstance(value, bool) or not isinstance(value, kind)
+        raise (TypeError if wrong_kind else ValueError)(problem)
+
+
+#: Worker processes of a sweep, a figure or a fit (1: in this process).
+JOBS = Range(1, 4096)
+#: Channel snapshots of ``plot`` / ``Result.plot``.
+SNAPSHOTS = Range(2, 12)
+
+
+def check_path(value: Any, name: str, optional: bool = False) -> Any:
+    """``value`` if it is a path (``str`` or ``os.PathLike``; ``None`` when ``optional``), else TypeError."""
+    if (value is None and optional) or isinstance(value, (str, os.PathLike)):
+        return value
+    raise TypeError(f"{name} must be a path (str or pathlib.Path), not {type(value).__name__}")
+
+
+def check_overrides(value: Any, name: str = "overrides") -> list[str]:
+    """``--set``-style overrides: a sequence of ``"key=value"`` strings, not one string."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise TypeError(f"{name} must be a list of 'key=value' strings, e.g. ['drop.volume=0.1'], "
+                        f"not {type(value).__name__}")
+    for item in value:
+        if not isinstance(item, str):
+            raise TypeError(f"{name} must hold 'key=value' strings, not {type(item).__name__} {item!r:.40}")
+    return list(value)
+
+
+def check_mapping(value: Any, name: str, optional: bool = True) -> Mapping[str, Any]:
+    """A mapping with string keys (``None`` when ``optional``: an empty one), else TypeError."""
+    if value is None and optional:
+        return {}
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name} must be a mapping of dotted keys to values, e.g. {{'drop.volume': 0.1}}, "
+                        f"not {type(value).__name__}")
+    for key in value:
+        if not isinstance(key, str):
+            raise TypeError(f"{name}: a key is a dotted field name (str), not {type(key).__name__} {key!r:.40}")
+    return value
+
+
+def check_choice(value: Any, name: str, choices: Sequence[str]) -> str:
+    """``value`` if it is one of ``choices``, else TypeError (not a str) or ValueError."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of {', '.join(map(repr, choices))}, not {type(value).__name__}")
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, choices))} (got {value!r:.40})")
+    return value
