@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.metadata
 import importlib.util
+import signal
+import threading
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -95,8 +99,57 @@ class PluginImportError(ImportError):
     """
 
 
+class PluginExitError(RuntimeError):
+    """A ``-p`` module that called ``sys.exit`` or raised SystemExit or KeyboardInterrupt while
+    it was imported: a bug in that plugin (its traceback, exit 1), never the command's exit."""
+
+
+@contextlib.contextmanager
+def _signals_seen() -> Iterator[list[int]]:
+    """The SIGINT and SIGTERM that arrive in the block, noted before their handlers run, so
+    that a KeyboardInterrupt a module raises itself is told from a Ctrl-C (main thread only)."""
+    seen: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield seen
+        return
+    before = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def noting(signum, frame):
+        seen.append(signum)
+        handler = before[signum]
+        if callable(handler):
+            handler(signum, frame)
+        elif handler == signal.SIG_DFL:
+            signal.signal(signum, signal.SIG_DFL)
+            signal.raise_signal(signum)
+
+    for sig, handler in before.items():
+        if handler is not signal.SIG_IGN and handler is not None:
+            signal.signal(sig, noting)
+    try:
+        yield seen
+    finally:
+        for sig, handler in before.items():
+            if handler is not None:
+                signal.signal(sig, handler)
+
+
 def import_plugin_module(spec: str) -> ModuleType:
     """Import a plugin given as a dotted module name or a path to a ``.py`` file."""
+    with _signals_seen() as seen:
+        try:
+            return _import(spec)
+        except (SystemExit, KeyboardInterrupt) as exc:
+            if isinstance(exc, KeyboardInterrupt) and seen:
+                raise  # a real Ctrl-C or SIGTERM while importing
+            what = (f"called sys.exit({exc.code!r})" if isinstance(exc, SystemExit)
+                    else "raised KeyboardInterrupt")
+            error = PluginExitError(f"plugin module {spec!r} (-p) {what} while it was imported: a bug in that "
+                                    "plugin (a module must not end the program)")
+            raise error.with_traceback(exc.__traceback__) from None
+
+
+def _import(spec: str) -> ModuleType:
     path = Path(spec)
     try:
         if path.suffix == ".py":
