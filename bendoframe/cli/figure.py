@@ -14,6 +14,7 @@ from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.discretiser import Discretiser
+from bendoframe.results.arguments import JOBS
 from bendoframe.results.atomic_file import check_output_files
 
 NAMES = ("fig3", "fig4", "small-volume", "trapping", "train")
@@ -58,8 +59,8 @@ def _check(args: argparse.Namespace) -> str | None:
     """What is wrong with the options, in one line, or ``None``."""
     if args.rtol is not None and not 0.0 < args.rtol < 1.0:
         return f"--rtol must lie in 0 < rtol < 1 (got {args.rtol})"
-    if args.jobs is not None and args.jobs < 1:
-        return f"--jobs must be >= 1 (got {args.jobs})"
+    if args.jobs is not None and (problem := JOBS.refusal(args.jobs, "--jobs")) is not None:
+        return problem
     if args.max_wall <= 0.0:
         return f"--max-wall must be > 0 (got {args.max_wall})"
     if args.lab is not None and args.name != "fig3":

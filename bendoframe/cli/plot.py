@@ -22,6 +22,7 @@ from bendoframe.cli.result_source import (
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.status import Status
+from bendoframe.results.arguments import SNAPSHOTS
 from bendoframe.results.atomic_file import check_output
 
 
@@ -41,8 +42,8 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if out.suffix.lower() not in FORMATS:
         print(f"bendoframe: --output: a plot is {', '.join(FORMATS)} (got {out.name!r})", file=sys.stderr)
         return 2
-    if not 2 <= args.snapshots <= 12:
-        print(f"bendoframe: --snapshots must lie in 2 <= N <= 12 (got {args.snapshots})", file=sys.stderr)
+    if (problem := SNAPSHOTS.refusal(args.snapshots, "--snapshots")) is not None:
+        print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
     check_output(out, "--output", reads=(args.result,))  # before a scene is run, not after
     result = load_or_run(args, plugins)

@@ -13,6 +13,7 @@ from pathlib import Path
 from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
+from bendoframe.results.arguments import JOBS
 from bendoframe.results.atomic_file import check_output_files
 from bendoframe.scenes.scene_io import one_line
 
@@ -67,8 +68,8 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         from bendoframe.studies.sweep import SweepError, load_sweep, run_sweep
         from bendoframe.studies.sweep.record import ERROR
 
-    if args.jobs is not None and args.jobs < 1:
-        print(f"bendoframe: --jobs must be >= 1 (got {args.jobs})", file=sys.stderr)
+    if args.jobs is not None and (problem := JOBS.refusal(args.jobs, "--jobs")) is not None:
+        print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
     spec = None
     try:

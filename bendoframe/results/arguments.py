@@ -24,24 +24,30 @@ class Range:
     low: float
     high: float | None = None
     integer: bool = True
-    #: the lower end itself is excluded (a tolerance, a time: > 0)
+    #: the ends themselves are excluded (a tolerance: > 0; a fraction of the way: < 1)
     open_low: bool = False
+    open_high: bool = False
 
     def words(self, name: str) -> str:
-        """The range in words, ``2 <= snapshots <= 12``."""
+        """The range in words: ``in 2 <= snapshots <= 12``, or ``finite`` for any finite number."""
+        if not math.isfinite(self.low) and self.high is None:
+            return "finite"
         shown = (lambda x: str(int(x))) if self.integer else (lambda x: f"{x:g}")
         low = f"{shown(self.low)} {'<' if self.open_low else '<='} {name}"
-        return f"{low} <= {shown(self.high)}" if self.high is not None else low
+        high = f" {'<' if self.open_high else '<='} {shown(self.high)}" if self.high is not None else ""
+        return f"in {low}{high}"
 
     def refusal(self, value: Any, name: str) -> str | None:
         """Why ``value`` is not in the range, or ``None``."""
         kind = numbers.Integral if self.integer else numbers.Real
+        span = self.words(name)
+        what = "a finite number" if span == "finite" else f"{'a whole number' if self.integer else 'a number'} {span}"
         if isinstance(value, bool) or not isinstance(value, kind):
-            what = "a whole number" if self.integer else "a number"
-            return f"{name} must be {what} in {self.words(name)} (got {type(value).__name__} {value!r:.40})"
+            return f"{name} must be {what} (got {type(value).__name__} {value!r:.40})"
         low_ok = value > self.low if self.open_low else value >= self.low
-        if not (math.isfinite(value) and low_ok and (self.high is None or value <= self.high)):
-            return f"{name} must lie in {self.words(name)} (got {value:g})"
+        high_ok = self.high is None or (value < self.high if self.open_high else value <= self.high)
+        if not (math.isfinite(value) and low_ok and high_ok):
+            return f"{name} must be {what} (got {value:g})"
         return None
 
     def check(self, value: Any, name: str) -> Any:
@@ -58,6 +64,10 @@ class Range:
 JOBS = Range(1, 4096)
 #: Channel snapshots of ``plot`` / ``Result.plot``.
 SNAPSHOTS = Range(2, 12)
+#: X of t_X, the fraction of the way out the leading meniscus sets out from (the paper's 0.7).
+PROGRESS = Range(0.0, 1.0, integer=False, open_low=True, open_high=True)
+#: A time of the run (its range is the run's own: :meth:`Result.wall` says it).
+TIME = Range(-math.inf, None, integer=False)
 
 
 def check_path(value: Any, name: str, optional: bool = False) -> Any:
@@ -78,16 +88,16 @@ def check_overrides(value: Any, name: str = "overrides") -> list[str]:
     return list(value)
 
 
-def check_mapping(value: Any, name: str, optional: bool = True) -> Mapping[str, Any]:
+def check_mapping(value: Any, name: str, optional: bool = True,
+                  example: str = "{'drop.volume': 0.1}") -> Mapping[str, Any]:
     """A mapping with string keys (``None`` when ``optional``: an empty one), else TypeError."""
     if value is None and optional:
         return {}
     if not isinstance(value, Mapping):
-        raise TypeError(f"{name} must be a mapping of dotted keys to values, e.g. {{'drop.volume': 0.1}}, "
-                        f"not {type(value).__name__}")
+        raise TypeError(f"{name} must be a mapping with string keys, e.g. {example}, not {type(value).__name__}")
     for key in value:
         if not isinstance(key, str):
-            raise TypeError(f"{name}: a key is a dotted field name (str), not {type(key).__name__} {key!r:.40}")
+            raise TypeError(f"{name}: a key is a field name (str), not {type(key).__name__} {key!r:.40}")
     return value
 
 

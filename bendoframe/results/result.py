@@ -17,6 +17,7 @@ import numpy as np
 from bendoframe.extras import needs
 from bendoframe.interfaces.status import Status
 from bendoframe.results import drop_paths, error_estimate, result_view
+from bendoframe.results.arguments import PROGRESS, SNAPSHOTS, TIME, Range, check_choice, check_path
 from bendoframe.results.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 from bendoframe.toolkit.roots import bracketed_root
@@ -88,11 +89,12 @@ class Result(Trajectory):
 
         Raises
         ------
-        ValueError
-            If ``drop`` names no drop of the scene.
+        TypeError, ValueError
+            If ``X`` is not a number in 0 < X < 1, or ``drop`` names no drop of the scene.
         """
-        if not 0.0 < X < 1.0:
-            return None
+        PROGRESS.check(X, "X")
+        if drop is not None:
+            Range(0).check(drop, "drop")
         if drop is None and self.drop_x_plus.shape[1] > 1:  # a train: the drop that ended the run
             last = [e for e in drop_paths.events(self) if e["kind"] == "left" and e["t"] == self.t[-1]]
             if self.end is None or not last:
@@ -127,7 +129,7 @@ class Result(Trajectory):
     def t_X_error(self, X: float) -> float | None:
         """The estimated error of :meth:`t_X` (:func:`.error_estimate.t_X_error`; ``None``
         where t_X is undefined or the scheme makes no estimate)."""
-        return error_estimate.t_X_error(self, X)
+        return error_estimate.t_X_error(self, PROGRESS.check(X, "X"))
 
     @property
     def min_gap_error(self) -> float | None:
@@ -145,6 +147,8 @@ class Result(Trajectory):
     def seconds(self, t: float | None) -> float | None:
         """A dimensionless time in seconds (laboratory scenes only)."""
         tau = self.derived.get("capillary_time_s")
+        if t is not None:
+            TIME.check(t, "t")
         return None if t is None or tau is None else t * tau
 
     def summary(self) -> dict[str, Any]:
@@ -190,7 +194,7 @@ class Result(Trajectory):
         Only a regular file is replaced (:func:`~bendoframe.results.atomic_file.write_atomic`); the
         data are on the disk before the rename.
         """
-        path = Path(path)
+        path = Path(check_path(path, "path"))
         meta = {
             "format": "bendoframe-result/1",
             "status": self.status.value,
@@ -216,7 +220,7 @@ class Result(Trajectory):
     @classmethod
     def load(cls, path: str | Path) -> Result:
         """Read a file written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as data:
+        with np.load(check_path(path, "path"), allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
             arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
         if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
@@ -244,7 +248,7 @@ class Result(Trajectory):
 
     def wall(self, t: float) -> result_view.Wall:
         """The strips (at +-h(x)) and the drop (x_- to x_+) at time t: :func:`.result_view.wall`."""
-        return result_view.wall(self, t)
+        return result_view.wall(self, TIME.check(t, "t"))
 
     def speeds(self) -> tuple[np.ndarray, np.ndarray]:
         """(dx_-/dt, dx_+/dt) at every accepted step: :func:`.result_view.speeds`."""
@@ -259,6 +263,11 @@ class Result(Trajectory):
         (``walls``: ``"gap"``, ``"deflection"`` or ``"auto"``, :mod:`~bendoframe.results.plots.wall_view`)."""
         with needs("Result.plot", "plots"):
             from bendoframe.results.plots.run_figure import draw
+        from bendoframe.results.plots.wall_view import VIEWS
+
+        check_path(path, "path", optional=True)
+        SNAPSHOTS.check(snapshots, "snapshots")
+        check_choice(walls, "walls", VIEWS)
 
         return draw(self, path, snapshots=snapshots, walls=walls)
 

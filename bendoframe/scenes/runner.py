@@ -29,6 +29,12 @@ from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import methods_for
 
 
+def _is_scene(scene: object) -> None:
+    if not isinstance(scene, Scene):
+        raise TypeError(f"scene must be a validated Scene (bendoframe.validate or load_scene), "
+                        f"not {type(scene).__name__}")
+
+
 def build_model(scene: Scene) -> Model:
     """The :class:`Model` a scene describes, with each plugin created from its parameters.
 
@@ -37,6 +43,7 @@ def build_model(scene: Scene) -> Model:
     :class:`~bendoframe.interfaces.PluginConfigError`, reported as a scene error; any other
     exception is a bug and propagates as one.
     """
+    _is_scene(scene)
     ch, ph = scene.channel, scene.physics
     drops = scene.drops
     placed = {"train": drops} if len(drops) > 1 else {"volume": drops[0].volume, "x_plus0": drops[0].x_plus0}
@@ -115,6 +122,10 @@ def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     watchdogs); they report nothing into the result. With ``numerics.richardson`` the scene
     runs again at half its resolution, and the result carries the Richardson estimate.
     """
+    _is_scene(scene)
+    if isinstance(watchers, (str, bytes)) or not isinstance(watchers, Sequence) or \
+            not all(isinstance(w, Observer) for w in watchers):
+        raise TypeError(f"watchers must be a list of Observer instances, not {type(watchers).__name__}")
     result = _run_once(scene, watchers)
     if scene.numerics.richardson and result.status not in (Status.FAILED, Status.INTERRUPTED):
         result.richardson = _richardson(scene, result)

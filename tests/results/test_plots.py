@@ -170,7 +170,7 @@ def test_plot_runs_a_scene_first(tmp_path):
     ("args", "message"),
     [
         (["-o", "x.jpg"], "a plot is .png, .svg, .pdf"),
-        (["--snapshots", "50"], "--snapshots must lie in 2 <= N <= 12"),
+        (["--snapshots", "50"], "--snapshots must be a whole number in 2 <= --snapshots <= 12"),
     ],
 )
 def test_plot_refuses_bad_options_in_one_line(saved, tmp_path, args, message, capsys):
