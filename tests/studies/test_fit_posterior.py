@@ -162,8 +162,8 @@ def test_the_cli_prints_the_posterior_and_the_corner_plots_path(rng, tmp_path, m
 @pytest.mark.parametrize(("args", "words"), [
     (["--corner", "c.png"], "--corner draws the posterior's samples: add --posterior"),
     (["--posterior", "--steps", "40"], "--steps must be > --burn"),
-    (["--posterior", "--burn", "-1"], "--burn must be >= 0"),
-    (["--posterior", "--walkers", "3"], "--walkers must be >= 4"),
+    (["--posterior", "--burn", "-1"], "--burn must be a whole number in 0 <= --burn"),
+    (["--posterior", "--walkers", "3"], "--walkers must lie in 4 <= --walkers"),
 ])
 def test_bad_chain_options_exit_2_with_one_line(args, words, tmp_path, monkeypatch, capsys) -> None:
     from bendoframe.cli import main
