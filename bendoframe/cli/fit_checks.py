@@ -27,10 +27,11 @@ MOST_WALKERS = 10_000
 
 
 def check_numbers(args: argparse.Namespace) -> str | None:
-    """What is wrong with ``--jobs``, ``--starts``, ``--f-scale`` and the posterior's options, or ``None``."""
+    """What is wrong with ``--jobs``, ``--starts``, ``--f-scale``, ``--steps`` and ``--burn``, or
+    a posterior's option without ``--posterior``; ``None`` if nothing."""
     for name, value, limit in (("--jobs", args.jobs, JOBS), ("--starts", args.starts, STARTS),
                                ("--f-scale", args.f_scale, F_SCALE), ("--steps", args.steps, STEPS),
-                               ("--burn", args.burn, BURN), ("--walkers", args.walkers, Range(1, MOST_WALKERS))):
+                               ("--burn", args.burn, BURN)):  # --walkers: its range needs k (chain_refusal)
         if value is not None and (problem := limit.refusal(value, name)) is not None:
             return problem
     if not args.posterior:
