@@ -170,10 +170,10 @@ def sweep(
     ``if __name__ == "__main__":``). Further keywords override the base scene as in
     :func:`run`. Needs the ``sweep`` extra.
     """
+    _sweep_arguments(axes, combine, t_X, output, jobs, progress)
     with needs("bendoframe.sweep", "sweep"):
         from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 
-    _sweep_arguments(axes, combine, t_X, output, jobs, progress)
     data = with_overrides(scene_mapping(base), None, keywords)
     if output is not None:
         check_output_files(output, ["results.parquet"], "output")
