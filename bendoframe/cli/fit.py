@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import sys
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -100,32 +101,32 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     tracks = read_tracks(args.track)
     check_outputs(args, [t.name for t in tracks])
     models = [make_model(t, mapping, free, plugins, tuple(args.plugin)) for t in tracks]
-    reports, fits = [], []
+    reports, fits, failed = [], [], 0
     with Workers(args.jobs or default_jobs(args.starts, len(free), chain.get("walkers", 0))) as workers:
         for model in models:
             fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
                                starts=args.starts, profile=not args.no_profile)
-            failed = sum(not start.ok for start in fitted.starts)
-            if failed == len(fitted.starts):  # its report says why; no plot, no posterior of a failed run
-                print(text(track_report(fitted)))
-                print(f"bendoframe fit: every one of the {failed} starts on track {fitted.track.name} ended on a "
-                      "failed run or an invalid scene (see the warnings above); nothing was written",
-                      file=sys.stderr)
-                return 1
-            if failed:
-                print(f"bendoframe fit: {failed} of the {len(fitted.starts)} starts on track {fitted.track.name} "
-                      "ended on a failed run or an invalid scene", file=sys.stderr)
             report = track_report(fitted)
-            if args.posterior:
+            if _every_start_failed(fitted):  # its report's warnings say why; no posterior of a failed run
+                failed += 1
+            elif args.posterior:
                 report["posterior"] = _posterior(fitted, workers, chain, args, len(models))
             fits.append(fitted)
             reports.append(report)
+    if failed == len(fits):
+        print("\n\n".join(text(r) for r in reports))
+        print("bendoframe fit: every start ended on a failed run or an invalid scene (see the warnings above); "
+              "nothing was written", file=sys.stderr)
+        return 1
+    if failed:
+        print(f"bendoframe fit: on {failed} of the {len(fits)} tracks every start failed", file=sys.stderr)
     out: dict = {"scene": str(args.scene), "free": [k for k, _, _ in free], "tracks": reports}
     if len(fits) > 1:
         out["spread"] = spread(fits)
     if args.plot:
         from bendoframe.studies.fit.plot import plot_fit
 
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)  # checked creatable before the fit
         out["plot"] = str(plot_fit(fits, args.plot))
     if args.json:
         print(json.dumps(out, default=_json_default))
@@ -136,6 +137,16 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
         if "plot" in out:
             print(f"\nplot {out['plot']}")
     return 0
+
+
+def _every_start_failed(fitted: TrackFit) -> bool:
+    """True, having said so on stderr, when every start of ``fitted`` ended on a failed run or
+    an invalid scene; some of them: said, and False."""
+    failed = sum(not start.ok for start in fitted.starts)
+    if failed:
+        print(f"bendoframe fit: {failed} of the {len(fitted.starts)} starts on track {fitted.track.name} ended on "
+              "a failed run or an invalid scene", file=sys.stderr)
+    return failed == len(fitted.starts)
 
 
 def _check_extras(args: argparse.Namespace) -> None:
@@ -180,7 +191,9 @@ def _posterior(fitted: TrackFit, workers: Workers, chain: dict, args: argparse.N
     if args.corner:
         from bendoframe.studies.fit.plot import plot_corner
 
-        out["corner"] = str(plot_corner(post.samples, post.keys, numbered(args.corner, name, n_tracks),
+        corner = numbered(args.corner, name, n_tracks)
+        corner.parent.mkdir(parents=True, exist_ok=True)  # checked creatable before the fit
+        out["corner"] = str(plot_corner(post.samples, post.keys, corner,
                                         best=fitted.best.x))
     return out
 

@@ -115,3 +115,18 @@ def test_a_valid_run_keeps_its_status_and_numbers():
     result = bf.run(SCENE, {"numerics.discretiser.degree": 8})
     assert result.status is Status.REACHED_X1
     assert result.t_X(0.7) == pytest.approx(0.972073, rel=1e-5)
+
+
+def test_a_train_is_checked_where_drops_merge_or_leave(monkeypatch):
+    """The check runs at a transition too (status ``None``: the run goes on in another system):
+    a stand-in that refuses every transition state ends the two-drop example there, failed,
+    naming the transition, instead of going on from a state no drop can have."""
+    from bendoframe.solver import controller
+
+    def refusing_transitions(system, y, status, touch_gap):
+        return "a stand-in refusal" if status is None else implausible(system, y, status, touch_gap)
+
+    monkeypatch.setattr(controller, "implausible", refusing_transitions)
+    result = bf.run("example:two_drops", {"run.profiles": 0})
+    assert result.status is Status.FAILED
+    assert result.message.split(" at t=")[0] in ("merged", "left") and "a stand-in refusal" in result.message

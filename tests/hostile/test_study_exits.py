@@ -77,5 +77,5 @@ def test_a_fit_whose_every_start_failed_exits_1(here):
     out = fork_cli(["fit", "s.toml", "track.csv", "--free", "physics.bendability=1:20", "--set",
                     "run.max_wall_s=1e-9", "--no-profile", "-j", "1", "--plot", "fit.png"], here, timeout=TIMEOUT)
     assert out.status == 1, out.stderr[-2000:]
-    assert "every one of the 2 starts on track track" in out.stderr
+    assert "2 of the 2 starts on track track" in out.stderr and "every start ended on a failed run" in out.stderr
     assert not (here / "fit.png").exists()
