@@ -2,7 +2,9 @@
 
 Bad input exits with status 2 and one line naming the file, the field or the flag, never a
 traceback; so does a missing optional package (:mod:`bendoframe.extras`: the line names
-the feature, the package and the extra to install), and an input file that is not there.
+the feature, the package and the extra to install), an input file that is not there, and
+an output that cannot be written or would overwrite the command's own input (checked
+before any run). A run that ends ``failed``, and a study whose every case failed, exit 1.
 An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what was kept; a
 closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything else is a
 bug, any other ``ImportError`` too: its traceback, then one line naming the plugin or
