@@ -85,10 +85,11 @@ class Discretiser(Plugin):
 
 
 #: How many times the error a step allows in a meniscus position (atol + rtol) a drop's length must be.
-#: Measured on the reference channel (nu = 5, x_+(0) = 0.7, spectral-pressure at rtol 1e-5,
-#: atol 1e-8: atol + rtol = 1.0e-5), x_+ after t = 200 against rtol 1e-8: V_hat = 3e-4 (30 times)
-#: agrees to 1e-6, below rtol; 1e-4 (10 times) to 2e-5, 3e-5 to 2e-4, 1e-5 (once) to 2e-3, and
-#: V_hat = 1e-7 ends "at rest" at t = 4e-16 (docs/scenes.md, "The smallest drop").
+#: Measured on the reference channel (nu = 5; spectral-pressure at rtol 1e-5, atol 1e-8, so
+#: atol + rtol = 1.0e-5) against rtol 1e-8, x_+ after t = 200 (tests/benchmarks/smallest_drop.py):
+#: V_hat = 3e-4 (30 times) agrees to 3e-7 from x_+(0) = 0.7 and 1e-8 from 0.2, below rtol; 1e-4
+#: (10 times) to 2e-5, 3e-5 (3 times) to 5e-4; V_hat = 1e-7 ends "at rest" at t = 4e-16
+#: (docs/scenes.md, "Limits a scene is held to").
 POSITION_MARGIN = 30.0
 
 #: The tightest relative tolerance any scheme is asked for by default: 450 units of round-off. Below
