@@ -114,7 +114,8 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
             fits.append(fitted)
             reports.append(report)
     if failed == len(fits):
-        print("\n\n".join(text(r) for r in reports))
+        print(json.dumps({"scene": str(args.scene), "tracks": reports}, default=_json_default) if args.json
+              else "\n\n".join(text(r) for r in reports))
         print("bendoframe fit: every start ended on a failed run or an invalid scene (see the warnings above); "
               "nothing was written", file=sys.stderr)
         return 1
