@@ -65,7 +65,8 @@ class Controller:
         self.transitions: list[dict] = []
         self.switching = Switching(system) if system.switches() else None
         self.rest = (None if settings.rest_speed is None
-                     else MeanSpeedWatch(system.drop_menisci(system.y0).ravel(), settings.rest_speed))
+                     else MeanSpeedWatch(system.drop_menisci(system.y0).ravel(), settings.rest_speed,
+                                    resolved=settings.atol))
         self.retired: list[Stepper] = []
         self.gap_tolerance = GapTolerance(settings.rtol, settings.atol) if settings.follow_gap else None
 

@@ -53,20 +53,28 @@ def first_crossing(events: list, dense, t_old: float, t_new: float, y_new: np.nd
 
 
 class MeanSpeedWatch:
-    """``g(t, positions)``: the menisci's mean speed over the latest half of the run, minus ``speed``.
+    """``g(t, positions)``: the menisci's mean speed over the latest half of the run, minus ``speed``,
+    or minus their speed over the earlier half where that is lower.
 
     For ``equilibrium``: drops that settle instead of leaving (both ends held, or held by an
     effect). The speed is the secant ``|x(t) - x(t/2)| / (t/2)`` of each meniscus (of every
     drop), with x(t/2) interpolated between the accepted states seen so far: it does not use the
     right-hand side, whose meniscus speeds carry the stiff modes' solver noise, and it cannot
     fire during a fast start, which the secant includes. For a monotone approach to rest the
-    present speed is below the secant, so the test is conservative. The positions are
-    physical, so the history outlives a change of resolution; when drops merge or leave it
-    starts again from there (:meth:`restart`), the half-run then measured from that time.
+    present speed is below the secant, so the test is conservative; and the drop must have
+    slowed, its latest half no faster than its earlier one, so that the flat start (where a
+    small drop creeps slower than any threshold while the walls deflect) is not taken for
+    rest. Nor can rest be told before a drop at ``speed`` would have moved more than the run
+    resolves (``resolved``, its absolute tolerance). The positions are physical, so the history outlives a change of resolution; when
+    drops merge or leave it starts again from there (:meth:`restart`), the half-run then
+    measured from that time.
     """
 
-    def __init__(self, positions: np.ndarray, speed: float, t0: float = 0.0) -> None:
+    def __init__(self, positions: np.ndarray, speed: float, t0: float = 0.0, resolved: float = 0.0) -> None:
         self.speed = speed
+        #: the smallest movement the run resolves (its absolute tolerance): rest is claimed only
+        #: once a drop at ``speed`` would have moved more than this over the latest half-run
+        self.resolved = resolved
         self.restart(t0, positions)
 
     def restart(self, t0: float, positions: np.ndarray) -> None:
@@ -82,8 +90,19 @@ class MeanSpeedWatch:
         if t <= self.t0:
             return np.inf
         half = self.t0 + 0.5 * (t - self.t0)
-        moved = float(np.max(np.abs(positions - self._at(half))))
-        return moved / (half - self.t0) - self.speed
+        if self.speed * (half - self.t0) <= self.resolved:  # too soon to tell rest from a creep
+            return np.inf
+        at_half = self._at(half)
+        latest = float(np.max(np.abs(positions - at_half))) / (half - self.t0)
+        if self.times[1] > half:
+            # no state seen in the earlier half, so the halves cannot be compared: at rest
+            # only if nothing the run resolves has moved at all (rigid walls)
+            moved = float(np.max(np.abs(positions - self.history[0])))
+            return latest - self.speed if moved <= self.resolved else np.inf
+        earlier = float(np.max(np.abs(at_half - self.history[0]))) / (half - self.t0)
+        # at rest the drop has slowed: a drop still gathering speed (from the flat start,
+        # where every drop moves slower than any threshold at first) is not at rest
+        return max(latest - self.speed, latest - earlier)
 
     def _at(self, t: float) -> np.ndarray:
         """The positions at ``t``, interpolated linearly between the recorded states."""

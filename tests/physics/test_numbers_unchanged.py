@@ -97,7 +97,10 @@ MOVED_TOL = 1e-10
 #: state changes are sought up to that event; the front meniscus pins at t = 0.0292 instead
 #: of 0.0740 and the drop is trapped (``pinned``) at once. The path is the recorded one up to
 #: that step, and the drop comes to rest where it did, to the creep left (2e-7).
-CHANGED_BY_REST = {"hysteresis": (42, 2e-7)}
+#: The clamped/clamped drop is at rest by t ~ 0.008, but rest is claimed only once a drop at
+#: the threshold speed (1e-7) would have moved more than atol (1e-9) over the latest half-run,
+#: t = 0.02: one step more, the same path to then, and the menisci where they were to atol.
+CHANGED_BY_REST = {"hysteresis": (42, 2e-7), "clamped_clamped_fv": (36, 1e-9)}
 
 
 @pytest.fixture

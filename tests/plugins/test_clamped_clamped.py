@@ -161,3 +161,33 @@ def test_issue_case_V005(nu):
     t = np.linspace(0.0, min(left.t[-1], right.t[-1]), 300)
     mirror = CubicSpline(left.t, _centre(left))(t) + CubicSpline(right.t, _centre(right))(t) - 1.0
     assert np.max(np.abs(mirror)) < 1e-4
+
+
+def test_equilibrium_watch_does_not_take_a_drop_gathering_speed_for_rest():
+    """From the flat start a drop creeps, then speeds up: x(t) = x0 + 1e-3 t^2. Its secant over
+    the latest half is below a speed of 1e-3 until t ~ 0.67, but it is faster than over the
+    earlier half (3x for t^2), so it is not at rest; a drop that slows down still is."""
+    creeping = MeanSpeedWatch(tuple(X0), speed=1e-3)
+    assert all(creeping(t, tuple(X0 + 1e-3 * t**2)) > 0.0 for t in np.linspace(1e-3, 0.6, 50))
+    slowing = MeanSpeedWatch(tuple(X0), speed=1e-3)
+    x = lambda t: tuple(X0 + 0.1 * (1 - np.exp(-t)))
+    assert any(slowing(t, x(t)) <= 0.0 for t in np.arange(0.5, 40.0, 0.5))
+
+
+def test_equilibrium_watch_waits_until_the_threshold_is_resolved():
+    """A drop that has not moved at all is at rest only once a drop at the threshold speed
+    would have moved more than the run resolves (atol 1e-8 at a speed of 1e-7: a half-run of
+    0.1, so t > 0.2)."""
+    watch = MeanSpeedWatch(tuple(X0), speed=1e-7, resolved=1e-8)
+    values = {t: watch(t, tuple(X0)) for t in np.arange(0.01, 0.3, 0.01)}
+    assert all(value == np.inf for t, value in values.items() if t < 0.2)
+    assert all(value <= 0.0 for t, value in values.items() if t > 0.2 + 1e-9)
+
+
+def test_a_small_drop_is_not_at_rest_in_its_first_steps():
+    """V_hat = 1e-3 at rtol 1e-13 used to end `equilibrium` at t ~ 1e-20, in the flat start's
+    first steps; it moves (t_0.7 ~ 6 (1 - 0.7) / (5 1e-3 0.7) ~ 500), so it runs to t_end."""
+    result = bf.run("example:reference", {"drop.volume": 1e-3, "numerics.rtol": 1e-13,
+                                          "numerics.atol": 2e-16, "run.t_end": 5.0})
+    assert result.status is bf.Status.T_END
+    assert result.x_plus[-1] > result.x_plus[0]
