@@ -4,22 +4,20 @@ from __future__ import annotations
 
 import argparse
 import sys
-import zipfile
 from pathlib import Path
 
 from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
 from bendoframe.results.plots.wall_view import VIEWS
 from bendoframe.results.result import Result
+from bendoframe.results.result_file import ResultFileError
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene_io import load_scene
 from bendoframe.solver.observers import Progress
 
+__all__ = ["ResultFileError", "add_source", "add_walls", "load_or_run", "without_profiles"]
+
 SCENE_SUFFIXES = (".toml", ".json", ".yaml", ".yml")
-
-
-class ResultFileError(ValueError):
-    """RESULT names no readable result file (or ``--set`` was given for one): one line, exit 2."""
 
 
 def add_source(p: argparse.ArgumentParser) -> None:
@@ -48,12 +46,7 @@ def load_or_run(args: argparse.Namespace, plugins: Plugins) -> Result:
             progress.close()
     if args.overrides:
         raise ResultFileError(f"--set applies to a scene, not to the result file {path.name}")
-    if not path.is_file():
-        raise ResultFileError(f"{args.result}: not a regular file")
-    try:
-        return Result.load(path)
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as exc:
-        raise ResultFileError(f"{path.name}: not a bendoframe result file ({type(exc).__name__})") from None
+    return Result.load(path)  # ResultFileError (one line, exit 2) for anything but a result file
 
 
 def without_profiles(result: Result, task: str) -> bool:

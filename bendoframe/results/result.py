@@ -16,7 +16,7 @@ import numpy as np
 
 from bendoframe.extras import needs
 from bendoframe.interfaces.status import Status
-from bendoframe.results import drop_paths, error_estimate, result_view
+from bendoframe.results import drop_paths, error_estimate, result_file, result_view
 from bendoframe.results.atomic_file import write_atomic
 from bendoframe.solver.record import RunArrays, Trajectory
 from bendoframe.toolkit.roots import bracketed_root
@@ -214,11 +214,13 @@ class Result(Trajectory):
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> Result:
-        """Read a file written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as data:
-            meta = json.loads(str(data["meta"]))
-            arrays = {name: data[name] for name in RunArrays.names() if name in data.files}
+    def load(cls, path: str | Path, max_bytes: int = result_file.MAX_FILE_BYTES,
+             max_inflated: int = result_file.MAX_INFLATED) -> Result:
+        """Read a file written by :meth:`save`, every member checked first
+        (:func:`.result_file.read`: a :class:`~.result_file.ResultFileError` names the file
+        and the member or field for anything else, a file above ``max_bytes`` or inflating
+        past ``max_inflated`` among them)."""
+        meta, arrays = result_file.read(path, max_bytes=max_bytes, max_inflated=max_inflated)
         if "dx_minus" not in arrays:  # written before the back meniscus's speed was recorded
             arrays["dx_minus"] = result_view.differenced(arrays["t"], arrays["x_minus"])
         if "profile_h0" not in arrays:  # written before h0 was kept: the wall at t = 0, undeformed
@@ -228,8 +230,6 @@ class Result(Trajectory):
         for name, one in (("drop_x_minus", "x_minus"), ("drop_x_plus", "x_plus"), ("drop_dx_minus", "dx_minus"),
                           ("drop_dx_plus", "dx_plus"), ("drop_volume", "volume")):  # one drop, before trains
             arrays.setdefault(name, arrays[one][:, None])
-        if meta.get("format") != "bendoframe-result/1":
-            raise ValueError(f"{path}: not a bendoframe result file")
         return cls(
             status=Status.read(meta["status"]), message=meta["message"], stats=meta["stats"],
             wall_s=meta["wall_s"], scene=meta["scene"], provenance=meta["provenance"],

@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 import sys
 
+from bendoframe.results.bounded_read import InputFileError
+
 #: A scene or sweep file larger than this is refused (the largest example is ~2 KB; a
 #: sweep listing 100 000 axis values inline is ~2 MB).
 MAX_FILE_BYTES = 4 * 1024 * 1024
@@ -19,7 +21,7 @@ MAX_DIGITS = sys.get_int_max_str_digits() or 4300
 LONG_NUMBER = re.compile(rf"\d{{{MAX_DIGITS + 1},}}")
 
 
-class SceneError(ValueError):
+class SceneError(InputFileError):
     """A scene that cannot be read or does not validate; the message names each field."""
 
 

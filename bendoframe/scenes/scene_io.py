@@ -2,7 +2,10 @@
 
 Input is read defensively, so that a malformed or hostile file ends in one line naming
 the file, in bounded time and memory: only regular files are read (a FIFO would block,
-``/dev/zero`` never ends), at most :data:`MAX_FILE_BYTES`; the text must be UTF-8; YAML
+``/dev/zero`` never ends), at most :data:`MAX_FILE_BYTES`; the text must be UTF-8
+(:mod:`bendoframe.results.bounded_read`); a key named twice in a table is refused in every
+format (TOML by its parser, JSON by :mod:`bendoframe.results.strict_json`, YAML by
+:mod:`bendoframe.scenes.yaml_text`, which also reads YAML by the 1.2 core schema); YAML
 aliases are refused (a few hundred bytes of nested aliases expand to gigabytes); numbers
 longer than Python's 4300-digit conversion limit and mappings nested deeper than
 :data:`MAX_DEPTH` are refused; values echoed in messages are cut to :data:`MAX_ECHO`.
@@ -11,8 +14,6 @@ longer than Python's 4300-digit conversion limit and mappings nested deeper than
 from __future__ import annotations
 
 import json
-import os
-import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -20,6 +21,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from bendoframe.host.manager import Plugins
+from bendoframe.results import bounded_read, strict_json
 from bendoframe.scenes import examples
 from bendoframe.scenes.dotted import set_dotted
 from bendoframe.scenes.input_limits import (
@@ -36,28 +38,9 @@ from bendoframe.scenes.scene import Scene
 
 
 def read_text(path: str | Path, what: str = "scene") -> str:
-    """The UTF-8 text of a regular file of at most :data:`MAX_FILE_BYTES`, or :class:`SceneError`."""
-    path = Path(path)
-    try:
-        # O_NONBLOCK: opening a FIFO does not wait for a writer; fstat then refuses it
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
-    except OSError as exc:
-        raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {exc.strerror}") from None
-    except ValueError:  # an embedded NUL
-        raise SceneError(f"cannot read {what} {shorten(repr(str(path)))}: a path holds no NUL") from None
-    mode = os.fstat(fd).st_mode
-    if not stat.S_ISREG(mode):
-        os.close(fd)
-        kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
-        raise SceneError(f"cannot read {what} {shorten(str(path))!r}: {kind}")
-    with os.fdopen(fd, "rb") as fh:
-        data = fh.read(MAX_FILE_BYTES + 1)
-    if len(data) > MAX_FILE_BYTES:
-        raise SceneError(f"{path.name}: larger than {MAX_FILE_BYTES // 1024 // 1024} MiB; a {what} file is small")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise SceneError(f"{path.name}: not UTF-8 text (byte {exc.start}: {data[exc.start:exc.start + 1]!r})") from None
+    """The UTF-8 text of a regular file of at most :data:`MAX_FILE_BYTES`, or :class:`SceneError`
+    (:mod:`bendoframe.results.bounded_read`: no FIFO, device or directory is read)."""
+    return bounded_read.read_text(path, what, MAX_FILE_BYTES, SceneError)
 
 
 def depth(value: Any, limit: int = MAX_DEPTH) -> int:
@@ -96,9 +79,11 @@ def _parse(text: str, suffix: str, name: str) -> Any:
             raise invalid(one_line(exc)) from None
     if suffix == ".json":
         try:
-            return json.loads(text)
+            return strict_json.loads(text)
         except json.JSONDecodeError as exc:
             raise invalid(one_line(exc)) from None
+        except strict_json.DuplicateKeyError as exc:
+            raise SceneError(f"{name}: {exc}") from None
     from bendoframe.scenes import yaml_text  # PyYAML loads only for YAML scenes
 
     try:

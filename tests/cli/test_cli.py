@@ -90,7 +90,7 @@ def test_a_file_that_is_not_a_result_is_said_to_be_so(tmp_path, monkeypatch):
     (tmp_path / "r.npz").write_text("not a zip")
     with contextlib.redirect_stderr(io.StringIO()) as err:
         assert main(["plot", "r.npz"]) == 2
-    assert err.getvalue() == "bendoframe: r.npz: not a bendoframe result file (ValueError)\n"
+    assert err.getvalue() == "bendoframe: r.npz: not a bendoframe result file (not a zip archive)\n"
 
 
 def test_plugins_lists_every_kind_with_its_distribution(tmp_path):
