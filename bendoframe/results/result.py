@@ -18,7 +18,7 @@ from bendoframe.extras import needs
 from bendoframe.interfaces.status import Status
 from bendoframe.results import drop_paths, error_estimate, result_file, result_view
 from bendoframe.results.atomic_file import write_atomic
-from bendoframe.solver.record import RunArrays, Trajectory
+from bendoframe.solver.record import Trajectory
 from bendoframe.toolkit.roots import bracketed_root
 
 if TYPE_CHECKING:

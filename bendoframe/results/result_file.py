@@ -158,7 +158,7 @@ def read(path: str | Path, max_bytes: int = MAX_FILE_BYTES, max_inflated: int = 
     with open_regular(path, "result", max_bytes, ResultFileError) as fh:
         try:
             archive = zipfile.ZipFile(fh)
-        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError) as exc:
+        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError):
             raise ResultFileError(f"{name}: not a bendoframe result file (not a zip archive)") from None
         with archive:
             check_inflated(archive, name, max_inflated, ResultFileError)

@@ -102,7 +102,7 @@ def _refuse_repeated_keys(root: yaml.Node) -> None:
 
 def load(text: str) -> Any:
     """The value of a YAML text, by the 1.2 core schema (aliases and repeated keys refused)."""
-    return yaml.load(text, Loader=_CoreLoader)  # noqa: S506 - _CoreLoader is a SafeLoader
+    return yaml.load(text, Loader=_CoreLoader)
 
 
 def where(exc: yaml.YAMLError) -> str | None:

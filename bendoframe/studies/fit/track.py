@@ -7,7 +7,10 @@ A track is a table with a header row naming its columns::
     0.0,0.0189,0.0102,0.0002
     ...
 
-``t`` and ``x_plus`` are required; ``x_minus`` (the rear meniscus, where it was tracked)
+A track file is read in bounded time and memory (:mod:`bendoframe.results.bounded_read`): a
+regular file of at most :data:`MAX_TRACK_BYTES` (a FIFO, a device or a directory is refused
+unread), UTF-8 text (a byte-order mark allowed; UTF-16 and binary data refused), a folder of
+at most :data:`MAX_TRACKS` files. ``t`` and ``x_plus`` are required; ``x_minus`` (the rear meniscus, where it was tracked)
 and the per-point standard uncertainties ``sigma_plus``, ``sigma_minus`` (or ``sigma``
 for both) are optional. A ``# units: TIME LENGTH`` comment before the header states the
 units; without one they are the scene's (seconds and metres for a laboratory scene, the
@@ -17,11 +20,13 @@ capillary time tau_c and the strip length L otherwise).
 from __future__ import annotations
 
 import csv
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from bendoframe.results.bounded_read import InputFileError, read_text
 from bendoframe.studies.fit.errors import FitInputError
 
 #: Time units and their size in seconds; ``tau_c`` is the scene's capillary time.
@@ -29,9 +34,14 @@ TIME_UNITS = {"s": 1.0, "ms": 1e-3, "min": 60.0, "tau_c": None}
 #: Length units and their size in metres; ``L`` is the scene's strip length.
 LENGTH_UNITS = {"m": 1.0, "mm": 1e-3, "um": 1e-6, "L": None}
 COLUMNS = ("t", "x_plus", "x_minus", "sigma", "sigma_plus", "sigma_minus")
+#: A track file larger than this is refused: a camera at 10 000 frames per second for a
+#: minute gives 600 000 rows of ~60 characters, 36 MB.
+MAX_TRACK_BYTES = 64 << 20
+#: A track folder of more repetitions than this is refused (read one by one, each bounded).
+MAX_TRACKS = 1000
 
 
-class TrackError(FitInputError):
+class TrackError(FitInputError, InputFileError):
     """A track that cannot be read or makes no sense; the message names file and column."""
 
 
@@ -71,13 +81,10 @@ def _units(line: str, name: str) -> tuple[str, str]:
     return words[0], words[1]
 
 
-def read_csv(path: Path) -> Track:
-    """One track file; :class:`TrackError` names the first problem found."""
+def read_csv(path: Path, max_bytes: int = MAX_TRACK_BYTES) -> Track:
+    """One track file of at most ``max_bytes``; :class:`TrackError` names the first problem found."""
     name = path.name
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise TrackError(f"cannot read track {str(path)!r}: {exc.strerror}") from None
+    lines = read_text(path, "track", max_bytes, TrackError).splitlines()
     time_unit = length_unit = None
     body = []
     for line in lines:
@@ -87,7 +94,10 @@ def read_csv(path: Path) -> Track:
                 time_unit, length_unit = _units(stripped.lstrip("# "), name)
         elif stripped:
             body.append(stripped)
-    rows = list(csv.reader(body))
+    try:
+        rows = list(csv.reader(body))
+    except csv.Error as exc:  # a field longer than csv's limit, a stray quote
+        raise TrackError(f"{name}: not a CSV table ({exc})") from None
     if not rows:
         raise TrackError(f"{name}: no header row (expected columns t,x_plus[,x_minus][,sigma...])")
     header = [h.strip() for h in rows[0]]
@@ -160,17 +170,20 @@ def check(track: Track, name: str) -> None:
         raise TrackError(f"{name}: data row {k + 1}: x_minus = {track.x_minus[k]:g} must be < x_plus = {track.x_plus[k]:g}")
 
 
-def read_tracks(path: str | Path) -> list[Track]:
-    """A track file, or every ``*.csv`` of a folder (one repetition each, sorted by name)."""
+def read_tracks(path: str | Path, max_bytes: int = MAX_TRACK_BYTES) -> list[Track]:
+    """A track file, or every ``*.csv`` of a folder (one repetition each, sorted by name, at
+    most :data:`MAX_TRACKS`), each of at most ``max_bytes``."""
     path = Path(path)
     if path.is_dir():
-        files = sorted(path.glob("*.csv"))
+        files = sorted(itertools.islice(path.glob("*.csv"), MAX_TRACKS + 1))
         if not files:
             raise TrackError(f"{str(path)!r}: a track folder holds .csv files; this one has none")
-        return [read_csv(f) for f in files]
+        if len(files) > MAX_TRACKS:
+            raise TrackError(f"{str(path)!r}: more than {MAX_TRACKS} track files; a folder holds one per repetition")
+        return [read_csv(f, max_bytes) for f in files]
     if not path.exists():
         raise TrackError(f"track {str(path)!r} does not exist")
-    return [read_csv(path)]
+    return [read_csv(path, max_bytes)]
 
 
 #: A measured position may lie this far (a fraction of L) outside 0 <= x <= L: a meniscus

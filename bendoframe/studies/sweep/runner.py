@@ -43,6 +43,8 @@ class SweepOutcome:
     skipped: int
     statuses: Counter = field(default_factory=Counter)
     wall_s: float = 0.0
+    #: Why each part found invalid was set aside (to ``parts/invalid/``; its case ran again).
+    set_aside: list[str] = field(default_factory=list)
 
     @property
     def lost(self) -> int:
@@ -51,9 +53,11 @@ class SweepOutcome:
 
     def __str__(self) -> str:
         ends = ", ".join(f"{k} {v}" for k, v in sorted(self.statuses.items())) or "none"
+        aside = (f"; {len(self.set_aside)} invalid parts set aside in parts/invalid/ and their cases "
+                 f"run again (the first: {self.set_aside[0]})" if self.set_aside else "")
         return (
             f"{self.cases} cases: {self.ran} run, {self.skipped} already done "
-            f"({ends}) in {self.wall_s:.1f} s -> {self.table}"
+            f"({ends}) in {self.wall_s:.1f} s -> {self.table}{aside}"
         )
 
 
@@ -142,4 +146,5 @@ def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, 
         len(done),
         statuses,
         time.perf_counter() - start,
+        store.set_aside_reasons,
     )

@@ -12,8 +12,11 @@ Every file is written to a temporary file in the same directory, flushed to disk
 renamed over its target (``os.replace`` is atomic on POSIX and Windows), so a reader -
 or a rerun after an interrupt - sees either the old file or the new one, never half of
 one. A valid part exists exactly when its case finished; a rerun skips those cases. A part
-that is empty, truncated, not a record of its case (``{}``) or unreadable is moved to
-``parts/invalid/`` and its case counts as unfinished. A record whose status is ``error``
+that is empty, truncated, not a record of its case (``{}``), holds a field of the wrong type
+(a string where a number belongs) or is unreadable (:mod:`.part_file`) is moved to
+``parts/invalid/CASE.TIME.PID.json`` with the reason beside it (``CASE.TIME.PID.why``), and
+its case counts as unfinished, so a resume computes it again; the sweep's summary line says
+how many parts were set aside, and why the first one was. A record whose status is ``error``
 (a bug, not a result) is stored, so the table shows it, but is not counted as finished.
 
 The table is Apache Parquet, written with **pyarrow**: columnar, typed, compressed, and
@@ -32,6 +35,7 @@ from typing import Any
 from bendoframe.extras import needs
 from bendoframe.results.atomic_file import write_bytes_atomic
 from bendoframe.studies.sweep.cases import Case
+from bendoframe.studies.sweep.part_file import PartError, read_part
 from bendoframe.studies.sweep.record import ERROR, FLOAT_FIELDS
 
 with needs("bendoframe.studies.sweep", "sweep"):
@@ -40,8 +44,6 @@ with needs("bendoframe.studies.sweep", "sweep"):
     import pyarrow.parquet as pq
 
 FORMAT = "bendoframe-sweep/1"
-#: Fields every stored record has (a part without them is invalid).
-REQUIRED = ("case_id", "case_index", "status", "message", "error")
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -78,6 +80,8 @@ class SweepStore:
         self.parts = self.directory / "parts"
         self.table_path = self.directory / "results.parquet"
         self.manifest_path = self.directory / "sweep.json"
+        #: Why each part set aside by this store was (one line each, naming the file and field).
+        self.set_aside_reasons: list[str] = []
 
     def part_path(self, case_id: str) -> Path:
         return self.parts / f"{case_id}.json"
@@ -99,22 +103,23 @@ class SweepStore:
         """The record of a finished case, or ``None`` (an invalid part is moved aside)."""
         path = self.part_path(case_id)
         try:
-            record = json.loads(path.read_bytes())
+            return read_part(path, case_id)
         except FileNotFoundError:
             return None
-        except (ValueError, OSError):  # empty, truncated, not UTF-8 JSON, unreadable
-            record = None
-        if (not isinstance(record, dict) or any(k not in record for k in REQUIRED)
-                or record["case_id"] != case_id or not isinstance(record["status"], str)):
-            self.set_aside(path)
+        except PartError as exc:
+            if path.exists() or path.is_symlink():
+                self.set_aside(path, str(exc))
             return None
-        return record
 
-    def set_aside(self, path: Path) -> Path:
-        """Move an invalid part to ``parts/invalid/`` (kept for inspection, out of the way)."""
+    def set_aside(self, path: Path, reason: str = "") -> Path:
+        """Move an invalid part to ``parts/invalid/`` (kept for inspection, out of the way),
+        with ``reason`` in a ``.why`` file beside it."""
         aside = self.parts / "invalid" / f"{path.stem}.{time.strftime('%Y%m%dT%H%M%S')}.{os.getpid()}.json"
         aside.parent.mkdir(parents=True, exist_ok=True)
         os.replace(path, aside)
+        if reason:
+            atomic_write_bytes(aside.with_suffix(".why"), f"{reason}\n".encode())
+        self.set_aside_reasons.append(f"{reason or path.name} (now {aside.relative_to(self.directory)})")
         return aside
 
     def identity(self) -> dict[str, Any] | None:
