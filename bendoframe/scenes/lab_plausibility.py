@@ -11,6 +11,14 @@ and the run would end in ``x_-(0) = -33.8 must be >= 0``; it is refused naming t
 and when V_hat is beyond :data:`SLIP_RELATIVE_VOLUME` the volume a thousandth as large
 (mL typed for uL, or a bare number in nL) is offered. Each drop of a train (``[[drops]]``)
 is checked the same way, its message naming its own field (:func:`check_drop_volume`).
+
+Every length is also checked on its own, when nu and V_hat are in range: a length can be
+wrong without moving them out of it (``strip_thickness = 180`` and ``wall_separation = 430``,
+both micrometres typed bare, give nu = 1e-18: a channel that cannot bend, which would run
+and say nothing). A length outside what bench channels use (:data:`LENGTHS`, the ranges in
+``_TYPICAL``) is refused, with the unit that brings it back (``did you mean 180 um?``).
+When nu or V_hat is out of range and no single field explains it, the message names the
+fields they are derived from.
 """
 
 from __future__ import annotations
@@ -50,6 +58,17 @@ _SMALLER = {
     "drop_volume": [(1e-3, "uL", 1.0), (1e-6, "uL", 1.0)],  # mL, L typed for uL (or bare nL, pL)
     "drop_length": [(1e-3, "mm", 1e-3)],  # a bare number in mm (m is the field's unit)
 }
+#: The lengths checked against their range even when nu and V_hat are plausible.
+LENGTHS = ("length", "width", "strip_thickness", "wall_separation", "drop_length")
+#: Each derived group, and the fields it is computed from (eq. 1 and the supplement's scales).
+_DERIVED_FROM = {
+    "nu": "nu = L^4 gamma cos(theta) / (H0^2 E b^3 / 12), from laboratory.length, surface_tension, "
+          "contact_angle, wall_separation, youngs_modulus and strip_thickness",
+    "drop_volume": "V_hat = V / (2 H0 w L), from laboratory.drop_volume, wall_separation, width and length",
+    "drop_length": "V_hat = drop_length / L, from laboratory.drop_length and length",
+}
+_WHAT = {"length": "free lengths", "width": "widths", "strip_thickness": "strip thicknesses",
+         "wall_separation": "wall separations", "drop_length": "drop lengths"}
 _BARE_UNIT = {"length": "m", "width": "m", "strip_thickness": "m", "wall_separation": "m",
               "youngs_modulus": "Pa", "surface_tension": "N/m", "viscosity": "Pa s",
               "drop_volume": "uL", "drop_length": "m"}
@@ -97,6 +116,7 @@ def check_plausible(lab: Laboratory) -> None:
         raise ValueError(f"laboratory.surface_tension = {gamma:g} N/m: no liquid has more than 1 N/m; "
                          f"did you mean {gamma:g} mN/m? give \"{gamma:g} mN/m\"")
     if _plausible(nu, V):
+        _check_lengths(lab)
         return
     drop = "drop_volume" if lab.drop_volume is not None else "drop_length"
     if V is not None and V > MAX_RELATIVE_VOLUME and not set(_suspects(lab)) - {drop}:
@@ -105,6 +125,7 @@ def check_plausible(lab: Laboratory) -> None:
         raise _too_long(f"laboratory.{drop}", getattr(lab, drop), _BARE_UNIT[drop], V_of, _SMALLER[drop])
     bad_nu = not (math.isfinite(nu) and abs(nu) <= MAX_BENDABILITY)
     problem = f"nu = {nu:.2g}" if bad_nu else f"V_hat = {V:.2g}"
+    origin = _DERIVED_FROM["nu" if bad_nu else drop]
     for name in _suspects(lab):
         found = _guess(lab, name)
         if found is not None:
@@ -117,9 +138,25 @@ def check_plausible(lab: Laboratory) -> None:
                     f"{_TYPICAL[n][0]:g} .. {_TYPICAL[n][1]:g}" for n in _suspects(lab))
     raise ValueError(
         f"laboratory: {problem} is outside any experiment (|nu| <= {MAX_BENDABILITY:g}, "
-        f"{MIN_RELATIVE_VOLUME:g} <= V_hat <= {MAX_RELATIVE_VOLUME:g}): check the units (bare numbers "
-        f"are SI, the drop volume in uL){'; ' + odd if odd else ''}"
+        f"{MIN_RELATIVE_VOLUME:g} <= V_hat <= {MAX_RELATIVE_VOLUME:g}; {origin}): check the units (bare "
+        f"numbers are SI, the drop volume in uL){'; ' + odd if odd else ''}"
     )
+
+
+def _check_lengths(lab: Laboratory) -> None:
+    """Raise ``ValueError`` for the first length outside a bench channel's range, with the
+    unit that brings it into range (and keeps nu and V_hat in theirs) when one does."""
+    for name in LENGTHS:
+        value = getattr(lab, name)
+        lo, hi = _TYPICAL[name]
+        if value is None or lo <= value <= hi:
+            continue
+        said = (f"laboratory.{name} = {value:g} m is outside the {_WHAT[name]} of bench channels "
+                f"({lo:g} .. {hi:g} m)")
+        found = _guess(lab, name)
+        if found is not None:
+            raise ValueError(f"{said}: did you mean {value:g} {found[1]}? give \"{value:g} {found[1]}\"")
+        raise ValueError(f"{said}: check its unit (a bare number is in m; or give e.g. \"27 mm\")")
 
 
 def _too_long(where: str, value: float, unit: str, V_of: Callable[[float], float],

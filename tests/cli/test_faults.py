@@ -198,7 +198,9 @@ def test_a_corrupt_part_is_set_aside_and_its_case_run_again(tmp_path, monkeypatc
     files[2].write_text("{}")  # valid JSON, not a record
     again = run_sweep(load_sweep("w.toml"), jobs=1, progress=False)
     assert (again.ran, again.skipped) == (3, 1)
-    assert len(list((tmp_path / "out" / "parts" / "invalid").iterdir())) == 3  # kept for inspection
+    invalid = tmp_path / "out" / "parts" / "invalid"
+    assert len(list(invalid.glob("*.json"))) == 3  # kept for inspection, each with why it was set aside
+    assert len(list(invalid.glob("*.why"))) == 3 and len(again.set_aside) == 3
     table = load_results(tmp_path / "out")
     assert sorted(table["drop.volume"]) == [0.2, 0.25, 0.3, 0.35]  # each case exactly once
     assert set(table["status"]) == {"reached_x1"}
