@@ -47,7 +47,8 @@ REQUIRED_PATH = ("t", "x_minus", "x_plus", "dx_plus", "volume", "min_gap", "min_
 #: One column per drop of the scene.
 DROPS = ("drop_x_minus", "drop_x_plus", "drop_dx_minus", "drop_dx_plus", "drop_volume")
 PROFILES = ("profile_t", "profile_x", "profile_h", "profile_h0")
-#: Path arrays that must be finite everywhere (the others hold NaN where undefined).
+#: Path arrays that must be finite everywhere (the others hold NaN where undefined); the
+#: profiles are finite too.
 FINITE = ("t", "x_minus", "x_plus")
 
 
@@ -139,8 +140,8 @@ def _shapes(arrays: dict[str, np.ndarray], name: str) -> None:
         raise ResultFileError(f"{name}: t decreases at index {int(back[0]) + 1} (times are in order)")
     _need(arrays, name, "profile_t", (None,), "(m,), one time per kept profile")
     _need(arrays, name, "profile_x", (None,), "(p,), the points of every profile")
-    for key in ("profile_t", "profile_x"):
-        if not np.all(np.isfinite(arrays[key])):
+    for key in ("profile_t", "profile_x", "profile_h", "profile_h0"):
+        if key in arrays and not np.all(np.isfinite(arrays[key])):
             raise ResultFileError(f"{name}: {key} holds a value that is not finite")
     if np.any(np.diff(arrays["profile_t"]) < 0.0):
         raise ResultFileError(f"{name}: profile_t decreases (the profiles are kept in time order)")

@@ -57,9 +57,14 @@ class _Scene(_Loose):
     @classmethod
     def _numbers(cls, section: dict[str, Any] | None) -> dict[str, Any] | None:
         for key in ("bendability", "rtol", "atol", "touch_gap"):
-            value = (section or {}).get(key)
-            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
-                raise ValueError(f"{key} must be a number, not {type(value).__name__}")
+            if key not in (section or {}):
+                continue
+            value = section[key]
+            if value is None and key in ("bendability", "touch_gap"):  # a figure reads None as absent
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                # ValueError, not TypeError: pydantic reports a validator's ValueError against the field
+                raise ValueError(f"{key} must be a number, not {type(value).__name__}")  # noqa: TRY004
         return section
 
 
