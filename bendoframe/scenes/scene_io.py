@@ -14,6 +14,7 @@ longer than Python's 4300-digit conversion limit and mappings nested deeper than
 from __future__ import annotations
 
 import json
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -76,7 +77,7 @@ def _parse(text: str, suffix: str, name: str) -> Any:
         try:
             return tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
-            raise invalid(one_line(exc)) from None
+            raise invalid(_toml_repeat(text, str(exc)) or one_line(exc)) from None
     if suffix == ".json":
         try:
             return strict_json.loads(text)
@@ -90,6 +91,22 @@ def _parse(text: str, suffix: str, name: str) -> Any:
         return yaml_text.load(text)
     except yaml_text.YAMLError as exc:
         raise invalid(yaml_text.where(exc) or one_line(exc)) from None
+
+
+_TOML_AT = re.compile(r"Cannot overwrite a value \(at line (\d+), column \d+\)")
+
+
+def _toml_repeat(text: str, complaint: str) -> str | None:
+    """tomllib's "Cannot overwrite a value (at line N)" said as the key repeated and its table."""
+    found = _TOML_AT.fullmatch(complaint)
+    if found is None:
+        return None
+    number = int(found.group(1))
+    lines = text.splitlines()
+    key = lines[number - 1].partition("=")[0].strip() if number <= len(lines) else ""
+    headers = [line.strip() for line in lines[:number - 1] if line.strip().startswith("[")]
+    table = headers[-1] if headers else "the top level"
+    return f"duplicate key {shorten(key)!r} in {shorten(table)} (line {number})" if key else None
 
 
 def scene_file(path: str | Path) -> Path:
