@@ -26,9 +26,9 @@ import numpy as np
 from bendoframe.results import result_meta
 from bendoframe.results.bounded_read import InputFileError, check_inflated, open_regular
 
-#: A result file larger than this is refused. The largest result of a run within the scene's
-#: defaults (100 000 steps, one drop, 32 profiles of 201 points) is ~12 MB inflated and ~8 MB
-#: compressed; a 20-drop train at 1 000 000 steps is ~1 GB inflated.
+#: A result file larger than this is refused. A run at the scene's default limits (100 000
+#: steps, one drop, 32 profiles of 201 points) holds 17 arrays of 100 000 float64 values,
+#: 13.6 MB before compression; a 20-drop train of 1 000 000 steps holds 0.9 GB.
 MAX_FILE_BYTES = 1 << 30
 #: The members of a result file may inflate to at most this, in all (a zip bomb is refused
 #: from the sizes its directory declares).
