@@ -33,7 +33,9 @@ from pathlib import Path
 from typing import Any
 
 from bendoframe.extras import needs
+from bendoframe.results import strict_json
 from bendoframe.results.atomic_file import write_bytes_atomic
+from bendoframe.results.bounded_read import read_bytes
 from bendoframe.studies.sweep.cases import Case
 from bendoframe.studies.sweep.part_file import PartError, read_part
 from bendoframe.studies.sweep.record import ERROR, FLOAT_FIELDS
@@ -44,6 +46,9 @@ with needs("bendoframe.studies.sweep", "sweep"):
     import pyarrow.parquet as pq
 
 FORMAT = "bendoframe-sweep/1"
+#: ``sweep.json`` larger than this is not one this code wrote: it lists at most 100 000
+#: cases of a few hundred bytes each.
+MAX_MANIFEST_BYTES = 256 << 20
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -124,13 +129,14 @@ class SweepStore:
 
     def identity(self) -> dict[str, Any] | None:
         """What makes the stored sweep the same sweep: its axis names and how they combine."""
+        if not self.manifest_path.exists():
+            return None
         try:
-            doc = json.loads(self.manifest_path.read_bytes())
+            doc = strict_json.loads(read_bytes(self.manifest_path, "sweep manifest", MAX_MANIFEST_BYTES))
             spec = doc["spec"]
             return {"axes": sorted(spec["axes"]), "combine": spec["combine"]}
-        except FileNotFoundError:
-            return None
-        except (ValueError, KeyError, TypeError, OSError):  # a manifest this code did not write
+        # a manifest this code did not write (InputFileError: not a regular file, too large)
+        except (ValueError, KeyError, TypeError, RecursionError):
             return None
 
     def finished(self, cases: Iterable[Case], *, retry_failed: bool = False) -> set[str]:
