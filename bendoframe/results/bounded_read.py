@@ -39,7 +39,7 @@ def _shown(path: Path) -> str:
     return text if len(text) <= ECHO else f"...{text[-ECHO:]}"
 
 
-def _size(limit: int) -> str:
+def size_words(limit: int) -> str:
     """A byte count in words: ``4 MiB``, ``512 KiB``, ``100 bytes``."""
     for unit, size in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
         if limit >= size and limit % size == 0:
@@ -66,7 +66,7 @@ def open_regular(path: str | Path, what: str, max_bytes: int,
         raise error(f"cannot read {what} {_shown(path)!r}: {kind}")
     if found.st_size > max_bytes:
         os.close(fd)
-        raise error(f"{path.name}: {found.st_size} bytes, larger than {_size(max_bytes)}; a {what} file is smaller")
+        raise error(f"{path.name}: {found.st_size} bytes, larger than {size_words(max_bytes)}; a {what} file is smaller")
     with os.fdopen(fd, "rb") as fh:
         yield fh
 
@@ -79,7 +79,7 @@ def read_bytes(path: str | Path, what: str, max_bytes: int,
     with open_regular(path, what, max_bytes, error) as fh:
         data = fh.read(max_bytes + 1)
     if len(data) > max_bytes:
-        raise error(f"{path.name}: larger than {_size(max_bytes)}; a {what} file is smaller")
+        raise error(f"{path.name}: larger than {size_words(max_bytes)}; a {what} file is smaller")
     return data
 
 
@@ -107,4 +107,4 @@ def check_inflated(archive: zipfile.ZipFile, name: str, max_inflated: int,
     """Refuse ``archive`` when its members' declared inflated sizes add up past ``max_inflated``."""
     total = sum(info.file_size for info in archive.infolist())
     if total > max_inflated:
-        raise error(f"{name}: its members inflate to {total} bytes, more than {_size(max_inflated)}")
+        raise error(f"{name}: its members inflate to {total} bytes, more than {size_words(max_inflated)}")

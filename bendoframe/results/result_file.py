@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from bendoframe.results import result_meta
-from bendoframe.results.bounded_read import InputFileError, check_inflated, open_regular
+from bendoframe.results.bounded_read import InputFileError, check_inflated, open_regular, size_words
 
 #: A result file larger than this is refused. A run at the scene's default limits (100 000
 #: steps, one drop, 32 profiles of 201 points) holds 17 arrays of 100 000 float64 values,
@@ -168,7 +168,7 @@ def read(path: str | Path, max_bytes: int = MAX_FILE_BYTES, max_inflated: int = 
                 raise ResultFileError(f"{name}: not a bendoframe result file (no member 'meta')")
             if members["meta"].file_size > max_meta:
                 raise ResultFileError(f"{name}: meta inflates to {members['meta'].file_size} bytes, "
-                                      f"more than {max_meta >> 20} MiB")
+                                      f"more than {size_words(max_meta)}")
             wanted = ("meta", *PATH, *DROPS, *PROFILES)
             raw = {key: _member(archive, members[key], name) for key in wanted if key in members}
     meta = result_meta.read(raw.pop("meta"), name, ResultFileError)
