@@ -16,6 +16,7 @@ that is not JSON, names a key twice or holds a field of the wrong type
 from __future__ import annotations
 
 import math
+import tokenize
 import zipfile
 import zlib
 from pathlib import Path
@@ -78,7 +79,10 @@ def _member(archive: zipfile.ZipFile, info: zipfile.ZipInfo, name: str) -> np.nd
                 raise ResultFileError(f"{where}: its header declares {nbytes} bytes of data, "
                                       f"the member holds {info.file_size - fh.tell()}")
             data = fh.read(nbytes)
-    except (ValueError, EOFError, zipfile.BadZipFile, zlib.error, OSError) as exc:
+    # numpy parses the header's dict with tokenize and ast: a damaged one raises their errors
+    # and zipfile refuses a member needing a zip feature it lacks (NotImplementedError)
+    except (ValueError, EOFError, zipfile.BadZipFile, zlib.error, OSError, SyntaxError, tokenize.TokenError,
+            NotImplementedError) as exc:
         if isinstance(exc, ResultFileError):
             raise
         raise ResultFileError(f"{where} is not a readable .npy array ({_said(exc)})") from None
@@ -159,7 +163,8 @@ def read(path: str | Path, max_bytes: int = MAX_FILE_BYTES, max_inflated: int = 
     with open_regular(path, "result", max_bytes, ResultFileError) as fh:
         try:
             archive = zipfile.ZipFile(fh)
-        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError):
+        # NotImplementedError: a directory entry asking for a zip version zipfile does not read
+        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError, NotImplementedError):
             raise ResultFileError(f"{name}: not a bendoframe result file (not a zip archive)") from None
         with archive:
             check_inflated(archive, name, max_inflated, ResultFileError)

@@ -21,6 +21,7 @@ from pydantic import (
     StrictStr,
     ValidationError,
     field_validator,
+    model_validator,
 )
 
 from bendoframe.interfaces.status import Status
@@ -38,34 +39,59 @@ class _Loose(BaseModel):
 
 
 class _Drop(_Loose):
-    volume: Number | None = None
+    volume: Number | None = None  # V_hat
     x_plus: Number | None = None
 
 
+class _TrainDrop(_Drop):
+    #: V_hat, or in a laboratory train the pipetted volume as written (``"2 uL"``)
+    volume: Number | StrictStr | None = None
+
+
+class _Physics(_Loose):
+    bendability: Number | None = None
+
+
+class _Numerics(_Loose):
+    """An error estimate reads the method, and the tolerances as numbers when they are there."""
+
+    method: StrictStr | None = None
+    rtol: Number = 0.0
+    atol: Number = 0.0
+
+
+class _Run(_Loose):
+    touch_gap: Number | None = None
+
+
+class _Laboratory(_Loose):
+    """A laboratory run's figures are drawn in mm and seconds from these."""
+
+    length: Number
+    wall_separation: Number
+    drop_volume: Number | None = None
+
+
 class _Scene(_Loose):
-    """The sections of the scene a figure, a summary or an error estimate reads."""
+    """The sections of the scene a figure, a summary or an error estimate reads, with the
+    types they read them as (a section present is a table, never null)."""
 
-    physics: dict[str, Any] | None = None
+    physics: _Physics = _Physics()
     drop: _Drop | None = None
-    drops: list[_Drop] | None = None
-    numerics: dict[str, Any] | None = None
-    run: dict[str, Any] | None = None
-    laboratory: dict[str, Number | StrictStr | None] | None = None
-    channel: dict[str, Any] | None = None
+    drops: list[_TrainDrop] | None = None
+    numerics: _Numerics = _Numerics()
+    run: _Run = _Run()
+    laboratory: _Laboratory | None = None
 
-    @field_validator("physics", "numerics", "run")
-    @classmethod
-    def _numbers(cls, section: dict[str, Any] | None) -> dict[str, Any] | None:
-        for key in ("bendability", "rtol", "atol", "touch_gap"):
-            if key not in (section or {}):
-                continue
-            value = section[key]
-            if value is None and key in ("bendability", "touch_gap"):  # a figure reads None as absent
-                continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                # ValueError, not TypeError: pydantic reports a validator's ValueError against the field
-                raise ValueError(f"{key} must be a number, not {type(value).__name__}")  # noqa: TRY004
-        return section
+    @model_validator(mode="after")
+    def _volumes_are_numbers(self) -> _Scene:
+        """Outside a laboratory a drop's volume is V_hat, a number (a figure prints it)."""
+        if self.laboratory is None:
+            for i, drop in enumerate(self.drops or []):
+                if isinstance(drop.volume, str):
+                    # ValueError, not TypeError: pydantic reports a validator's ValueError against the field
+                    raise ValueError(f"drops.{i}.volume must be a number (V_hat) outside a laboratory scene")  # noqa: TRY004
+        return self
 
 
 class _Transition(_Loose):

@@ -32,10 +32,15 @@ SCENE = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}
 
 @pytest.fixture(scope="module")
 def members(tmp_path_factory) -> dict[str, np.ndarray]:
-    """The members of a real result file (a short run, with profiles)."""
+    """The members of a real result file (a short run, with profiles), with the wall time and
+    the date made fixed: the same bytes on every run, so the derandomised examples repeat."""
     path = bf.run(SCENE).save(tmp_path_factory.mktemp("result") / "r.npz")
     with np.load(path) as data:
-        return {name: data[name] for name in data.files}
+        members = {name: data[name] for name in data.files}
+    meta = json.loads(str(members["meta"]))
+    meta["wall_s"] = meta["summary"]["wall_s"] = 0.01
+    meta["provenance"]["created"] = "2026-01-01T00:00:00+00:00"
+    return {**members, "meta": np.array(json.dumps(meta))}
 
 
 def write(path: Path, members: dict[str, np.ndarray], compressed: bool = True) -> Path:
@@ -180,7 +185,11 @@ def mutated(draw, members: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         elif action == "cut" and name in out and out[name].ndim:
             out[name] = out[name][: draw(st.integers(0, 3))]
         else:
-            meta = meta_of(members) if "meta" not in out or out["meta"].dtype.kind != "U" else json.loads(str(out["meta"]))
+            try:  # the meta as this draw left it, else the real one
+                meta = json.loads(str(out["meta"][()]))
+            except (KeyError, ValueError, IndexError):
+                meta = None
+            meta = meta if isinstance(meta, dict) else meta_of(members)
             key = draw(st.sampled_from([*meta, "extra"]))
             if draw(st.booleans()):
                 meta.pop(key, None)
