@@ -1,7 +1,10 @@
 """One track fitted: search, uncertainty, profiles and whether the model reaches its end.
 
-:func:`fit_track` is the whole analysis of one repetition; :func:`fit_tracks` runs it on
-each track of a folder and on their spread.
+:func:`fit_track` is the whole analysis of one repetition: the search, the model's
+numerical setting chosen from the track's noise (:mod:`.model_setting`), and the
+profiles, after which any profile point below the best fit restarts the search from
+there, so that the reported best fit is the lowest point the analysis has seen.
+:func:`spread` summarises several repetitions.
 """
 
 from __future__ import annotations
@@ -14,10 +17,11 @@ import numpy as np
 
 from bendoframe.host.manager import Plugins
 from bendoframe.studies.fit.derivatives import jacobian
-from bendoframe.studies.fit.least_squares import LocalFit, fit
+from bendoframe.studies.fit.least_squares import LocalFit, _Task, fit, solve
+from bendoframe.studies.fit.model_setting import NOISE_FRACTION, NumericalError, finer, measure
 from bendoframe.studies.fit.model_track import ModelTrack, Prediction
 from bendoframe.studies.fit.parameters import free_parameters
-from bendoframe.studies.fit.profile import Profile, profiles
+from bendoframe.studies.fit.profile import Profile, lowest, profiles
 from bendoframe.studies.fit.track import Track, check_enough_points, check_in_channel
 from bendoframe.studies.fit.uncertainty import Uncertainty, uncertainty
 from bendoframe.studies.fit.workers import Workers
@@ -28,6 +32,14 @@ from bendoframe.studies.fit.workers import Workers
 #: the finite differences of the two (steps that change E b^3 by 0.2 % and 0.6 %) differ
 #: by the runs' noise and truncation error, and that alone keeps the correlation off -1.
 DEGENERATE_CORRELATION = 0.999
+#: A profile point lower than the best fit by more than this (in units of the one-sigma
+#: threshold s^2) restarts the search from it. The searches stop within ~1e-4 of the
+#: threshold of their minimum (least_squares.FTOL), so a point lower by 0.02 lies in
+#: another basin of the cost (or the search stopped early), not in its noise: the
+#: objective's own noise floor is ~1e-8 of the threshold (docs/fitting.md).
+RESTART_BELOW = 0.02
+#: Restarts at most (each is a search, a covariance and the profiles again).
+MAX_RESTARTS = 5
 
 
 @dataclass
@@ -60,6 +72,10 @@ class TrackFit:
     profiles: list[Profile]
     reach: Reach
     warnings: list[str] = field(default_factory=list)
+    #: the model's numerical error at the best fit against the track's noise
+    numerical: NumericalError | None = None
+    #: searches restarted from a profile point below the best fit
+    restarts: int = 0
 
     @property
     def values(self) -> dict[str, float]:
@@ -71,8 +87,15 @@ class TrackFit:
 
     @property
     def reduced_chi2(self) -> float | None:
-        """chi^2 / (n - k) when the track gives uncertainties (else it is not a chi^2)."""
-        return self.uncertainty.residual_variance if self.track.has_uncertainties else None
+        """chi^2 / (n - k), with chi^2 the sum of the squared weighted residuals.
+
+        With stated uncertainties it is dimensionless (near 1 when model and sigmas
+        agree); without them it is the residual variance s^2 in the track's length unit
+        squared. Undefined (``None``) when n = k or the best fit is a failed run (its
+        residuals are the search's penalty, not a model's).
+        """
+        dof = self.uncertainty.dof
+        return self.chi2 / dof if dof > 0 and self.prediction.ok else None
 
     @property
     def determined(self) -> dict[str, bool]:
@@ -144,6 +167,7 @@ def _warnings(fitted: TrackFit) -> list[str]:
                    f"furthest x_+ = {fitted.reach.model_x_plus_max:g})")
     if not fitted.prediction.ok:
         out.append(f"the best fit is a failed run: {fitted.prediction.message}")
+    out += _numerics_warnings(fitted)
     costs = sorted(f.cost for f in fitted.starts)
     if len(costs) > 1 and costs[-1] > 1.5 * costs[0] + 1e-300:
         out.append(f"the {len(costs)} starts ended at different minima (costs {costs[0]:.4g} .. "
@@ -166,17 +190,25 @@ def make_model(
     return model
 
 
-def fit_track(
-    model: ModelTrack,
-    workers: Workers,
-    *,
-    loss: str = "linear",
-    f_scale: float = 1.0,
-    starts: int = 2,
-    profile: bool = True,
-) -> TrackFit:
-    """Fit one track: multi-start least squares, covariance, profiles and reach."""
-    best, fits = fit(model, workers, loss=loss, f_scale=f_scale, starts=starts)
+def _numerics_warnings(fitted: TrackFit) -> list[str]:
+    out = []
+    num = fitted.numerical
+    if num is not None and num.ratio is None:
+        out.append(f"the model's numerical error was {num.message}")
+    elif num is not None and not num.below:
+        where = "the scene's own numerics" if num.level is None else "the finest setting of the fit"
+        out.append(f"the model's numerical error ({num.error:.3g}) is {num.ratio:.3g} of the track's noise "
+                   f"with {where}, above the {NOISE_FRACTION:g} the fit asks for")
+    low = lowest(fitted.profiles)
+    if low is not None and low[0] < -RESTART_BELOW:
+        out.append(f"a profile point lies {-low[0]:.3g} thresholds below the best fit after "
+                   f"{fitted.restarts} restarts: the best fit is not the lowest point seen")
+    return out
+
+
+def _analysed(model: ModelTrack, best: LocalFit, fits: list[LocalFit], workers: Workers,
+              profile: bool) -> TrackFit:
+    """Covariance, profiles and reach at ``best``."""
     prediction = best.prediction if best.prediction is not None else model.predict(best.x)
     r = model.residuals_of(prediction)
     J = jacobian(model, best.x, workers=workers)  # central: 2 k runs, side by side
@@ -186,7 +218,50 @@ def fit_track(
         prof = profiles(model, best.x, best.cost, unc.covariance, unc.standard_errors,
                         unc.residual_variance, workers)
     reach = _reach(model, prediction, math.sqrt(unc.residual_variance) if unc.dof > 0 else 0.0)
-    fitted = TrackFit(model.track, model, best, fits, prediction, r, unc, prof, reach)
+    return TrackFit(model.track, model, best, fits, prediction, r, unc, prof, reach)
+
+
+def _refit(model: ModelTrack, x: np.ndarray, workers: Workers, loss: str, f_scale: float) -> LocalFit:
+    return solve(_Task(model, x, loss=loss, f_scale=f_scale), workers if workers.jobs > 1 else None)
+
+
+def _with_setting(model: ModelTrack, best: LocalFit, workers: Workers, loss: str,
+                  f_scale: float) -> tuple[ModelTrack, LocalFit, NumericalError]:
+    """The model at the cheapest setting whose error at the best fit is below the rule
+    (``model_setting``), and the best fit searched again with it where it changed."""
+    r = model.residuals_of(best.prediction if best.prediction is not None else model.predict(best.x))
+    dof = r.size - model.n_free
+    measured = measure(model, best.x, r, dof)
+    if measured.level is None or measured.ratio is None or measured.below:
+        return model, best, measured
+    model, measured = finer(model, best.x, measured, r, dof)
+    best = _refit(model, best.x, workers, loss, f_scale)
+    r = model.residuals_of(best.prediction)
+    return model, best, measure(model, best.x, r, dof)
+
+
+def fit_track(
+    model: ModelTrack,
+    workers: Workers,
+    *,
+    loss: str = "linear",
+    f_scale: float = 1.0,
+    starts: int = 2,
+    profile: bool = True,
+) -> TrackFit:
+    """Fit one track: multi-start least squares, the model's setting, covariance, profiles
+    (restarting the search from any profile point below the best fit) and reach."""
+    best, fits = fit(model, workers, loss=loss, f_scale=f_scale, starts=starts)
+    restarts = 0
+    while True:
+        model, best, numerical = _with_setting(model, best, workers, loss, f_scale)
+        fitted = _analysed(model, best, fits if not restarts else [*fits, best], workers, profile)
+        low = lowest(fitted.profiles)
+        if low is None or low[0] >= -RESTART_BELOW or restarts == MAX_RESTARTS:
+            break
+        restarts += 1
+        best = _refit(model, low[1], workers, loss, f_scale)
+    fitted.numerical, fitted.restarts = numerical, restarts
     fitted.warnings = _warnings(fitted)
     return fitted
 

@@ -20,7 +20,7 @@ a bound is met, the scene becomes invalid, or
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -57,6 +57,8 @@ class Profile:
     lower: float | None
     upper: float | None
     stopped: tuple[str, str]
+    #: the re-fitted parameter vector at each value (the best fit at its own)
+    points: list[np.ndarray] = field(default_factory=list, repr=False)
 
     @property
     def bounded(self) -> bool:
@@ -75,9 +77,10 @@ class _Side:
     slope: np.ndarray  # d(conditional optimum)/d(u_k) in the search's coordinates u
 
 
-def _walk(side: _Side) -> tuple[list[tuple[float, float]], str]:
-    """(value, chi^2 rise) outward from the best fit on one side, and why it stopped."""
-    out: list[tuple[float, float]] = []
+def _walk(side: _Side) -> tuple[list[tuple[float, float, np.ndarray]], str]:
+    """(value, chi^2 rise, re-fitted parameters) outward from the best fit on one side, and
+    why it stopped."""
+    out: list[tuple[float, float, np.ndarray]] = []
     x = side.best.copy()
     to_p, to_u, _ = search_coordinates(side.model, list(range(side.model.n_free)))
     for i in range(1, STEPS + 1):
@@ -97,7 +100,7 @@ def _walk(side: _Side) -> tuple[list[tuple[float, float]], str]:
         rise = 2.0 * (fit.cost - side.cost_min)
         if rise >= side.threshold and _partner_at_bound(side.model, x, side.k):
             return out, "bound"  # another parameter's bound, not the data, raised the profile
-        out.append((float(value), rise))
+        out.append((float(value), rise, x))
         if out[-1][1] >= side.threshold:
             return out, "crossed"
         if at_bound:
@@ -114,13 +117,13 @@ def _partner_at_bound(model: ModelTrack, x: np.ndarray, k: int) -> bool:
     return False
 
 
-def _crossing(points: list[tuple[float, float]], centre: float, threshold: float) -> float | None:
+def _crossing(points: list[tuple[float, float, np.ndarray]], centre: float, threshold: float) -> float | None:
     """Where the rise first reaches ``threshold``, by linear interpolation of sqrt(rise).
 
     sqrt of a parabola is linear in the parameter, so this is exact for a linear model.
     """
     previous = (centre, 0.0)
-    for value, rise in points:
+    for value, rise, _ in points:
         if rise >= threshold:
             a, b = math.sqrt(max(previous[1], 0.0)), math.sqrt(rise)
             frac = (math.sqrt(threshold) - a) / (b - a) if b > a else 1.0
@@ -158,13 +161,20 @@ def profiles(
     out = []
     for k, p in enumerate(model.free):
         (down, why_down), (up, why_up) = walks[2 * k], walks[2 * k + 1]
-        pts = sorted([*down, (float(best[k]), 0.0), *up])
+        pts = [*down[::-1], (float(best[k]), 0.0, best), *up]  # increasing values
         out.append(Profile(
             key=p.key,
-            values=[v for v, _ in pts],
-            rise=[r / threshold for _, r in pts],
+            values=[v for v, _, _ in pts],
+            rise=[r / threshold for _, r, _ in pts],
             lower=_crossing(down, float(best[k]), threshold),
             upper=_crossing(up, float(best[k]), threshold),
             stopped=(why_down, why_up),
+            points=[x for _, _, x in pts],
         ))
     return out
+
+
+def lowest(found: list[Profile]) -> tuple[float, np.ndarray] | None:
+    """The lowest point of all profiles (its rise in thresholds, its parameters), if any."""
+    points = [(r, x) for p in found for r, x in zip(p.rise, p.points)]
+    return min(points, key=lambda point: point[0]) if points else None

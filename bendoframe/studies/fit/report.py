@@ -31,6 +31,8 @@ def track_report(fitted: TrackFit) -> dict[str, Any]:
         "chi2": fitted.chi2,
         "dof": unc.dof,
         "reduced_chi2": _num(fitted.reduced_chi2),
+        # with stated sigmas chi^2 is dimensionless; without, a sum of squared lengths
+        "chi2_units": "sigma^2" if fitted.track.has_uncertainties else f"{fitted.model.units[1]}^2",
         "residual_rms": math.sqrt(fitted.chi2 / max(fitted.residuals.size, 1)),
         "profile": {p.key: {"lower": _num(p.lower), "upper": _num(p.upper), "level": 0.683,
                             "stopped": list(p.stopped), "values": p.values, "rise": p.rise}
@@ -43,11 +45,24 @@ def track_report(fitted: TrackFit) -> dict[str, Any]:
             "track_end_t": fitted.reach.track_end_t, "track_end_x_plus": fitted.reach.track_end_x_plus,
         },
         "model_t_07": _num(None if t07 is None else t07 * fitted.prediction.time_factor),
+        "restarts": fitted.restarts,
+        "numerics": None if fitted.numerical is None else _numerics(fitted.numerical.as_dict()),
         "starts": [{"start": dict(zip(keys, map(float, f.start))), "end": dict(zip(keys, map(float, f.x))),
                     "cost": f.cost, "evaluations": f.nfev} for f in fitted.starts],
         "warnings": fitted.warnings,
     }
     return out
+
+
+def _numerics(entry: dict[str, Any]) -> dict[str, Any]:
+    return {k: _num(v) if isinstance(v, float) else v for k, v in entry.items()}
+
+
+def _setting_words(key: str, value: Any) -> str:
+    """``discretiser spectral-pressure degree 8``, ``rtol 1e-07``: a setting as words."""
+    if isinstance(value, dict):
+        return " ".join([str(value.get("name", "")), *(f"{k} {v}" for k, v in value.items() if k != "name")])
+    return f"{key} {value:g}" if isinstance(value, float) else f"{key} {value}"
 
 
 def _fmt(v: float | None) -> str:
@@ -76,9 +91,16 @@ def text(report: dict[str, Any]) -> str:
     chi = f"chi^2 = {report['chi2']:.4g} on {report['dof']} dof"
     if report["reduced_chi2"] is not None:
         chi += f", reduced chi^2 = {report['reduced_chi2']:.3g}"
-    else:
-        chi += f" (no uncertainties: rms residual {report['residual_rms']:.3g})"
+    if report["chi2_units"] != "sigma^2":
+        chi += f" (no uncertainties: in {report['chi2_units']}, rms residual {report['residual_rms']:.3g})"
     lines.append("  " + chi)
+    num = report.get("numerics")
+    if num is not None:
+        setting = ", ".join(_setting_words(k, v) for k, v in num["setting"].items() if v is not None)
+        error = (num["message"] if num["error_over_noise"] is None else
+                 f"numerical error {num['numerical_error']:.2g} = {num['error_over_noise']:.2g} of the noise")
+        lines.append(f"  model setting: {setting}; {error}")
+    lines.append(f"  best fit: the lowest point seen, after {report['restarts']} restart(s) from a profile point")
     reach = report["reach"]
     lines.append(f"  model run ends {reach['status']}; track end "
                  f"{'in' if reach['in_reach'] else 'OUT OF'} the model's reach")
