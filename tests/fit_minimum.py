@@ -116,8 +116,9 @@ def study(seed: int, count: int, jobs: int = 2) -> dict:
 
 def table(result: dict) -> str:
     """The study as a markdown table, one row per track, and a summary line."""
-    rows = ["| nu | V_hat | x_+(0) | t0 | noise | fitted nu (SE) | z nu, t0 | lowest profile rise | "
-            "restarts | setting (error / noise) | starts apart (SE) |", "|" + "---|" * 11]
+    header = ("| nu | V_hat | x_+(0) | t0 | noise | fitted nu (SE) | z nu, t0 | lowest profile rise | "
+              "restarts | setting (error / noise) | starts apart (SE) |")
+    rows = [header, "|" + "---|" * 11]
     for t in result["tracks"]:
         a, b = t["fits"]
         rows.append(
@@ -129,17 +130,50 @@ def table(result: dict) -> str:
     return "\n".join(rows) + "\n\n" + summary(result) + "\n"
 
 
+def coverage(tracks: list[dict]) -> tuple[float, float, int]:
+    """The percentage of ``tracks`` with |z| < 2 in nu and in t0, and their number."""
+    hits = np.array([[abs(z) < 2 for z in t["z"]] for t in tracks]).reshape(-1, 2)
+    return 100 * float(hits[:, 0].mean()), 100 * float(hits[:, 1].mean()), len(tracks)
+
+
 def summary(result: dict) -> str:
     fits = [f for t in result["tracks"] for f in t["fits"]]
     lowest_rise = min(f["lowest_rise"] for f in fits)
     apart = max(max(t["starts_apart_se"]) for t in result["tracks"])
-    within = np.mean([np.all(np.abs(t["z"]) < 2) for t in result["tracks"]])
-    cover = np.mean([[abs(z) < 2 for z in t["z"]] for t in result["tracks"]], axis=0)
+    after, before = (coverage([t for t in result["tracks"] if (t["t0"] > 0) == early]) for early in (False, True))
     restarted = sum(f["restarts"] > 0 for f in fits)
     levels = np.bincount([f["ladder_level"] for f in fits], minlength=4)
     cpu = np.median([f["cpu_s"] for f in fits])
     return (f"{len(result['tracks'])} tracks ({result['redrawn']} scenes drawn again: walls touching), "
             f"{len(fits)} fits: lowest profile rise {lowest_rise:+.4f} thresholds; {restarted} fits restarted; "
-            f"the two starts apart by at most {apart:.4f} SE; |z| < 2 for both parameters in "
-            f"{100 * within:.0f} % of tracks (nu {100 * cover[0]:.0f} %, t0 {100 * cover[1]:.0f} %); "
+            f"the two starts apart by at most {apart:.4f} SE; |z| < 2 (nu, t0) in {after[0]:.0f} %, "
+            f"{after[1]:.0f} % of the {after[2]} tracks whose points all follow the release, "
+            f"{before[0]:.0f} %, {before[1]:.0f} % of the {before[2]} with a point before it (t0 > 0); "
             f"settings used (ladder steps 0-3): {', '.join(map(str, levels))}; median CPU per fit {cpu:.2f} s")
+
+
+def noise_floor(model, x: np.ndarray, k: int, step: float, steps: int = 10, against=None) -> float:
+    """The objective's noise at ``x`` along parameter ``k``, in units of the one-sigma
+    threshold s^2 (= chi^2_min / (n - 2)).
+
+    chi^2 at ``x + j step`` for j = -steps..steps, less its least-squares quadratic in j,
+    rms. A smooth objective leaves its cubic term, ~(steps step)^3 of its third
+    derivative, and a kink (a track point at the release or the exit) more; ``against``
+    (a model at another setting) subtracts that model's chi^2 first, so that what the two
+    share cancels and what is left is the two runs' noise.
+    """
+    js = np.arange(-steps, steps + 1)
+
+    def chi2(m) -> np.ndarray:
+        out = []
+        for j in js:
+            r = m.residuals(x + j * step * np.eye(x.size)[k])
+            out.append(float(r @ r))
+        return np.array(out)
+
+    values = chi2(model) - (chi2(against) if against is not None else 0.0)
+    r0 = model.residuals(x)
+    threshold = float(r0 @ r0) / (r0.size - x.size)
+    V = np.vander(js, 3).astype(float)
+    left = values - V @ np.linalg.lstsq(V, values, rcond=None)[0]
+    return float(np.sqrt(np.mean(left**2)) / threshold)

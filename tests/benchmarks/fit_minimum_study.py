@@ -19,7 +19,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/: the shared study
 
-from fit_minimum import study, summary, table  # noqa: E402
+from fit_minimum import study, summary, table
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

@@ -3,6 +3,7 @@
 - :mod:`~bendoframe.studies.fit.track` - reading and checking a track CSV (or a folder of them)
 - :mod:`~bendoframe.studies.fit.parameters` - free keys, bounds and the time offset t0
 - :mod:`~bendoframe.studies.fit.model_track` - the model at the track's times, runs remembered
+- :mod:`~bendoframe.studies.fit.model_setting` - the model's setting, chosen from the track's noise
 - :mod:`~bendoframe.studies.fit.least_squares` - coarse multi-start and trust-region fits
 - :mod:`~bendoframe.studies.fit.derivatives` - finite-difference Jacobians, the search's coordinates
 - :mod:`~bendoframe.studies.fit.uncertainty` - standard errors, correlations, degeneracies
