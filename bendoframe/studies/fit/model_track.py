@@ -42,6 +42,8 @@ from bendoframe.studies.fit.track import LENGTH_UNITS, TIME_UNITS, Track, resolv
 #: recorded speeds, which at degree 8 part from the path's slope by 1e-2 late in a run,
 #: and over Radau's long steps that made the covariance's difference quotients see the
 #: step sequence (the exactly degenerate (E, b) pair measured a correlation of -0.9987).
+#: It is the first step of :data:`.model_setting.LADDER`: a fit whose track is less noisy
+#: than its error allows moves to a finer step (``fit_track``).
 FAST_NUMERICS = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "method": "BDF"}
 #: The run is asked to last this much longer than the track's last time needs, so that a
 #: later t0 a little earlier can use the same run.
