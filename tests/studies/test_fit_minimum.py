@@ -96,6 +96,17 @@ def test_a_noisy_track_keeps_the_fast_scheme_and_a_stated_sigma_is_the_noise() -
     assert fitted.reduced_chi2 == pytest.approx(fitted.chi2 / 23) and 0.3 < fitted.reduced_chi2 < 2.0
 
 
+def test_a_track_without_noise_takes_the_finest_step_and_says_the_rule_is_not_met() -> None:
+    """Without noise the residuals are the model's own error, so no setting can be a tenth
+    of them: the fit climbs the whole ladder, once, and warns."""
+    raw = {"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0}}
+    truth = bf.validate({**raw, "numerics": REFERENCE}).model_dump(mode="json")
+    track = synthetic_track(truth, np.linspace(0.1, 0.95, 25), t0=0.05)
+    fitted = fit_track(_model(track, raw), Workers(1), starts=1, profile=False)
+    assert fitted.numerical.level == len(LADDER) - 1 and not fitted.numerical.below
+    assert any("above the 0.1 the fit asks for" in w for w in fitted.warnings)
+
+
 def test_reduced_chi2_is_reported_without_sigmas(restarted) -> None:
     fitted = restarted
     report = track_report(fitted)

@@ -234,7 +234,10 @@ def _with_setting(model: ModelTrack, best: LocalFit, workers: Workers, loss: str
     measured = measure(model, best.x, r, dof)
     if measured.level is None or measured.ratio is None or measured.below:
         return model, best, measured
-    model, measured = finer(model, best.x, measured, r, dof)
+    refined, measured = finer(model, best.x, measured, r, dof)
+    if refined is model:  # already the finest step
+        return model, best, measured
+    model = refined
     best = _refit(model, best.x, workers, loss, f_scale)
     r = model.residuals_of(best.prediction)
     return model, best, measure(model, best.x, r, dof)
