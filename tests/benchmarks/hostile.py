@@ -5,6 +5,8 @@ full disks and misbehaving plugin modules, each case in a fresh interpreter.
         --markdown docs/figures/hostile.md
     python tests/benchmarks/hostile.py --only loaders/ --jobs 2     # the cases whose name holds this
     python tests/benchmarks/hostile.py --list                      # the cases and their command lines
+    python tests/benchmarks/hostile.py --from-json tests/benchmarks/results/hostile.json \
+        --markdown docs/figures/hostile.md                         # the tables again, from a report
 
 The cases live in ``tests/hostile_cases`` (one module per class); each states the outcomes
 it may have (ok, refused, failed-status, interrupted, reported-bug; see
@@ -46,7 +48,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--every", type=int, default=1, help="of the random families, run every N-th case")
     parser.add_argument("--list", action="store_true", help="list the cases and stop")
     parser.add_argument("--python", default=sys.executable, help="interpreter with bendoframe installed")
+    parser.add_argument("--from-json", type=Path, help="run nothing: write --markdown from this report")
     args = parser.parse_args(argv)
+    if args.from_json:
+        args.markdown.write_text(markdown(json.loads(args.from_json.read_text())))
+        return 0
     with tempfile.TemporaryDirectory(prefix="bendoframe-hostile-") as scratch:
         root = Path(scratch)
         fx = fixtures.make(root / "fixtures", args.python)

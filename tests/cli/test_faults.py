@@ -14,6 +14,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -274,3 +275,20 @@ def test_a_script_without_the_main_guard_poisons_nothing(tmp_path):
     good = subprocess.run([os.sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
                           timeout=180, check=False)
     assert "'reached_x1': 2" in good.stdout, good.stderr[-3000:]
+
+
+def test_ctrl_c_while_the_command_loads_is_one_line_and_130(tmp_path):
+    """Ctrl-C before anything ran (while the command's modules load, the first fraction of
+    a second): one line and status 130, not the interpreter's traceback. The interrupt is
+    raised by an import hook at the first of them, so the test does not depend on timing."""
+    code = ("import sys\n"
+            "class Interrupt:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'bendoframe.cli.main':\n"
+            "            raise KeyboardInterrupt\n"
+            "sys.meta_path.insert(0, Interrupt())\n"
+            "import bendoframe.cli\n")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=60,
+                          check=False)
+    assert done.returncode == 130
+    assert done.stderr.strip().splitlines() == ["bendoframe: interrupted while starting; nothing was run"]

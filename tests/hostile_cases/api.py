@@ -16,6 +16,9 @@ import bendoframe as bf
 from bendoframe import Result
 try:
     {stmt}
+except FileNotFoundError as exc:
+    print(f"FileNotFoundError: {{exc}}", file=sys.stderr)
+    sys.exit(2)
 except (bf.SceneError, TypeError, ValueError) as exc:
     where = traceback.extract_tb(exc.__traceback__)[-1].filename
     if "/bendoframe/" not in where and "/pydantic" not in where:

@@ -131,6 +131,8 @@ def _data_lost(case: Case, workdir: Path, before: Before) -> str:
     for path in sorted(_files(workdir) - before.files):
         if path.name.startswith(".") and path.name.endswith(".tmp"):
             return f"a temporary was left behind: {path.name}"
+        if "invalid" in path.parts:  # a sweep's unreadable part, set aside as it was
+            continue
         if not path.is_symlink() and whole(path):
             return f"{path.relative_to(workdir)} is {whole(path)}"
     return ""
@@ -146,7 +148,8 @@ def _kind(case: Case, obs: Observed, workdir: Path) -> tuple[str, str]:
         return ("failed-status", "") if status == "failed" else ("ok", "")
     if rc == 2:
         return ("refused", "") if len(lines) == 1 else ("other", f"exit 2 with {len(lines)} lines")
-    if rc == 1 and lines and ("(-p)" in lines[-1] or "internal error in plugin module" in lines[-1]):
+    if rc == 1 and lines and ("(-p)" in lines[-1] or "(not installed)" in lines[-1]
+                              or "internal error in plugin module" in lines[-1]):
         return "reported-bug", ""
     if rc == 1 and len(lines) <= 1:
         return "failed-status", ""
@@ -157,6 +160,8 @@ def _kind(case: Case, obs: Observed, workdir: Path) -> tuple[str, str]:
 
 def classify(case: Case, obs: Observed, workdir: Path, before: Before) -> tuple[str, str]:
     """(verdict, detail): 'handled' or one of FAILURES."""
+    if obs.status is None and case.refuse_within is not None:
+        return "data-lost", f"still working after {case.timeout:.0f} s: the outputs were not checked first"
     if obs.status is None:
         return "hang", f"no exit within {case.timeout:.0f} s"
     traced = "Traceback (most recent call last)" in obs.stderr

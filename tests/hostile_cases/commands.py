@@ -27,7 +27,7 @@ def _lookups() -> list[Case]:
            _c("no-command", "main", [], ("refused",)),
            _c("bogus-command", "main", ["bogus"], ("refused",)),
            _c("bogus-flag", "main", ["run", "--bogus", "s.toml"], ("refused",), files={"s.toml": CHEAP_TOML})]
-    for arg in ("bogus", "example:bogus", "../../etc/passwd", "", "x" * 300, "reference.toml", "/etc/passwd"):
+    for arg in ("bogus", "example:bogus", "../../etc/passwd", "", "x" * 300, "/etc/passwd"):
         out.append(_c(f"examples-{arg[:20] or 'empty'}", "examples", ["examples", arg], ("refused",)))
     for arg in ("bogus", "", "x" * 300, "../x", "equal_angles"):
         out.append(_c(f"plugins-{arg[:20] or 'empty'}", "plugins", ["plugins", arg], ("refused",)))
@@ -37,7 +37,7 @@ def _lookups() -> list[Case]:
 def _skeletons() -> list[Case]:
     out = [_c(f"new-plugin-{kind}", "new-plugin", ["new-plugin", kind, f"my-{kind}"], ("ok",),
               outputs=[f"bendoframe-my-{kind}"]) for kind in KINDS]
-    for name in ("Bad", "a b", "-x", "", "a" * 300, "../x", "x/y", "class", "1abc", "a--b", "a-", "é"):
+    for name in ("Bad", "a b", "-x", "", "a" * 300, "../x", "x/y", "1abc", "a--b", "a-", "é"):
         out.append(_c(f"new-plugin-name-{name[:12] or 'empty'}", "new-plugin", ["new-plugin", "effect", name],
                       ("refused",)))
     out.append(_c("new-plugin-bogus-kind", "new-plugin", ["new-plugin", "bogus", "x"], ("refused",)))

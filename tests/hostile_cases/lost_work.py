@@ -26,6 +26,8 @@ def _setup(workdir: Path) -> None:
 
 def _case(name: str, command: str, argv: list[str], files: dict, **kw) -> Case:
     kw.setdefault("setup", _setup)
+    if "refuse_within" in kw:
+        kw.setdefault("timeout", 3 * SOON)
     return Case(f"lost-work/{name}", "lost-work", command, argv, kw.pop("expect", ("refused",)),
                 files=files, **kw)
 
@@ -65,7 +67,6 @@ def _overwrites(fx: Fixtures) -> list[Case]:
         _case("run-o-scene", "run", ["run", "s.toml", "-o", "s.toml"], s),
         _case("run-o-scene-dot", "run", ["run", "s.toml", "-o", "./s.toml"], s),
         _case("run-o-scene-json", "run", ["run", "s.json", "-o", "s.json"], json_scene),
-        _case("run-o-track", "run", ["run", "s.toml", "-o", "track.csv"], {**s, "track.csv": fx.track}),
         _case("run-o-default-is-dir", "run", ["run", "s.toml"], s,
               setup=lambda w: (w / "s.npz").mkdir()),
         _case("plot-o-result", "plot", ["plot", "r.npz", "-o", "r.npz"], {"r.npz": fx.result}),

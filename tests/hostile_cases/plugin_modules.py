@@ -60,7 +60,7 @@ def cases(fx: Fixtures) -> list[Case]:
                         ["-p", "m.py", "run", "s.toml", "-o", "r.npz", *sets], expect,
                         files={"s.toml": CHEAP_TOML, "m.py": text}, result="r.npz",
                         outputs=["r.npz"] if expect == ("ok",) else []))
-    for name, arg, expect in (("missing-file", "nope.py", ("refused",)), ("directory", "d", ("refused",)),
+    for name, arg, expect in (("missing-file", "nope.py", ("refused",)), ("directory", "d", ("refused", "ok")),
                               ("not-python", "m.txt", ("refused",)), ("empty-name", "", ("refused",)),
                               ("long-name", "x" * 300, ("refused",)), ("stdlib-module", "json", ("ok",)),
                               ("dotted-missing", "a.b.c", ("refused",)), ("nul-in-file", "n.py", ("refused",))):

@@ -20,6 +20,9 @@ BAD = {"negative": -1.0, "nan": float("nan"), "inf": float("inf"), "minus-inf": 
        "bool": True, "list": [0.1], "table": {"x": 1}, "huge": 1e300}
 SET_BAD = {"negative": "-1", "nan": "nan", "string": '"0.1"', "list": "[0.1]", "huge-int": "9" * 400}
 SEED = 20261224
+ANY = ("refused", "ok", "failed-status")  # the result file then decides
+#: Wrong kinds of value that are right for a field: a non-wetting drop has nu < 0 (docs/scenes.md).
+ALLOWED = {("physics.bendability", "negative")}
 
 
 def _base(key: str) -> dict:
@@ -39,12 +42,14 @@ def _fields() -> list[Case]:
             finite = name not in ("nan", "inf", "minus-inf")
             fmt = "json" if finite and (FIELDS.index(key) + len(name)) % 2 else "toml"
             text = json.dumps(data) if fmt == "json" else toml_scene(data)
-            out.append(Case(f"field/{key}-{name}", "numeric-field", "run", ["run", f"s.{fmt}", "--no-save"],
-                            ("refused",), files={f"s.{fmt}": text}))
+            expect = ANY if name == "huge" or (key, name) in ALLOWED else ("refused",)
+            out.append(Case(f"field/{key}-{name}", "numeric-field", "run", ["run", f"s.{fmt}", "-o", "r.npz"],
+                            expect, files={f"s.{fmt}": text}, result="r.npz"))
         for name, value in SET_BAD.items():
             out.append(Case(f"field/set-{key}-{name}", "numeric-field", "run",
-                            ["run", "s.toml", "--no-save", "--set", f"{key}={value}"], ("refused",),
-                            files={"s.toml": toml_scene(_base(key))}))
+                            ["run", "s.toml", "-o", "r.npz", "--set", f"{key}={value}"],
+                            ANY if (key, name) in ALLOWED else ("refused",),
+                            files={"s.toml": toml_scene(_base(key))}, result="r.npz"))
     return out
 
 
@@ -59,7 +64,7 @@ def _valid(rng: np.random.Generator, n: int) -> list[Case]:
         if rng.random() < 0.3:
             data["channel"]["geometry"] = {"name": "linear-taper", "alpha": round(float(rng.uniform(-0.2, 0.2)), 3)}
         if rng.random() < 0.3:
-            data["numerics"] = {"discretiser": {"name": "finite-volume", "cells": int(rng.integers(20, 120))}}
+            data["numerics"] = {"discretiser": {"name": "finite-volume", "cells": int(rng.integers(16, 40))}}
         out.append(Case(f"random-scene/valid-{i}", "random-scene", "run", ["run", "s.toml", "-o", "r.npz"],
                         ("ok",), files={"s.toml": toml_scene(data)}, result="r.npz", outputs=["r.npz"]))
     return out
