@@ -1,6 +1,7 @@
 """The ``bendoframe`` command line: :func:`main`, and one module per subcommand with ``register(subparsers)``."""
 
 import os
+import sys
 
 #: The BLAS libraries' thread settings (OpenBLAS, OpenMP, MKL, Accelerate).
 BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS")
@@ -15,6 +16,10 @@ def blas_environment() -> None:
 
 blas_environment()
 
-from bendoframe.cli.main import main  # after the BLAS environment is set
+try:
+    from bendoframe.cli.main import main  # after the BLAS environment is set
+except KeyboardInterrupt:  # Ctrl-C while the command's modules load: nothing has run yet
+    print("bendoframe: interrupted while starting; nothing was run", file=sys.stderr)
+    raise SystemExit(130) from None
 
 __all__ = ["blas_environment", "main"]

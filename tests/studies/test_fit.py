@@ -346,3 +346,26 @@ def test_profiles_not_the_correlation_decide_whether_a_correlated_pair_is_determ
     assert _judged(strong, (0.02, 0.02), (True, False)) == {"a": True, "b": False}
     assert _judged(0.5, (0.02, 0.02), None) == {"a": True, "b": True}
     assert _judged(0.5, (2.0, 0.02), (True, True)) == {"a": False, "b": True}  # error above its size
+
+
+def test_an_interrupted_run_stops_the_fit(rng, monkeypatch) -> None:
+    """Ctrl-C inside a model run ends that run with status interrupted and its path; the
+    fit must stop there (KeyboardInterrupt), not take the cut path as the model's and go
+    on searching, and the cut run is not remembered for the next fit."""
+    from bendoframe.interfaces.status import Status
+    from bendoframe.studies.fit import model_track
+
+    track = noisy_track(rng)
+    model = make_model(track, mapping(), [("physics.bendability", 1.0, 20.0)], PLUGINS)
+    real = model_track.run_scene
+
+    def cut(scene):
+        result = real(scene)
+        result.status = Status.INTERRUPTED
+        return result
+
+    monkeypatch.setattr(model_track, "run_scene", cut)
+    before = len(model_track._RUNS)
+    with pytest.raises(KeyboardInterrupt):
+        model.predict(np.array([7.25]))
+    assert len(model_track._RUNS) == before

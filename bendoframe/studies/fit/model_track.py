@@ -201,6 +201,9 @@ class ModelTrack:
             outcome: Result | str = run_scene(scene)
         except SceneError as exc:  # e.g. a discretiser that refuses this model
             outcome = str(exc).splitlines()[0]
+        if isinstance(outcome, Result) and outcome.status == Status.INTERRUPTED:
+            # the run kept its path and returned; the fit must stop too (Ctrl-C, SIGTERM)
+            raise KeyboardInterrupt
         _RUNS[key] = outcome
         return outcome
 
