@@ -4,7 +4,8 @@ Bad input exits with status 2 and one line naming the file, the field or the fla
 traceback; so does a missing optional package (:mod:`bendoframe.extras`: the line names
 the feature, the package and the extra to install), and an input file that is not there.
 An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what was kept; a
-closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything else is a
+closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. A write the machine
+refuses (a full disk, a quota, a file-size limit) is one line and exit status 1. Anything else is a
 bug, any other ``ImportError`` too: its traceback, then one line naming the plugin or
 module it came from, and exit status 1.
 """
@@ -12,6 +13,7 @@ module it came from, and exit status 1.
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import stat
 import sys
@@ -48,6 +50,9 @@ MODULES = [run, plot, animate, plugins, examples, sweep, figure, convergence, fi
 
 #: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
 BROKEN_PIPE = 141
+#: What a full disk, a quota or a file-size limit (``ulimit -f``) says to a write: not a
+#: bug and not bad input, a machine that cannot hold the output (exit 1, one line)
+DISK_REFUSED = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -122,6 +127,13 @@ def main(argv: list[str] | None = None) -> int:
         return BROKEN_PIPE
     except KeyboardInterrupt:
         return interrupts.report("nothing was computed or saved")
+    except OSError as exc:
+        if exc.errno not in DISK_REFUSED:
+            return _report_bug(exc, args.plugin, plugins)
+        where = f" {shorten(str(exc.filename))}" if exc.filename else " an output"
+        print(f"bendoframe: cannot write{where}: {exc.strerror}; the files written before it are kept, "
+              "make room and run the same command again", file=sys.stderr)
+        return 1
     except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
         return _report_bug(exc, args.plugin, plugins)
 

@@ -292,3 +292,24 @@ def test_ctrl_c_while_the_command_loads_is_one_line_and_130(tmp_path):
                           check=False)
     assert done.returncode == 130
     assert done.stderr.strip().splitlines() == ["bendoframe: interrupted while starting; nothing was run"]
+
+
+@pytest.mark.parametrize("command", [["sweep", "sw.toml", "-o", "out", "-j", "1", "--no-progress"],
+                                     ["convergence", "s.toml", "--quick", "--out", "c", "--no-progress"]])
+def test_a_file_size_limit_while_writing_is_one_line_and_exit_1(command, tmp_path):
+    """A write the machine refuses (here ``ulimit -f`` of 16 kB: EFBIG, as a full disk gives
+    ENOSPC) is one line naming the cause, exit 1, not a traceback; what was written stays."""
+    import resource
+
+    (tmp_path / "s.toml").write_text((EXAMPLES / "reference.toml").read_text().replace("t_end = 1000.0",
+                                                                                      "t_end = 0.05"))
+    (tmp_path / "sw.toml").write_text('[sweep]\nbase = "s.toml"\n[axes]\n"physics.bendability" = [2.0, 5.0]\n')
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (16_000, 16_000))
+
+    done = subprocess.run([sys.executable, "-m", "bendoframe.cli", *command], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, preexec_fn=limit, check=False)  # noqa: PLW1509 - only setrlimit
+    assert done.returncode == 1, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "File too large" in lines[0], done.stderr
