@@ -309,7 +309,7 @@ def test_a_file_size_limit_while_writing_is_one_line_and_exit_1(command, tmp_pat
         resource.setrlimit(resource.RLIMIT_FSIZE, (16_000, 16_000))
 
     done = subprocess.run([sys.executable, "-m", "bendoframe.cli", *command], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=120, preexec_fn=limit, check=False)  # noqa: PLW1509 - only setrlimit
+                          text=True, timeout=120, preexec_fn=limit, check=False)
     assert done.returncode == 1, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and "File too large" in lines[0], done.stderr

@@ -20,6 +20,7 @@ from typing import Any
 
 from bendoframe.extras import needs
 from bendoframe.results.held_interrupts import interrupts_held
+from bendoframe.studies.sweep.axis_check import check_axes
 from bendoframe.studies.sweep.cases import expand
 from bendoframe.studies.sweep.distributed import connect, run_dask
 from bendoframe.studies.sweep.local import run_processes
@@ -88,6 +89,7 @@ def run_sweep(
     start = time.perf_counter()
     store = SweepStore(spec.output)
     cases = expand(spec)
+    check_axes(spec, plugin_modules)
     client = connect(scheduler) if scheduler else None
     try:
         with DirectoryLock(store.directory):
