@@ -97,6 +97,8 @@ class PluginImportError(ImportError):
 
 def import_plugin_module(spec: str) -> ModuleType:
     """Import a plugin given as a dotted module name or a path to a ``.py`` file."""
+    if not spec.strip() or (spec.startswith(".") and Path(spec).suffix != ".py"):
+        raise PluginImportError(f"-p {spec!r}: not a module name (a dotted name or a .py file)")
     path = Path(spec)
     try:
         if path.suffix == ".py":

@@ -149,6 +149,11 @@ def test_a_plugin_module_that_does_not_exist(tmp_path):
     refused(["-p", "no_such_plugin_module", "plugins"], tmp_path, "no_such_plugin_module")
 
 
+@pytest.mark.parametrize("name", ["", "  ", ".relative", "..up"])
+def test_a_plugin_module_name_that_names_no_module(tmp_path, name):
+    refused(["-p", name, "plugins"], tmp_path, "not a module name")
+
+
 def test_a_plugin_that_raises_at_import_is_a_bug_reported_with_its_traceback(tmp_path):
     (tmp_path / "raising.py").write_text("raise RuntimeError('configuration missing')\n")
     out = fork_cli(["-p", "raising.py", "plugins"], tmp_path, timeout=TIMEOUT)
