@@ -12,11 +12,13 @@ from bendoframe.interfaces.hookspecs import hookimpl
 class LinearTaperParams(PluginParams):
     alpha: float = Field(
         gt=-1.0,
+        le=100.0,
         allow_inf_nan=False,
         examples=[0.1],
         description=(
-            "taper slope dh0/dx, > -1 so that h0(1) = 1 + alpha > 0; alpha > 0 opens toward "
-            "the free end, alpha < 0 narrows toward it"
+            "taper slope dh0/dx, > -1 so that h0(1) = 1 + alpha > 0, and at most 100 (a gap "
+            "at the free end 101 times the clamp's is beyond the thin-gap model); alpha > 0 "
+            "opens toward the free end, alpha < 0 narrows toward it"
         ),
     )
 

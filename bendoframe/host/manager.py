@@ -128,4 +128,9 @@ def load_plugins(extra: tuple[str, ...] = ()) -> Plugins:
     """The installed plugins plus modules named in ``extra`` (as for ``bendoframe -p``)."""
     if not extra:
         return default_plugins()
-    return collect(new_manager([import_plugin_module(s) for s in extra]))
+    pm = new_manager([import_plugin_module(s) for s in extra])
+    try:
+        pm.check_pending()  # a hook implementation no spec declares: a misspelt hook does nothing
+    except pluggy.PluginValidationError as exc:
+        raise PluginImportError(f"-p {', '.join(extra)}: {exc}") from None
+    return collect(pm)

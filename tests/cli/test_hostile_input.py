@@ -18,6 +18,7 @@ import pytest
 from cli_process import exec_cli, fork_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from paths import EXAMPLES
 
 import bendoframe.cli  # imported before the children fork, so each starts warm
 import bendoframe.studies.sweep.runner  # noqa: F401 - with pandas, pyarrow and tqdm, for the sweep cases
@@ -152,6 +153,21 @@ def test_a_plugin_module_that_does_not_exist(tmp_path):
 @pytest.mark.parametrize("name", ["", "  ", ".relative", "..up"])
 def test_a_plugin_module_name_that_names_no_module(tmp_path, name):
     refused(["-p", name, "plugins"], tmp_path, "not a module name")
+
+
+def test_a_plugin_module_with_a_misspelt_hook_is_refused(tmp_path):
+    """pluggy would register it and never call it: the plugin's registry stays empty."""
+    (tmp_path / "misspelt.py").write_text("from bendoframe.interfaces.hookspecs import hookimpl\n\n\n"
+                                         "@hookimpl\ndef bendoframe_register_wetting_law(registry):\n"
+                                         "    pass\n")
+    refused(["-p", "misspelt.py", "plugins"], tmp_path, "misspelt.py", "unknown hook 'bendoframe_register_wetting_law'")
+
+
+def test_a_linear_taper_beyond_the_thin_gap_model_is_refused(tmp_path):
+    """alpha = 1e300 overflowed inside the scheme (a traceback); h0(1) <= 101 is the range."""
+    (tmp_path / "s.toml").write_text((EXAMPLES / "reference.toml").read_text())
+    refused(["run", "s.toml", "--no-save", "--set", 'channel.geometry={name="linear-taper", alpha=1e300}'],
+            tmp_path, "channel.geometry.alpha", "100")
 
 
 def test_a_plugin_that_raises_at_import_is_a_bug_reported_with_its_traceback(tmp_path):
