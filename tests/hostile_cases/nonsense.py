@@ -106,10 +106,13 @@ def _axes() -> list[Case]:
         out.append(_case(f"sweep-axis-{key or 'empty'}", "sweep", ["sweep", "sw.toml", "-o", "out", "-j", "1",
                                                                    "--no-progress"],
                          ("refused",), {"s.toml": CHEAP_TOML, "sw.toml": sw}))
-    for values in ('["a", "b"]', "[]", "[-1.0, 2.0]", "5.0", '[{x = 1}]'):
+    # every case refused by its scene: exit 1 or a refusal; one of two: that case fails alone (docs/sweeps.md)
+    for values, expect in (('["a", "b"]', ("refused", "failed-status")), ("[]", ("refused",)),
+                           ("[-1.0, 2.0]", ("ok", "refused")), ("5.0", ("refused",)),
+                           ('[{x = 1}]', ("refused", "failed-status"))):
         sw = SWEEP_TOML.replace("[2.0, 5.0]", values)
         out.append(_case(f"sweep-values-{json.dumps(values)[1:-1][:12]}", "sweep",
-                         ["sweep", "sw.toml", "-o", "out", "-j", "1", "--no-progress"], ("refused", "failed-status"),
+                         ["sweep", "sw.toml", "-o", "out", "-j", "1", "--no-progress"], expect,
                          {"s.toml": CHEAP_TOML, "sw.toml": sw}))
     return out
 

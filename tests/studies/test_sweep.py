@@ -310,21 +310,25 @@ def test_the_sweep_command_runs_resumes_and_rejects_bad_files(tmp_path, capsys):
 
 @pytest.mark.parametrize(("axes", "overrides", "says"), [
     ({"physics.bendabilty": [1.0, 2.0]}, [], "physics.bendabilty: Extra inputs"),
+    ({"drop.nope": [1.0]}, [], "'drop.nope' names no scene field"),
     ({"numerics.discretiser.nope": [1]}, [], "no parameter 'nope'"),
-    ({"physics.bendability": ["a", 2.0]}, [], "physics.bendability = 'a'"),
-    ({"drop.volume": [0.2, -1.0]}, [], "drop.volume = -1.0"),
     ({"physics.bendability": [2.0]}, ["drop.volume="], "set drop.volume"),
+    ({"physics.bendability": [2.0]}, ["drop.volume=-1"], "set drop.volume"),
 ])
-def test_an_axis_or_override_its_field_refuses_is_refused_before_any_case(tmp_path, axes, overrides, says):
-    """Not a sweep of failed cases with exit 0: nothing runs, nothing is written."""
+def test_an_axis_naming_no_field_or_a_refused_override_is_refused_before_any_case(tmp_path, axes, overrides,
+                                                                                  says):
+    """Either would fail every case: not a sweep of failed cases with exit 0; nothing runs,
+    nothing is written. (A value out of range fails its own case only, below and in
+    test_failed_and_short_cases_are_recorded_and_the_sweep_goes_on.)"""
     with pytest.raises(SweepError, match=re.escape(says)):
         run_sweep(spec(tmp_path, axes, set=overrides), jobs=1, progress=False)
     assert not (tmp_path / "out").exists()
 
 
-def test_a_value_wrong_only_with_another_axis_is_left_to_its_case(tmp_path):
-    """x_-(0) = x_+(0) - V_hat < 0 at (0.6, 0.5) but not at (0.6, 0.9): an error between
-    fields, not of one field, is the case's, and the sweep runs the others."""
-    outcome = run_sweep(spec(tmp_path, {"drop.x_plus": [0.5, 0.9], "drop.volume": [0.6]},
-                             set=["run.t_end=0.01"]), jobs=1, progress=False)
-    assert sum(outcome.statuses.values()) == 2
+@pytest.mark.parametrize("axes", [{"drop.x_plus": [0.5, 0.9], "drop.volume": [0.6]},
+                                  {"drop.volume": [0.3, "a"]}])
+def test_a_value_wrong_in_some_cases_is_left_to_those_cases(tmp_path, axes):
+    """x_-(0) = x_+(0) - V_hat < 0 at (0.6, 0.5) but not at (0.6, 0.9); "a" for a volume:
+    the case is recorded as failed with the scene's message and the sweep runs the others."""
+    outcome = run_sweep(spec(tmp_path, axes, set=["run.t_end=0.01"]), jobs=1, progress=False)
+    assert outcome.ran == 2 and outcome.statuses["failed"] == 1
