@@ -18,8 +18,10 @@ from hostile_cases.checks import Before, Observed, classify
 #: Address space of a child (python + numpy + scipy + matplotlib): a bomb fails with
 #: MemoryError instead of taking the machine.
 MEMORY = 3 << 30
+#: The user's environment, one BLAS thread per child; warnings stay on (a numpy warning is a
+#: line on stderr the user sees, so it counts against the one line a refusal may print).
 ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-       "MPLBACKEND": "Agg", "PYTHONWARNINGS": "ignore"}
+       "MPLBACKEND": "Agg"}
 
 
 def _limits(fsize: int | None):

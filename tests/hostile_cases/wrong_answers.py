@@ -21,6 +21,8 @@ def cases(fx: Fixtures) -> list[Case]:
     for v in ("1e-12", "1e-10", "1e-9", "1e-8", "1e-7", "1e-6", "1e-5", "1e-4"):
         out.append(_run(f"volume-{v}", [f"drop.volume={v}"]))
         out.append(_run(f"volume-{v}-long", [f"drop.volume={v}", "run.t_end=2.0"]))
+    for v in ("1e-12", "1e-9"):  # to the reference scene's own t_end = 1000
+        out.append(_run(f"volume-{v}-to-rest", [f"drop.volume={v}", "run.t_end=1000.0"]))
     for atol in ("0.1", "0.5", "0.9", "0.99"):
         out.append(_run(f"atol-{atol}", [f"numerics.atol={atol}"]))
         out.append(_run(f"atol-{atol}-long", [f"numerics.atol={atol}", "run.t_end=5.0"]))

@@ -365,7 +365,7 @@ def test_an_interrupted_run_stops_the_fit(rng, monkeypatch) -> None:
         return result
 
     monkeypatch.setattr(model_track, "run_scene", cut)
-    before = len(model_track._RUNS)
+    monkeypatch.setattr(model_track, "_RUNS", {})  # no run of an earlier test answers for this one
     with pytest.raises(KeyboardInterrupt):
         model.predict(np.array([7.25]))
-    assert len(model_track._RUNS) == before
+    assert model_track._RUNS == {}
