@@ -6,7 +6,8 @@ the feature, the package and the extra to install), an input file that is not th
 an output that cannot be written or would overwrite the command's own input (checked
 before any run). A run that ends ``failed``, and a study whose every case failed, exit 1.
 An interrupt exits with 130 (Ctrl-C) or 143 (SIGTERM) and one line saying what was kept; a
-closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. Anything else is a
+closed pipe (``bendoframe run ... | head -3``) exits quietly with 141. A write the machine
+refuses (a full disk, a quota, a file-size limit) is one line and exit status 1. Anything else is a
 bug, any other ``ImportError`` too: its traceback, then one line naming the plugin or
 module it came from, and exit status 1.
 """
@@ -14,6 +15,7 @@ module it came from, and exit status 1.
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import stat
 import sys
@@ -50,6 +52,9 @@ MODULES = [run, plot, animate, plugins, examples, sweep, figure, convergence, fi
 
 #: 128 + SIGPIPE, the status of a program the closed pipe would have stopped
 BROKEN_PIPE = 141
+#: What a full disk, a quota or a file-size limit (``ulimit -f``) says to a write: not a
+#: bug and not bad input, a machine that cannot hold the output (exit 1, one line)
+DISK_REFUSED = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -124,6 +129,13 @@ def main(argv: list[str] | None = None) -> int:
         return BROKEN_PIPE
     except KeyboardInterrupt:
         return interrupts.report("nothing was computed or saved")
+    except OSError as exc:
+        if exc.errno not in DISK_REFUSED:
+            return _report_bug(exc, args.plugin, plugins)
+        where = f" {shorten(str(exc.filename))}" if exc.filename else " an output"
+        print(f"bendoframe: cannot write{where}: {exc.strerror}; the files written before it are kept, "
+              "make room and run the same command again", file=sys.stderr)
+        return 1
     except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
         return _report_bug(exc, args.plugin, plugins)
 

@@ -136,6 +136,8 @@ def _signals_seen() -> Iterator[list[int]]:
 
 def import_plugin_module(spec: str) -> ModuleType:
     """Import a plugin given as a dotted module name or a path to a ``.py`` file."""
+    if not spec.strip() or (spec.startswith(".") and Path(spec).suffix != ".py"):
+        raise PluginImportError(f"-p {spec!r}: not a module name (a dotted name or a .py file)")
     with _signals_seen() as seen:
         try:
             return _import(spec)
@@ -179,4 +181,9 @@ def load_plugins(extra: tuple[str, ...] = ()) -> Plugins:
     """The installed plugins plus modules named in ``extra`` (as for ``bendoframe -p``)."""
     if not extra:
         return default_plugins()
-    return collect(new_manager([import_plugin_module(s) for s in extra]))
+    pm = new_manager([import_plugin_module(s) for s in extra])
+    try:
+        pm.check_pending()  # a hook implementation no spec declares: a misspelt hook does nothing
+    except pluggy.PluginValidationError as exc:
+        raise PluginImportError(f"-p {', '.join(extra)}: {exc}") from None
+    return collect(pm)

@@ -14,6 +14,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -276,3 +277,41 @@ def test_a_script_without_the_main_guard_poisons_nothing(tmp_path):
     good = subprocess.run([os.sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
                           timeout=180, check=False)
     assert "'reached_x1': 2" in good.stdout, good.stderr[-3000:]
+
+
+def test_ctrl_c_while_the_command_loads_is_one_line_and_130(tmp_path):
+    """Ctrl-C before anything ran (while the command's modules load, the first fraction of
+    a second): one line and status 130, not the interpreter's traceback. The interrupt is
+    raised by an import hook at the first of them, so the test does not depend on timing."""
+    code = ("import sys\n"
+            "class Interrupt:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'bendoframe.cli.main':\n"
+            "            raise KeyboardInterrupt\n"
+            "sys.meta_path.insert(0, Interrupt())\n"
+            "import bendoframe.cli\n")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=60,
+                          check=False)
+    assert done.returncode == 130
+    assert done.stderr.strip().splitlines() == ["bendoframe: interrupted while starting; nothing was run"]
+
+
+@pytest.mark.parametrize("command", [["sweep", "sw.toml", "-o", "out", "-j", "1", "--no-progress"],
+                                     ["convergence", "s.toml", "--quick", "--out", "c", "--no-progress"]])
+def test_a_file_size_limit_while_writing_is_one_line_and_exit_1(command, tmp_path):
+    """A write the machine refuses (here ``ulimit -f`` of 16 kB: EFBIG, as a full disk gives
+    ENOSPC) is one line naming the cause, exit 1, not a traceback; what was written stays."""
+    import resource
+
+    (tmp_path / "s.toml").write_text((EXAMPLES / "reference.toml").read_text().replace("t_end = 1000.0",
+                                                                                      "t_end = 0.05"))
+    (tmp_path / "sw.toml").write_text('[sweep]\nbase = "s.toml"\n[axes]\n"physics.bendability" = [2.0, 5.0]\n')
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (16_000, 16_000))
+
+    done = subprocess.run([sys.executable, "-m", "bendoframe.cli", *command], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, preexec_fn=limit, check=False)
+    assert done.returncode == 1, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "File too large" in lines[0], done.stderr
