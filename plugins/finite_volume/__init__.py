@@ -23,11 +23,18 @@ class FiniteVolumeParams(PluginParams):
     # predicted noise swamps the drop's speed (1600 cells at the reference drop). 2000 refuses
     # the 10^4..10^5 cells whose steps collapse under round-off (and whose sparse LU costs minutes).
     cells: int = Field(100, ge=8, le=2000, description="cells across the drop (the paper's 100)")
-    boundary_flux: Literal["conservative", "paper"] = Field(
-        "conservative",
+    boundary_flux: Literal["paper", "conservative"] = Field(
+        "paper",
         description=(
-            "'conservative': zero flux through the meniscus faces, volume kept to round-off; "
-            "'paper': the supplement's face average, which leaks volume at O(dz^2)"
+            "'paper': the supplement's face average through the meniscus faces, which leaks "
+            "volume at O(dz^2); 'conservative': zero flux there, volume kept to round-off"
+        ),
+    )
+    fifth_differences: Literal["weighted", "successive"] = Field(
+        "weighted",
+        description=(
+            "'weighted': D_zzzzz as the supplement's six-point weighted sum; 'successive': as "
+            "five successive differences, which keep the cells' own round-off (docs/stability.md)"
         ),
     )
 
@@ -64,7 +71,10 @@ class FiniteVolume(Discretiser):
         # scipy.sparse: only when built
         from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 
-        return FiniteVolumeSystem(model, self.params.cells, conservative=self.params.boundary_flux == "conservative")
+        return FiniteVolumeSystem(
+            model, self.params.cells, conservative=self.params.boundary_flux == "conservative",
+            successive=self.params.fifth_differences == "successive",
+        )
 
 
 @hookimpl

@@ -37,3 +37,13 @@ def ghost_for_fifth_difference(known: np.ndarray, target, dz: float, at_end: boo
     for level in reversed(levels[1:]):  # the fourth, third, second and first differences
         value = level[-1] + value if at_end else level[0] - value
     return levels[0][-1] + value if at_end else levels[0][0] - value
+
+
+_W5 = np.array([-1.0, 5.0, -10.0, 10.0, -5.0, 1.0])  # the fifth difference's weights
+
+
+def weighted_fifth_difference(D: np.ndarray, dz: float) -> np.ndarray:
+    """D_zzzzz at the faces as the supplement writes it: the weighted sum of six values,
+    (-1, 5, -10, 10, -5, 1) / dz^5; its rounding is eps sum |w5 D| / dz^5."""
+    m = D.shape[0] - 5
+    return sum(w * D[k : k + m] for k, w in enumerate(_W5)) / dz**5

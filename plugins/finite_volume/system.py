@@ -9,32 +9,42 @@ where D = l (h - h0) is the mapped deflection (D = U - l for the paper's paralle
 channel). ``n`` cells of width dz = 1/n hold U_j at their centres; three ghost points at
 each end carry the meniscus conditions:
 
-* two conditions from the support, transported to the meniscus by the core
-  (:func:`bendoframe.toolkit.matching.meniscus_conditions`), fix the two inner ghosts;
-* the pressure condition w_xxxx = p (eq. S17, p from the wetting law) fixes the outer one.
+* the gap and its slope at each meniscus are extrapolated from the four nearest cells
+  (one-sided, exact for cubics, :mod:`.closure`);
+* with them, the two conditions from the support, transported to the meniscus by the core
+  (:func:`bendoframe.toolkit.matching.meniscus_conditions`), give w'' and w''' there, and
+  the two inner ghosts are the values whose centred differences at the meniscus face
+  equal them;
+* the pressure condition w_xxxx = p (eq. S17, p from the wetting law at the one-sided h
+  and h_x) fixes the outer one.
 
-Face derivatives use centred, second-order stencils (4 points up to the third derivative,
-6 points for the fourth and fifth); U^3 at interior faces is the Zhornitskaya-Bertozzi
-average 2 a^2 b^2 / (a + b). The kinematic conditions (eq. S29) use a one-sided,
-second-order U at the meniscus.
+Face derivatives use centred, second-order stencils (4 points for the second and third
+derivatives, 6 points for the fourth and fifth); U^3 at every face is the
+Zhornitskaya-Bertozzi average 2 a^2 b^2 / (a + b). The kinematic conditions (eq. S29) use
+the one-sided U at the meniscus. This is the authors' scheme term by term: its right-hand
+side equals their ``fout`` to ~1e-11 of its size, the rounding of the fifth differences
+(``tests/benchmarks/paper_cases.py`` runs the two side by side).
 
-``boundary_flux = "conservative"`` sets the flux through the two meniscus faces to its
-exact value, zero, so the discrete volume dz * sum(U) is invariant; ``"paper"`` evaluates
-it from the face average and the ghost point as the supplement does, which leaks volume
-at O(dz^2).
+``boundary_flux = "paper"`` (the default) evaluates the flux through the meniscus faces from
+the face average and the ghost point as the supplement does, which leaks volume at
+O(dz^2); ``"conservative"`` sets it to its exact value, zero, so the discrete volume
+dz * sum(U) is invariant. ``fifth_differences = "weighted"`` (the default) forms D_zzzzz as
+the supplement's six-point weighted sum; ``"successive"`` as five successive differences,
+which keep the round-off of the cells (docs/stability.md).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.closure import inner_ghosts, one_sided
 from bendoframe_plugins.finite_volume.differences import (
     fifth_difference,
     ghost_for_fifth_difference,
+    weighted_fifth_difference,
 )
-from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
 from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
-from bendoframe_plugins.finite_volume.transport import TransportedConditions, separated
+from bendoframe_plugins.finite_volume.transport import TransportedConditions
 
 from bendoframe.interfaces import (
     DropState,
@@ -52,7 +62,6 @@ from bendoframe.toolkit.fd_weights import fd_weights
 from bendoframe.toolkit.jacobian import GroupedJacobian
 from bendoframe.toolkit.matching import dry_cubic
 
-_FACE4 = np.arange(-1.5, 2.0)  # stencil offsets about a face, 4 points
 _FACE6 = np.arange(-2.5, 3.0)  # 6 points
 _DRY_SAMPLES = 33  # points per dry region when searching for the narrowest gap
 
@@ -62,18 +71,18 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
 
     complex_step = True
 
-    def __init__(self, model: Model, cells: int, conservative: bool = True) -> None:
+    def __init__(self, model: Model, cells: int, conservative: bool = False, successive: bool = False) -> None:
         n = cells
         self.model = model
         self.n = self.resolution = n
         self.dz = dz = 1.0 / n
         self.conservative = conservative
+        self.successive = successive
         nu = model.bendability
         # nu = 0: no capillary pressure, no deflection, no flow (the walls stay at h0).
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
         self.z_ext = (np.arange(-2, n + 4) - 0.5) * dz  # centres j = -2 .. n+3
         self.z_faces = np.arange(n + 1) * dz
-        self.stencil4 = np.array([fd_weights(_FACE4, k) / dz**k for k in range(4)])
         self.w4 = fd_weights(_FACE6, 4) / dz**4
         self.w5 = fd_weights(_FACE6, 5) / dz**5
         self.parallel = model.geometry.is_parallel()
@@ -93,12 +102,8 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         if isinstance(model.wetting, PinningLaw):
             y0 = self._y0
             self.start_pinning(lambda: y0)  # the initial state does not depend on the modes
-        # The analytic Jacobian covers the paper's model; effects and pinning switch terms
-        # on and off, so there the complex-step Jacobian over column groups is exact instead.
-        if self.effects is None and self.modes is None:
-            self._jacobian = AnalyticJacobian(self)
-        else:
-            self._jacobian = GroupedJacobian(self.rhs, self.jac_sparsity, complex_step=True)
+        # Exact to round-off column by column: one complex right-hand side per column group.
+        self._jacobian = GroupedJacobian(self.rhs, self.jac_sparsity, complex_step=True)
 
     @property
     def y0(self) -> np.ndarray:
@@ -114,39 +119,48 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         return length * self.model.geometry.h0(xm + length * self.z_ext)
 
     def boundary(self, t: float, y: np.ndarray):
-        """Fill the ghosts; return the mapped deflection D (n + 6 points), l h0 there, and
-        the meniscus values (w, w', w'', w''') at x_- and x_+."""
-        n = self.n
+        """Fill the ghosts (:mod:`.closure`); return the mapped deflection D (n + 6 points),
+        l h0 there, and the meniscus values (w, w', w'', w''') at x_- and x_+."""
+        n, dz = self.n, self.dz
         U, xm, xp = y[:n], y[n], y[n + 1]
         length = xp - xm
         H = self._mapped_h0(xm, length)
         D = np.empty(n + 6, dtype=y.dtype)
         D[3 : n + 3] = U - H[3 : n + 3]
-        inv = 1.0 / length  # d^k/dx^k (D / l) = D_(kz) / l^(k+1)
-        S = self.stencil4 * np.array([inv, inv * inv, inv**3, inv**4])[:, None]  # (w, w', w'', w''') at a face
         (Rm, rm), (Rp, rp) = self._transport(xm, xp)
         if self.effects is not None and self.effects.shear:
             rm, rp = jumped_conditions(Rm, rm, Rp, rp, *self.effects.jumps(self._drop_state(t, y)))
-        (Rm, rm), (Rp, rp) = separated(Rm, rm), separated(Rp, rp)
-        # x_-: the unknowns are D[1], D[2]; then D[0] from the pressure condition.
-        C = Rm @ S
-        D[1:3] = solve_2x2(C[:, :2], rm - C[:, 2:] @ D[3:5])
-        c_minus = S @ D[1:5]
+        c_minus = self._meniscus_values(D[3:7], Rm, rm, length, at_end=False)
+        c_plus = self._meniscus_values(D[n - 1 : n + 3], Rp, rp, length, at_end=True)
+        # d^k/dx^k (D / l) = D_(kz) / l^(k+1): the mapped D_zz and D_zzz the ghosts carry.
+        D[2], D[1] = inner_ghosts(D[3:5], c_minus[2] * length**3, c_minus[3] * length**4, dz, at_end=False)
+        D[n + 3], D[n + 4] = inner_ghosts(
+            D[n + 2 : n : -1], c_plus[2] * length**3, c_plus[3] * length**4, dz, at_end=True
+        )
         if self.modes is not None and self.modes[Side.MINUS] is MeniscusMode.PINNED:
-            D[0] = ghost_for_fifth_difference(D[1:6], self._pinned_d5(Side.MINUS, t, y), self.dz, at_end=False)
+            D[0] = ghost_for_fifth_difference(D[1:6], self._pinned_d5(Side.MINUS, t, y), dz, at_end=False)
         else:
             p = self._pressure(Side.MINUS, t, xm, c_minus)
             D[0] = (p * length**5 - self.w4[1:] @ D[1:6]) / self.w4[0]
-        # x_+: the unknowns are D[n+3], D[n+4]; then D[n+5].
-        C = Rp @ S
-        D[n + 3 : n + 5] = solve_2x2(C[:, 2:], rp - C[:, :2] @ D[n + 1 : n + 3])
-        c_plus = S @ D[n + 1 : n + 5]
         if self.modes is not None and self.modes[Side.PLUS] is MeniscusMode.PINNED:
-            D[n + 5] = ghost_for_fifth_difference(D[n : n + 5], self._pinned_d5(Side.PLUS, t, y), self.dz, at_end=True)
+            D[n + 5] = ghost_for_fifth_difference(D[n : n + 5], self._pinned_d5(Side.PLUS, t, y), dz, at_end=True)
         else:
             p = self._pressure(Side.PLUS, t, xp, c_plus)
             D[n + 5] = (p * length**5 - self.w4[:5] @ D[n : n + 5]) / self.w4[5]
         return D, H, c_minus, c_plus
+
+    def _meniscus_values(self, near: np.ndarray, R: np.ndarray, r: np.ndarray, length, at_end: bool) -> np.ndarray:
+        """(w, w', w'', w''') at a meniscus: w and w' one-sided from the four ``near`` values
+        of D, w'' and w''' from the support's two transported conditions ``R c = r``."""
+        value, slope = one_sided(near, self.dz, at_end)
+        c01 = np.array([value / length, slope / length**2])
+        c23 = solve_2x2(R[:, 2:], r - R[:, :2] @ c01)
+        return np.concatenate([c01, c23])
+
+    def meniscus_gaps(self, U: np.ndarray) -> tuple:
+        """The mapped gap l h at x_- and x_+, one-sided from the four nearest cells (the
+        kinematic conditions' U, eq. S29)."""
+        return one_sided(U[:4], self.dz, False)[0], one_sided(U[-4:], self.dz, True)[0]
 
     def _pressure(self, side: Side, t: float, x: float, c: np.ndarray) -> float:
         if self.parallel:
@@ -170,14 +184,13 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         U, xm, xp = y[:n], y[n], y[n + 1]
         length = xp - xm
         D, H, _, _ = self.boundary(t, y)
-        D5 = fifth_difference(D, dz)
+        D5 = self.fifth_difference(D)
         grad = self.mobility * D5 / length**8  # (U^2 D_5z / (3|nu| l^8)) / U^2
         if self.effects is not None and self.effects.body:  # q = -h^3 (p_x - G) / (3|nu|)
             G = self.effects.body_force(self._drop_state(t, y), xm + length * self.z_faces)
             grad = grad - self.mobility * G / length**2
-        # Kinematic conditions (S29) with a one-sided second-order U at each meniscus.
-        u_minus = 1.5 * U[0] - 0.5 * U[1]
-        u_plus = 1.5 * U[-1] - 0.5 * U[-2]
+        # Kinematic conditions (S29) with the one-sided U at each meniscus.
+        u_minus, u_plus = self.meniscus_gaps(U)
         dxm = -(u_minus**2) * grad[0]
         dxp = -(u_plus**2) * grad[n]
         if self.effects is not None and self.effects.loss:  # h dx/dt = q -/+ e at x_-/x_+
@@ -208,19 +221,24 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         out[n + 1] = dxp
         return out
 
+    def fifth_difference(self, D: np.ndarray) -> np.ndarray:
+        """D_zzzzz at the faces: the six-point weighted sum, or successive differences."""
+        return fifth_difference(D, self.dz) if self.successive else weighted_fifth_difference(D, self.dz)
+
     def jacobian(self, t: float, y: np.ndarray) -> sp.csc_matrix:
-        """df/dy, exact: analytic for the paper's model (:mod:`.jacobian`), else complex step."""
+        """df/dy, exact: complex steps over the columns of :meth:`_sparsity`, grouped."""
         return self._jacobian(t, y)
 
     def _sparsity(self) -> sp.csr_matrix:
-        """A 7-point band, plus the columns every row sees through dx_-/dt, dx_+/dt and l."""
+        """A 7-point band, plus the columns every row sees through dx_-/dt, dx_+/dt and l
+        (the four cells of each one-sided meniscus value, and the positions)."""
         n = self.n
         rows, cols = [], []
         for offset in range(-3, 4):
             i = np.arange(max(0, -offset), min(n, n - offset))
             rows.append(i)
             cols.append(i + offset)
-        shared = np.array([0, 1, 2, n - 3, n - 2, n - 1, n, n + 1])
+        shared = np.array([0, 1, 2, 3, n - 4, n - 3, n - 2, n - 1, n, n + 1])
         every = np.arange(n + 2)
         rows.append(np.repeat(every, shared.size))
         cols.append(np.tile(shared, n + 2))
@@ -286,10 +304,8 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         n = self.n
         U, xm, xp = y[:n], y[n], y[n + 1]
         length = xp - xm
-        return self.effects.state(
-            t, xm, xp, (1.5 * U[0] - 0.5 * U[1]) / length, (1.5 * U[-1] - 0.5 * U[-2]) / length,
-            self.dz * np.sum(U),
-        )
+        u_minus, u_plus = self.meniscus_gaps(U)
+        return self.effects.state(t, xm, xp, u_minus / length, u_plus / length, self.dz * np.sum(U))
 
     def _pinned_d5(self, side: Side, t: float, y: np.ndarray):
         """The mapped D_zzzzz at a pinned meniscus that makes its dx/dt vanish."""
@@ -304,10 +320,11 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
             d5 = d5 + length**6 * np.broadcast_to(self.effects.body_force(state, xs), xs.shape)[0]
         if self.effects.loss:
             e_minus, e_plus = self.effects.losses(state)
+            u_minus, u_plus = self.meniscus_gaps(U)
             if side is Side.MINUS:
-                grad = e_minus * length / (1.5 * U[0] - 0.5 * U[1]) ** 3
+                grad = e_minus * length / u_minus**3
             else:
-                grad = -e_plus * length / (1.5 * U[-1] - 0.5 * U[-2]) ** 3
+                grad = -e_plus * length / u_plus**3
             d5 = d5 + length**8 * grad / self.mobility
         return d5
 

@@ -1,17 +1,17 @@
-"""The finite-volume scheme's analytic Jacobian and its fast closure pieces.
+"""The finite-volume scheme's Jacobian and its fast closure pieces.
 
-The reference for the analytic Jacobian is the complex-step Jacobian of the same
-right-hand side over column groups (:class:`bendoframe.toolkit.jacobian.GroupedJacobian`), exact to
-round-off column by column and independent of the hand derivation. Every registered
-support, geometry and (non-pinning) wetting law goes through it, with both boundary fluxes,
-on random smooth states with random meniscus positions.
+The Jacobian is the complex-step one over column groups
+(:class:`bendoframe.toolkit.jacobian.GroupedJacobian`), exact only if the declared sparsity
+holds every dependence: the reference is the dense complex-step Jacobian, one column at a
+time, which assumes no pattern. Every registered support, geometry and (non-pinning)
+wetting law goes through it, with both boundary fluxes, on random smooth states with
+random meniscus positions.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from bendoframe_plugins.finite_volume.jacobian import AnalyticJacobian
 from bendoframe_plugins.finite_volume.small_linalg import solve_2x2
 from bendoframe_plugins.finite_volume.system import FiniteVolumeSystem
 from bendoframe_plugins.finite_volume.transport import TransportedConditions
@@ -52,7 +52,7 @@ def _random_state(system: FiniteVolumeSystem, rng: np.random.Generator) -> np.nd
     return np.concatenate([length * h, [x_minus, x_minus + length]])
 
 
-def _system(support, geometry, wetting, conservative=True, nu=5.0):
+def _system(support, geometry, wetting, conservative=False, nu=5.0):
     model = Model(bendability=nu, volume=0.3, x_plus0=0.7, support=support, geometry=geometry, wetting=wetting)
     return FiniteVolumeSystem(model, CELLS, conservative=conservative)
 
@@ -62,38 +62,36 @@ GEOMETRIES = PLUGINS["geometry"].names()
 WETTING = [w for w in PLUGINS["wetting"].names() if not issubclass(PLUGINS["wetting"].get(w), PinningLaw)]
 
 
-@pytest.mark.parametrize("conservative", [True, False], ids=["conservative", "paper"])
+def _dense_complex_step(system: FiniteVolumeSystem, t: float, y: np.ndarray) -> np.ndarray:
+    """df/dy one column at a time by complex step: no sparsity assumed."""
+    step = 1e-30
+    columns = []
+    for k in range(y.size):
+        yc = y.astype(complex)
+        yc[k] += 1j * step
+        columns.append(system.rhs(t, yc).imag / step)
+    return np.array(columns).T
+
+
+@pytest.mark.parametrize("conservative", [False, True], ids=["paper", "conservative"])
 @pytest.mark.parametrize("wetting", WETTING)
 @pytest.mark.parametrize("geometry", GEOMETRIES)
 @pytest.mark.parametrize("support", SUPPORTS)
-def test_analytic_jacobian_equals_complex_step(support, geometry, wetting, conservative, rng):
+def test_grouped_jacobian_equals_the_dense_complex_step(support, geometry, wetting, conservative, rng):
     system = _system(_build("support", support), _build("geometry", geometry), _build("wetting", wetting), conservative)
-    assert isinstance(system._jacobian, AnalyticJacobian)
-    reference = GroupedJacobian(system.rhs, system.jac_sparsity, complex_step=True)
+    assert isinstance(system._jacobian, GroupedJacobian)
     for nu_sign in (1.0, -1.0):
         system.model.__dict__["bendability"] = 5.0 * nu_sign  # both wetting and non-wetting
-        for _ in range(2):
-            y = _random_state(system, rng)
-            J = system.jacobian(0.3, y).toarray()
-            R = reference(0.3, y).toarray()
-            # Both are exact derivatives; they differ by round-off in different operation
-            # orders, amplified by the cancellation in the fifth difference (~ 1e3..1e4 at
-            # 24 cells), so rows agree to ~1e-12 of their largest entry; 1e-9 leaves room.
-            row_scale = np.abs(R).max(axis=1, keepdims=True)
-            worst = float(np.max(np.abs(J - R) / row_scale))
-            assert worst < 1e-9, f"analytic and complex-step Jacobians differ by {worst:.1e} of a row"
-            # ... and nothing lies outside the declared sparsity pattern.
-            assert np.all(J[system.jac_sparsity.toarray() == 0] == 0)
-
-
-def test_effects_fall_back_to_the_complex_step_jacobian():
-    inclination = _build("effect", "inclination")
-    model = Model(
-        bendability=5.0, volume=0.3, x_plus0=0.7, support=_build("support", "clamped-free"),
-        geometry=_build("geometry", "parallel"), wetting=_build("wetting", "equal-angles"), effects=(inclination,),
-    )
-    system = FiniteVolumeSystem(model, CELLS)
-    assert isinstance(system._jacobian, GroupedJacobian)
+        y = _random_state(system, rng)
+        J = system.jacobian(0.3, y).toarray()
+        R = _dense_complex_step(system, 0.3, y)
+        # The same complex steps summed over column groups: a column missing from the
+        # pattern would put its entries into another's (O(1) of a row); round-off of the
+        # fifth differences (~1e3..1e4 at 24 cells) stays below 1e-9 of a row.
+        row_scale = np.abs(R).max(axis=1, keepdims=True)
+        worst = float(np.max(np.abs(J - R) / row_scale))
+        assert worst < 1e-9, f"grouped and dense complex-step Jacobians differ by {worst:.1e} of a row"
+        assert np.all(R[system.jac_sparsity.toarray() == 0] == 0)  # nothing outside the pattern
 
 
 @pytest.mark.parametrize("support", SUPPORTS)
