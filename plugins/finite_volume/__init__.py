@@ -37,6 +37,14 @@ class FiniteVolumeParams(PluginParams):
             "five successive differences, which keep the cells' own round-off (docs/stability.md)"
         ),
     )
+    meniscus_closure: Literal["one-sided", "centred"] = Field(
+        "one-sided",
+        description=(
+            "'one-sided': the supplement's w, w' at a meniscus from the four nearest cells; "
+            "'centred': from centred stencils over ghosts and cells, regular as a meniscus "
+            "reaches a clamp (docs/stability.md)"
+        ),
+    )
 
 
 #: The tightest tolerance accepted: below it the fifth differences' round-off (docs/stability.md,
@@ -74,6 +82,7 @@ class FiniteVolume(Discretiser):
         return FiniteVolumeSystem(
             model, self.params.cells, conservative=self.params.boundary_flux == "conservative",
             successive=self.params.fifth_differences == "successive",
+            centred=self.params.meniscus_closure == "centred",
         )
 
 

@@ -30,13 +30,16 @@ the face average and the ghost point as the supplement does, which leaks volume 
 O(dz^2); ``"conservative"`` sets it to its exact value, zero, so the discrete volume
 dz * sum(U) is invariant. ``fifth_differences = "weighted"`` (the default) forms D_zzzzz as
 the supplement's six-point weighted sum; ``"successive"`` as five successive differences,
-which keep the round-off of the cells (docs/stability.md).
+which keep the round-off of the cells (docs/stability.md). ``meniscus_closure = "centred"``
+takes the meniscus values from centred stencils over ghosts and cells instead
+(:mod:`.centred_closure`), which stay regular as a meniscus reaches a clamp.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from bendoframe_plugins.finite_volume.centred_closure import CentredClosure
 from bendoframe_plugins.finite_volume.closure import inner_ghosts, one_sided
 from bendoframe_plugins.finite_volume.differences import (
     fifth_difference,
@@ -71,13 +74,15 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
 
     complex_step = True
 
-    def __init__(self, model: Model, cells: int, conservative: bool = False, successive: bool = False) -> None:
+    def __init__(self, model: Model, cells: int, conservative: bool = False, successive: bool = False,
+                 centred: bool = False) -> None:
         n = cells
         self.model = model
         self.n = self.resolution = n
         self.dz = dz = 1.0 / n
         self.conservative = conservative
         self.successive = successive
+        self.centred = CentredClosure(n, dz) if centred else None
         nu = model.bendability
         # nu = 0: no capillary pressure, no deflection, no flow (the walls stay at h0).
         self.mobility = 0.0 if nu == 0.0 else 1.0 / (3.0 * abs(nu))
@@ -130,13 +135,16 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         (Rm, rm), (Rp, rp) = self._transport(xm, xp)
         if self.effects is not None and self.effects.shear:
             rm, rp = jumped_conditions(Rm, rm, Rp, rp, *self.effects.jumps(self._drop_state(t, y)))
-        c_minus = self._meniscus_values(D[3:7], Rm, rm, length, at_end=False)
-        c_plus = self._meniscus_values(D[n - 1 : n + 3], Rp, rp, length, at_end=True)
-        # d^k/dx^k (D / l) = D_(kz) / l^(k+1): the mapped D_zz and D_zzz the ghosts carry.
-        D[2], D[1] = inner_ghosts(D[3:5], c_minus[2] * length**3, c_minus[3] * length**4, dz, at_end=False)
-        D[n + 3], D[n + 4] = inner_ghosts(
-            D[n + 2 : n : -1], c_plus[2] * length**3, c_plus[3] * length**4, dz, at_end=True
-        )
+        if self.centred is not None:
+            c_minus, c_plus = self.centred.fill(D, length, ((Rm, rm), (Rp, rp)))
+        else:
+            c_minus = self._meniscus_values(D[3:7], Rm, rm, length, at_end=False)
+            c_plus = self._meniscus_values(D[n - 1 : n + 3], Rp, rp, length, at_end=True)
+            # d^k/dx^k (D / l) = D_(kz) / l^(k+1): the mapped D_zz and D_zzz the ghosts carry.
+            D[2], D[1] = inner_ghosts(D[3:5], c_minus[2] * length**3, c_minus[3] * length**4, dz, at_end=False)
+            D[n + 3], D[n + 4] = inner_ghosts(
+                D[n + 2 : n : -1], c_plus[2] * length**3, c_plus[3] * length**4, dz, at_end=True
+            )
         if self.modes is not None and self.modes[Side.MINUS] is MeniscusMode.PINNED:
             D[0] = ghost_for_fifth_difference(D[1:6], self._pinned_d5(Side.MINUS, t, y), dz, at_end=False)
         else:
@@ -159,7 +167,9 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
 
     def meniscus_gaps(self, U: np.ndarray) -> tuple:
         """The mapped gap l h at x_- and x_+, one-sided from the four nearest cells (the
-        kinematic conditions' U, eq. S29)."""
+        kinematic conditions' U, eq. S29); two-point with the centred closure."""
+        if self.centred is not None:
+            return self.centred.gaps(U)
         return one_sided(U[:4], self.dz, False)[0], one_sided(U[-4:], self.dz, True)[0]
 
     def _pressure(self, side: Side, t: float, x: float, c: np.ndarray) -> float:

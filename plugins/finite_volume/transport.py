@@ -43,6 +43,31 @@ class TransportedConditions:
         return self._one(0, 0.0 - x_minus), self._one(1, 1.0 - x_plus)
 
 
+def separated(R: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same two conditions ``R c = r`` on c = (w, w', w'', w'''), combined so that only one
+    row holds the highest derivative present.
+
+    Transported from an end across a dry length d, both rows of a support's conditions are
+    dominated by their d^k w''' terms (a clamp: d^3/6 and d^2/2), and on the grid w''' carries
+    1/dz^3. The ghost points' 2 x 2 system then has two nearly parallel rows, and its
+    elimination, done after the grid scales are applied, leaves the ghosts wrong by tens of
+    units in the last place of the cells, which the fifth difference of the meniscus speed
+    multiplies by 1/dz^5. Eliminated here, on rows of unit scale, the same equations give
+    the ghosts to the round-off of the cells. Holomorphic (the pivot is chosen on real
+    parts), so a complex step passes through.
+    """
+    col = next((k for k in (3, 2, 1, 0) if R[0, k] != 0 or R[1, k] != 0), 0)
+    pivot = 0 if abs(R[0, col].real) >= abs(R[1, col].real) else 1
+    other = 1 - pivot
+    factor = R[other, col] / R[pivot, col]
+    row, rhs = R[other] - factor * R[pivot], r[other] - factor * r[pivot]
+    row[col] = 0.0  # eliminated: zero but for rounding
+    scale = np.sqrt(np.sum(row * row))  # no conjugate: complex-step safe
+    R, r = R.copy(), r.copy()
+    R[other], r[other] = row / scale, rhs / scale
+    return R, r
+
+
 def _scalar(x):
     """A Python float or complex (numpy scalars make the arithmetic here several times slower)."""
     return x.item() if isinstance(x, np.generic) else x

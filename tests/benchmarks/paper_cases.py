@@ -1,106 +1,198 @@
-"""The paper's scheme at the paper's settings against the authors' code: steps and wall time.
+"""The paper's scheme against the authors' code, both run here, interleaved: steps, CPU, t_0.7.
 
-    python tests/benchmarks/paper_cases.py --rounds 3 --json tests/benchmarks/results/paper_cases.json
+    python tests/benchmarks/paper_cases.py \
+        --mirror /work/.mirror/alextbradley+Contact-angle-hysteresis-PRF/repo \
+        --scratch /work/scratch/paper_cases --json tests/benchmarks/results/paper_cases.json
 
-Three cases of Bradley et al. (PRL 2019), finite volume with 100 cells and
-rtol = atol = 1e-8 as in the authors' MATLAB code, from x_+(0) = 0.7 to x_+ = 1. Each
-round runs the three cases once, interleaved, so that a slow spell of a shared machine
-affects all alike; the table gives the median wall and CPU time over the rounds, the steps
-and the integrator's counts (rejected steps, Newton failures, Jacobians, LU factorisations,
-the steps at each order), and the ratios to the authors' ode15s figures. A run that does not
-reach x_+ = 1 is listed with its status and message.
+Cases of Bradley et al. (PRL 2019) from x_+(0) = 0.7 to x_+ = 1, ode15s / BDF at
+rtol = atol = 1e-8. Theirs: their MATLAB ``fout``, ``EventsFcn`` and automatic-differentiation
+Jacobian from a local git mirror of alextbradley/Contact-angle-hysteresis-PRF, exported at
+run time to a scratch directory (never into this repository) by the PRF anchor's
+:func:`run_octave.export` and run under GNU Octave by ``prf_end_time.m`` (pinning events
+masked, the end event at x_+ = 1). Ours: ``finite-volume`` at the same cells. Each round runs
+every (case, cells) pair, ours then theirs, so that a slow spell of the shared machine
+affects both; a run of theirs past ``--timeout`` seconds is reported as not finished.
+
+Needs ``octave-cli`` (Debian package ``octave``); without it this script says so and exits 0
+having run nothing (the default test suite never needs Octave).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 
-#: (nu, V_hat) -> (steps, wall seconds) of the authors' MATLAB code (ode15s, 100 cells,
-#: RelTol = AbsTol = 1e-8, numerical Jacobian) run under Octave on this kind of machine:
-#: "authors' MATLAB code under Octave, this machine".
-AUTHORS = {(5.0, 0.3): (973, 17.5), (1.0, 0.5): (1789, 33.8), (-1.0, 0.2): (2599, 101.0)}
-AUTHORS_SOURCE = "authors' MATLAB code under Octave, this machine"
-CELLS, TOLERANCE, X_START = 100, 1e-8, 0.7
-#: The targets: at most this many times the authors' steps, and less wall time than theirs.
-STEP_RATIO_TARGET = 1.5
+ANCHOR = Path(__file__).resolve().parent / "anchors" / "prf_hysteresis"
+sys.path.insert(0, str(ANCHOR))
+import run_octave  # the PRF anchor's export of their code, next to this file
+
+CASES = ((5.0, 0.3), (1.0, 0.5), (-1.0, 0.2))
+TOLERANCE, X_START = 1e-8, 0.7
+#: The continuum t_0.7 of each case: spectral-pressure at these degrees, rtol 1e-10 (the two
+#: agree to ~1e-10 on these cases; docs/performance.md, "The reference value").
+CONTINUUM_DEGREES = (12, 16)
 
 
-def scene(nu: float, volume: float):
-    """The paper's setting for one case."""
+def _scene(nu: float, volume: float, discretiser: dict, tolerance: float):
     return bf.validate({
         "drop": {"volume": volume, "x_plus": X_START},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": {"name": "finite-volume", "cells": CELLS}, "rtol": TOLERANCE, "atol": TOLERANCE},
+        "numerics": {"discretiser": discretiser, "rtol": tolerance, "atol": tolerance},
         "run": {"t_end": 1000.0},
     })
 
 
-def run_once(nu: float, volume: float, plugins) -> dict:
-    s = scene(nu, volume)
-    w0, c0 = time.perf_counter(), time.process_time()
-    result = bf.run_scene(s)
-    cpu, wall = time.process_time() - c0, time.perf_counter() - w0
-    return {"status": result.status.value, "message": result.message, "t07": result.t_X(X_START),
-            "wall_s": wall, "cpu_s": cpu, "stats": dict(result.stats)}
+def continuum(nu: float, volume: float) -> dict:
+    """t_0.7 by spectral-pressure at the two degrees; the finer is the value compared with."""
+    values = [bf.run_scene(_scene(nu, volume, {"name": "spectral-pressure", "degree": d}, 1e-10)).t_X(X_START)
+              for d in CONTINUUM_DEGREES]
+    return {"t07": values[-1], "degrees": list(CONTINUUM_DEGREES), "values": values}
+
+
+def ours(nu: float, volume: float, cells: int) -> dict:
+    scene = _scene(nu, volume, {"name": "finite-volume", "cells": cells}, TOLERANCE)
+    c0 = time.process_time()
+    result = bf.run_scene(scene)
+    cpu = time.process_time() - c0
+    return {"status": result.status.value, "t07": result.t_X(X_START), "steps": result.stats.get("steps"), "cpu_s": cpu}
+
+
+def theirs(code: Path, nu: float, volume: float, cells: int, scratch: Path, timeout: float) -> dict:
+    out = scratch / f"theirs_{nu:g}_{volume:g}_{cells}.txt"
+    out.unlink(missing_ok=True)
+    call = f"prf_end_time('{code}', {nu}, {volume}, {X_START}, {cells}, 1000, '{out}', {TOLERANCE}, false)"
+    try:
+        proc = subprocess.run(["octave-cli", "--no-gui", "--quiet", "--eval", f"addpath('{ANCHOR}'); {call}"],
+                              capture_output=True, text=True, timeout=timeout, check=False)
+    except subprocess.TimeoutExpired:
+        return {"status": f"did not finish in {timeout:g} s"}
+    if not out.exists():
+        lines = [line for line in (proc.stdout + proc.stderr).splitlines() if "error" in line.lower()]
+        return {"status": "failed", "message": lines[0] if lines else f"exit {proc.returncode}"}
+    values = dict(line.split(" ", 1) for line in out.read_text().splitlines())
+    reached = values["event"].strip() == "5"
+    return {"status": "reached_x1" if reached else f"event {values['event'].strip()}",
+            "t07": float(values["t_end"]) if reached else None, "steps": int(values["steps"]),
+            "cpu_s": float(values["cpu_s"])}
+
+
+def rhs_agreement(code: Path, nu: float, cells: int, scratch: Path) -> float:
+    """max |ours - theirs| / max |theirs| of the two right-hand sides at one deflected state
+    (their ``fout``, unmodified, evaluated by Octave)."""
+    model = bf.build_model(_scene(nu, 0.3, {"name": "finite-volume", "cells": cells}, TOLERANCE))
+    system = default_plugins()["discretiser"].create("finite-volume", {"cells": cells}).build(model)
+    z = (np.arange(cells) + 0.5) / cells
+    length, x_minus = 0.32, 0.41
+    h = 1.0 + 0.05 * np.sin(np.pi * z) + 0.01 * np.cos(2 * np.pi * z + 0.3) - 0.02 * z
+    y = np.concatenate([length * h, [x_minus, x_minus + length]])
+    state, out = scratch / "rhs_state.txt", scratch / "rhs_theirs.txt"
+    np.savetxt(state, y, fmt="%.17g")
+    script = (f"addpath('{code}'); y = load('{state}'); f = fout(0, y, {cells}, {nu}, [2 2], 0); "
+              f"fid = fopen('{out}', 'w'); fprintf(fid, '%.17g\\n', f); fclose(fid);")
+    subprocess.run(["octave-cli", "--no-gui", "--quiet", "--eval", script], capture_output=True, check=True)
+    theirs_f = np.loadtxt(out)
+    return float(np.max(np.abs(system.rhs(0.0, y) - theirs_f)) / np.max(np.abs(theirs_f)))
+
+
+def octave_version() -> str:
+    out = subprocess.run(["octave-cli", "--version"], capture_output=True, text=True, check=True).stdout
+    return out.splitlines()[0]
+
+
+def _median(runs: list[dict], key: str):
+    values = [r[key] for r in runs if r.get(key) is not None]
+    return statistics.median(values) if values else None
+
+
+def summary(case: tuple, cells: int, mine: list[dict], authors: list[dict], exact: float) -> dict:
+    row = {"nu": case[0], "volume": case[1], "cells": cells, "continuum_t07": exact}
+    for who, runs in (("ours", mine), ("theirs", authors)):
+        last = runs[-1]
+        row[who] = {"status": last["status"], "t07": last.get("t07"), "steps": last.get("steps"),
+                    "cpu_s": _median(runs, "cpu_s"), "cpus_s": [r.get("cpu_s") for r in runs],
+                    "message": last.get("message", "")}
+        row[who]["error"] = last["t07"] - exact if last.get("t07") is not None else None
+    t_ours, t_theirs = row["ours"]["t07"], row["theirs"]["t07"]
+    row["relative_difference"] = (t_ours - t_theirs) / t_theirs if t_ours and t_theirs else None
+    return row
+
+
+def _cell(value, fmt: str, width: int) -> str:
+    if value is None:
+        return f"{'-':>{width}}"
+    return f"{value:+{width}{fmt}}" if fmt.endswith("e") else f"{value:{width}{fmt}}"
+
+
+def print_row(row: dict) -> None:
+    parts = [f"{row['nu']:4g} {row['volume']:4g} {row['cells']:5d}"]
+    for who in ("ours", "theirs"):
+        r = row[who]
+        parts.append(f"{_cell(r['t07'], '.7f', 10)} {_cell(r['error'], '.1e', 8)} {_cell(r['steps'], 'd', 5)} "
+                     f"{_cell(r['cpu_s'], '.2f', 6)}")
+    parts.append(_cell(row["relative_difference"], ".1e", 8))
+    print(" | ".join(parts), flush=True)
+    for who in ("ours", "theirs"):
+        if row[who]["status"] != "reached_x1":
+            print(f"      {who}: {row[who]['status']} {row[who]['message']}".rstrip(), flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds (medians over them)")
-    parser.add_argument("--json", type=Path, help="write the measurements here")
+    parser.add_argument("--mirror", type=Path, required=True, help="git dir of the authors' repository")
+    parser.add_argument("--scratch", type=Path, required=True, help="scratch directory (outside the repo)")
+    parser.add_argument("--cells", type=int, nargs="+", default=[50, 100])
     parser.add_argument("--cases", type=str, nargs="+", help="nu,V pairs (default: the three paper cases)")
+    parser.add_argument("--rounds", type=int, default=1, help="interleaved rounds (CPU medians over them)")
+    parser.add_argument("--timeout", type=float, default=600.0, help="seconds before a run of theirs is stopped")
+    parser.add_argument("--json", type=Path, help="write the measurements here")
     args = parser.parse_args(argv)
-    cases = [tuple(float(v) for v in c.split(",")) for c in args.cases] if args.cases else list(AUTHORS)
-    plugins = default_plugins()
-    runs: dict[tuple, list[dict]] = {case: [] for case in cases}
+    if shutil.which("octave-cli") is None:
+        print("paper_cases: octave-cli not found; install GNU Octave (Debian: apt-get install octave). Nothing run.")
+        return 0
+    cases = [tuple(float(v) for v in c.split(",")) for c in args.cases] if args.cases else list(CASES)
+    code = run_octave.export(args.mirror, args.scratch, "as-is")  # their files, unmodified
+    header = {"octave": octave_version(), "their_commit": run_octave.commit_of(args.mirror),
+              "tolerance": TOLERANCE, "x_plus0": X_START, "rounds": args.rounds, "timeout_s": args.timeout}
+    print(f"{header['octave']}; the authors' code at commit {header['their_commit']}; rtol = atol = 1e-8; "
+          f"CPU seconds (medians of {args.rounds} interleaved rounds); error against the continuum t_0.7")
+    header["rhs_relative_difference"] = {str(n): rhs_agreement(code, 5.0, n, args.scratch) for n in args.cells}
+    print("right-hand sides at one deflected state (nu = 5): max |ours - theirs| / max |theirs| = "
+          + ", ".join(f"{v:.1e} ({n} cells)" for n, v in header["rhs_relative_difference"].items()))
+    pairs = [(case, cells) for case in cases for cells in args.cells]
+    runs = {pair: ([], []) for pair in pairs}
     load = []
     for _ in range(args.rounds):
-        for case in cases:
-            runs[case].append(run_once(*case, plugins))
-            load.append(_load())
-    rows = []
-    print(f"finite volume, {CELLS} cells, rtol = atol = {TOLERANCE:g}, x_+(0) = {X_START}; "
-          f"medians of {args.rounds} interleaved rounds; authors: {AUTHORS_SOURCE}")
-    print(f"{'nu':>5} {'V':>4} {'status':>11} {'t_0.7':>11} {'steps':>6} {'theirs':>6} {'ratio':>5} "
-          f"{'wall s':>7} {'cpu s':>6} {'theirs':>6} {'rej':>4} {'Nfail':>5} {'J':>5} {'LU':>5} orders 1..5")
-    for case, results in runs.items():
-        last = results[-1]
-        st = last["stats"]
-        theirs = AUTHORS.get(case, (None, None))
-        row = {"nu": case[0], "volume": case[1], "status": last["status"], "message": last["message"],
-               "t07": last["t07"], "steps": st.get("steps"), "authors_steps": theirs[0],
-               "authors_wall_s": theirs[1], "wall_s": statistics.median(r["wall_s"] for r in results),
-               "cpu_s": statistics.median(r["cpu_s"] for r in results),
-               "walls_s": [r["wall_s"] for r in results], "cpus_s": [r["cpu_s"] for r in results], "stats": st}
-        rows.append(row)
-        ratio = f"{row['steps'] / theirs[0]:5.2f}" if theirs[0] else "    -"
-        t07 = f"{row['t07']:11.7f}" if row["t07"] is not None else f"{'-':>11}"
-        orders = " ".join(str(st.get(f"steps_at_order_{k}", 0)) for k in range(1, 6))
-        print(f"{case[0]:5g} {case[1]:4g} {row['status']:>11} {t07} {row['steps']:6d} {theirs[0] or '-':>6} {ratio} "
-              f"{row['wall_s']:7.2f} {row['cpu_s']:6.2f} {theirs[1] or '-':>6} {st.get('rejected_steps', 0):4d} "
-              f"{st.get('newton_failures', 0):5d} {st.get('jacobian_evaluations', 0):5d} "
-              f"{st.get('lu_decompositions', 0):5d} {orders}", flush=True)
-        if row["status"] != "reached_x1":
-            print(f"      {row['status']}: {row['message']}")
-    print(f"load average while measuring: {max(load, default=[0])}")
+        for case, cells in pairs:
+            runs[(case, cells)][0].append(ours(*case, cells))
+            runs[(case, cells)][1].append(theirs(code, *case, cells, args.scratch, args.timeout))
+            load.append([float(v) for v in Path("/proc/loadavg").read_text().split()[:3]])
+    exact = {case: continuum(*case) for case in cases}
+    for case, value in exact.items():
+        print(f"continuum nu = {case[0]:g}, V = {case[1]:g}: t_0.7 = {value['t07']:.9f} (spectral-pressure N = "
+              f"{', '.join(map(str, value['degrees']))}: {', '.join(f'{v:.10f}' for v in value['values'])})")
+    rows = [summary(case, cells, *runs[(case, cells)], exact[case]["t07"]) for case, cells in pairs]
+    print(f"{'nu':>4} {'V':>4} {'cells':>5} | {'ours t_0.7':>10} {'error':>8} {'steps':>5} {'cpu s':>6} | "
+          f"{'their t_0.7':>10} {'error':>8} {'steps':>5} {'cpu s':>6} | ours/theirs - 1")
+    for row in rows:
+        print_row(row)
+    print(f"load average while measuring (max): {max(load)}")
     if args.json:
-        args.json.write_text(json.dumps({"command": "python tests/benchmarks/paper_cases.py " + " ".join(argv or sys.argv[1:]),
-                                         "authors_source": AUTHORS_SOURCE, "cells": CELLS, "tolerance": TOLERANCE,
-                                         "rounds": args.rounds, "rows": rows, "load_average": load}, indent=2))
+        args.json.write_text(json.dumps({"command": "python tests/benchmarks/paper_cases.py "
+                                         + " ".join(argv if argv is not None else sys.argv[1:]),
+                                         **header, "continuum": {f"{c[0]:g},{c[1]:g}": v for c, v in exact.items()},
+                                         "rows": rows, "load_average": load}, indent=2) + "\n")
     return 0
-
-
-def _load() -> list[float]:
-    """The machine's load average (timings on a shared machine vary)."""
-    return [float(v) for v in Path("/proc/loadavg").read_text().split()[:3]]
 
 
 if __name__ == "__main__":

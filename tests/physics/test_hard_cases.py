@@ -24,6 +24,11 @@ from bendoframe.solver.integrate import integrate
 from bendoframe.solver.settings import RunSettings
 
 DRIFT = 1e-6  # the issue's bound on the relative volume drift
+#: The scheme's variants for hard cases (docs/stability.md, "The scheme's variants"): zero
+#: flux through the meniscus faces keeps the volume to round-off (the supplement's face
+#: average leaks O(dz^2), past DRIFT), and successive fifth differences keep the cells' own
+#: round-off, which the short drops here need.
+ROBUST = {"boundary_flux": "conservative", "fifth_differences": "successive"}
 
 
 def scene(nu: float = 5.0, volume: float = 0.3, x_plus: float = 0.7, cells: int = 30,
@@ -32,7 +37,7 @@ def scene(nu: float = 5.0, volume: float = 0.3, x_plus: float = 0.7, cells: int 
         "channel": {"support": support},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells}, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells, **ROBUST}, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end, **run},
     }
 
@@ -49,7 +54,7 @@ def integrate_unchecked(data: dict, **options):
     """Integrate a scene's finite-volume system directly, past the scheme's refusal of
     settings beyond its round-off floor: how the scheme itself behaves there."""
     cells = data["numerics"]["discretiser"]["cells"]
-    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": cells})
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": cells, **ROBUST})
               .build(bf.build_model(bf.validate(data))))
     return integrate(system, RunSettings(t_end=data["run"]["t_end"], rtol=data["numerics"]["rtol"], atol=1e-9, max_steps=100_000, max_volume_drift=DRIFT), **options)
 
@@ -169,7 +174,7 @@ def test_near_rigid_walls(nu):
 
 def _clamped_clamped_trajectory(x_plus: float, t_end: float = 1e4):
     data = scene(volume=0.3, x_plus=x_plus, cells=20, support="clamped-clamped")
-    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 20})
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 20, **ROBUST})
               .build(bf.build_model(bf.validate(data))))
     # rest is not watched: the run's equilibrium event would stop it long before t = 1e4
     traj = integrate(system, RunSettings(t_end=t_end, rtol=1e-5, atol=1e-9, rest_speed=None))
@@ -274,7 +279,7 @@ def test_the_volume_guard_keeps_only_the_trusted_path():
     numerics.max_volume_drift: every state kept, the profiles included, is within the
     bound, and the message names the setting to change."""
     data = scene(volume=0.005, cells=8, t_end=50.0)
-    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 8})
+    system = (default_plugins()["discretiser"].create("finite-volume", {"cells": 8, **ROBUST})
               .build(bf.build_model(bf.validate(data))))
     # A scheme that declares its volume linear has it restored after every step, and its
     # drift never grows; the guard watches the schemes that do not.

@@ -46,14 +46,25 @@ def _summary(name):
 def test_finite_volume_reference_has_its_discretisation_error():
     """40 cells at rtol 1e-6: t_0.7 is the continuum value plus the scheme's second-order
     error 1.3 / 40^2 = 8.1e-4; what remains (an n^-3 term, ~2e-5, and the temporal error,
-    20-40 rtol) is below 1e-4. The conservative fluxes keep the volume to round-off."""
+    20-40 rtol) is below 1e-4. The supplement's meniscus-face fluxes leak volume at O(dz^2):
+    7.9e-5 at 40 cells, 2.0e-5 at 80 (measured); 1.5e-4 allows twice that."""
     _, summary = _summary("reference_fv")
     expected = CONTINUUM_T07 + FV_ERROR_CONSTANT / 40**2
     assert summary["t_07"] == pytest.approx(expected, abs=1e-4)
-    assert abs(summary["volume_drift"]) < 1e-10
+    assert 0.0 < abs(summary["volume_drift"]) < 1.5e-4
 
 
-@pytest.mark.parametrize("name", sorted(set(RECORDED) - {"reference_fv"}))
+def _finite_volume(case: dict) -> bool:
+    discretiser = case["scene"].get("numerics", {}).get("discretiser")
+    return isinstance(discretiser, dict) and discretiser.get("name") == "finite-volume"
+
+
+#: finite-volume runs are not compared with their recordings: the scheme has since become
+#: the supplement's term by term (one-sided meniscus values, the face fluxes there), which
+#: moves them by its O(dz^2) change (docs/stability.md, "The scheme's variants"); its
+#: numbers are held by tests/plugins/test_fv_paper_scheme.py and the benchmark against the
+#: authors' code (tests/benchmarks/paper_cases.py).
+@pytest.mark.parametrize("name", sorted(n for n in RECORDED if not _finite_volume(RECORDED[n])))
 def test_runs_agree_with_the_recorded_ones_to_their_tolerance(name):
     """The same semi-discrete system now and then, each run with a global error of 20-40
     rtol (rtol 1e-6, 1e-8 for point-force): agreement to 100 rtol. A volume kept exactly is
@@ -122,7 +133,7 @@ def _rests_where_it_did(name, result, before):
 
 
 @pytest.mark.usefixtures("blas_as_recorded")
-@pytest.mark.parametrize("name", sorted(MOVED))
+@pytest.mark.parametrize("name", sorted(n for n in MOVED if not _finite_volume(MOVED[n])))  # see above
 def test_moved_code_gives_the_recorded_numbers(name):
     """Every summary number, every recorded state of the path and two wall profiles, as
     recorded before the move, to 1e-10."""

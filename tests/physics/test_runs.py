@@ -47,8 +47,8 @@ def test_rigid_walls_in_a_taper_are_refused():
 
 
 def test_conservative_flux_keeps_volume_to_round_off_and_paper_flux_leaks():
-    conservative = run(5.0, cells=40)
-    paper = run(5.0, cells=40, discretiser={"name": "finite-volume", "boundary_flux": "paper"})
+    conservative = run(5.0, cells=40, discretiser={"boundary_flux": "conservative"})
+    paper = run(5.0, cells=40)  # the default: the supplement's face average
     # zero boundary flux: dz * sum(U) is a linear invariant that BDF keeps up to round-off in
     # the Newton updates; 1e-10 leaves room for ~1e3 steps of accumulated round-off.
     assert conservative.volume_drift < 1e-10
@@ -59,9 +59,12 @@ def test_conservative_flux_keeps_volume_to_round_off_and_paper_flux_leaks():
 
 
 def test_volume_drift_at_100_cells_meets_the_issue_bound():
-    result = run(5.0, cells=100, rtol=1e-6)
+    result = run(5.0, cells=100, rtol=1e-6, discretiser={"boundary_flux": "conservative"})
     assert result.status == bf.Status.REACHED_X1
     assert result.volume_drift < 1e-6
+    # The supplement's face average leaks O(dz^2): 2.0e-5 at 80 cells at rtol 1e-6
+    # (test_numbers_unchanged), so ~1.3e-5 here; 3e-5 allows for the n^-3 part.
+    assert 1e-6 < run(5.0, cells=100, rtol=1e-6).volume_drift < 3e-5
 
 
 def test_t_X_from_a_crossing_matches_a_closed_form_path():

@@ -23,6 +23,7 @@ from bendoframe.solver.integrate import integrate
 from bendoframe.solver.settings import RunSettings
 
 CELLS = 16
+FLUX = {"finite-volume": {"boundary_flux": "conservative"}}
 
 
 def _scene(nu, volume, x_plus, t_end=3000.0, speed=1e-5, discretiser="finite-volume"):
@@ -31,7 +32,9 @@ def _scene(nu, volume, x_plus, t_end=3000.0, speed=1e-5, discretiser="finite-vol
             "channel": {"support": "clamped-clamped"},
             "drop": {"volume": volume, "x_plus": x_plus},
             "physics": {"bendability": nu},
-            "numerics": {"discretiser": {"name": discretiser, "cells": CELLS}, "rtol": 1e-6, "atol": 1e-9},
+            # the conservative flux: these long settling runs keep the volume to round-off
+            "numerics": {"discretiser": {"name": discretiser, "cells": CELLS, **FLUX.get(discretiser, {})},
+                         "rtol": 1e-6, "atol": 1e-9},
             "run": {"t_end": t_end, "equilibrium_speed": speed},
         }
     )

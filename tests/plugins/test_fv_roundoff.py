@@ -2,9 +2,9 @@
 
 The meniscus speeds are fifth differences of the cells, multiplied by ~1e14 at the paper's
 100 cells and V_hat = 0.2, so every unit in the last place lost in evaluating them is seen:
-a weighted six-point sum whose weights do not annihilate a constant exactly once set the
-finite-volume answers (t_0.7 off by 3.5e-3 at nu = -1, V_hat = 0.2) and step counts (18
-times more steps). ``fifth_differences = "successive"`` keeps them to the cells' own.
+a weighted six-point sum whose weights do not annihilate a constant exactly, and a ghost
+closure solved from two nearly parallel conditions, once set the finite-volume answers
+(t_0.7 off by 3.5e-3 at nu = -1, V_hat = 0.2) and step counts (18 times more steps).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from bendoframe_plugins.finite_volume.differences import (
     fifth_difference,
     ghost_for_fifth_difference,
 )
+from bendoframe_plugins.finite_volume.transport import separated
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -25,6 +26,8 @@ from bendoframe.testing.runs import reference_model
 from bendoframe.toolkit.fd_weights import fd_weights
 
 CELLS = 100  # the paper's
+#: The variants that keep the evaluation to the cells' round-off (docs/stability.md).
+VARIANT = {"fifth_differences": "successive", "meniscus_closure": "centred"}
 
 
 def _smooth_deflection(rng, size: int) -> np.ndarray:
@@ -49,11 +52,25 @@ def test_fifth_difference_is_the_stencil_and_exact_for_the_values_it_is_given(rn
     assert np.max(np.abs(weighted - exact)) > 1e-4 * scale  # what the difference form avoids
 
 
+def test_separated_conditions_are_the_same_equations_with_one_third_derivative(rng):
+    R = rng.normal(size=(2, 4)) + 1j * np.array([[0, 0, 0, 1e-30], [0, 0, 0, 0]])
+    r = rng.normal(size=2) + 0j
+    Rs, rs = separated(R, r)
+    assert (Rs[:, 3] != 0).sum() == 1  # one row holds w'''
+    # Equivalent: every c with R c = r satisfies the separated rows (a 2-dim family).
+    c0 = np.linalg.lstsq(R.real, r.real, rcond=None)[0]
+    null = np.linalg.svd(R.real)[2][2:]
+    for c in (c0, c0 + null[0], c0 - 3.0 * null[1]):
+        # Rows of unit length and O(1) entries: a few ulps.
+        np.testing.assert_allclose(Rs.real @ c, rs.real, rtol=0, atol=1e-12)
+    assert np.any(Rs.imag != 0)  # a complex step passes through
+
+
 def test_meniscus_speeds_carry_only_the_noise_of_the_cells(rng):
     """One ulp of the cells moves dx_-/dt and dx_+/dt by J_row * ulp, a linear response that no
     evaluation can avoid; the evaluation's own rounding adds little to it."""
     model = reference_model(bendability=-1.0, volume=0.2)
-    system = default_plugins()["discretiser"].create("finite-volume", {"cells": CELLS, "fifth_differences": "successive"}).build(model)
+    system = default_plugins()["discretiser"].create("finite-volume", {"cells": CELLS, **VARIANT}).build(model)
     n = CELLS
     # A state of a run (the paper's tolerance, t = 1: the walls bent, the drop moving).
     solver = OdeBDF(system.rhs, system.jacobian, 0.0, system.y0, 1.0, rtol=1e-8, atol=1e-8,
@@ -67,8 +84,8 @@ def test_meniscus_speeds_carry_only_the_noise_of_the_cells(rng):
     spread = np.std([system.rhs(1.0, y + np.concatenate([rng.choice([-1.0, 1.0], n) * ulp, [0.0, 0.0]]))[n:] - base
                      for _ in range(40)], axis=0)
     linear = np.sqrt(np.sum((J[n:, :n] * ulp) ** 2, axis=1))
-    # 40 samples estimate a standard deviation to ~15 %: the evaluation adds less than half
-    # of the response again.
+    # 40 samples estimate a standard deviation to ~15 %; the closure solved from the
+    # unseparated conditions made the spread at x_- 9 times the linear response.
     assert np.all(spread < 1.5 * linear), (spread, linear)
 
 

@@ -22,15 +22,20 @@ from scipy.interpolate import CubicSpline
 import bendoframe as bf
 
 CELLS = 16  # 16 vs 32 cells move t_0.7 by 1e-3 at V_hat = 0.1 (parallel channel)
+#: Zero flux through the meniscus faces (volume to round-off) and the centred closure, which
+#: stays regular as a meniscus reaches the clamp (the supplement's one-sided one does not:
+#: docs/stability.md, "The scheme's variants").
+ROBUST = {"boundary_flux": "conservative", "meniscus_closure": "centred"}
 
 
-def _scene(geometry, nu=5.0, volume=0.2, x_plus=0.6, discretiser="finite-volume", t_end=1000.0):
+def _scene(geometry, nu=5.0, volume=0.2, x_plus=0.6, discretiser="finite-volume", t_end=1000.0, scheme=None):
     return bf.validate(
         {
             "channel": {"geometry": geometry},
             "drop": {"volume": volume, "x_plus": x_plus},
             "physics": {"bendability": nu},
-            "numerics": {"discretiser": numerics.discretiser(discretiser, CELLS), "rtol": 1e-6, "atol": 1e-9},
+            "numerics": {"discretiser": {**numerics.discretiser(discretiser, CELLS), **(scheme or {})},
+                         "rtol": 1e-6, "atol": 1e-9},
             "run": {"t_end": t_end},
         }
     )
@@ -93,7 +98,7 @@ CASES = [
     ("nu", "alpha", "status"), CASES, ids=[f"nu{n:+g}-alpha{a:+g}" for n, a, _ in CASES]
 )
 def test_taper_competes_with_bendotaxis(nu, alpha, status):
-    r = bf.run_scene(_scene({"name": "linear-taper", "alpha": alpha}, nu=nu))
+    r = bf.run_scene(_scene({"name": "linear-taper", "alpha": alpha}, nu=nu, scheme=ROBUST))
     assert r.status is status
     assert r.volume_drift < 1e-10  # the conservative flux keeps the integral of h exactly
     # the small-drop model, from the same start, agrees on the outcome for these tapers
