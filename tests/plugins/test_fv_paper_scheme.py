@@ -8,6 +8,9 @@ rounding of the fifth differences, and their t_0.7 is compared with ours by
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 from bendoframe_plugins.finite_volume.closure import inner_ghosts, one_sided
@@ -68,3 +71,17 @@ def test_reference_numbers_and_second_order():
     # Second order: errors 5.15e-4 and 1.28e-4 against the continuum, ratio 4.04.
     ratio = (t[50] - CONTINUUM_T07) / (t[100] - CONTINUUM_T07)
     assert 3.6 < ratio < 4.4
+
+
+def test_the_comparison_with_the_authors_code_skips_without_octave(monkeypatch, capsys, tmp_path):
+    """The benchmark needs GNU Octave; without it it says how to get it, runs nothing and
+    succeeds (the default suite and CI have no Octave)."""
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "paper_cases.py"
+    spec = importlib.util.spec_from_file_location("paper_cases", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setattr(module.shutil, "which", lambda name: None)
+    assert module.main(["--mirror", str(tmp_path), "--scratch", str(tmp_path / "scratch")]) == 0
+    out = capsys.readouterr().out
+    assert "octave-cli not found" in out and "apt-get install octave" in out
+    assert not (tmp_path / "scratch").exists()  # nothing exported, nothing run
