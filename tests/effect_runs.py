@@ -16,7 +16,9 @@ from bendoframe.toolkit.jacobian import GroupedJacobian
 REFERENCE = {
     "drop": {"volume": 0.3, "x_plus": 0.7},
     "physics": {"bendability": 5.0},
-    "numerics": {"discretiser": {"name": "finite-volume", "cells": 25}, "rtol": 1e-5, "atol": 1e-9},
+    # zero flux at the meniscus faces: the volume changes only by the effects' budget
+    "numerics": {"discretiser": {"name": "finite-volume", "cells": 25, "boundary_flux": "conservative"},
+                 "rtol": 1e-5, "atol": 1e-9},
 }
 
 

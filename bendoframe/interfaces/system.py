@@ -39,6 +39,10 @@ class System(ABC):
     #: over the drop): any drift is then round-off, and the solver may stop a run whose
     #: drift grows (``numerics.max_volume_drift``).
     conserves_volume: bool = False
+    #: For a system that does not conserve it: the relative volume drift its semi-discrete
+    #: equations make by themselves over a run, beyond the integration error (the
+    #: supplement's finite-volume fluxes through the meniscus faces: O(dz^2)).
+    volume_leak: float = 0.0
     #: The meniscus modes at t = 0, which a run records as its first state changes: set by
     #: :meth:`~bendoframe.interfaces.pinnable.PinnableSystem.start_pinning`, empty otherwise.
     initial_modes: Mapping[Side, MeniscusMode] = MappingProxyType({})

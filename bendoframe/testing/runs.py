@@ -93,9 +93,10 @@ class Scheme:
         (``conserves_volume``) drifts by round-off only: the built-ins measure 1e-15..1e-14 over
         a hundred steps, so 1e-10 leaves four orders for longer runs and worse conditioning.
         Another keeps it to its integration error, a fraction of ``rtol`` per unit of the
-        state (the point-force scheme in a taper measures 0.05 rtol over a short run): 10 rtol.
+        state (the point-force scheme in a taper measures 0.05 rtol over a short run): 10 rtol,
+        plus what its equations leak by themselves (``volume_leak``).
         """
-        return 1e-10 if system.conserves_volume else 10.0 * self.rtol
+        return 1e-10 if system.conserves_volume else 10.0 * self.rtol + system.volume_leak
 
 
 @dataclass

@@ -102,6 +102,9 @@ class FiniteVolumeSystem(PinnableSystem, OdeSystem):
         # their code.
         self.effects = EffectTerms.of(model)
         self.conserves_volume = conservative and not (self.effects is not None and self.effects.loss)
+        # The supplement's meniscus-face fluxes leak 0.13 dz^2 of the volume on the reference
+        # drop's way out (7.9e-5 at 40 cells, 2.0e-5 at 80, 2.0e-4 at 25): four times that.
+        self.volume_leak = 0.0 if conservative else 0.5 * dz * dz
         self.volume_weights = np.concatenate([np.full(n, dz), [0.0, 0.0]])  # V = dz sum(U)
         self.modes: dict[Side, MeniscusMode] | None = None
         if isinstance(model.wetting, PinningLaw):

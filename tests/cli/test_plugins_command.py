@@ -30,7 +30,7 @@ def test_one_plugin_in_full(capsys) -> None:
     assert main(["plugins", "finite-volume"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("finite-volume (discretiser)")
-    assert "boundary_flux: Literal['conservative', 'paper'] = 'conservative'" in out
+    assert "boundary_flux: Literal['paper', 'conservative'] = 'paper'" in out
     assert '[numerics]\n  discretiser = "finite-volume"' in out
 
 

@@ -30,13 +30,19 @@ ENDS = {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH, bf.Status.REACHED_X0,
         bf.Status.EQUILIBRIUM, bf.Status.T_END, bf.Status.FAILED}
 
 
+#: The scheme's variants these properties were established with (docs/stability.md, "The
+#: scheme's variants"): zero flux at the meniscus faces (the volume an invariant of the
+#: ODEs), and the evaluation kept to the cells' round-off, which ``roundoff_ratio`` measures.
+VARIANTS = {"boundary_flux": "conservative", "fifth_differences": "successive", "meniscus_closure": "centred"}
+
+
 def make_scene(nu: float, volume: float, x_plus: float, cells: int = 24, t_end: float = 200.0,
                support: str = "clamped-free", geometry: Any = "parallel", rtol: float = RTOL) -> dict:
     return {
         "channel": {"support": support, "geometry": geometry},
         "drop": {"volume": volume, "x_plus": x_plus},
         "physics": {"bendability": nu},
-        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells}, "rtol": rtol, "atol": 1e-9},
+        "numerics": {"discretiser": {"name": "finite-volume", "cells": cells, **VARIANTS}, "rtol": rtol, "atol": 1e-9},
         "run": {"t_end": t_end},
     }
 
