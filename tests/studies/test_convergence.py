@@ -321,7 +321,7 @@ def test_bad_study_arguments_name_the_field():
 def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
     out = tmp_path / "study"
     rc = cli.main(["convergence", str(REFERENCE), "--resolutions", "10,20,40", "--rtol", "1e-5",
-                   "--discretisers", "finite-volume,finite-volume:boundary_flux=paper",
+                   "--discretisers", "finite-volume,finite-volume:boundary_flux=conservative",
                    "--out", str(out), "--no-progress"])
     printed = capsys.readouterr().out
     assert rc == 0
@@ -335,9 +335,9 @@ def test_cli_writes_table_csv_json_and_png(tmp_path, capsys):
     assert " cells " in printed.splitlines()[1]  # and the table's column is headed by it
     doc = json.loads((out / "convergence.json").read_text())
     assert doc["format"] == "bendoframe-convergence/1"
-    # both boundary fluxes are second order (the paper's leaks volume at O(dz^2) only);
+    # both boundary fluxes are second order (the paper's, the default, leaks volume at O(dz^2) only);
     # rtol = 1e-5 and 10 cells give orders within ~0.25 of 2
-    assert [s["discretiser"] for s in doc["series"]] == ["finite-volume", "finite-volume[boundary_flux=paper]"]
+    assert [s["discretiser"] for s in doc["series"]] == ["finite-volume", "finite-volume[boundary_flux=conservative]"]
     for s in doc["series"]:
         assert s["order"] == pytest.approx(FORMAL_ORDER, abs=0.3)
     assert [s["resolutions"] for s in doc["series"]] == [[10, 20, 40]] * 2
