@@ -71,12 +71,15 @@ def check_sparsity(cls: type[Discretiser], params: dict[str, Any] | None, plugin
 
 def check_volume(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins,
                  volume_rtol: float) -> None:
-    """The short reference run keeps the volume (eq. S18) to ``volume_rtol``."""
+    """The short reference run keeps the volume (eq. S18) to ``volume_rtol``, beyond what
+    the scheme declares its equations leak (``volume_leak``)."""
     discretiser, model, _, resolution = _built(cls, params, plugins)
     traj = short_run(discretiser, model, resolution)
     assert traj.status.value != "failed", f"expected the short reference run to finish; {traj.message}"
     drift = float(np.max(np.abs(traj.volume / traj.volume[0] - 1.0)))
-    assert drift <= volume_rtol, f"expected the volume kept to {volume_rtol:.0e}; it changed by {drift:.2e}"
+    built = discretiser if resolution is None else discretiser.at(resolution)
+    allowed = volume_rtol + built.build(model).volume_leak  # and what its equations leak
+    assert drift <= allowed, f"expected the volume kept to {allowed:.0e}; it changed by {drift:.2e}"
 
 
 def observed_order(discretiser: Discretiser, model: Model, cells: int) -> float:

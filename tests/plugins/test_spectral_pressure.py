@@ -132,7 +132,10 @@ def test_other_supports_geometries_and_wetting_laws_agree_with_finite_volume():
     ]
     for extra in cases:
         spectral = bf.run_scene(scene(rtol=1e-8, **extra))
-        fv = bf.run_scene(scene(rtol=1e-8, numerics={"discretiser": {"name": "finite-volume", "cells": 30}}, **extra))
+        # the centred closure: the taper's drop reaches the clamp, which the supplement's
+        # one-sided closure cannot (docs/stability.md, "The scheme's variants")
+        fv = bf.run_scene(scene(rtol=1e-8, numerics={"discretiser": {"name": "finite-volume", "cells": 30,
+                                                                       "meniscus_closure": "centred"}}, **extra))
         assert spectral.status is fv.status
         assert spectral.t[-1] == pytest.approx(fv.t[-1], rel=2.5e-3)
 

@@ -23,7 +23,9 @@ def _system(volume: float, cells: int):
     scene = bf.validate({"drop": {"volume": volume, "x_plus": 0.7}, "physics": {"bendability": 5.0},
                          "numerics": {"discretiser": {"name": "finite-volume", "cells": 100}}})
     model = bf.build_model(scene)
-    return default_plugins()["discretiser"].create("finite-volume", {"cells": cells}).build(model)
+    # the centred closure, whose dry cubics at this volume cross the walls from the start
+    return default_plugins()["discretiser"].create(
+        "finite-volume", {"cells": cells, "meniscus_closure": "centred"}).build(model)
 
 
 def test_a_crossed_initial_state_is_failed_not_a_touch():

@@ -151,8 +151,9 @@ def test_failed_and_short_cases_are_recorded_and_the_sweep_goes_on(tmp_path):
     assert full["t_0.7"] == direct.t_X(0.7) and full["x_plus_final"] == pytest.approx(
         1.0, abs=1e-12
     )
-    # the finite-volume scheme conserves the drop's volume to round-off (conservative flux)
-    assert full["volume_drift"] < 1e-9
+    # the supplement's meniscus-face fluxes leak volume at O(dz^2) (docs/stability.md):
+    # 3.2e-4 at these 20 cells, within the scheme's declared 0.5 dz^2 = 1.25e-3
+    assert 0.0 < full["volume_drift"] < 0.5 / 20**2
     assert full["nu"] == 5.0 and full["V_hat"] == 0.3 and full["x_plus0"] == 0.7
     assert full["bendoframe_version"] == bf.__version__ and "finite-volume" in full["plugins"]
 

@@ -154,7 +154,7 @@ def test_an_active_support_sends_the_drop_the_wrong_way() -> None:
     for name in ("is_reciprocal", "stores_positive_elastic_energy"):
         named_check("support", cls, name)()
     with pytest.raises(AssertionError, match=r"lifted-tip' fails comes_to_rest_where_no_end_is_free: "
-                                             r"expected equilibrium: .* maximum at s = 0\.58.* ended reached_x0"):
+                                             r"expected equilibrium: .* maximum at s = 0\.58.* ended (reached_x0|failed)"):
         named_check("support", cls, "comes_to_rest_where_no_end_is_free")()
     with pytest.raises(AssertionError, match=r"fails moves_the_same_way_for_both_signs_of_nu: expected both "
                                              r"signs of nu to end the same way; nu = \+5: .* reached_x0.* "
