@@ -25,7 +25,9 @@ def _system(volume: float, cells: int):
                          "numerics": {"discretiser": {"name": "finite-volume", "cells": 100},
                                       "rtol": 1e-10, "atol": 1e-13}})
     model = bf.build_model(scene)
-    return default_plugins()["discretiser"].create("finite-volume", {"cells": cells}).build(model)
+    # the centred closure, whose dry cubics at this volume cross the walls from the start
+    return default_plugins()["discretiser"].create(
+        "finite-volume", {"cells": cells, "meniscus_closure": "centred"}).build(model)
 
 
 def test_a_crossed_initial_state_is_failed_not_a_touch():
