@@ -303,8 +303,10 @@ def test_a_file_size_limit_while_writing_is_one_line_and_exit_1(command, tmp_pat
     ENOSPC) is one line naming the cause, exit 1, not a traceback; what was written stays."""
     import resource
 
-    (tmp_path / "s.toml").write_text((EXAMPLES / "reference.toml").read_text().replace("t_end = 1000.0",
-                                                                                      "t_end = 0.05"))
+    # the sweep's cases stop early; a convergence study needs its runs to reach t_0.7 (a study
+    # whose every setting gave no value writes nothing, so no write could fail)
+    t_end = "t_end = 0.05" if command[0] == "sweep" else "t_end = 1000.0"
+    (tmp_path / "s.toml").write_text((EXAMPLES / "reference.toml").read_text().replace("t_end = 1000.0", t_end))
     (tmp_path / "sw.toml").write_text('[sweep]\nbase = "s.toml"\n[axes]\n"physics.bendability" = [2.0, 5.0]\n')
 
     def limit() -> None:
