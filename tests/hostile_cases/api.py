@@ -8,6 +8,10 @@ from hostile_cases.case import Case
 from hostile_cases.fixtures import Fixtures
 from hostile_cases.scenes import CHEAP_TOML
 
+#: The empty file ``load-empty`` reads: an input of the case (a file the snippet made itself
+#: would count as an output the command left incomplete).
+EMPTY = {"e.npz": b""}
+
 #: The snippet's frame: a refusal from bendoframe's own code (or pydantic's validation) is
 #: one line and exit 2; anything else escapes as a traceback.
 WRAP = """\
@@ -64,7 +68,7 @@ REFUSED = {
     "plot-path-suffix": "Result.load('r.npz').plot('p.txt')",
     "load-missing": "Result.load('missing.npz')",
     "load-scene-file": "Result.load('s.toml')",
-    "load-empty": "open('e.npz', 'wb').close(); Result.load('e.npz')",
+    "load-empty": "Result.load('e.npz')",
     "t-x-out-of-range": "Result.load('r.npz').t_X(2)",
     "t-x-string": "Result.load('r.npz').t_X('a')",
     "wall-negative-time": "Result.load('r.npz').wall(-1.0)",
@@ -83,7 +87,7 @@ OK = {
 
 def _case(name: str, stmt: str, expect: tuple[str, ...], fx: Fixtures) -> Case:
     return Case(f"api/{name}", "api", "api", ["-c", WRAP.format(stmt=stmt)], expect, python=True, shown=f"python -c {stmt!r}  # import bendoframe as bf",
-                files={"s.toml": CHEAP_TOML, "r.npz": fx.result},
+                files={"s.toml": CHEAP_TOML, "r.npz": fx.result, **EMPTY},
                 result="out.npz" if expect == ("ok",) else None,
                 outputs=["out.npz"] if expect == ("ok",) else [])
 
