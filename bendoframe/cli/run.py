@@ -1,6 +1,7 @@
 """``bendoframe run SCENE``: run one scene, print a summary, write the result.
 
-The output path is checked before the run starts (:func:`~bendoframe.results.atomic_file.check_output`).
+The output path is checked before the run starts
+(:func:`~bendoframe.results.atomic_file.check_result_output`: writable, not the scene, ``.npz``).
 A scene's ``run.output`` is relative to the scene file's directory and must stay inside
 it (a scene from elsewhere cannot write over your files); ``-o`` may name any path. If
 saving still fails after the run (a full disk), the result is written to a fallback
@@ -22,7 +23,7 @@ from bendoframe.cli import interrupts
 from bendoframe.cli.progress import FrontProgress
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.status import Status
-from bendoframe.results.atomic_file import OutputPathError, check_output
+from bendoframe.results.atomic_file import OutputPathError, check_result_output
 from bendoframe.results.result import Result
 from bendoframe.scenes.input_limits import shorten
 from bendoframe.scenes.runner import run_scene
@@ -126,16 +127,16 @@ def output_path(args: argparse.Namespace, scene_output: str | None) -> Path | No
         return None
     reads = (args.scene,)  # the result must not overwrite the scene
     if args.output is not None:
-        return check_output(args.output, "-o", reads)
+        return check_result_output(args.output, "-o", reads)
     if scene_output is None:
-        return check_output(Path(args.scene).with_suffix(".npz").name, "the result", reads)
+        return check_result_output(Path(args.scene).with_suffix(".npz").name, "the result", reads)
     home = Path(args.scene).resolve().parent
     target = (home / scene_output).resolve()
     if not target.is_relative_to(home):
         raise OutputPathError(
             f"run.output {scene_output[:80]!r} leaves the scene's directory {home}; "
             "name a file inside it, or give -o on the command line")
-    return check_output(target, "run.output", reads)
+    return check_result_output(target, "run.output", reads)
 
 
 def save(result: Result, target: Path) -> tuple[Path | None, str]:

@@ -119,6 +119,28 @@ def check_output(path: str | Path, what: str = "output", reads: Iterable[str | P
     return path
 
 
+#: A result's suffix: :meth:`~bendoframe.results.result.Result.save` and ``run -o`` write
+#: ``.npz`` only, so a result never lands on a scene, a track or a figure.
+RESULT_SUFFIXES = (".npz",)
+
+
+def check_suffix(path: str | Path, what: str, suffixes: Iterable[str], kind: str) -> Path:
+    """``path`` if its suffix (in any case) is one of ``suffixes``, else :class:`OutputPathError`
+    naming ``what`` and the suffixes: the suffix names the format written."""
+    path = Path(path)
+    allowed = tuple(suffixes)
+    if path.suffix.lower() not in allowed:
+        got = repr(path.suffix) if path.suffix else "no suffix"
+        raise OutputPathError(f"{what} {str(path)[:80]!r}: {kind} is written as {', '.join(allowed)} "
+                              f"(by suffix; got {got})")
+    return path
+
+
+def check_result_output(path: str | Path, what: str, reads: Iterable[str | Path] = ()) -> Path:
+    """:func:`check_output`, and a result's suffix (:data:`RESULT_SUFFIXES`)."""
+    return check_suffix(check_output(path, what, reads), what, RESULT_SUFFIXES, "a result")
+
+
 def check_output_files(directory: str | Path, names: Iterable[str], what: str,
                        reads: Iterable[str | Path] = ()) -> Path:
     """``directory`` if each of the files ``names`` can be written in it (:func:`check_output`;

@@ -18,7 +18,7 @@ from bendoframe.extras import needs
 from bendoframe.interfaces.status import Status
 from bendoframe.results import drop_paths, error_estimate, result_file, result_view
 from bendoframe.results.arguments import PROGRESS, SNAPSHOTS, TIME, Range, check_choice, check_path
-from bendoframe.results.atomic_file import write_atomic
+from bendoframe.results.atomic_file import RESULT_SUFFIXES, check_suffix, write_atomic
 from bendoframe.solver.record import Trajectory
 from bendoframe.toolkit.roots import bracketed_root
 
@@ -192,9 +192,10 @@ class Result(Trajectory):
         """Write the result atomically: a reader never sees a half-written file.
 
         Only a regular file is replaced (:func:`~bendoframe.results.atomic_file.write_atomic`); the
-        data are on the disk before the rename.
+        data are on the disk before the rename. ``path`` ends in ``.npz``, as ``run -o`` does
+        (:func:`~bendoframe.results.atomic_file.check_suffix`): a result never replaces a scene.
         """
-        path = Path(check_path(path, "path"))
+        path = check_suffix(check_path(path, "path"), "path", RESULT_SUFFIXES, "a result")
         meta = {
             "format": "bendoframe-result/1",
             "status": self.status.value,

@@ -129,6 +129,19 @@ def test_result_methods_check_their_arguments(result, method, kind, words):
     assert words in str(caught.value), str(caught.value)
 
 
+def test_a_result_is_saved_only_to_an_npz_file(result, tmp_path):
+    """The rule ``run -o`` follows: a scene (or any file not ``.npz``) is never replaced."""
+    scene = tmp_path / "s.toml"
+    scene.write_text("[drop]\nvolume = 0.3\n")
+    for path, words in ((scene, "a result is written as .npz (by suffix; got '.toml')"),
+                        (tmp_path / "r", "got no suffix")):
+        with pytest.raises(ValueError, match="^path ") as caught:
+            result.save(path)
+        assert words in str(caught.value), str(caught.value)
+    assert scene.read_text() == "[drop]\nvolume = 0.3\n" and not (tmp_path / "r").exists()
+    assert bf.Result.load(result.save(tmp_path / "r.NPZ")).status == result.status
+
+
 def test_the_api_and_the_command_line_share_one_definition_of_each_limit():
     """The command line's messages come from the same ranges (``--jobs`` there, ``jobs`` here)."""
     assert JOBS.refusal(0, "--jobs").replace("--jobs", "jobs") == JOBS.refusal(0, "jobs")
