@@ -13,7 +13,6 @@ import argparse
 from pathlib import Path
 
 from bendoframe.results.arguments import JOBS, Range
-from bendoframe.results.atomic_file import check_output
 
 #: Trust-region fits from the best coarse-grid points: each is a few dozen runs.
 STARTS = Range(1, 1000)
@@ -55,14 +54,20 @@ def chain_refusal(steps: int, burn: int, walkers: int, n_free: int, least: int) 
 
 def check_outputs(args: argparse.Namespace, track_names: list[str]) -> None:
     """``--plot`` and ``--corner`` (one per track of several: ``corner-NAME.png``) checked
-    writable and not an input (:func:`~bendoframe.results.atomic_file.check_output`)."""
+    writable, not an input and of a format matplotlib writes
+    (:func:`~bendoframe.results.plots.figure_path.check_figure_output`)."""
+    if not (args.plot or args.corner):
+        return
+    # matplotlib (the plots extra) loads only when a figure is asked for
+    from bendoframe.results.plots.figure_path import check_figure_output
+
     track = Path(args.track)
     reads = [args.scene, *(sorted(track.iterdir()) if track.is_dir() else [track])]
     if args.plot:
-        check_output(args.plot, "--plot", reads)
+        check_figure_output(args.plot, "--plot", reads)
     if args.corner:
         for name in track_names:
-            check_output(numbered(args.corner, name, len(track_names)), "--corner", reads)
+            check_figure_output(numbered(args.corner, name, len(track_names)), "--corner", reads)
 
 
 def numbered(path: str, name: str, count: int) -> Path:

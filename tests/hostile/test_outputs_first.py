@@ -8,6 +8,7 @@ stand-ins for the runners (``_never``), so a case that computed first would exit
 
 from __future__ import annotations
 
+import importlib
 import os
 from pathlib import Path
 
@@ -21,6 +22,8 @@ import bendoframe.studies.convergence
 import bendoframe.studies.sweep
 from bendoframe.host.manager import default_plugins
 
+#: The module (``bendoframe.studies.fit`` re-exports its function of the same name).
+FIT_TRACK = importlib.import_module("bendoframe.studies.fit.fit_track")
 default_plugins()  # the plugin scan, once here rather than in every child
 
 SCENE = "[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n[run]\nt_end = 1e-4\n"
@@ -40,7 +43,8 @@ def here(tmp_path: Path, monkeypatch) -> Path:
     (tmp_path / "a_dir").mkdir()
     (tmp_path / "a_file").write_text("x")
     for module, name in ((bendoframe.cli.run, "run_scene"), (bendoframe.cli.result_source, "run_scene"),
-                         (bendoframe.studies.convergence, "study"), (bendoframe.studies.sweep, "run_sweep")):
+                         (bendoframe.studies.convergence, "study"), (bendoframe.studies.sweep, "run_sweep"),
+                         (FIT_TRACK, "make_model")):
         monkeypatch.setattr(module, name, _never)
     return tmp_path
 
@@ -66,6 +70,8 @@ def refused(argv: list[str], cwd: Path, *words: str) -> None:
     (["run", "s.toml", "-o", "./a_dir/../s.toml"], ("is the input",)),
     (["run", "s.toml", "-o", "a_dir"], ("-o 'a_dir' is a directory",)),
     (["run", "s.toml", "-o", "a_file/x.npz"], ("a_file is not a directory",)),
+    (["run", "s.toml", "-o", "other.toml"], ("-o 'other.toml': a result is written as .npz", "got '.toml'")),
+    (["run", "s.toml", "-o", "r"], ("-o 'r': a result is written as .npz", "got no suffix")),
 ])
 def test_run_outputs(here, argv, words):
     refused(argv, here, *words)
@@ -81,6 +87,11 @@ def test_a_good_output_goes_on_to_the_run(here):
 def test_a_scene_whose_run_output_is_itself_is_refused(here):
     (here / "self.toml").write_text(SCENE + 'output = "self.toml"\n')
     refused(["run", "self.toml"], here, "run.output", "is the input")
+
+
+def test_a_scene_whose_run_output_is_not_a_result_file_is_refused(here):
+    (here / "other.toml").write_text(SCENE + 'output = "s.toml.bak"\n')
+    refused(["run", "other.toml"], here, "run.output", "a result is written as .npz")
 
 
 @pytest.mark.parametrize("command", ["plot", "animate"])
@@ -102,9 +113,21 @@ def test_drawing_outputs(here, command):
     (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "s.toml"], ("--plot 's.toml' is the input",)),
     (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "track.csv"], ("is the input",)),
     (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "a_dir"], ("is a directory",)),
+    (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "x.txt"],
+     ("--plot 'x.txt': a figure is written as", ".png", ".pdf", ".svg", "got '.txt'")),
+    (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "fitted"], ("got no suffix",)),
+    (["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--posterior", "--corner", "c.txt"],
+     ("--corner 'c.txt': a figure is written as", ".png")),
 ])
 def test_study_outputs(here, argv, words):
     refused(argv, here, *words)
+
+
+def test_a_figure_of_a_format_matplotlib_writes_goes_on_to_the_fit(here):
+    """The stand-in model is reached once ``--plot`` passes, in any case of the suffix: the
+    suffix cases above are refused by the check, not by something later."""
+    out = fork_cli(["fit", "s.toml", "track.csv", "--free", "physics.bendability", "--plot", "f.PDF"], here)
+    assert out.status == 1 and "computed before its output was checked" in out.stderr, out.stderr[-800:]
 
 
 def test_a_convergence_file_that_is_a_directory_is_refused(here):
