@@ -7,9 +7,11 @@ from __future__ import annotations
 from collections.abc import Iterable
 from pathlib import Path
 
-from matplotlib.backend_bases import FigureCanvasBase
-
+from bendoframe.extras import needs
 from bendoframe.results.atomic_file import check_output, check_suffix
+
+with needs("bendoframe.results.plots", "plots"):
+    from matplotlib.backend_bases import FigureCanvasBase
 
 
 def figure_suffixes() -> tuple[str, ...]:
