@@ -12,11 +12,13 @@ and when V_hat is beyond :data:`SLIP_RELATIVE_VOLUME` the volume a thousandth as
 (mL typed for uL, or a bare number in nL) is offered. Each drop of a train (``[[drops]]``)
 is checked the same way, its message naming its own field (:func:`check_drop_volume`).
 
-Every length is also checked on its own, when nu and V_hat are in range: a length can be
+Every quantity is also checked on its own, when nu and V_hat are in range: a value can be
 wrong without moving them out of it (``strip_thickness = 180`` and ``wall_separation = 430``,
 both micrometres typed bare, give nu = 1e-18: a channel that cannot bend, which would run
-and say nothing). A length outside what bench channels use (:data:`LENGTHS`, the ranges in
-``_TYPICAL``) is refused, with the unit that brings it back (``did you mean 180 um?``).
+and say nothing), and the viscosity enters neither (``viscosity = 48`` for 48 mPa s only makes
+tau_c a thousand times too long). A length, a modulus, a surface tension, a viscosity or a
+drop outside what bench experiments use (:data:`QUANTITIES`, the ranges in ``_TYPICAL``) is
+refused, with the unit that brings it back (``did you mean 180 um?``, ``48 mPa s?``).
 When nu or V_hat is out of range and no single field explains it, the message names the
 fields they are derived from.
 """
@@ -60,6 +62,8 @@ _SMALLER = {
 }
 #: The lengths checked against their range even when nu and V_hat are plausible.
 LENGTHS = ("length", "width", "strip_thickness", "wall_separation", "drop_length")
+#: Every quantity so checked: the lengths, the strips' modulus, the liquid's, the drop's volume.
+QUANTITIES = (*LENGTHS, "youngs_modulus", "surface_tension", "viscosity", "drop_volume")
 #: Each derived group, and the fields it is computed from (eq. 1 and the supplement's scales).
 _DERIVED_FROM = {
     "nu": "nu = L^4 gamma cos(theta) / (H0^2 E b^3 / 12), from laboratory.length, surface_tension, "
@@ -67,18 +71,27 @@ _DERIVED_FROM = {
     "drop_volume": "V_hat = V / (2 H0 w L), from laboratory.drop_volume, wall_separation, width and length",
     "drop_length": "V_hat = drop_length / L, from laboratory.drop_length and length",
 }
-_WHAT = {"length": "free lengths", "width": "widths", "strip_thickness": "strip thicknesses",
-         "wall_separation": "wall separations", "drop_length": "drop lengths"}
+#: field -> (what its range covers, a value written with its unit for the message)
+_WHAT = {"length": ("free lengths of bench channels", "27 mm"), "width": ("widths of bench channels", "5 mm"),
+         "strip_thickness": ("strip thicknesses of bench channels", "180 um"),
+         "wall_separation": ("wall separations of bench channels", "430 um"),
+         "drop_length": ("drop lengths of bench channels", "8 mm"),
+         "youngs_modulus": ("Young's moduli of strips", "63 GPa"),
+         "surface_tension": ("surface tensions of liquids", "22 mN/m"),
+         "viscosity": ("viscosities of bench liquids", "48 mPa s"),
+         "drop_volume": ("drop volumes of bench channels", "15 uL")}
 _BARE_UNIT = {"length": "m", "width": "m", "strip_thickness": "m", "wall_separation": "m",
               "youngs_modulus": "Pa", "surface_tension": "N/m", "viscosity": "Pa s",
               "drop_volume": "uL", "drop_length": "m"}
 #: field -> (low, high) in the bare unit: what bench experiments use; a value outside is the
 #: first suspect for a unit mistake. Surface tensions above 1 N/m do not exist (mercury: 0.49),
-#: so there the range is also a hard limit.
+#: so there the range is also a hard limit. Viscosities run from the thinnest liquids (acetone,
+#: 0.3 mPa s) to honey's (about 10 Pa s); the paper's drops are 35.9 to 480 mPa s, so 48 for
+#: 48 mPa s (48 Pa s, a drop a thousand times slower) is out.
 _TYPICAL = {
     "length": (1e-3, 1.0), "width": (1e-4, 0.1), "strip_thickness": (1e-7, 1e-2),
     "wall_separation": (1e-7, 1e-2), "youngs_modulus": (1e3, 1e12), "surface_tension": (1e-3, 1.0),
-    "viscosity": (1e-5, 1e3), "drop_volume": (1e-3, 1e4), "drop_length": (1e-5, 1.0),
+    "viscosity": (1e-4, 10.0), "drop_volume": (1e-3, 1e4), "drop_length": (1e-5, 1.0),
 }
 
 
@@ -116,7 +129,7 @@ def check_plausible(lab: Laboratory) -> None:
         raise ValueError(f"laboratory.surface_tension = {gamma:g} N/m: no liquid has more than 1 N/m; "
                          f"did you mean {gamma:g} mN/m? give \"{gamma:g} mN/m\"")
     if _plausible(nu, V):
-        _check_lengths(lab)
+        _check_ranges(lab)
         return
     drop = "drop_volume" if lab.drop_volume is not None else "drop_length"
     if V is not None and V > MAX_RELATIVE_VOLUME and not set(_suspects(lab)) - {drop}:
@@ -143,20 +156,21 @@ def check_plausible(lab: Laboratory) -> None:
     )
 
 
-def _check_lengths(lab: Laboratory) -> None:
-    """Raise ``ValueError`` for the first length outside a bench channel's range, with the
-    unit that brings it into range (and keeps nu and V_hat in theirs) when one does."""
-    for name in LENGTHS:
+def _check_ranges(lab: Laboratory) -> None:
+    """Raise ``ValueError`` for the first of :data:`QUANTITIES` outside a bench experiment's
+    range, with the unit that brings it into range (and keeps nu and V_hat in theirs) when one does."""
+    for name in QUANTITIES:
         value = getattr(lab, name)
         lo, hi = _TYPICAL[name]
         if value is None or lo <= value <= hi:
             continue
-        said = (f"laboratory.{name} = {value:g} m is outside the {_WHAT[name]} of bench channels "
-                f"({lo:g} .. {hi:g} m)")
+        unit = _BARE_UNIT[name]
+        what, example = _WHAT[name]
+        said = f"laboratory.{name} = {value:g} {unit} is outside the {what} ({lo:g} .. {hi:g} {unit})"
         found = _guess(lab, name)
         if found is not None:
             raise ValueError(f"{said}: did you mean {value:g} {found[1]}? give \"{value:g} {found[1]}\"")
-        raise ValueError(f"{said}: check its unit (a bare number is in m; or give e.g. \"27 mm\")")
+        raise ValueError(f"{said}: check its unit (a bare number is in {unit}; or give e.g. \"{example}\")")
 
 
 def _too_long(where: str, value: float, unit: str, V_of: Callable[[float], float],
