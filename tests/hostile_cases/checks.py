@@ -90,9 +90,21 @@ def physics(path: Path) -> tuple[str | None, str]:
     effects = meta.get("scene", {}).get("physics", {}).get("effects")
     if volume is not None and volume.shape == lo.shape and not effects and status in PHYSICAL:
         drift = np.abs(volume[-1] - volume[0]) / np.abs(volume[0])
-        if not np.all(np.isfinite(volume)) or np.any(drift > 1e-3):
+        if not np.all(np.isfinite(volume)) or np.any(drift > 1e-3 + declared_leak(meta)):
             return status, f"drop volume went from {volume[0]} to {volume[-1]}"
     return status, ""
+
+
+def declared_leak(meta: dict) -> float:
+    """The volume a scheme's own equations leak, relative (as its system declares it):
+    finite volume with the supplement's face flux at the menisci loses O(dz^2), 0.5 dz^2
+    with dz = 1 / cells on the mapped drop; every other scheme here conserves it."""
+    scheme = meta.get("scene", {}).get("numerics", {}).get("discretiser", {})
+    if not isinstance(scheme, dict) or scheme.get("name") != "finite-volume":
+        return 0.0
+    if scheme.get("boundary_flux", "paper") == "conservative":
+        return 0.0
+    return 0.5 / float(scheme.get("cells", 100)) ** 2
 
 
 def scene_value(path: Path, key: str) -> object:

@@ -91,6 +91,8 @@ out_of_range = {
     ("run", "profile_points"): st.one_of(st.integers(max_value=1), st.integers(min_value=100_001)),
 }
 numeric_fields = sorted(out_of_range) + [("physics", "bendability")]
+#: Numeric fields whose null means "the discretiser's default".
+NULLABLE = {("numerics", "rtol"), ("numerics", "atol")}
 #: The scheme's resolution, a parameter of the discretiser's table: outside finite volume's 8..2000.
 out_of_range_cells = st.one_of(st.integers(max_value=7), st.integers(min_value=2001))
 plugin_fields = {
@@ -118,7 +120,8 @@ def broken_scenes(draw) -> tuple[dict[str, Any], str]:
     ))
     if how == "wrong type":
         section, key = draw(st.sampled_from(numeric_fields))
-        scene[section][key] = draw(not_numbers)
+        # null is a value of rtol and atol (the scheme's default), not a wrong type there
+        scene[section][key] = draw(not_numbers.filter(lambda v: v is not None or (section, key) not in NULLABLE))
         return scene, f"{section}.{key}"
     if how == "out of range":
         section, key = draw(st.sampled_from(sorted(out_of_range)))
