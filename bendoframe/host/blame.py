@@ -29,9 +29,12 @@ def _owners(plugins: Plugins | None, plugin_specs: tuple[str, ...] | list[str]) 
 
 def culprit(exc: BaseException, plugins: Plugins | None = None,
             plugin_specs: tuple[str, ...] | list[str] = ()) -> str:
-    """The plugin whose code raised ``exc``; else the innermost bendoframe module it passed."""
+    """The plugin whose code raised ``exc`` (or, for a :class:`~bendoframe.interfaces.PluginReturnError`,
+    returned what it should not); else the innermost bendoframe module it passed."""
     owners = _owners(plugins, plugin_specs)
     modules = [frame.f_globals.get("__name__", "?") for frame, _ in traceback.walk_tb(exc.__traceback__)]
+    if getattr(exc, "plugin_module", None):  # a plugin's bad return, found by its caller's check
+        modules.append(exc.plugin_module)
     for module in reversed(modules):
         for owner, label in owners.items():
             if module == owner or module.startswith(owner + "."):

@@ -14,7 +14,7 @@ from bendoframe.interfaces.hookspecs import hookimpl
 from bendoframe.interfaces.model import Model
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.interfaces.ode import OdeSystem
-from bendoframe.interfaces.params import Plugin, PluginConfigError, PluginParams
+from bendoframe.interfaces.params import Plugin, PluginConfigError, PluginParams, PluginReturnError
 from bendoframe.interfaces.pinnable import PinnableSystem
 from bendoframe.interfaces.pinning import PinningLaw
 from bendoframe.interfaces.scheme_settings import Ladder, SchemeSettings
@@ -56,6 +56,7 @@ __all__ = [
     "Plugin",
     "PluginConfigError",
     "PluginParams",
+    "PluginReturnError",
     "SchemeSettings",
     "Side",
     "Status",

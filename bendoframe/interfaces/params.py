@@ -15,6 +15,16 @@ class PluginConfigError(ValueError):
     """
 
 
+class PluginReturnError(TypeError):
+    """A plugin returned something that is not what its method promises (a string where a
+    pressure is due): a bug in that plugin, blamed on it (``plugin_module``) although the
+    check that found it runs in the code that called it."""
+
+    def __init__(self, plugin: object, message: str):
+        super().__init__(message)
+        self.plugin_module = type(plugin).__module__
+
+
 class PluginParams(BaseModel):
     """Base class of every plugin's parameters (none by default).
 

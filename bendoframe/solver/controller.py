@@ -105,11 +105,16 @@ class Controller:
         """Integrate, and say how the run ended."""
         start = time.perf_counter()
         y0 = self.system.y0
-        self._new_stepper(0.0, y0)
         first = Step(0.0, 0.0, y0, lambda t: y0, self.system)
         for observer in self.observers + self.limits:
             observer.started(first)
         self.y = y0
+        try:
+            self._new_stepper(0.0, y0)
+        except NUMERICAL_ERRORS as exc:  # the scheme cannot evaluate its initial state (a plugin's NaN)
+            return Outcome(status=Status.FAILED, message=f"{type(exc).__name__} at t=0: {exc}", y_final=np.asarray(y0),
+                           system=self.system, state_changes=[], stats={}, wall_s=time.perf_counter() - start,
+                           transitions=[])
         stop = self._initial_check()
         try:
             # an overflow or an invalid operation is a numerical failure of the step that made

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from bendoframe_plugins.spectral_pressure.strip import CUBIC_ENDS, Gaps, Shape, solve_4x4
 
-from bendoframe.interfaces import MeniscusState, Side
+from bendoframe.interfaces import MeniscusState, PluginReturnError, Side
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
 _STEPS = (np.array([1j * _STEP, 0.0]), np.array([0.0, 1j * _STEP]))  # in h, then in h_x (two states)
@@ -26,12 +26,28 @@ class GalerkinBalances:
     def _pressure(self, side: Side, t: float, x, h, h_x):
         mode = None if self.modes is None else self.modes[side]
         state = MeniscusState(side=side, x=x, h=h, h_x=h_x, t=t, bendability=self.model.bendability, mode=mode)
-        return self.model.wetting.pressure(state)
+        return self._finite(self.model.wetting.pressure(state), side, t, x, h, h_x)
 
     def _pressures(self, side: Side, t: np.ndarray, x: np.ndarray, h: np.ndarray, h_x: np.ndarray) -> np.ndarray:
         """:meth:`_pressure` at several states of one meniscus (the law's ``pressures``)."""
         mode = None if self.modes is None else self.modes[side]
-        return self.model.wetting.pressures(side, t, x, h, h_x, self.model.bendability, mode)
+        return self._finite(self.model.wetting.pressures(side, t, x, h, h_x, self.model.bendability, mode),
+                            side, t, x, h, h_x)
+
+    def _finite(self, pressure, side: Side, t, x, h, h_x):
+        """The law's ``pressure``, checked: not a number is the law's bug, a non-finite one its
+        numerical failure at this state (a FloatingPointError: the run ends ``failed``)."""
+        law = self.model.wetting
+        try:
+            finite = bool(np.all(np.isfinite(pressure)))
+        except TypeError:  # a string, None, an object: isfinite takes numbers only
+            raise PluginReturnError(law, f"wetting law {law.name!r} returned {pressure!r} "
+                                         f"({type(pressure).__name__}), not a pressure") from None
+        if not finite:
+            raise FloatingPointError(
+                f"wetting law {law.name!r} gave the pressure {pressure} at the {side.value} meniscus "
+                f"(t = {np.real(t)}, x = {np.real(x)}, h = {np.real(h)}, h_x = {np.real(h_x)})")
+        return pressure
 
     @property
     def algebraic(self) -> np.ndarray:

@@ -26,7 +26,10 @@ def flattest_state(system) -> np.ndarray:
     ends = [row for row in (N + 1, N + 2) if system.algebraic[row]]
     previous = np.inf
     for _ in range(_ITERATIONS):
-        phi, force, _, _, gaps_at_ends, _ = system._rows(0.0, y)
+        try:
+            phi, force, _, _, gaps_at_ends, _ = system._rows(0.0, y)
+        except FloatingPointError:  # the law's pressure is not finite at y: the run starts there and fails saying so
+            return y
         rows = system.pressure_rows(0.0, y, s, gaps_at_ends)  # the menisci stay: only dF/dp
         hard = np.vstack([rows[row] for row in ends] + [masses.sum(axis=0)])
         target = -np.concatenate([force[ends], [phi[: N + 1].sum() - flat.sum()]])
