@@ -40,7 +40,7 @@ from bendoframe.cli import (
 from bendoframe.cli.result_source import ResultFileError
 from bendoframe.extras import OptionalDependencyError
 from bendoframe.host.blame import culprit
-from bendoframe.host.manager import PluginImportError, Plugins, load_plugins
+from bendoframe.host.manager import PluginExitError, PluginImportError, Plugins, load_plugins
 from bendoframe.host.provenance import package_version
 from bendoframe.host.registry import DuplicatePluginError, UnknownPluginError
 from bendoframe.results.atomic_file import OutputPathError
@@ -136,6 +136,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bendoframe: cannot write{where}: {exc.strerror}; the files written before it are kept, "
               "make room and run the same command again", file=sys.stderr)
         return 1
+    except SystemExit as exc:  # nothing of ours exits inside a command: a plugin did, a bug in it
+        error = PluginExitError(f"sys.exit({exc.code!r}) was called during the command: a bug in the plugin "
+                                "that called it (a plugin must not end the program)")
+        return _report_bug(error.with_traceback(exc.__traceback__), args.plugin, plugins)
     except Exception as exc:  # noqa: BLE001 - the one place a bug is reported: traceback, plugin, exit 1
         return _report_bug(exc, args.plugin, plugins)
 

@@ -101,7 +101,8 @@ class PluginImportError(ImportError):
 
 class PluginExitError(RuntimeError):
     """A ``-p`` module that called ``sys.exit`` or raised SystemExit or KeyboardInterrupt while
-    it was imported: a bug in that plugin (its traceback, exit 1), never the command's exit."""
+    it was imported, or a plugin that raised SystemExit during a command: a bug in that plugin
+    (its traceback, exit 1), never the command's exit."""
 
 
 @contextlib.contextmanager
