@@ -19,6 +19,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.results.atomic_file import check_output_files
@@ -138,7 +139,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         print(table.format())
         print(f"bendoframe: every one of the {len(table.rows)} settings gave no value (see omitted above); "
               "nothing was written", file=sys.stderr)
-        return 130 if "Ctrl-C" in (table.stopped or "") else 1
+        return interrupts.exit_status() if "Ctrl-C" in (table.stopped or "") else 1
     files = [table.to_csv(out / FILES[0]), table.to_json(out / FILES[1])]
     png = out / FILES[2]
     work_precision(table, png, cost=args.cost)
@@ -151,5 +152,5 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if table.stopped:
         print(f"stopped early: {table.stopped}", file=sys.stderr)
         if "Ctrl-C" in table.stopped:
-            return 130  # the shell's code for an interrupted command
+            return interrupts.exit_status()  # 130 after Ctrl-C, 143 after SIGTERM
     return 0 if table.reference.limit is not None else 1

@@ -22,7 +22,10 @@ def _signals(fx: Fixtures) -> list[Case]:
         "run": (["run", "s.toml", "-o", "r.npz"], {"result": "r.npz"}),
         "plot": (["plot", "s.toml", "-o", "p.png"], {"forbid": ["p.png"]}),
         "animate": (["animate", "s.toml", "-o", "a.gif"], {"forbid": ["a.gif"]}),
-        "convergence": (["convergence", "s.toml", "--out", "c", "--no-progress"], {}),
+        # a coarse row (under a second) then a fine one (about 30 s): the signal lands in the
+        # study, not after it (the default ladder can finish in under INTO on a quiet machine)
+        "convergence": (["convergence", "s.toml", "--out", "c", "--no-progress", "--resolutions", "25,200",
+                         "--rtol", "1e-8"], {}),
         "sweep": (["sweep", "sw.toml", "-o", "out", "-j", "2", "--no-progress"], {}),
         "fit": (["fit", "s.toml", "track.csv", "--free", "physics.bendability=1:20", "--no-profile", "-j", "1"], {}),
         "figure": (["figure", "fig3", "-o", "f", "-j", "1", "--no-progress", "--resolution", "300",
