@@ -14,7 +14,7 @@ import pytest
 from cli_process import fork_cli
 from paths import EXAMPLES
 
-import bendoframe.cli  # imported before the children fork, so each starts warm
+import bendoframe.cli  # noqa: F401 - imported before the children fork, so each starts warm
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.convergence import studies  # tqdm, matplotlib loaded before the fork
 from bendoframe.studies.convergence.table import OK, SKIPPED
