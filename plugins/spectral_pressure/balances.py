@@ -10,6 +10,9 @@ mobility, effects and meniscus modes.
 
 from __future__ import annotations
 
+import cmath
+import math
+
 import numpy as np
 from bendoframe_plugins.spectral_pressure.strip import CUBIC_ENDS, Gaps, Shape, solve_4x4
 
@@ -37,6 +40,15 @@ class GalerkinBalances:
     def _finite(self, pressure, side: Side, t, x, h, h_x):
         """The law's ``pressure``, checked: not a number is the law's bug, a non-finite one its
         numerical failure at this state (a FloatingPointError: the run ends ``failed``)."""
+        # the common cases first, at the cost of a comparison (this runs at every evaluation)
+        if isinstance(pressure, float):
+            if math.isfinite(pressure):
+                return pressure
+        elif isinstance(pressure, complex):  # a complex step through the law
+            if cmath.isfinite(pressure):
+                return pressure
+        elif isinstance(pressure, np.ndarray) and pressure.dtype.kind in "fc" and np.isfinite(pressure).all():
+            return pressure
         law = self.model.wetting
         try:
             finite = bool(np.all(np.isfinite(pressure)))
