@@ -129,11 +129,11 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
             y_pred, phi_pred, psi_y, psi = pred[:n], pred[n:], psis[:n], psis[n:]
             c = h / alpha
             scales = (self._mass_scale(phi_pred), self._scale(y_pred[self.measured]))
-            converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
+            converged, y_new, force = self._converging(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged and not self._fresh:  # a stale matrix: refresh it, same step
                 self.newton_failures += 1
                 self._jacobian = None
-                converged, y_new, force = self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
+                converged, y_new, force = self._converging(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
             if not converged:
                 self.newton_failures += 1
                 self._change_step(0.5)
@@ -161,6 +161,15 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
         m = self.measured
         y_scale = self.atol + self.rtol * np.maximum(np.abs(self.D[0, m]), np.abs(y_new[m]))
         return ERROR_CONST[k] * self._norm(d_phi, d_y, (self._mass_scale(phi_new), y_scale))
+
+    def _converging(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):
+        """:meth:`_newton`, with an iterate at which the balances overflow taken as diverged
+        (the step is then retried smaller, as for any Newton failure)."""
+        try:
+            return self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
+        except FloatingPointError:
+            self._jacobian = None
+            return False, y_pred, None
 
     def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):
         """Solve the step's equations from the predictor: ``(converged, y, F at the last iterate)``.

@@ -108,7 +108,11 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
             Z0 = np.zeros((3, y.size)) if self._last is None else self._last.increments(t, t + h * C)
             if self._jacobian is None:
                 self._evaluate_matrices(t, y, h)
-            converged, Z, dphi, forces, n_iter = self._solve_stages(t, y, h, Z0)
+            try:
+                converged, Z, dphi, forces, n_iter = self._solve_stages(t, y, h, Z0)
+            except FloatingPointError:  # the balances overflow at an iterate: Newton has diverged
+                self.newton_failures += 1
+                self._jacobian, converged = None, False
             if not converged:
                 self.h, self._lu = 0.5 * h, None
                 continue

@@ -210,6 +210,11 @@ def markdown(summary: dict, thresholds: list[dict], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _plain(value):
+    """A numpy scalar as the Python number JSON writes (counts of numpy booleans are int64)."""
+    return value.item()
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--jobs", type=int, default=2)
@@ -239,10 +244,11 @@ def main(argv=None) -> None:
                 todo = [(*p, None) for p in points(thresholds, args.random, args.per_threshold, args.seed)]
             rows = list(pool.map(point, todo))
     summary = summarise(rows, thresholds)
-    print(json.dumps(summary, indent=1))
+    print(json.dumps(summary, indent=1, default=_plain))
     if args.json and not args.from_json:
         with open(args.json, "w") as fh:
-            json.dump({"command": command, "thresholds": thresholds, "rows": rows, "summary": summary}, fh, indent=1)
+            json.dump({"command": command, "thresholds": thresholds, "rows": rows, "summary": summary}, fh, indent=1,
+                      default=_plain)
     if args.markdown:
         with open(args.markdown, "w") as fh:
             fh.write(markdown(summary, thresholds, command))

@@ -98,3 +98,26 @@ def test_fewer_steps_than_the_bdf_at_moderate_tolerance():
     variable-order BDF, which starts at order 1 (48)."""
     _, _, steps = solve(1e-6)
     assert steps < 0.8 * bdf_solve(1e-6)[2]
+
+
+class OverflowsOnce(TwoTanks):
+    """The two tanks, whose balances overflow at the first Newton iterate of the second step
+    (as a diverged iterate of a long step does, with numpy's errors raised inside a run)."""
+
+    def __init__(self, y0):
+        super().__init__(y0)
+        self.calls = 0
+
+    def balances(self, t, y):
+        self.calls += 1
+        if self.calls == 2:
+            raise FloatingPointError("overflow encountered in multiply")
+        return super().balances(t, y)
+
+
+def test_an_iterate_whose_balances_overflow_is_a_newton_failure_not_the_runs():
+    """Newton retries the step smaller, as for any iterate that diverges, and the run
+    follows the exact solution as a run without the overflow does (to 10 rtol, as above)."""
+    system, solver, _ = solve(1e-7, system=OverflowsOnce(Y0))
+    assert solver.newton_failures >= 1 and system.calls > 2
+    assert np.max(np.abs(solver.y - exact(3.0, Y0))) < 1e-6

@@ -114,3 +114,26 @@ def test_higher_orders_are_used_when_accuracy_is_asked_for():
     """Fewer steps at tight tolerance than order 1 would need: order rises to 3 or more."""
     _, solver, steps = solve(1e-8)
     assert solver.order >= 3 and steps < 400
+
+
+def test_an_iterate_whose_balances_overflow_is_a_newton_failure_not_the_runs():
+    """An overflow at one Newton iterate (numpy's errors are raised inside a run) retries the
+    step smaller, as any diverging iterate does; the run still follows the exact solution
+    (to the 50 rtol the test above allows)."""
+
+    class OverflowsOnce(TwoTanks):
+        calls = 0
+
+        def balance(self, t, y):
+            OverflowsOnce.calls += 1
+            if OverflowsOnce.calls == 3:
+                raise FloatingPointError("overflow encountered in multiply")
+            return super().balance(t, y)
+
+    y0 = (1.0, 0.0, 0.0)
+    system = OverflowsOnce(y0)
+    solver = BalanceBDF(system, 0.0, system.y0, 3.0, rtol=1e-7, atol=1e-7)
+    while solver.status == "running":
+        assert solver.step() is None
+    assert solver.newton_failures >= 1
+    assert np.max(np.abs(solver.y - exact(3.0, y0))) < 50 * 1e-7
