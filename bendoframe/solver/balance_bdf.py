@@ -40,6 +40,7 @@ from bendoframe.solver.ndf import (
     rescale_matrix,
     unit_rescale,
 )
+from bendoframe.solver.overflow import OverflowingIterates
 from bendoframe.solver.volume_hold import HoldsVolume
 
 NEWTON_MAXITER = 4
@@ -50,7 +51,7 @@ _STALL_RATE = 0.9  # ode15s's 'too slow'; a fresh Jacobian's Newton contracts fa
 _ROUNDOFF_TOL = 0.5  # ode15s's Newton tolerance (errit <= 0.5 rtol), for round-off-limited corrections
 
 
-class BalanceBDF(BalanceNorms, HoldsVolume):
+class BalanceBDF(BalanceNorms, HoldsVolume, OverflowingIterates):
     """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
 
     #: A first correction is accepted when the last contraction rate seen with this matrix
@@ -116,8 +117,7 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
             self._change_step((self.t_bound - t) / self.h)
         while True:
             if self.h < spacing:
-                self.status = "failed"
-                return "Required step size is less than spacing between numbers."
+                return self._too_small()
             k, h = self.order, self.h
             t_new = t + h
             if self.t_bound - t_new < spacing:
@@ -167,8 +167,8 @@ class BalanceBDF(BalanceNorms, HoldsVolume):
         (the step is then retried smaller, as for any Newton failure)."""
         try:
             return self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
-        except FloatingPointError:
-            self._jacobian = None
+        except FloatingPointError as exc:
+            self._diverged(exc)
             return False, y_pred, None
 
     def _newton(self, t_new, y_pred, phi_pred, psi, psi_y, c, scales):

@@ -36,6 +36,7 @@ from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.solver.balance_norms import BalanceNorms
+from bendoframe.solver.overflow import OverflowingIterates
 from bendoframe.solver.radau_iia import (
     A_INV,
     FROM_EIGEN,
@@ -57,7 +58,7 @@ _NOISE_FLOOR = 1e-2  # a Newton correction this far below the tolerance has conv
 _ROUNDOFF_TOL = 0.5  # with a fresh J, a stalled Newton is accepted below this (ode15s's tolerance)
 
 
-class BalanceRadau(BalanceNorms, HoldsVolume):
+class BalanceRadau(BalanceNorms, HoldsVolume, OverflowingIterates):
     """Integrates a :class:`~bendoframe.interfaces.balance.BalanceSystem` from ``t0`` to ``t_bound``."""
 
     def __init__(self, system: BalanceSystem, t0: float, y0: np.ndarray, t_bound: float,
@@ -103,16 +104,16 @@ class BalanceRadau(BalanceNorms, HoldsVolume):
         while True:
             h = self.h
             if h < spacing:
-                self.status = "failed"
-                return "Required step size is less than spacing between numbers."
+                return self._too_small()
             Z0 = np.zeros((3, y.size)) if self._last is None else self._last.increments(t, t + h * C)
             if self._jacobian is None:
                 self._evaluate_matrices(t, y, h)
             try:
                 converged, Z, dphi, forces, n_iter = self._solve_stages(t, y, h, Z0)
-            except FloatingPointError:  # the balances overflow at an iterate: Newton has diverged
+            except FloatingPointError as exc:  # the balances overflow at an iterate: diverged
                 self.newton_failures += 1
-                self._jacobian, converged = None, False
+                self._diverged(exc)
+                converged = False
             if not converged:
                 self.h, self._lu = 0.5 * h, None
                 continue
