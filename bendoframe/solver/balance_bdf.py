@@ -40,7 +40,7 @@ from bendoframe.solver.ndf import (
     rescale_matrix,
     unit_rescale,
 )
-from bendoframe.solver.overflow import OverflowingIterates
+from bendoframe.solver.overflow import OVERFLOWS, OverflowingIterates
 from bendoframe.solver.volume_hold import HoldsVolume
 
 NEWTON_MAXITER = 4
@@ -167,7 +167,7 @@ class BalanceBDF(BalanceNorms, HoldsVolume, OverflowingIterates):
         (the step is then retried smaller, as for any Newton failure)."""
         try:
             return self._newton(t_new, y_pred, phi_pred, psi, psi_y, c, scales)
-        except FloatingPointError as exc:
+        except OVERFLOWS as exc:
             self._diverged(exc)
             return False, y_pred, None
 

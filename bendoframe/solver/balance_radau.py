@@ -36,7 +36,7 @@ from scipy.linalg import lapack
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.solver.balance_norms import BalanceNorms
-from bendoframe.solver.overflow import OverflowingIterates
+from bendoframe.solver.overflow import OVERFLOWS, OverflowingIterates
 from bendoframe.solver.radau_iia import (
     A_INV,
     FROM_EIGEN,
@@ -110,7 +110,7 @@ class BalanceRadau(BalanceNorms, HoldsVolume, OverflowingIterates):
                 self._evaluate_matrices(t, y, h)
             try:
                 converged, Z, dphi, forces, n_iter = self._solve_stages(t, y, h, Z0)
-            except FloatingPointError as exc:  # the balances overflow at an iterate: diverged
+            except OVERFLOWS as exc:  # the balances overflow at an iterate: diverged
                 self.newton_failures += 1
                 self._diverged(exc)
                 converged = False

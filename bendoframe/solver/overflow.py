@@ -9,6 +9,8 @@ NaN, named by the scheme that called it) is named in the run's message.
 from __future__ import annotations
 
 TOO_SMALL = "Required step size is less than spacing between numbers"
+#: numpy's overflow (raised inside a run) and Python's, from scalar arithmetic on the menisci
+OVERFLOWS = (FloatingPointError, OverflowError)
 
 
 class OverflowingIterates:
@@ -16,7 +18,7 @@ class OverflowingIterates:
 
     _overflow: str | None = None
 
-    def _diverged(self, exc: FloatingPointError) -> None:
+    def _diverged(self, exc: ArithmeticError) -> None:
         """An iterate overflowed: its matrices are evaluated again, and its reason kept."""
         self._jacobian = None
         self._overflow = str(exc)

@@ -100,12 +100,14 @@ def test_a_run_whose_menisci_crossed_ends_failed_not_walls_touch():
     assert traj.t.size >= 2  # the path so far is kept
 
 
-def test_an_overflow_in_a_step_is_a_failure_not_a_warning(recwarn):
-    """atol = 0.5 at the default scheme: a step overflows; that is the run's failure, and no
-    RuntimeWarning reaches the user (numpy's default is to warn; the run raises inside)."""
+def test_a_run_at_a_huge_atol_fails_and_prints_no_warning(recwarn):
+    """atol = 0.5 at the default scheme: its Newton iterates overflow (each such iterate a
+    failed iteration, retried smaller: tests/solver), and the steps it accepts put the walls
+    through each other; the run ends failed, and no RuntimeWarning reaches the user (numpy's
+    default is to warn; a run raises inside)."""
     with np.errstate(all="warn"):
         traj = _run_past_validation(atol=0.5)
-    assert traj.status is Status.FAILED and "overflow" in traj.message
+    assert traj.status is Status.FAILED and ("overflow" in traj.message.lower() or "crossed" in traj.message)
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
 
 
