@@ -4,6 +4,11 @@
   ``invalid``), so a silent NaN or infinity fails loudly where it is made. Underflow is
   left alone: scipy's BDF computes its smallest step as ``nextafter(t, inf) - t``, which
   underflows at ``t = 0`` (a denormal) on every run and means nothing.
+* numpy and scipy.linalg are loaded here, first, so that both BLAS libraries (scipy's wheel
+  bundles its own) start with the environment's thread settings: importing
+  ``bendoframe.cli`` sets the BLAS thread variables for the processes a command starts, and
+  a BLAS loaded after it would run every later test on one thread, which moves round-off in
+  the recorded comparisons (tests/physics/test_numbers_unchanged.py) whatever the order.
 * ``rng``: a ``numpy.random.Generator`` with a fixed seed, the same on every run.
 * hypothesis profiles, chosen by the environment variable ``BENDOFRAME_HYPOTHESIS_PROFILE``:
   ``ci`` (the default: derandomised, no example database, few examples and no shrinking,
@@ -17,6 +22,7 @@ import os
 
 import numpy as np
 import pytest
+import scipy.linalg  # noqa: F401 - its BLAS loads before any test sets the thread variables
 from hypothesis import HealthCheck, Phase, settings
 
 PROFILE_VARIABLE = "BENDOFRAME_HYPOTHESIS_PROFILE"
