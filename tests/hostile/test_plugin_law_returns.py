@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 from cli_process import fork_cli
+from hostile_cases.plugin_modules import LAW as PLUGIN_LAW
 
 import bendoframe.cli  # noqa: F401 - imported before the children fork, so each starts warm
 from bendoframe.host.manager import default_plugins
@@ -16,21 +17,7 @@ from bendoframe.host.manager import default_plugins
 default_plugins()
 
 SCENE = "[drop]\nvolume = 0.3\nx_plus = 0.7\n[physics]\nbendability = 5.0\n[run]\nt_end = 1e-3\n"
-LAW = """from bendoframe.interfaces import MeniscusState, WettingLaw
-from bendoframe.interfaces.hookspecs import hookimpl
-
-
-class Law(WettingLaw):
-    name = "odd-law"
-
-    def pressure(self, state: MeniscusState):
-        {body}
-
-
-@hookimpl
-def bendoframe_register_wetting_laws(registry):
-    registry.add(Law)
-"""
+LAW = PLUGIN_LAW.replace("{name}", "odd-law")  # the harness's law module, named here
 
 
 def _run(tmp_path: Path, body: str):
