@@ -38,6 +38,7 @@ sys.path.insert(0, str(ANCHOR))
 import run_octave  # the PRF anchor's export of their code, next to this file
 
 CASES = ((5.0, 0.3), (1.0, 0.5), (-1.0, 0.2))
+#: their published settings: RelTol = AbsTol = 1e-8 (``--tolerance`` sets both codes' tolerances)
 TOLERANCE, X_START = 1e-8, 0.7
 #: The continuum t_0.7 of each case: spectral-pressure at these degrees, rtol 1e-10 (the two
 #: agree to ~1e-10 on these cases; docs/performance.md, "The reference value").
@@ -60,18 +61,22 @@ def continuum(nu: float, volume: float) -> dict:
     return {"t07": values[-1], "degrees": list(CONTINUUM_DEGREES), "values": values}
 
 
-def ours(nu: float, volume: float, cells: int) -> dict:
-    scene = _scene(nu, volume, {"name": "finite-volume", "cells": cells}, TOLERANCE)
+def ours(nu: float, volume: float, cells: int, tolerance: float = TOLERANCE) -> dict:
+    scene = _scene(nu, volume, {"name": "finite-volume", "cells": cells}, tolerance)
     c0 = time.process_time()
     result = bf.run_scene(scene)
     cpu = time.process_time() - c0
     return {"status": result.status.value, "t07": result.t_X(X_START), "steps": result.stats.get("steps"), "cpu_s": cpu}
 
 
-def theirs(code: Path, nu: float, volume: float, cells: int, scratch: Path, timeout: float) -> dict:
-    out = scratch / f"theirs_{nu:g}_{volume:g}_{cells}.txt"
+def theirs(code: Path, nu: float, volume: float, cells: int, scratch: Path, timeout: float,
+           tolerance: float = TOLERANCE, slope: bool = False) -> dict:
+    """Their run; with ``slope``, ode15s is given the initial slope (below 1e-8 Octave's IDA
+    stops at t = 0 without it; at 1e-8 it moves their t_0.7 by ~3e-6)."""
+    out = scratch / f"theirs_{nu:g}_{volume:g}_{cells}_{tolerance:g}.txt"
     out.unlink(missing_ok=True)
-    call = f"prf_end_time('{code}', {nu}, {volume}, {X_START}, {cells}, 1000, '{out}', {TOLERANCE}, false)"
+    call = (f"prf_end_time('{code}', {nu}, {volume}, {X_START}, {cells}, 1000, '{out}', {tolerance}, "
+            f"{'true' if slope else 'false'})")
     try:
         proc = subprocess.run(["octave-cli", "--no-gui", "--quiet", "--eval", f"addpath('{ANCHOR}'); {call}"],
                               capture_output=True, text=True, timeout=timeout, check=False)
@@ -155,6 +160,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cases", type=str, nargs="+", help="nu,V pairs (default: the three paper cases)")
     parser.add_argument("--rounds", type=int, default=1, help="interleaved rounds (CPU medians over them)")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds before a run of theirs is stopped")
+    parser.add_argument("--tolerance", type=float, default=TOLERANCE, help="rtol = atol of both codes")
+    parser.add_argument("--initial-slope", action="store_true",
+                        help="give their ode15s the initial slope (needed below 1e-8)")
     parser.add_argument("--json", type=Path, help="write the measurements here")
     args = parser.parse_args(argv)
     if shutil.which("octave-cli") is None:
@@ -163,8 +171,10 @@ def main(argv: list[str] | None = None) -> int:
     cases = [tuple(float(v) for v in c.split(",")) for c in args.cases] if args.cases else list(CASES)
     code = run_octave.export(args.mirror, args.scratch, "as-is")  # their files, unmodified
     header = {"octave": octave_version(), "their_commit": run_octave.commit_of(args.mirror),
-              "tolerance": TOLERANCE, "x_plus0": X_START, "rounds": args.rounds, "timeout_s": args.timeout}
-    print(f"{header['octave']}; the authors' code at commit {header['their_commit']}; rtol = atol = 1e-8; "
+              "tolerance": args.tolerance, "initial_slope": args.initial_slope, "x_plus0": X_START,
+              "rounds": args.rounds, "timeout_s": args.timeout}
+    print(f"{header['octave']}; the authors' code at commit {header['their_commit']}; rtol = atol = {args.tolerance:g}"
+          f"{' (theirs given the initial slope)' if args.initial_slope else ''}; "
           f"CPU seconds (medians of {args.rounds} interleaved rounds); error against the continuum t_0.7")
     header["rhs_relative_difference"] = {str(n): rhs_agreement(code, 5.0, n, args.scratch) for n in args.cells}
     print("right-hand sides at one deflected state (nu = 5): max |ours - theirs| / max |theirs| = "
@@ -174,8 +184,9 @@ def main(argv: list[str] | None = None) -> int:
     load = []
     for _ in range(args.rounds):
         for case, cells in pairs:
-            runs[(case, cells)][0].append(ours(*case, cells))
-            runs[(case, cells)][1].append(theirs(code, *case, cells, args.scratch, args.timeout))
+            runs[(case, cells)][0].append(ours(*case, cells, args.tolerance))
+            runs[(case, cells)][1].append(theirs(code, *case, cells, args.scratch, args.timeout,
+                                                 args.tolerance, args.initial_slope))
             load.append([float(v) for v in Path("/proc/loadavg").read_text().split()[:3]])
     exact = {case: continuum(*case) for case in cases}
     for case, value in exact.items():
