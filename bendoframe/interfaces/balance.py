@@ -4,6 +4,7 @@ the form of the spectral-pressure scheme, advanced by the balance-form BDF and R
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Hashable, Sequence
 
 import numpy as np
 
@@ -67,3 +68,44 @@ class BalanceSystem(System):
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
         """``Phi(y)`` alone (override when it is cheaper than the whole balance)."""
         return self.balance(t, y)[0]
+
+    # -- many cases of one layout at once (the batched integrator) -----------------------
+
+    def batch_layout(self) -> Hashable | None:
+        """What this system shares with the cases evaluated with it; ``None``: alone."""
+        return None
+
+    def cases_balances(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray):
+        """``systems[b].balances(t[b], y[b])`` stacked: ``(Phi[B,K,n], G[B,K,n,n], F[B,K,n])``."""
+        parts = [s.balances(tb, yb) for s, tb, yb in zip(systems, t, y)]
+        return tuple(np.array(part) for part in zip(*parts))
+
+    def cases_jacobians(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray):
+        """``systems[b].balance_jacobian(t[b], y[b])`` stacked: ``(dPhi/dy[B,n,n], dF/dy[B,n,n])``."""
+        parts = [s.balance_jacobian(float(tb), yb) for s, tb, yb in zip(systems, t, y)]
+        return tuple(np.array(part) for part in zip(*parts))
+
+    def cases_masses(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``systems[b].masses(t[b], y[b])`` stacked: ``[B, n]``."""
+        return np.array([s.masses(float(tb), yb) for s, tb, yb in zip(systems, t, y)])
+
+    def cases_holding(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray,
+                      volume: np.ndarray):
+        """``systems[b].holding(t[b], y[b], volume[b])`` stacked, or ``None`` if any is ``None``."""
+        parts = [s.holding(float(tb), yb, float(vb)) for s, tb, yb, vb in zip(systems, t, y, volume)]
+        if any(part is None for part in parts):
+            return None
+        return tuple(np.array(part) for part in zip(*parts))
+
+    def cases_min_gaps(self, systems: Sequence[BalanceSystem], y: np.ndarray):
+        """``systems[b].min_gap(y[b])`` stacked: ``(gap[B], x[B])``."""
+        return tuple(np.array(part) for part in zip(*[s.min_gap(yb) for s, yb in zip(systems, y)]))
+
+    def cases_speeds(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``systems[b].meniscus_speeds(t[b], y[b])`` stacked: ``[B, 2]``."""
+        return np.array([s.meniscus_speeds(float(tb), yb) for s, tb, yb in zip(systems, t, y)], dtype=float)
+
+    def cases_volumes(self, systems: Sequence[BalanceSystem], y: np.ndarray) -> np.ndarray:
+        """``systems[b].volume(y[b])`` stacked: ``[B]``."""
+        return np.array([s.volume(yb) for s, yb in zip(systems, y)], dtype=float)
+

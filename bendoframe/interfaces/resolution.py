@@ -53,6 +53,16 @@ class Resolvable:
     #: The smallest and largest resolution the scheme accepts.
     resolution_range: tuple[int, int]
 
+    def cases_spatial_errors(self, systems, t: np.ndarray, y: np.ndarray):
+        """``systems[b].spatial_error(t[b], y[b])`` for cases of one layout, as arrays
+        ``(rates[B], gap[B], decay[B], made[B])``; ``made`` is false (the others NaN) where
+        the system makes no estimate."""
+        out = np.full((4, len(systems)), np.nan)
+        for b, (s, tb, yb) in enumerate(zip(systems, t, y)):
+            error = s.spatial_error(float(tb), yb)
+            out[:, b] = (np.nan, np.nan, np.nan, 0.0) if error is None else (error.rates, error.gap, error.decay, 1.0)
+        return out[0], out[1], out[2], out[3] == 1.0
+
     def coarsest_above(self, n: float) -> int:
         """The coarsest resolution the scheme offers at or above ``n`` (a scheme with a ladder
         of its own, whose maps are built once per rung, overrides this)."""

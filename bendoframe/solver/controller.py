@@ -275,25 +275,7 @@ class Controller:
         return None
 
     def _terminal(self, event: Event, t: float, y: np.ndarray) -> Stop:
-        """The event's status, if the state where it was located bears it out; a drop at rest
-        ends with the status its system gives rest (:meth:`~bendoframe.interfaces.System.rest_status`)."""
-        if event.status is Status.EQUILIBRIUM:
-            return Stop(self.system.rest_status(), f"at rest: both menisci slower than "
-                                                   f"run.equilibrium_speed = {self.settings.rest_speed:g}")
-        if event.status is Status.REACHED_X1:
-            return Stop(event.status, "x_+ reached the end x = 1")
-        if event.status is Status.REACHED_X0:
-            return Stop(event.status, "x_- reached the end x = 0")
-        if event.status is Status.WALLS_TOUCH:
-            gap = self.system.min_gap(y)[0]
-            touch = self.settings.touch_gap
-            # the interpolant's error is of the order of the tolerances, far below 1 % of the
-            # threshold; a touch that round-off invents is off by orders of magnitude
-            if not math.isfinite(gap) or gap > touch * 1.01:
-                return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
-                                           f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
-                                           "interpolant is not accurate enough to locate it")
-        return Stop(event.status)
+        return terminal_stop(self.system, self.settings, event, t, y)
 
     def _state_changes(self) -> list[dict]:
         if self.switching is None:
@@ -308,3 +290,25 @@ class Controller:
             for key, value in stepper.counts().items():
                 totals[key] = totals.get(key, 0) + value
         return totals
+
+
+def terminal_stop(system: System, settings: RunSettings, event: Event, t: float, y: np.ndarray) -> Stop:
+    """The event's status, if the state where it was located bears it out; a drop at rest
+    ends with the status its system gives rest (:meth:`~bendoframe.interfaces.System.rest_status`)."""
+    if event.status is Status.EQUILIBRIUM:
+        return Stop(system.rest_status(), f"at rest: both menisci slower than "
+                                          f"run.equilibrium_speed = {settings.rest_speed:g}")
+    if event.status is Status.REACHED_X1:
+        return Stop(event.status, "x_+ reached the end x = 1")
+    if event.status is Status.REACHED_X0:
+        return Stop(event.status, "x_- reached the end x = 0")
+    if event.status is Status.WALLS_TOUCH:
+        gap = system.min_gap(y)[0]
+        touch = settings.touch_gap
+        # the interpolant's error is of the order of the tolerances, far below 1 % of the
+        # threshold; a touch that round-off invents is off by orders of magnitude
+        if not math.isfinite(gap) or gap > touch * 1.01:
+            return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
+                                       f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
+                                       "interpolant is not accurate enough to locate it")
+    return Stop(event.status)

@@ -98,15 +98,22 @@ class Recorder:
         rates, gaps = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
         deflection = gap - float(system.model.geometry.h0(np.array([where]))[0])
         values = (float(t), xm, xp, back, front, system.volume(y), gap, where, deflection, resolution, rates, gaps)
+        self.row(system, values, y)
+
+    def row(self, system: System, values: tuple[float, ...], y: np.ndarray) -> None:
+        """Record one state from its path values, in :data:`_PATH`'s order (the batched
+        integrator evaluates them for many cases at once)."""
+        c = self.columns
         for name, value in zip(_PATH, values):
             c[name].append(value)
+        xm, xp, back, front = values[1:5]
         if self.drops == 1:  # the drop is the system: its columns are the path's
             for name, value in zip(_DROPS, (xm, xp, back, front, values[5])):
                 self.per_drop[name].append((value,))
         elif len(system.labels) == 1:
             self._drops(system, [[xm], [xp], [back], [front], [values[5]]])
         else:
-            menisci, speeds = system.drop_menisci(y), system.drop_speeds(t, y)
+            menisci, speeds = system.drop_menisci(y), system.drop_speeds(values[0], y)
             self._drops(system, [menisci[:, 0], menisci[:, 1], speeds[:, 0], speeds[:, 1], system.drop_volumes(y)])
 
     def _drops(self, system: System, columns: list) -> None:

@@ -79,10 +79,17 @@ class ResolutionControl:
 
     def review(self, system: Resolvable, t_old: float, t: float, y) -> Review:
         """The verdict on the step from ``t_old`` to the accepted state ``y`` at ``t``."""
-        self.steps += 1
-        if self.steps <= SETTLE_STEPS:
+        if self.settling():
             return Review(None)
-        error = system.spatial_error(t, y)
+        return self.judge(system, t_old, system.spatial_error(t, y))
+
+    def settling(self) -> bool:
+        """Count one more accepted step; true while it is one of the layer's, not reviewed."""
+        self.steps += 1
+        return self.steps <= SETTLE_STEPS
+
+    def judge(self, system: Resolvable, t_old: float, error: SpatialError | None) -> Review:
+        """The verdict on a step past the layer from the system's estimate at its end."""
         if error is None:
             return Review(error)
         excess = max(error.rates / self.accuracy, error.gap / self.gap_accuracy)

@@ -164,6 +164,12 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Changes
             self._last_gap = (key, narrowest_gap(self, y))
         return self._last_gap[1]
 
+    def batch_layout(self):
+        if self.effects is not None or self.modes is not None:
+            return None
+        m = self.model
+        return (type(self), self.N, repr(m.support), repr(m.geometry), repr(m.wetting))
+
     def extra_events(self) -> list[Event]:
         """The effects' terminal events (evaporated, ...), and ``pinned`` for a trapped drop."""
         events = []

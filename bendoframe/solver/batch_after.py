@@ -1,0 +1,160 @@
+"""What follows an accepted step of a group of cases, in the controller's order
+(:meth:`~bendoframe.solver.controller.Controller._advance`): the review of the spatial error
+(a step taken again at a finer resolution), the terminal events, the volume guard, the
+observers and the path, the end of a run, the limits, and the next step's resolution or
+tolerances. The values every case needs (estimates, gaps, speeds, volumes) are evaluated
+for the group at once; an event that fired is located case by case on its step's
+collocation polynomial, as in a run alone.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bendoframe.interfaces import Status
+from bendoframe.interfaces.observer import Step, Stop
+from bendoframe.solver.controller import terminal_stop
+from bendoframe.solver.events import first_crossing
+from bendoframe.solver.resolution_control import Review
+
+
+def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.ndarray) -> list:
+    """Carry out what follows the step of every case of ``group`` not ``leaving`` (a mask the
+    cases that end or move are added to); the moves to other groups, ``(case, t, y, step)``."""
+    from bendoframe.solver.batch_integrate import dense_of, project, spatial_error
+
+    rows, cases, systems = group.rows, group.cases, group.systems
+    first = group.engine.system
+    moves: list = []
+    live = np.flatnonzero(~leaving)
+    finite = np.all(np.isfinite(rows.y[live]), axis=1)
+    for b in live[~finite]:
+        _end(cases[b], rows.y[b], Stop(Status.FAILED, f"the state became non-finite at t={rows.t[b]:.6g}"), leaving, b)
+    live = live[finite]
+    reviews = _reviews(first, rows, cases, systems, live, t_old, spatial_error)
+    for b in live:
+        review = reviews[b]
+        if review is not None and review.redo:
+            moves.append(_resolve(cases[b], systems[b], float(t_old[b]), y_old[b], review, rows.h[b], leaving, b))
+    live = live[~leaving[live]]
+    if not live.size:
+        return moves
+    t, y = rows.t[live], rows.y[live]
+    sub = [systems[b] for b in live]
+    gaps, where = first.cases_min_gaps(sub, y)
+    speeds = first.cases_speeds(sub, t, y)
+    volumes = first.cases_volumes(sub, y)
+    deflection = gaps - np.asarray(first.model.geometry.h0(where), dtype=float)
+    for k, b in enumerate(live):
+        case, system = cases[b], systems[b]
+        xm, xp = system.menisci(y[k])
+        review = reviews[b]
+        error = None if review is None else review.error
+        fired = 1.0 - xp <= 0.0 or xm <= 0.0 or gaps[k] - case.settings.touch_gap <= 0.0
+        if case.rest is not None:
+            fired |= case.rest(float(t[k]), system.drop_menisci(y[k]).ravel()) <= 0.0
+        needs_dense = fired or case.observers or case.guard is not None and case.guard.initial is None
+        dense = dense_of(rows, b) if needs_dense else None
+        hit = first_crossing(case.events(), dense, float(t_old[b]), float(t[k]), y[k]) if fired else None
+        t_stop = hit[1] if hit else float(t[k])
+        state = project(system, float(t[k]), dense(t_stop), float(rows.volume[b])) if hit else y[k]
+        stop = _guarded(case, system, state, dense, t_old[b], t_stop, volumes[k] if not hit else None)
+        if stop is not None:  # the guard, before the recorder, keeps the step out of the path
+            _end(case, state, stop, leaving, b)
+            continue
+        if hit:
+            case.kept.recorder.state(system, t_stop, state, error)
+        else:
+            resolution = math.nan if system.resolution is None else float(system.resolution)
+            rates, gap_error = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
+            case.kept.recorder.row(system, (t_stop, xm, xp, float(speeds[k, 0]), float(speeds[k, 1]), float(volumes[k]),
+                                            float(gaps[k]), float(where[k]), float(deflection[k]), resolution, rates,
+                                            gap_error), state)
+        step = Step(float(t_old[b]), t_stop, state, dense, system, error=error)
+        stop = _observed(case.observers, step)
+        if stop is not None:
+            _end(case, state, stop, leaving, b)
+            continue
+        case.y = state
+        if hit:
+            _end(case, state, terminal_stop(system, case.settings, hit[0], t_stop, state), leaving, b)
+            continue
+        if rows.t[b] >= rows.t_bound[b]:
+            _end(case, state, Stop(Status.T_END), leaving, b)
+            continue
+        stop = _observed(case.kept.limits, step)
+        if stop is not None:
+            _end(case, state, stop, leaving, b)
+        elif review is not None and review.resolution is not None:
+            moves.append(_resolve(case, system, t_stop, state, review, rows.h[b], leaving, b))
+        elif case.settings.follow_gap:
+            rows.rtol[b], rows.atol[b] = case.tolerances(float(gaps[k]))
+            rows.newton_tol[b] = group.engine.newton_tolerance(rows.rtol[b])
+    return moves
+
+
+def _reviews(first, rows, cases, systems, live, t_old, spatial_error) -> dict:
+    """Each case's review of its step (``None`` without a resolution control); the estimates
+    of the cases past their layer made together."""
+    reviews: dict = {b: None for b in live}
+    estimated = []
+    for b in live:
+        control = cases[b].resolution
+        if control is not None:
+            if control.settling():
+                reviews[b] = Review(None)
+            else:
+                estimated.append(b)
+    if estimated:
+        est = np.array(estimated)
+        rates, gap, decay, made = first.cases_spatial_errors([systems[b] for b in est], rows.t[est], rows.y[est])
+        for k, b in enumerate(est):
+            error = spatial_error(float(rates[k]), float(gap[k]), float(decay[k]), bool(made[k]))
+            reviews[b] = cases[b].resolution.judge(systems[b], float(t_old[b]), error)
+    return reviews
+
+
+def _guarded(case, system, state, dense, t_old: float, t: float, volume: float | None) -> Stop | None:
+    """The volume guard (:class:`~bendoframe.solver.observers.VolumeGuard`) on the case's step."""
+    guard = case.guard
+    if guard is None or not system.conserves_volume:
+        return None
+    if guard.initial is None:
+        guard.initial = system.volume(dense(t_old))
+    volume = system.volume(state) if volume is None else volume
+    drift = abs(volume / guard.initial - 1.0)
+    if drift > guard.limit:
+        return Stop(Status.FAILED, f"volume would drift by {drift:.2g} at t={t:.6g}, beyond "
+                                   f"numerics.max_volume_drift = {guard.limit:g}: round-off in the solves")
+    return None
+
+
+def _observed(observers, step: Step) -> Stop | None:
+    for observer in observers:
+        stop = observer.accepted(step)
+        if stop is not None:
+            return stop
+    return None
+
+
+def _end(case, y, stop: Stop, leaving: np.ndarray, b: int) -> None:
+    case.y = y
+    case.end(stop)
+    leaving[b] = True
+
+
+def _resolve(case, system, t: float, y: np.ndarray, review: Review, step: float, leaving, b: int):
+    """The case goes on at the resolution ``review`` chose, from ``(t, y)``, with its step."""
+    new, carried = system.at_resolution(t, y, review.resolution)
+    new.labels = tuple(system.labels)
+    for observer in case.observers:
+        observer.changing()
+    if case.guard is not None:
+        case.guard.changing()
+    case.transitions.append({"t": float(t), "kind": "resolution", "from": system.resolution,
+                             "to": review.resolution, "redo": review.redo})
+    case.system, case.y = new, carried
+    leaving[b] = True
+    return case, t, carried, float(step)

@@ -1,0 +1,399 @@
+"""Radau IIA in balance form on a case axis: every case of one layout takes one accepted step.
+
+The algorithm is :class:`~bendoframe.solver.balance_radau.BalanceRadau`'s, decision for
+decision, with each case's own step, tolerances, matrices, Newton contraction rate, error
+and step-size history: a case's Newton iterations stop when its own test says so, and a
+case whose attempt fails retries with its own smaller step while the others wait. What is
+shared is the arithmetic: the stage balances of every iterating case are one evaluation
+(:meth:`BalanceSystem.cases_balances`), the Jacobians another, and the Newton matrices are
+inverted as one stacked call (numpy's ``linalg.inv`` on B n x n matrices, where the single
+run factorises with LAPACK's getrf; the solves are then matrix products, equal to round-off).
+
+A balance that overflows, or a plugin that fails, in one case's rows is found by evaluating
+those rows case by case; that case's iteration fails as it would alone, and the others go on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bendoframe.solver.balance_radau import (
+    _KEEP_STEP,
+    _NOISE_FLOOR,
+    _ROUNDOFF_TOL,
+    _SLOW_RATE,
+    MAX_FACTOR,
+    MIN_FACTOR,
+    NEWTON_MAXITER,
+    BalanceRadau,
+)
+from bendoframe.solver.batch_cases import CaseRows
+from bendoframe.solver.overflow import OVERFLOWS, TOO_SMALL
+from bendoframe.solver.radau_iia import A_INV, FROM_EIGEN, GAMMA, LAMBDA, TO_EIGEN, B, C, E
+from bendoframe.solver.radau_iia import _TO_POWERS as TO_POWERS
+
+NUMERICAL = (ArithmeticError, np.linalg.LinAlgError)
+
+
+class BatchRadau:
+    """One accepted step of every case of a group (:meth:`step`); a case whose step cannot be
+    taken is reported failed with the reason, as :meth:`BalanceRadau.step` would say it."""
+
+    newton_tolerance = staticmethod(np.vectorize(BalanceRadau.newton_tolerance, otypes=[float]))
+
+    def __init__(self, system) -> None:
+        self.system = system  # the first case: it evaluates every case of its layout
+        self.algebraic = np.asarray(system.algebraic, dtype=bool)
+        self.rows = np.flatnonzero(~self.algebraic)
+        self.measured = np.asarray(system.measured, dtype=int)
+        self.norm_size = self.rows.size + self.measured.size
+        self.differential = (~self.algebraic).astype(float)
+        rows = system.volume_rows
+        self.volume_rows = self.rows if rows is None else np.asarray(rows)
+        self.conserves = system.conserves_volume
+
+    # -- guarded evaluations ---------------------------------------------------------------
+
+    def _evaluate(self, method: str, systems, *arrays):
+        """``system.<method>(systems, *arrays)``, or, if it raises a numerical error, the same
+        case by case: ``(values, {row: the exception})``, NaN in the rows that raised."""
+        try:
+            return getattr(self.system, method)(systems, *arrays), {}
+        except NUMERICAL:
+            pass
+        parts, raised = [], {}
+        for b, s in enumerate(systems):
+            try:
+                parts.append(getattr(s, method)([s], *(a[b : b + 1] for a in arrays)))
+            except NUMERICAL as exc:
+                raised[b] = exc
+                parts.append(None)
+        good = next((p for p in parts if p is not None), None)
+        if good is None:
+            return None, raised
+        filled = [p if p is not None else tuple(np.full_like(g, np.nan) for g in good) for p in parts]
+        return tuple(np.concatenate(part) for part in zip(*filled)), raised
+
+    # -- one step of every case -----------------------------------------------------------
+
+    def step(self, c: CaseRows, systems: list) -> dict[int, str]:
+        """Advance every case of ``c`` by one accepted step (in place); ``{row: why}`` for the
+        cases that could not take one."""
+        failed: dict[int, str] = {}
+        spacing = 10.0 * np.spacing(np.abs(c.t))
+        over = c.h > c.t_bound - c.t
+        c.h[over], c.lu_h[over] = (c.t_bound - c.t)[over], np.nan
+        pending = np.arange(len(c))
+        while pending.size:
+            small = c.h[pending] < spacing[pending]
+            for b in pending[small]:
+                reason = c.overflow[b]
+                message = TOO_SMALL + "." if reason is None else \
+                    f"{TOO_SMALL}: the balances overflow at every step tried ({reason})"
+                failed[int(b)] = f"{message} (t={c.t[b]:.6g})"
+            pending = pending[~small]
+            if not pending.size:
+                break
+            pending = self._attempt(c, systems, pending, failed)
+        return failed
+
+    def _attempt(self, c: CaseRows, systems: list, P: np.ndarray, failed: dict) -> np.ndarray:
+        """One try at the step of the cases ``P``: those that must try again (smaller) are returned."""
+        t, y, h = c.t[P], c.y[P], c.h[P]
+        Z0 = self._predicted(c, P, t[:, None] + h[:, None] * C)
+        need = P[~c.has_jac[P]]
+        if need.size:
+            self._matrices(c, systems, need, None)
+        converged, Z, dphi, forces, n_iter, errors = self._solve_stages(c, systems, P, Z0)
+        for k, exc in errors.items():
+            failed[int(P[k])] = f"{type(exc).__name__} at t={t[k]:.6g}: {exc}"
+        ok = converged.copy()
+        ok[list(errors)] = False
+        retry = ~converged
+        retry[list(errors)] = False
+        c.h[P[retry]] *= 0.5
+        c.lu_h[P[retry]] = np.nan
+        if not ok.any():
+            return P[retry]
+        k = np.flatnonzero(ok)
+        Q = P[k]
+        return np.concatenate([P[retry], self._judge(c, systems, Q, Z[k], dphi[k], forces[k], n_iter[k], failed)])
+
+    def _judge(self, c: CaseRows, systems, Q, Z, dphi, forces, n_iter, failed: dict) -> np.ndarray:
+        """The error test of the converged cases ``Q``: accepted ones step on, the others are
+        returned with a smaller step."""
+        t, h, y = c.t[Q], c.h[Q], c.y[Q]
+        t_new = t + h
+        t_new = np.where(c.t_bound[Q] - t_new < 10.0 * np.spacing(np.abs(t)), c.t_bound[Q], t_new)
+        volume = c.volume[Q]
+        if not self.conserves:
+            volume = volume + h * (forces[:, :, self.volume_rows].sum(axis=2) @ B)
+        sub = [systems[q] for q in Q]
+        held, raised = self._evaluate("cases_holding", sub, t_new, y + Z[:, 2], volume)
+        for k, exc in raised.items():
+            failed[int(Q[k])] = f"{type(exc).__name__} at t={t[k]:.6g}: {exc}"
+        if held is None:
+            return Q[:0]
+        y_new, phi_new = held
+        error = self._error_norm(c, Q, Z, dphi, phi_new, y_new)
+        if raised:
+            keep = np.setdiff1d(np.arange(Q.size), list(raised))
+            Q, Z, t, h, t_new, volume, y_new, error, n_iter = (
+                a[keep] for a in (Q, Z, t, h, t_new, volume, y_new, error, n_iter))
+        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+        factor = self._predicted_factor(c, Q, error)
+        bad = ~(error <= 1.0)
+        c.count("rejected_steps", Q[bad])
+        c.h[Q[bad]] = h[bad] * np.maximum(MIN_FACTOR, safety[bad] * factor[bad])
+        c.lu_h[Q[bad]] = np.nan
+        good = ~bad
+        if good.any():
+            self._accept(c, systems, Q[good], t_new[good], y_new[good], volume[good], Z[good], error[good],
+                         safety[good] * factor[good], n_iter[good])
+        return Q[bad]
+
+    def _accept(self, c: CaseRows, systems, A, t_new, y_new, volume, Z, error, grow, n_iter) -> None:
+        c.has_last[A], c.last_t[A], c.last_h[A], c.last_y[A] = True, c.t[A], c.h[A], c.y[A]
+        c.last_Z[A] = Z
+        c.last_powers[A] = np.einsum("ij,bjn->bin", TO_POWERS, Z)
+        c.t[A], c.y[A], c.volume[A] = t_new, y_new, volume
+        sub = [systems[a] for a in A]
+        (phi, frame, force), _ = self._evaluate("cases_balances", sub, t_new[:, None], y_new[:, None])
+        c.count("rhs_evaluations", A)
+        c.phi[A], c.frame[A], c.force[A] = phi[:, 0], frame[:, 0], force[:, 0]
+        c.fresh[A] = False
+        going = c.t[A] < c.t_bound[A]
+        refresh = (n_iter > 2) & ~np.isnan(c.rate[A]) & (c.rate[A] > _SLOW_RATE)
+        factor = np.minimum(MAX_FACTOR, grow)
+        c.h_old[A], c.error_old[A] = np.where(going, c.h[A], c.h_old[A]), np.where(going, error, c.error_old[A])
+        c.has_jac[A[going & refresh]] = False
+        change = A[going & (refresh | (factor >= _KEEP_STEP))]
+        c.h[change] = c.h[change] * factor[going & (refresh | (factor >= _KEEP_STEP))]
+        c.lu_h[change] = np.nan
+
+    def _predicted_factor(self, c: CaseRows, Q, error) -> np.ndarray:
+        """Gustafsson's predictive controller, as :meth:`BalanceRadau._predicted_factor`."""
+        h, h_old, e_old = c.h[Q], c.h_old[Q], c.error_old[Q]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            multiplier = np.where(np.isnan(e_old), 1.0, h / h_old * (e_old / error) ** 0.25)
+            out = np.minimum(1.0, multiplier) * error**-0.25
+        return np.where(error == 0.0, MAX_FACTOR, out)
+
+    # -- Newton ---------------------------------------------------------------------------
+
+    def _predicted(self, c: CaseRows, P, times: np.ndarray) -> np.ndarray:
+        """The stages the last step's collocation polynomial extrapolates to (zeros without one)."""
+        Z = np.zeros((P.size, times.shape[1], c.y.shape[1]))
+        have = c.has_last[P]
+        if have.any():
+            R = P[have]
+            s = (times[have] - c.last_t[R][:, None]) / c.last_h[R][:, None]
+            s0 = ((c.t[R] - c.last_t[R]) / c.last_h[R])[:, None]
+            powers = np.stack([s - s0, s * s - s0 * s0, s**3 - s0**3], axis=2)
+            Z[have] = np.einsum("bkp,bpn->bkn", powers, c.last_powers[R])
+        return Z
+
+    def _matrices(self, c: CaseRows, systems, P, Z) -> None:
+        """M = dPhi/dy + G and J = dF/dy at the step's middle, as :meth:`BalanceRadau._evaluate_matrices`."""
+        t, y, h = c.t[P], c.y[P], c.h[P]
+        t_at, y_at = t.copy(), y.copy()
+        frame = c.frame[P].copy()
+        if Z is not None:
+            t_at = t + 0.5 * h
+            q = np.einsum("ij,bjn->bin", TO_POWERS, Z)
+            y_at = y + 0.5 * q[:, 0] + 0.25 * q[:, 1] + 0.125 * q[:, 2]
+            mid = np.ones(P.size, bool)
+        else:
+            mid = c.has_last[P] & (self.measured.size > 0)
+            if mid.any():
+                t_at[mid] = t[mid] + 0.5 * h[mid]
+                inc = self._predicted(c, P[mid], t_at[mid][:, None])[:, 0]
+                y_at[np.ix_(np.flatnonzero(mid), self.measured)] += inc[:, self.measured]
+        sub = [systems[p] for p in P]
+        if mid.any():
+            k = np.flatnonzero(mid)
+            (_, frames, _), _ = self._evaluate("cases_balances", [sub[i] for i in k], t_at[k][:, None], y_at[k][:, None])
+            c.count("rhs_evaluations", P[k])
+            frame[k] = frames[:, 0]
+        (phi_y, force_y), _ = self._evaluate("cases_jacobians", sub, t_at, y_at)
+        c.count("jacobian_evaluations", P)
+        mass = phi_y + frame
+        mass[:, self.algebraic, :] = 0.0
+        c.mass[P], c.force_y[P] = mass, force_y
+        c.has_jac[P], c.fresh[P], c.lu_h[P], c.rate[P] = True, True, np.nan, np.nan
+
+    def _factorise(self, c: CaseRows, P) -> None:
+        """The inverses of gamma M - h J and lambda M - h J (NaN where singular)."""
+        stiff = c.h[P][:, None, None] * c.force_y[P]
+        real, cplx = GAMMA * c.mass[P] - stiff, LAMBDA * c.mass[P] - stiff
+        c.count("lu_decompositions", P, 2)
+        c.inv_real[P], c.inv_cplx[P] = _inverse(real), _inverse(cplx)
+        c.lu_h[P], c.rate[P] = c.h[P], np.nan
+
+    def _solve_stages(self, c: CaseRows, systems, P, Z0):
+        """Newton for the cases ``P`` with :meth:`BalanceRadau._solve_stages`'s retries (the
+        start's matrices, then the middle of the last iterate's step), case by case."""
+        n = P.size
+        converged = np.zeros(n, bool)
+        Z, dphi, forces = Z0.copy(), np.zeros_like(Z0), np.zeros_like(Z0)
+        iterations = np.zeros(n, int)
+        in_middle = np.zeros(n, bool)
+        errors: dict[int, Exception] = {}
+        active = np.arange(n)
+        while active.size:
+            A = P[active]
+            stale = A[~(c.lu_h[A] == c.h[A])]
+            if stale.size:
+                self._factorise(c, stale)
+            ok, Z_new, dphi_a, forces_a, n_it, raised = self._newton(c, systems, A, Z[active])
+            iterations[active] += n_it
+            for k, exc in raised.items():
+                if exc is not None:
+                    errors[int(active[k])] = exc
+            converged[active[ok]] = True
+            Z[active[ok]], dphi[active[ok]], forces[active[ok]] = Z_new[ok], dphi_a[ok], forces_a[ok]
+            fail = ~ok
+            c.count("newton_failures", A[fail])
+            fail[list(raised)] = False
+            again_start = fail & ~c.fresh[A]
+            finite = np.all(np.isfinite(Z_new.reshape(Z_new.shape[0], -1)), axis=1)
+            again_mid = fail & c.fresh[A] & ~in_middle[active] & finite
+            if again_start.any():
+                self._matrices(c, systems, A[again_start], None)
+            if again_mid.any():
+                self._matrices(c, systems, A[again_mid], Z_new[again_mid])
+                Z[active[again_mid]] = Z_new[again_mid]
+                in_middle[active[again_mid]] = True
+            give_up = fail & ~again_start & ~again_mid
+            Z[active[give_up]], dphi[active[give_up]] = Z_new[give_up], dphi_a[give_up]
+            active = active[again_start | again_mid]
+        return converged, Z, dphi, forces, iterations, errors
+
+    def _newton(self, c: CaseRows, systems, A, Z):
+        """Newton's iterations of the cases ``A`` from ``Z``, each stopped by its own test (as
+        :meth:`BalanceRadau._newton`): ``(converged, Z, Phi(Y) - Phi(y_n), F(Y), iterations, raised)``."""
+        m, tol = A.size, c.newton_tol[A]
+        t, y, h, phi = c.t[A], c.y[A], c.h[A], c.phi[A]
+        mass_rows = c.mass[A][:, self.rows, :]
+        scale_m = self._mass_scale(c, A, phi)
+        scale_y = c.atol[A][:, None] + c.rtol[A][:, None] * np.abs(y[:, self.measured])
+        Z = Z.copy()
+        dphi, forces = np.zeros_like(Z), np.zeros_like(Z)
+        converged, done = np.zeros(m, bool), np.zeros(m, bool)
+        n_it = np.zeros(m, int)
+        norm_old = np.full(m, np.nan)
+        raised: dict[int, Exception] = {}
+        overflowed = np.zeros(m, bool)
+        sub = [systems[a] for a in A]
+        for iteration in range(NEWTON_MAXITER):
+            R = np.flatnonzero(~done)
+            if not R.size:
+                break
+            n_it[R] += 1
+            c.count("newton_iterations", A[R])
+            c.count("rhs_evaluations", A[R], 3)
+            values, bad = self._evaluate("cases_balances", [sub[r] for r in R],
+                                         t[R][:, None] + h[R][:, None] * C, y[R][:, None] + Z[R])
+            for k, exc in bad.items():
+                if isinstance(exc, OVERFLOWS):
+                    self._diverged(c, A[R[k]], exc)
+                    overflowed[R[k]] = True
+                else:
+                    raised[int(R[k])] = exc
+            if values is None:
+                done[R] = True
+                break
+            phis, frames, f = values
+            dphi[R], forces[R] = phis - phi[R][:, None], f
+            dZ = self._correction(c, A[R], Z[R], dphi[R], frames, f, h[R])
+            with np.errstate(over="ignore", invalid="ignore"):
+                moved = np.einsum("brn,bkn->brk", mass_rows[R], dZ)
+                v = dZ[:, :, self.measured] / scale_y[R][:, None, :]
+                norm = np.sqrt((np.sum(moved * moved, axis=(1, 2)) / scale_m[R] ** 2
+                                + np.sum(v * v, axis=(1, 2))) / (3 * self.norm_size))
+            nonfinite = ~np.isfinite(norm)
+            done[R[nonfinite]] = True
+            keep = R[~nonfinite]
+            norm = norm[~nonfinite]
+            Z[keep] = Z[keep] + dZ[~nonfinite]
+            self._newton_tests(c, A, keep, norm, norm_old, tol, iteration, converged, done)
+            norm_old[keep] = norm
+        for k in np.flatnonzero(overflowed):
+            raised[int(k)] = None  # diverged: the step is retried smaller, without the retries here
+        return converged, Z, dphi, forces, n_it, raised
+
+    def _newton_tests(self, c: CaseRows, A, keep, norm, norm_old, tol, iteration, converged, done) -> None:
+        """The convergence tests of :meth:`BalanceRadau._newton` on the cases ``keep``."""
+        a = A[keep]
+        rate_seen = c.rate[a]
+        old = norm_old[keep]
+        first = np.isnan(old)
+        win = norm < _NOISE_FLOOR * tol[keep]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            win |= first & ~np.isnan(rate_seen) & (rate_seen / (1.0 - rate_seen) * norm < tol[keep])
+            rate = norm / old
+        stall = ~first & ~win & (rate >= 1.0)
+        converged[keep[stall]] = c.fresh[a[stall]] & (norm[stall] < _ROUNDOFF_TOL)
+        done[keep[stall]] = True
+        going = ~first & ~win & ~stall
+        new_rate = np.where(np.isnan(rate_seen), rate, np.maximum(0.9 * rate_seen, rate))
+        c.rate[a[going]] = new_rate[going]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            win |= going & (rate / (1.0 - rate) * norm < tol[keep])
+            slow = going & ~win & (rate ** (NEWTON_MAXITER - 1 - iteration) / (1.0 - rate) * norm > tol[keep])
+        converged[keep[win]] = True
+        done[keep[win | slow]] = True
+
+    def _correction(self, c: CaseRows, A, Z, dphi, frames, forces, h) -> np.ndarray:
+        """Newton's correction of the stages through the eigen-split of A^-1 (real and complex
+        systems), the matrices' inverses applied as products."""
+        change = np.einsum("ij,bjn->bin", A_INV, dphi) + np.einsum(
+            "bknm,bkm->bkn", frames, np.einsum("ij,bjn->bin", A_INV, Z))
+        transformed = np.einsum("ij,bjn->bin", TO_EIGEN, change * self.differential - h[:, None, None] * forces)
+        w_real = np.einsum("bnm,bm->bn", c.inv_real[A], -transformed[:, 0])
+        w_cplx = np.einsum("bnm,bm->bn", c.inv_cplx[A], -(transformed[:, 1] + 1j * transformed[:, 2]))
+        w = np.stack([w_real, w_cplx.real, w_cplx.imag], axis=1)
+        return np.einsum("ij,bjn->bin", FROM_EIGEN, w)
+
+    @staticmethod
+    def _diverged(c: CaseRows, a: int, exc: Exception) -> None:
+        """An iterate of case ``a`` overflowed: its matrices are evaluated again, its reason kept."""
+        c.has_jac[a] = False
+        c.overflow[a] = str(exc)
+
+    # -- norms ----------------------------------------------------------------------------
+
+    def _mass_scale(self, c: CaseRows, P, phi) -> np.ndarray:
+        return c.atol[P] + c.rtol[P] * np.abs(phi[:, self.rows]).sum(axis=1) / self.rows.size
+
+    def _error_norm(self, c: CaseRows, Q, Z, dphi, phi_new, y_new) -> np.ndarray:
+        """Hairer's estimate filtered through gamma M - h J, as :meth:`BalanceRadau._error_norm`."""
+        h = c.h[Q][:, None]
+        force = c.force[Q]
+        rhs = h * force + np.einsum("k,bkn->bn", E, dphi + np.einsum("bnm,bkm->bkn", c.frame[Q], Z))
+        rhs[:, self.algebraic] = (h * force)[:, self.algebraic]
+        with np.errstate(over="ignore", invalid="ignore"):
+            error = np.einsum("bnm,bm->bn", c.inv_real[Q], rhs)
+            masses = np.einsum("bnm,bm->bn", c.mass[Q], error)[:, self.rows]
+            m = self.measured
+            y = c.y[Q]
+            y_scale = c.atol[Q][:, None] + c.rtol[Q][:, None] * np.maximum(np.abs(y[:, m]), np.abs(y_new[:, m]))
+            v = error[:, m] / y_scale
+            out = np.sqrt((np.sum(masses * masses, axis=1) / self._mass_scale(c, Q, phi_new) ** 2
+                           + np.sum(v * v, axis=1)) / self.norm_size)
+        return np.where(np.isfinite(out), out, np.inf)
+
+
+def _inverse(matrices: np.ndarray) -> np.ndarray:
+    """Stacked inverses; a singular matrix's is NaN (its Newton iterations then fail)."""
+    try:
+        return np.linalg.inv(matrices)
+    except np.linalg.LinAlgError:
+        out = np.full_like(matrices, np.nan)
+        for b, matrix in enumerate(matrices):
+            try:
+                out[b] = np.linalg.inv(matrix)
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
