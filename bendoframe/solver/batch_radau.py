@@ -102,8 +102,15 @@ class BatchRadau:
         t, y, h = c.t[P], c.y[P], c.h[P]
         Z0 = self._predicted(c, P, t[:, None] + h[:, None] * C)
         need = P[~c.has_jac[P]]
-        if need.size:
-            self._matrices(c, systems, need, None)
+        if need.size:  # the start's matrices; balances that raise here end the run, as alone
+            raised = self._matrices(c, systems, need, None)
+            for k, exc in raised.items():
+                failed[int(need[k])] = f"{type(exc).__name__} at t={c.t[need[k]]:.6g}: {exc}"
+            if raised:
+                keep = ~np.isin(P, need[list(raised)])
+                P, t, y, h, Z0 = P[keep], t[keep], y[keep], h[keep], Z0[keep]
+                if not P.size:
+                    return P
         converged, Z, dphi, forces, n_iter, errors = self._solve_stages(c, systems, P, Z0)
         for k, exc in errors.items():
             failed[int(P[k])] = f"{type(exc).__name__} at t={t[k]:.6g}: {exc}"
@@ -149,17 +156,22 @@ class BatchRadau:
         good = ~bad
         if good.any():
             self._accept(c, systems, Q[good], t_new[good], y_new[good], volume[good], Z[good], error[good],
-                         safety[good] * factor[good], n_iter[good])
+                         safety[good] * factor[good], n_iter[good], failed)
         return Q[bad]
 
-    def _accept(self, c: CaseRows, systems, A, t_new, y_new, volume, Z, error, grow, n_iter) -> None:
+    def _accept(self, c: CaseRows, systems, A, t_new, y_new, volume, Z, error, grow, n_iter, failed) -> None:
         c.has_last[A], c.last_t[A], c.last_h[A], c.last_y[A] = True, c.t[A], c.h[A], c.y[A]
         c.last_Z[A] = Z
         c.last_powers[A] = np.einsum("ij,bjn->bin", TO_POWERS, Z)
         c.t[A], c.y[A], c.volume[A] = t_new, y_new, volume
         sub = [systems[a] for a in A]
-        (phi, frame, force), _ = self._evaluate("cases_balances", sub, t_new[:, None], y_new[:, None])
+        values, raised = self._evaluate("cases_balances", sub, t_new[:, None], y_new[:, None])
         c.count("rhs_evaluations", A)
+        for k, exc in raised.items():  # the accepted state cannot be evaluated: the run ends there
+            failed[int(A[k])] = f"{type(exc).__name__} at t={c.last_t[A[k]]:.6g}: {exc}"
+        if values is None:
+            return
+        phi, frame, force = values
         c.phi[A], c.frame[A], c.force[A] = phi[:, 0], frame[:, 0], force[:, 0]
         c.fresh[A] = False
         going = c.t[A] < c.t_bound[A]
@@ -193,8 +205,9 @@ class BatchRadau:
             Z[have] = np.einsum("bkp,bpn->bkn", powers, c.last_powers[R])
         return Z
 
-    def _matrices(self, c: CaseRows, systems, P, Z) -> None:
-        """M = dPhi/dy + G and J = dF/dy at the step's middle, as :meth:`BalanceRadau._evaluate_matrices`."""
+    def _matrices(self, c: CaseRows, systems, P, Z) -> dict[int, Exception]:
+        """M = dPhi/dy + G and J = dF/dy at the step's middle, as :meth:`BalanceRadau._evaluate_matrices`;
+        ``{k: exception}`` for the cases ``P[k]`` whose balances raised there (their matrices are not set)."""
         t, y, h = c.t[P], c.y[P], c.h[P]
         t_at, y_at = t.copy(), y.copy()
         frame = c.frame[P].copy()
@@ -210,17 +223,26 @@ class BatchRadau:
                 inc = self._predicted(c, P[mid], t_at[mid][:, None])[:, 0]
                 y_at[np.ix_(np.flatnonzero(mid), self.measured)] += inc[:, self.measured]
         sub = [systems[p] for p in P]
+        raised: dict[int, Exception] = {}
         if mid.any():
             k = np.flatnonzero(mid)
-            (_, frames, _), _ = self._evaluate("cases_balances", [sub[i] for i in k], t_at[k][:, None], y_at[k][:, None])
+            values, bad = self._evaluate("cases_balances", [sub[i] for i in k], t_at[k][:, None], y_at[k][:, None])
             c.count("rhs_evaluations", P[k])
-            frame[k] = frames[:, 0]
-        (phi_y, force_y), _ = self._evaluate("cases_jacobians", sub, t_at, y_at)
-        c.count("jacobian_evaluations", P)
-        mass = phi_y + frame
+            raised.update({int(k[i]): exc for i, exc in bad.items()})
+            if values is not None:
+                frame[k] = values[1][:, 0]
+        values, bad = self._evaluate("cases_jacobians", sub, t_at, y_at)
+        for i, exc in bad.items():
+            raised.setdefault(int(i), exc)
+        c.count("jacobian_evaluations", np.delete(P, list(raised)))  # counted once evaluated, as alone
+        if values is None:
+            return raised
+        mass = values[0] + frame
         mass[:, self.algebraic, :] = 0.0
-        c.mass[P], c.force_y[P] = mass, force_y
-        c.has_jac[P], c.fresh[P], c.lu_h[P], c.rate[P] = True, True, np.nan, np.nan
+        ok = np.setdiff1d(np.arange(P.size), list(raised))
+        c.mass[P[ok]], c.force_y[P[ok]] = mass[ok], values[1][ok]
+        c.has_jac[P[ok]], c.fresh[P[ok]], c.lu_h[P[ok]], c.rate[P[ok]] = True, True, np.nan, np.nan
+        return raised
 
     def _factorise(self, c: CaseRows, P) -> None:
         """The inverses of gamma M - h J and lambda M - h J (NaN where singular)."""
@@ -258,13 +280,20 @@ class BatchRadau:
             again_start = fail & ~c.fresh[A]
             finite = np.all(np.isfinite(Z_new.reshape(Z_new.shape[0], -1)), axis=1)
             again_mid = fail & c.fresh[A] & ~in_middle[active] & finite
-            if again_start.any():
-                self._matrices(c, systems, A[again_start], None)
-            if again_mid.any():
-                self._matrices(c, systems, A[again_mid], Z_new[again_mid])
-                Z[active[again_mid]] = Z_new[again_mid]
-                in_middle[active[again_mid]] = True
             give_up = fail & ~again_start & ~again_mid
+            for mask, at in ((again_start, None), (again_mid, Z_new[again_mid])):
+                if not mask.any():
+                    continue
+                rows = np.flatnonzero(mask)
+                for k, exc in self._matrices(c, systems, A[rows], at).items():
+                    if isinstance(exc, OVERFLOWS):  # a diverged iterate: the step is retried smaller
+                        self._diverged(c, A[rows[k]], exc)
+                    else:
+                        errors[int(active[rows[k]])] = exc
+                    mask[rows[k]] = False
+                    give_up[rows[k]] = True
+            Z[active[again_mid]] = Z_new[again_mid]
+            in_middle[active[again_mid]] = True
             Z[active[give_up]], dphi[active[give_up]] = Z_new[give_up], dphi_a[give_up]
             active = active[again_start | again_mid]
         return converged, Z, dphi, forces, iterations, errors

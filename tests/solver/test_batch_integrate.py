@@ -1,0 +1,147 @@
+"""Runs advanced together equal the same runs advanced one at a time.
+
+The batched integrator takes the single run's decisions case by case; only the arithmetic is
+shared (stacked inverses where the single run factorises, one evaluation of many cases'
+balances). So every case takes the same number of steps, with the same work counts (compared
+exactly: a decision that flipped would show there), and its path differs from the single
+run's by the round-off of the step-size control: an error estimate of a few tolerance units
+carries the inverse's rounding, and the next step is its -1/4 power. Measured over the map's
+cases: the step times differ by up to 6.3e-6 relative, the positions and speeds by 1.8e-6, the
+volume by 1.3e-15, the reported times t_X by 2e-15 (an event is located on the physics, not
+on the steps); the spatial estimates (errors of errors) by up to 10 %.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from paths import SUPPORT_PLUGINS
+
+import bendoframe as bf
+from bendoframe.host.manager import load_plugins
+from bendoframe.interfaces import Observer
+from bendoframe.scenes.runner import build_model, build_system, resolution_control, run_settings
+from bendoframe.solver.batch_integrate import integrate_batch, shares
+from bendoframe.solver.integrate import integrate
+
+#: the path as a function of time, held to ten times the scene's rtol (the integrators' global
+#: error per unit rtol is below 1: bendoframe.solver.settings); measured 1.8e-6 at rtol 1e-5
+CURVES = ("x_minus", "x_plus", "min_gap", "drop_x_minus", "drop_x_plus")
+#: what round-off alone moves (measured 1.3e-15; 1e-12 leaves room for longer runs)
+EXACT = ("volume", "drop_volume", "resolution", "profile_x", "profile_h0")
+
+
+def _prepared(scenes, watchers=None):
+    runs = []
+    for k, scene in enumerate(scenes):
+        system = build_system(scene, build_model(scene))
+        named = [spec.create() for spec in scene.run.observers]
+        runs.append((system, run_settings(scene), named + list(watchers[k] if watchers else ()),
+                     resolution_control(scene, system)))
+    return runs
+
+
+def _scene(nu=5.0, volume=0.3, x_plus=0.7, numerics=None, run=None, plugins=None, **physics):
+    data = {"drop": {"volume": volume, "x_plus": x_plus}, "physics": {"bendability": nu, **physics},
+            "numerics": numerics or {}, "run": {"profiles": 0, **(run or {})}}
+    return bf.validate(data, plugins) if plugins is not None else bf.validate(data)
+
+
+def _same(alone, together, rtol: float) -> None:
+    assert together.status == alone.status
+    assert together.message.split(" t=")[0] == alone.message.split(" t=")[0]
+    assert together.stats == alone.stats
+    assert [{k: v for k, v in tr.items() if k != "t"} for tr in together.transitions] == \
+        [{k: v for k, v in tr.items() if k != "t"} for tr in alone.transitions]
+    if alone.status in (bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH, bf.Status.T_END):
+        assert together.t[-1] == pytest.approx(alone.t[-1], rel=1e-10)  # the event, located on the physics
+    # the steps at the same places (measured 8e-6 relative at rtol 1e-7: the controller's round-off)
+    np.testing.assert_allclose(together.t, alone.t, rtol=1e-4, atol=1e-12)
+    for name in CURVES:
+        a, b = np.asarray(getattr(alone, name)), np.asarray(getattr(together, name))
+        assert a.shape == b.shape, name
+        on_alone = np.interp(alone.t, together.t, b.ravel()) if a.ndim == 1 or a.shape[1] == 1 else b
+        np.testing.assert_allclose(on_alone, a.ravel() if on_alone.ndim == 1 else a, rtol=0, atol=10 * rtol,
+                                   equal_nan=True, err_msg=name)
+    for name in EXACT:
+        a, b = np.asarray(getattr(alone, name)), np.asarray(getattr(together, name))
+        np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12, equal_nan=True, err_msg=name)
+    if alone.profile_t.size:
+        np.testing.assert_allclose(together.profile_t, alone.profile_t, rtol=1e-4)
+        np.testing.assert_allclose(together.profile_h, alone.profile_h, rtol=0, atol=10 * rtol)
+    made = np.isfinite(alone.rate_error) & (alone.rate_error > 1e-12)
+    assert np.array_equal(np.isfinite(together.rate_error), np.isfinite(alone.rate_error))
+    np.testing.assert_allclose(together.rate_error[made], alone.rate_error[made], rtol=0.5)  # an estimate's estimate
+
+
+def _compare(scenes, watchers=None):
+    alone = [integrate(*run) for run in _prepared(scenes, watchers)]
+    together = integrate_batch(_prepared(scenes, watchers))
+    for scene, a, b in zip(scenes, alone, together):
+        _same(a, b, scene.numerics.rtol)
+    return together
+
+
+def test_the_papers_map_runs_together_as_alone():
+    """Wetting and non-wetting drops, small and large, some touching: every ending the map has."""
+    scenes = [_scene(nu, volume) for nu in (5.0, 1.0, -1.0, 20.0) for volume in (0.3, 0.1)]
+    results = _compare(scenes)
+    assert {r.status for r in results} == {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH}
+    assert sum(len(r.transitions) for r in results) > 0  # cases changed degree: they moved between groups
+
+
+def test_fixed_degree_tolerances_profiles_and_t_end_run_together_as_alone():
+    scenes = [
+        _scene(numerics={"discretiser": {"name": "spectral-pressure", "degree": 24}}),
+        _scene(nu=2.0, numerics={"rtol": 1e-7, "atol": 1e-10}),
+        _scene(nu=3.0, run={"profiles": 8}),
+        _scene(nu=4.0, run={"t_end": 0.2}),
+        _scene(nu=-3.0, volume=0.4, x_plus=0.8, run={"observers": ["max-deflection"]}),
+    ]
+    results = _compare(scenes)
+    assert results[3].status == bf.Status.T_END and results[3].t[-1] == pytest.approx(0.2)
+    assert results[2].profile_h.shape[0] > 2
+
+
+def test_cases_that_cannot_share_run_alone_beside_the_batch():
+    finite_volume = _scene(numerics={"discretiser": {"name": "finite-volume", "cells": 40}, "method": "BDF"})
+    batchable = _scene(nu=7.0)
+    system = build_system(finite_volume, build_model(finite_volume))
+    assert not shares(system, run_settings(finite_volume))
+    _compare([finite_volume, batchable])
+
+
+def test_a_case_that_fails_ends_failed_with_its_path_while_the_others_go_on():
+    plugins = load_plugins((str(SUPPORT_PLUGINS / "broken_wetting.py"),))
+    broken = _scene(wetting="breaks-down", plugins=plugins, run={"t_end": 1.0})
+    limited = _scene(nu=2.0, numerics={"max_steps": 12})
+    results = _compare([broken, _scene(nu=6.0), limited])
+    assert results[0].status == bf.Status.FAILED and "breaks-down" in results[0].message
+    assert results[0].t[-1] <= 0.0101 and np.isfinite(results[0].x_plus).all()
+    assert results[1].status == bf.Status.REACHED_X1
+    assert results[2].status == bf.Status.FAILED and "max_steps" in results[2].message
+
+
+class _Interrupts(Observer):
+    """Ctrl-C after a few steps of one case."""
+
+    name = "interrupts"
+
+    def __init__(self, after: int) -> None:
+        super().__init__()
+        self.after, self.seen = after, 0
+
+    def accepted(self, step):
+        self.seen += 1
+        if self.seen >= self.after:
+            raise KeyboardInterrupt
+
+    def value(self):
+        return None
+
+
+def test_ctrl_c_ends_every_running_case_interrupted_with_its_path():
+    scenes = [_scene(nu) for nu in (5.0, 6.0, 7.0)]
+    results = integrate_batch(_prepared(scenes, watchers=[[], [_Interrupts(5)], []]))
+    assert all(r.status == bf.Status.INTERRUPTED for r in results)
+    assert all(len(r.t) > 1 and np.isfinite(r.x_plus).all() for r in results)
