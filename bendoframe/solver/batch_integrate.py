@@ -29,7 +29,7 @@ from bendoframe.solver.batch_cases import COUNTS, CaseRows, fresh_rows
 from bendoframe.solver.batch_radau import BatchRadau
 from bendoframe.solver.blas_threads import one_blas_thread
 from bendoframe.solver.controller import NUMERICAL_ERRORS, Outcome
-from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.events import MeanSpeedWatch, standard_events
 from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import FLOOR
 from bendoframe.solver.integrate import RunKeeping, integrate

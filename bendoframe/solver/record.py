@@ -90,7 +90,6 @@ class Recorder:
     def state(self, system: System, t: float, y: np.ndarray, error: SpatialError | None = None) -> None:
         """Record the state ``y`` of ``system`` at ``t``, with the system's estimate of its
         spatial error there (``error``, if it made one)."""
-        c = self.columns
         xm, xp = system.menisci(y)
         gap, where = system.min_gap(y)
         back, front = (float(np.real(v)) for v in system.meniscus_speeds(t, y))
