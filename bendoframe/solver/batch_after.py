@@ -17,6 +17,7 @@ from bendoframe.interfaces import Status
 from bendoframe.interfaces.observer import Step, Stop
 from bendoframe.solver.controller import terminal_stop
 from bendoframe.solver.events import first_crossing
+from bendoframe.solver.final_state import implausible
 from bendoframe.solver.resolution_control import Review
 
 
@@ -27,7 +28,7 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
 
     rows, cases, systems = group.rows, group.cases, group.systems
     first = group.engine.system
-    moves: list = []
+    moves_out: list = []
     live = np.flatnonzero(~leaving)
     finite = np.all(np.isfinite(rows.y[live]), axis=1)
     for b in live[~finite]:
@@ -37,10 +38,10 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
     for b in live:
         review = reviews[b]
         if review is not None and review.redo:
-            moves.append(_resolve(cases[b], systems[b], float(t_old[b]), y_old[b], review, rows.h[b], leaving, b))
+            moves_out.append(_resolve(cases[b], systems[b], float(t_old[b]), y_old[b], review, rows.h[b], leaving, b))
     live = live[~leaving[live]]
     if not live.size:
-        return moves
+        return moves_out
     t, y = rows.t[live], rows.y[live]
     sub = [systems[b] for b in live]
     gaps, where = first.cases_min_gaps(sub, y)
@@ -55,11 +56,20 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
         fired = 1.0 - xp <= 0.0 or xm <= 0.0 or gaps[k] - case.settings.touch_gap <= 0.0
         if case.rest is not None:
             fired |= case.rest(float(t[k]), system.drop_menisci(y[k]).ravel()) <= 0.0
-        needs_dense = fired or case.observers or case.guard is not None and case.guard.initial is None
+        moves = case.moves
+        needs_dense = fired or moves or case.observers or case.guard is not None and case.guard.initial is None
         dense = dense_of(rows, b) if needs_dense else None
         hit = first_crossing(case.events(), dense, float(t_old[b]), float(t[k]), y[k]) if fired else None
         t_stop = hit[1] if hit else float(t[k])
         state = project(system, float(t[k]), dense(t_stop), float(rows.volume[b])) if hit else y[k]
+        if moves:
+            move = _transition(case, system, moves, dense, float(t_old[b]), t_stop, state, float(t[k]),
+                               float(rows.volume[b]))
+            if move is not None:
+                leaving[b] = True
+                if move[0] is not None:
+                    moves_out.append(move)
+                continue
         stop = _guarded(case, system, state, dense, t_old[b], t_stop, volumes[k] if not hit else None)
         if stop is not None:  # the guard, before the recorder, keeps the step out of the path
             _end(case, state, stop, leaving, b)
@@ -88,11 +98,54 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
         if stop is not None:
             _end(case, state, stop, leaving, b)
         elif review is not None and review.resolution is not None:
-            moves.append(_resolve(case, system, t_stop, state, review, rows.h[b], leaving, b))
+            moves_out.append(_resolve(case, system, t_stop, state, review, rows.h[b], leaving, b))
         elif case.settings.follow_gap:
             rows.rtol[b], rows.atol[b] = case.tolerances(float(gaps[k]))
             rows.newton_tol[b] = group.engine.newton_tolerance(rows.rtol[b])
-    return moves
+    return moves_out
+
+
+def _transition(case, system, moves, dense, t_from: float, t_to: float, y_to: np.ndarray, t_step: float,
+                volume: float):
+    """The first of ``moves`` in (t_from, t_to], carried out as
+    :meth:`~bendoframe.solver.controller.Controller._transition_until` does: ``None`` if none
+    fired; ``(None, ...)`` if the run ended there; else the move to the new system's group
+    (with a step of its own choosing: the strip re-balances)."""
+    from bendoframe.solver.batch_integrate import project
+
+    found = first_crossing(moves, dense, t_from, t_to, y_to)
+    if found is None:
+        return None
+    move, t = found
+    y = project(system, t_step, dense(t), volume)
+    case.kept.recorder.state(system, t, y)  # the path's recorder comes before the other observers
+    stop = _observed(case.observers, Step(t_from, t, y, dense, system, restart=True))
+    if stop is not None:
+        case.y = y
+        case.end(stop)
+        return (None,)
+    reason = implausible(system, y, None, case.settings.touch_gap)
+    if reason is not None:  # a drop merging or leaving from a state no drop can have
+        case.y = y
+        case.end(Stop(Status.FAILED, f"{move.kind} at t={t:.6g}, but {reason}"))
+        return (None,)
+    new, carried, record = move.make(t, y)
+    if new is None:
+        case.y = y
+        case.transitions.append({"t": float(t), "kind": move.kind, **record})
+        case.end(Stop(move.status, record.get("message", "")))
+        return (None,)
+    for observer in case.observers:
+        observer.changing()
+    if case.guard is not None:
+        case.guard.changing()
+    case.transitions.append({"t": float(t), "kind": move.kind, **record})
+    case.system, case.y = new, carried
+    if case.resolution is not None:
+        case.resolution.settle()
+    if case.rest is not None:
+        case.rest.restart(t, new.drop_menisci(carried).ravel())
+    return case, t, carried, np.nan
 
 
 def _reviews(first, rows, cases, systems, live, t_old, spatial_error) -> dict:

@@ -10,8 +10,9 @@ follow the gap. What is rare is done case by case as the controller does it: loc
 event that fired, ending a run, a case's own observers. A case whose review changes its
 resolution leaves its group and joins the group of its new layout, carrying its step, as
 the single run goes on in a new system; a finished case leaves, so no work is spent on it.
-Runs that cannot share (another integrator, a system with state changes or transitions, a
-layout of ``None``) are integrated one at a time by :func:`~bendoframe.solver.integrate.integrate`.
+A train whose drops merge or leave goes on in the group of the system that makes, as a
+run alone goes on in it. Runs that cannot share (another integrator, a system with state
+changes such as a pinning law's, a layout of ``None``) are integrated one at a time by :func:`~bendoframe.solver.integrate.integrate`.
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ def integrate_batch(runs: Sequence[PreparedRun]) -> list[Trajectory]:
 def shares(system: System, settings: RunSettings) -> bool:
     """True when a run can be advanced in a batch."""
     return (system.form == "balance" and settings.method == "Radau" and not system.switches()
-            and not system.transitions() and system.batch_layout() is not None)
+            and system.batch_layout() is not None)
 
 
 @dataclass
@@ -95,7 +96,16 @@ class Case:
         self.y = self.system.y0
 
     def events(self) -> list:
-        return standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
+        """The terminal events of the present system; an end a drop leaves by while others stay
+        (a train's transition) ends nothing (as :meth:`Controller._events`)."""
+        left = {move.status for move in self.moves if move.status is not None}
+        events = standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
+        return [event for event in events if event.status not in left]
+
+    @property
+    def moves(self) -> list:
+        """Where the run goes on in another system (a train's drops merging or leaving)."""
+        return self.system.transitions()
 
     def begin(self) -> Stop | None:
         """What the controller does before the first step; a Stop if the run cannot start."""

@@ -145,3 +145,19 @@ def test_ctrl_c_ends_every_running_case_interrupted_with_its_path():
     results = integrate_batch(_prepared(scenes, watchers=[[], [_Interrupts(5)], []]))
     assert all(r.status == bf.Status.INTERRUPTED for r in results)
     assert all(len(r.t) > 1 and np.isfinite(r.x_plus).all() for r in results)
+
+
+def test_trains_whose_drops_merge_or_leave_run_together_as_alone():
+    """A drop leaving while another stays, and mirrored drops merging: the case goes on in the
+    group of the system its transition makes, as a run alone goes on in it."""
+    plugins = load_plugins((str(SUPPORT_PLUGINS / "end_supports.py"),))
+
+    def train(drops, support):
+        return bf.validate({"drops": [{"volume": v, "x_plus": x} for v, x in drops], "physics": {"bendability": 5.0},
+                            "channel": {"support": support}, "run": {"profiles": 0}}, plugins)
+
+    scenes = [train([(0.1, 0.5), (0.1, 0.9)], "clamped-free"), train([(0.15, 0.3), (0.15, 0.85)], "clamped-clamped"),
+              _scene(nu=5.0)]
+    results = _compare(scenes)
+    kinds = [[e["kind"] for e in r.transitions if e["kind"] != "resolution"] for r in results]
+    assert kinds[0] == ["left"] and kinds[1] == ["merged"]

@@ -28,6 +28,7 @@ from bendoframe_plugins.spectral_pressure.train.strip import StripBuilder, Train
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.model import Model
+from bendoframe.toolkit.effect_terms import EffectTerms
 from bendoframe.toolkit.matching import dry_cubic
 
 
@@ -76,6 +77,14 @@ class SpectralTrainSystem(TrainMoves, TrainBalances, BalanceSystem):
         self.parallel = model.geometry.is_parallel()
         self._h0_value = float(model.geometry.h0(np.array([0.5]))[0])
         self._h0_ends = np.array([self._h0_value, 0.0, self._h0_value, 0.0])
+
+    def batch_layout(self):
+        """Trains of as many drops at one degree, on one support, geometry and wetting law,
+        share a layout (their evaluations are the per-case loop of :class:`BalanceSystem`)."""
+        if EffectTerms.of(self.model) is not None:
+            return None
+        m = self.model
+        return (type(self), self.N, self.K, repr(m.support), repr(m.geometry), repr(m.wetting))
 
     @property
     def y0(self) -> np.ndarray:
