@@ -10,6 +10,7 @@ class EqualAngles(WettingLaw):
     """Laplace pressure -gamma cos(theta) / h at both menisci: w_xxxx = -nu / h (eq. S17)."""
 
     name = "equal-angles"
+    batched = True  # pressures is a formula in the arrays, nu one per row or one for all
 
     def pressure(self, state: MeniscusState) -> float:
         return -state.bendability / state.h

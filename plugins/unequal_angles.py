@@ -38,6 +38,7 @@ class UnequalAngles(WettingLaw):
     """Laplace pressure -nu (cos theta_+- / cos theta_ref) / h, a different angle at each meniscus."""
 
     name = "unequal-angles"
+    batched = True  # pressures is a formula in the arrays, nu one per row or one for all
     Params = UnequalAnglesParams
 
     def __init__(self, params: UnequalAnglesParams | None = None) -> None:

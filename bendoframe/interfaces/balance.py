@@ -4,6 +4,7 @@ the form of the spectral-pressure scheme, advanced by the balance-form BDF and R
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Hashable, Sequence
 
 import numpy as np
 
@@ -67,3 +68,56 @@ class BalanceSystem(System):
     def masses(self, t: float, y: np.ndarray) -> np.ndarray:
         """``Phi(y)`` alone (override when it is cheaper than the whole balance)."""
         return self.balance(t, y)[0]
+
+    # -- many cases of one layout at once ------------------------------------------------
+    # A batch of runs ("cases") advanced in lockstep calls these on its first case, giving
+    # them all; arrays carry a leading case axis. The defaults loop over the single-case
+    # methods, so any balance-form system runs in a batch; a scheme overrides them with one
+    # vectorised evaluation where the cases share its fixed maps.
+
+    def batch_layout(self) -> Hashable | None:
+        """What this system shares with the cases it may be evaluated with (cases with equal
+        keys go through the ``cases_*`` methods together); ``None`` (the default): it is
+        evaluated alone."""
+        return None
+
+    def cases_balances(self, systems: Sequence[BalanceSystem], t: np.ndarray,
+                       y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Phi[b, k], G[b, k], F[b, k])`` = ``systems[b].balances(t[b], y[b])``: ``t`` is
+        (B, K), ``y`` (B, K, n)."""
+        rows = [system.balances(tb, yb) for system, tb, yb in zip(systems, t, y)]
+        return tuple(np.array(part) for part in zip(*rows))
+
+    def cases_jacobians(self, systems: Sequence[BalanceSystem], t: np.ndarray,
+                        y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(dPhi/dy[b], dF/dy[b])`` = ``systems[b].balance_jacobian(t[b], y[b])``: ``t`` is
+        (B,), ``y`` (B, n)."""
+        rows = [system.balance_jacobian(float(tb), yb) for system, tb, yb in zip(systems, t, y)]
+        return tuple(np.array(part) for part in zip(*rows))
+
+    def cases_masses(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``Phi[b]`` = ``systems[b].masses(t[b], y[b])``, (B, n)."""
+        return np.array([system.masses(float(tb), yb) for system, tb, yb in zip(systems, t, y)])
+
+    def cases_holding(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray,
+                      volume: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(y'[b], Phi(y')[b])`` = ``systems[b].holding(t[b], y[b], volume[b])``, or ``None``
+        if any case cannot hold its volume in closed form."""
+        held = [system.holding(float(tb), yb, float(vb)) for system, tb, yb, vb in zip(systems, t, y, volume)]
+        if any(h is None for h in held):
+            return None
+        return np.array([h[0] for h in held]), np.array([h[1] for h in held])
+
+    def cases_min_gaps(self, systems: Sequence[BalanceSystem], y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(gap[b], x[b])`` = ``systems[b].min_gap(y[b])``: the narrowest half-gap and where."""
+        gaps = np.array([system.min_gap(yb) for system, yb in zip(systems, y)], dtype=float).reshape(-1, 2)
+        return gaps[:, 0], gaps[:, 1]
+
+    def cases_speeds(self, systems: Sequence[BalanceSystem], t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``(dx_-/dt, dx_+/dt)[b]`` = ``systems[b].meniscus_speeds(t[b], y[b])``, (B, 2)."""
+        speeds = [system.meniscus_speeds(float(tb), yb) for system, tb, yb in zip(systems, t, y)]
+        return np.array(speeds, dtype=float).reshape(-1, 2)
+
+    def cases_volumes(self, systems: Sequence[BalanceSystem], y: np.ndarray) -> np.ndarray:
+        """``V[b]`` = ``systems[b].volume(y[b])``, (B,)."""
+        return np.array([system.volume(yb) for system, yb in zip(systems, y)], dtype=float)

@@ -11,6 +11,7 @@ a run measures.
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -74,3 +75,18 @@ class Resolvable:
     def at_resolution(self, t: float, y: np.ndarray, resolution: int) -> tuple[System, np.ndarray]:
         """The same model at ``resolution`` and the state ``y`` carried into it: the menisci
         where they are, the drop's volume exactly, the discrete state (meniscus modes) kept."""
+
+    def cases_spatial_errors(self, systems: Sequence[Resolvable], t: np.ndarray,
+                             y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`spatial_error` of each case, ``systems[b]`` at ``(t[b], y[b])``, as arrays
+        ``(rates[B], gap[B], decay[B], made[B])``: ``made[b]`` is False where the estimate is
+        ``None`` (its rates, gap and decay are NaN there). The default loops over the cases;
+        called on the first case, all of one layout."""
+        out = np.full((3, len(systems)), np.nan)
+        made = np.zeros(len(systems), dtype=bool)
+        for b, (system, tb, yb) in enumerate(zip(systems, t, y)):
+            error = system.spatial_error(float(tb), yb)
+            if error is not None:
+                out[:, b] = error.rates, error.gap, error.decay
+                made[b] = True
+        return out[0], out[1], out[2], made

@@ -5,6 +5,7 @@ from __future__ import annotations
 from abc import abstractmethod
 from dataclasses import dataclass
 from enum import Enum
+from typing import ClassVar
 
 import numpy as np
 
@@ -46,6 +47,10 @@ class MeniscusState:
 class WettingLaw(Plugin):
     """The pressure condition at a meniscus (supplement eq. S17: w_xxxx = -nu / h)."""
 
+    #: True when :meth:`pressures` accepts ``bendability`` as an array, one per row (rows of
+    #: many runs of different nu evaluated at once); False: one float for all the rows.
+    batched: ClassVar[bool] = False
+
     @abstractmethod
     def pressure(self, state: MeniscusState) -> float:
         """The dimensionless pressure ``w_xxxx`` just inside the drop at this meniscus.
@@ -55,11 +60,12 @@ class WettingLaw(Plugin):
         """
 
     def pressures(self, side: Side, t: np.ndarray, x: np.ndarray, h: np.ndarray, h_x: np.ndarray,
-                  bendability: float, mode: MeniscusMode | None = None) -> np.ndarray:
+                  bendability: float | np.ndarray, mode: MeniscusMode | None = None) -> np.ndarray:
         """:meth:`pressure` at several states of one meniscus (the stages of a Radau step, a
         Jacobian's complex steps): ``t``, ``x``, ``h``, ``h_x`` are arrays of one length, real
-        or complex. The default builds each :class:`MeniscusState`; a law that is a formula
-        in them may evaluate it on the arrays."""
+        or complex; ``bendability`` is one float, or an array of their length where the law
+        is :attr:`batched`. The default builds each :class:`MeniscusState`; a law that is a
+        formula in them may evaluate it on the arrays."""
         rows = zip(*(np.asarray(a).tolist() for a in (t, x, h, h_x)))  # Python scalars: faster laws
         return np.array([self.pressure(MeniscusState(side=side, x=xk, h=hk, h_x=sk, t=tk,
                                                      bendability=bendability, mode=mode))

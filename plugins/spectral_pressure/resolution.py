@@ -42,7 +42,7 @@ DEGREES = (12, 192)
 ESTIMATED_FROM = 8
 #: Coefficients below this fraction of the largest are round-off (standardChop's plateau).
 PLATEAU = 1e3 * np.finfo(float).eps
-_DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
+DECAY_CAP = 0.9  # q beyond this is no longer geometric convergence: the factor is capped at 9
 _SECANT_STEPS = 4
 _PROBE = 1e-3  # the pressure shift the secant's slope is measured over (the volume is nearly affine in it)
 
@@ -91,7 +91,7 @@ class ChangesDegree(DegreeRungs):
         envelope = np.maximum.accumulate(a[::-1])[::-1]  # the largest coefficient from k on
         if envelope[N] <= PLATEAU * envelope[0]:
             return SpatialError(rates=0.0, gap=0.0, decay=PLATEAU ** (1.0 / N))
-        q = min(_DECAY_CAP, envelope[N] / envelope[N - STEP_DOWN])
+        q = min(DECAY_CAP, envelope[N] / envelope[N - STEP_DOWN])
         factor = q / (1.0 - q)
         lower = self._companion(N - STEP_DOWN)
         y_low = self._carried(y, lower.N)

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 from bendoframe_plugins.spectral_pressure.balances import GalerkinBalances
+from bendoframe_plugins.spectral_pressure.cases import CaseAxis
 from bendoframe_plugins.spectral_pressure.galerkin import galerkin_maps
 from bendoframe_plugins.spectral_pressure.hysteresis import PinnedMenisci
 from bendoframe_plugins.spectral_pressure.initial_state import flattest_state
@@ -49,7 +50,7 @@ from bendoframe.toolkit.effect_terms import EffectTerms
 from bendoframe.toolkit.matching import dry_cubic
 
 
-class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, ChangesDegree, BalanceSystem):
+class SpectralPressureSystem(CaseAxis, StripMaps, GalerkinBalances, PinnedMenisci, ChangesDegree, BalanceSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 

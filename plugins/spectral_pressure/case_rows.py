@@ -1,0 +1,154 @@
+"""The spectral-pressure scheme's strip and balances on many rows at once, the rows states of
+many cases of one layout (:meth:`.cases.CaseAxis.batch_layout`).
+
+The cases share the degree, the support, the geometry and the wetting law, so the Galerkin
+maps, the support's rows and the undeformed gap are those of the layout's first system
+``s`` for every row; the bendability nu enters per row, through the mobility 1 / (3 |nu|)
+(eq. S13) and the wetting law's pressure (eq. S17). Each function is the single-case one of
+:class:`.strip.StripMaps` or :class:`.balances.GalerkinBalances` with a leading row axis, real
+or complex (the Jacobian's complex steps), and no effects or pinned menisci (such a case has
+no layout and is evaluated alone).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from bendoframe_plugins.spectral_pressure.strip import CUBIC_ENDS
+
+from bendoframe.interfaces import Side
+
+_STEP = 1e-30  # complex step: exact to round-off whatever its size
+#: The two end rows: (row of y, side, node of its pressure, index of its h in the ends).
+END_ROWS = ((Side.MINUS, 0, 0), (Side.PLUS, -1, 2))
+
+
+class RowStrips(NamedTuple):
+    """The strip of each row: drop length (R,), h at the quadrature points (R, Q), (h, h_x) at
+    x_- and x_+ (R, 4), the support's cubic (R, 4) and the Galerkin maps of p (R, 2Q + 6)."""
+
+    length: np.ndarray
+    h: np.ndarray
+    ends: np.ndarray
+    c: np.ndarray
+    mapped: np.ndarray
+
+
+def row_strips(s, y: np.ndarray) -> RowStrips:
+    """w = l^4 I4[p] + the cubic the support's conditions fix (eq. S16), h = h0 + w, for
+    every row of ``y`` (R, N + 3): :meth:`.strip.StripMaps._gaps` without effects."""
+    N, Q, R = s.N, s.zq.size, y.shape[0]
+    xm, xp = y[:, N + 1], y[:, N + 2]
+    length, systems, drops = s.support.many(xm, xp)
+    l4 = length**4
+    mapped = y[:, : N + 1] @ s.p_maps.T
+    rhs = s.support.rhs - l4[:, None] * (drops @ mapped[:, 2 * Q + 2 :, None])[:, :, 0]
+    c = np.linalg.solve(systems, rhs[:, :, None])[:, :, 0]  # one stacked LU for every row
+    h = l4[:, None] * mapped[:, :Q] + c @ s.powers.T
+    ends = c @ CUBIC_ENDS.T
+    ends[:, 2:] += l4[:, None] * mapped[:, 2 * Q + 2 : 2 * Q + 4]
+    ends[:, 1::2] *= (1.0 / length)[:, None]
+    if s.parallel:
+        return RowStrips(length, h + s._h0_value, ends + s._h0_ends, c, mapped)
+    x = xm[:, None] + length[:, None] * s.zq
+    at = np.stack([xm, xm + length], axis=1).ravel()  # as the single case: x_+ = x_- + l
+    h = h + s._h0(x.ravel()).reshape(R, Q)
+    ends = ends + np.stack([s._h0(at), s._h0(at, 1)], axis=1).reshape(R, 4)
+    return RowStrips(length, h, ends, c, mapped)
+
+
+def law_pressures(s, side: Side, t, x, h, h_x, bendability: np.ndarray, per_case: int) -> np.ndarray:
+    """The wetting law's pressure (eq. S17) at each row, nu per row: in one call where the law
+    is ``batched``, else one call per case (its ``per_case`` consecutive rows share its nu)."""
+    law = s.model.wetting
+    if law.batched:
+        pressure = law.pressures(side, t, x, h, h_x, bendability, None)
+    else:
+        chunks = [slice(r, r + per_case) for r in range(0, x.shape[0], per_case)]
+        pressure = np.concatenate([np.asarray(law.pressures(side, t[k], x[k], h[k], h_x[k],
+                                                            float(bendability[k.start]), None)) for k in chunks])
+    return s._finite(pressure, side, t, x, h, h_x)
+
+
+def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray,
+                 per_case: int) -> tuple[np.ndarray, np.ndarray, RowStrips, np.ndarray]:
+    """``(Phi, F, strips, tested)`` at every row (``mobility``, ``bendability``, ``t`` per row):
+    the tested mass balances (eq. S26) and the wetting law's rows (eq. S17), as
+    :meth:`.balances.GalerkinBalances._rows`; ``tested`` is h against the tests and frame weights."""
+    N, Q = s.N, s.zq.size
+    g = row_strips(s, y)
+    h = g.h
+    tested = h @ s.h_tests
+    phi = np.zeros(y.shape, dtype=h.dtype)
+    force = np.zeros(y.shape, dtype=h.dtype)
+    phi[:, : N + 1] = g.length[:, None] * tested[:, : N + 1]
+    minus_flux = (mobility / g.length)[:, None] * (h * h * h * g.mapped[:, Q : 2 * Q])
+    force[:, : N + 1] = -(minus_flux @ s.test_z)
+    for row, (side, j, e) in zip((N + 1, N + 2), END_ROWS):
+        law = law_pressures(s, side, t, y[:, row], g.ends[:, e], g.ends[:, e + 1], bendability, per_case)
+        force[:, row] = y[:, j if j >= 0 else N] - law
+    return phi, force, g, tested
+
+
+def frames(s, tested: np.ndarray) -> np.ndarray:
+    """The frame matrices G (R, n, n): the tested frame weights in the columns of x_-, x_+."""
+    N, R = s.N, tested.shape[0]
+    frame = np.zeros((R, N + 3, N + 3), dtype=tested.dtype)
+    frame[:, : N + 1, N + 1 :] = tested[:, N + 1 :].reshape(R, 2, N + 1).transpose(0, 2, 1)
+    return frame
+
+
+def row_speeds(s, mobility: np.ndarray, y: np.ndarray, g: RowStrips | None = None) -> np.ndarray:
+    """(dx_-/dt, dx_+/dt) = q / h at each meniscus, q = -h^3 p_x / (3 |nu|) (eq. S18), (R, 2)."""
+    g = g if g is not None else row_strips(s, y)
+    h = g.ends[:, ::2]
+    p_x = (y[:, : s.N + 1] @ s.cheb.diff_end.T) / g.length[:, None]
+    q = -mobility[:, None] * h**3 * p_x
+    return q / h
+
+
+def pressure_slopes(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray):
+    """d p_law / dh and d p_law / dh_x at each meniscus of each row, by complex steps through
+    the law: two arrays (R, 2), column 0 at x_-, 1 at x_+."""
+    N, R = s.N, y.shape[0]
+    dh, dhx = np.empty((R, 2)), np.empty((R, 2))
+    for k, (side, _, e) in enumerate(END_ROWS):
+        x = np.tile(y[:, N + 1 + k], 2)
+        h = np.concatenate([g.ends[:, e] + 1j * _STEP, g.ends[:, e].astype(complex)])
+        h_x = np.concatenate([g.ends[:, e + 1].astype(complex), g.ends[:, e + 1] + 1j * _STEP])
+        slopes = law_pressures(s, side, np.tile(t, 2), x, h, h_x, np.tile(bendability, 2), 1).imag / _STEP
+        dh[:, k], dhx[:, k] = slopes[:R], slopes[R:]
+    return dh, dhx
+
+
+def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray):
+    """``(dPhi/dy, dF/dy)`` (R, n, n) at every row, as :meth:`.balances.GalerkinBalances.balance_jacobian`:
+    the pressure columns from the strip's affine response to p, the menisci's by complex step."""
+    N, Q, R = s.N, s.zq.size, y.shape[0]
+    g = row_strips(s, y)
+    length, systems, drops = s.support.many(y[:, N + 1], y[:, N + 2])
+    l4 = length**4
+    c_p = np.linalg.solve(systems, -l4[:, None, None] * (drops @ s.cheb.int4_end))  # (R, 4, N + 1)
+    cubic_p = s.c_maps @ c_p
+    h_p = l4[:, None, None] * s.I4q + cubic_p[:, :Q]
+    to_x = np.stack([np.ones(R), 1.0 / length, np.ones(R), 1.0 / length], axis=1)
+    ends_p = (cubic_p[:, Q:] + l4[:, None, None] * s.p_maps[2 * Q : 2 * Q + 4]) * to_x[:, :, None]
+    phi_y = np.zeros((R, N + 3, N + 3))
+    force_y = np.zeros((R, N + 3, N + 3))
+    phi_y[:, : N + 1, : N + 1] = length[:, None, None] * (s.test.T @ h_p)
+    h, p_z = g.h, g.mapped[:, Q : 2 * Q]
+    flux_p = (3.0 * h**2 * p_z)[:, :, None] * h_p + (h**3)[:, :, None] * s.Dq
+    force_y[:, : N + 1, : N + 1] = -(mobility / length)[:, None, None] * (s.test_z.T @ flux_p)
+    dh, dhx = pressure_slopes(s, t, y, g, bendability)
+    for k, (_, j, e) in enumerate(END_ROWS):
+        force_y[:, N + 1 + k, : N + 1] = -(dh[:, k, None] * ends_p[:, e] + dhx[:, k, None] * ends_p[:, e + 1])
+        force_y[:, N + 1 + k, j if j >= 0 else N] += 1.0
+    stepped = np.repeat(y[:, None, :].astype(complex), 2, axis=1)  # (R, 2, n): a step in x_-, then in x_+
+    stepped[:, 0, N + 1] += 1j * _STEP
+    stepped[:, 1, N + 2] += 1j * _STEP
+    phi_c, force_c, _, _ = row_balances(s, np.repeat(mobility, 2), np.repeat(bendability, 2), np.repeat(t, 2),
+                                        stepped.reshape(2 * R, N + 3), 2)
+    phi_y[:, :, N + 1 :] = (phi_c.imag / _STEP).reshape(R, 2, N + 3).transpose(0, 2, 1)
+    force_y[:, :, N + 1 :] = (force_c.imag / _STEP).reshape(R, 2, N + 3).transpose(0, 2, 1)
+    return phi_y, force_y
