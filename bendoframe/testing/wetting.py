@@ -104,6 +104,22 @@ def check_together(law: WettingLaw, eps: float = 1e-20) -> None:
                 f"they differ: {a[:3]} against {b[:3]}")
 
 
+def check_nu_per_row(law: WettingLaw) -> None:
+    """A ``batched`` law's ``pressures`` with one nu per row (rows of many runs at once) is
+    ``pressure`` state by state, each with its own nu."""
+    states = _meniscus_states(law)
+    for key in dict.fromkeys((s.side, s.mode) for s in states):
+        group = [s for s in states if (s.side, s.mode) == key]
+        t, x, h, h_x, nu = (np.array([getattr(s, name) for s in group])
+                            for name in ("t", "x", "h", "h_x", "bendability"))
+        together = np.asarray(law.pressures(*key[:1], t, x, h, h_x, nu, key[1]), dtype=complex)
+        alone = np.array([complex(law.pressure(s)) for s in group])
+        # the same formula on arrays: they differ by rounding only, ~1e-16 relative
+        assert together.shape == alone.shape and np.all(np.abs(together - alone) <= 1e-13 * (1.0 + np.abs(alone))), (
+            f"expected pressures({key[0].value}, ...) with one nu per row (the law is batched) to be "
+            f"pressure() state by state; they differ: {together[:3]} against {alone[:3]}")
+
+
 def check_window(law: PinningLaw) -> None:
     """A pinning law's window has p_r <= p_a (theta_a >= theta_r; the examples are wetting)."""
     for state in (s for s in _meniscus_states(law) if s.bendability > 0.0):
@@ -158,6 +174,8 @@ def wetting_checks(cls: type[WettingLaw], params: dict[str, Any] | None, runs: R
         ("is_holomorphic_in_h", lambda: check_holomorphic(law())),
         ("gives_the_same_pressures_on_arrays", lambda: check_together(law())),
     ]
+    if cls.batched:
+        named.append(("takes_nu_per_row", lambda: check_nu_per_row(law())))
     if issubclass(cls, PinningLaw):
         named.append(("orders_its_pinning_window", lambda: check_window(law())))
     return named + [

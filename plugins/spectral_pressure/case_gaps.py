@@ -23,9 +23,9 @@ def dry_values(s, y: np.ndarray, g: RowStrips) -> tuple[np.ndarray, np.ndarray]:
 
 
 def quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray):
-    """The real roots of a d^2 + b d + c in each row (a may vanish), as
-    :func:`.narrowest_gap.quadratic_roots`: ``(roots (R, 2), real (R, 2))``, the roots
-    arbitrary (finite) where ``real`` is False."""
+    """The real roots of a d^2 + b d + c for each entry of the arrays (a may vanish), as
+    :func:`.narrowest_gap.quadratic_roots`: ``(roots, real)``, the arrays' shape with a last
+    axis of two, the roots arbitrary (finite) where ``real`` is False."""
     linear = a == 0.0
     lone = -c / np.where(b == 0.0, 1.0, b)
     disc = b * b - 4.0 * a * c
@@ -33,8 +33,8 @@ def quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray):
     q = -0.5 * (b + np.copysign(np.sqrt(np.where(two, disc, 0.0)), b))  # no cancellation
     first = np.where(linear, lone, q / np.where(linear, 1.0, a))
     second = c / np.where(q == 0.0, 1.0, q)
-    real = np.stack([two | (linear & (b != 0.0)), two & (q != 0.0)], axis=1)
-    return np.where(real, np.stack([first, second], axis=1), 0.0), real
+    real = np.stack([two | (linear & (b != 0.0)), two & (q != 0.0)], axis=-1)
+    return np.where(real, np.stack([first, second], axis=-1), 0.0), real
 
 
 def row_min_gaps(s, y: np.ndarray, g: RowStrips | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -42,23 +42,23 @@ def row_min_gaps(s, y: np.ndarray, g: RowStrips | None = None) -> tuple[np.ndarr
     N, R = s.N, y.shape[0]
     g = g if g is not None else row_strips(s, y)
     xm, xp = y[:, N + 1], y[:, N + 2]
-    c_minus, c_plus = dry_values(s, y, g)
     i = np.argmin(g.h, axis=1)
-    heights = [g.h[np.arange(R), i], g.ends[:, 0], g.ends[:, 2]]
-    places = [xm + g.length * s.zq[i], xm, xp]
-    kept = [np.ones(R, dtype=bool)] * 3
-    for cm, x0, a, b in ((c_minus, xm, np.zeros(R), xm), (c_plus, xp, xp, np.ones(R))):
-        roots, real = quadratic_roots(cm[:, 3] / 2.0, cm[:, 2], cm[:, 1])
-        xs = np.stack([a, b, x0 + roots[:, 0], x0 + roots[:, 1]], axis=1)
-        inside = np.concatenate([np.ones((R, 2), dtype=bool), real], axis=1) & (a[:, None] <= xs) & (xs <= b[:, None])
-        xs = np.where(inside, xs, x0[:, None])  # outside its stretch: a finite stand-in, discarded
-        h0 = s._h0_value if s.parallel else s._h0(xs.ravel()).reshape(R, 4)
-        d = xs - x0[:, None]
-        c0, c1, c2, c3 = (cm[:, k, None] for k in range(4))
-        heights.append(h0 + c0 + d * (c1 + d * (c2 / 2.0 + d * c3 / 6.0)))
-        places.append(xs)
-        kept.append(inside)
-    heights = np.where(np.column_stack(kept), np.column_stack(heights), np.inf)
-    places = np.column_stack(places)
+    drop_h = np.stack([g.h[np.arange(R), i], g.ends[:, 0], g.ends[:, 2]], axis=1)
+    drop_x = np.stack([xm + g.length * s.zq[i], xm, xp], axis=1)
+    # both dry cubics at once, axis 1 the side: x_- on 0 <= x <= x_-, x_+ on x_+ <= x <= 1
+    cm = np.stack(dry_values(s, y, g), axis=1)  # (R, side, w .. w_xxx)
+    x0 = np.stack([xm, xp], axis=1)
+    a, b = np.stack([np.zeros(R), xp], axis=1), np.stack([xm, np.ones(R)], axis=1)
+    roots, real = quadratic_roots(cm[:, :, 3] / 2.0, cm[:, :, 2], cm[:, :, 1])  # w' = 0: (R, side, root)
+    xs = np.concatenate([a[:, :, None], b[:, :, None], x0[:, :, None] + roots], axis=2)  # (R, side, 4)
+    inside = (np.concatenate([np.ones((R, 2, 2), dtype=bool), real], axis=2)
+              & (a[:, :, None] <= xs) & (xs <= b[:, :, None]))
+    xs = np.where(inside, xs, x0[:, :, None])  # outside its stretch: a finite stand-in, discarded
+    h0 = s._h0_value if s.parallel else s._h0(xs.ravel()).reshape(R, 2, 4)
+    d = xs - x0[:, :, None]
+    c0, c1, c2, c3 = (cm[:, :, k, None] for k in range(4))
+    dry_h = np.where(inside, h0 + c0 + d * (c1 + d * (c2 / 2.0 + d * c3 / 6.0)), np.inf)
+    heights = np.concatenate([drop_h, dry_h.reshape(R, 8)], axis=1)
+    places = np.concatenate([drop_x, xs.reshape(R, 8)], axis=1)
     gap = heights.min(axis=1)
     return gap, np.where(heights == gap[:, None], places, np.inf).min(axis=1)  # ties: the smaller x, as min() of pairs

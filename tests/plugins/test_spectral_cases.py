@@ -158,6 +158,12 @@ def test_masses_volumes_speeds_gaps_and_holding_equal_the_loop(layouts, name):
     for systems, t, y in layouts[name]:
         first = systems[0]
         _close(first.cases_masses(systems, t, y), BalanceSystem.cases_masses(first, systems, t, y), first.N)
+        # masses are holomorphic (complex_step): a complex step in x_- gives their slope in it
+        stepped = y.astype(complex)
+        stepped[:, first.N + 1] += 1e-30j
+        slope = first.cases_masses(systems, t, stepped).imag
+        _close(slope, BalanceSystem.cases_masses(first, systems, t, stepped).imag, first.N)
+        _close(slope, 1e-30 * BalanceSystem.cases_jacobians(first, systems, t, y)[0][:, :, first.N + 1], first.N)
         _close(first.cases_volumes(systems, y), BalanceSystem.cases_volumes(first, systems, y), first.N)
         _speeds_close(systems, t, y)
         _gaps_close(systems, y)

@@ -293,6 +293,25 @@ def test_rejects_a_wetting_law_whose_array_form_is_another_law() -> None:
         named_check("wetting", Hasty, "gives_the_same_pressures_on_arrays")()
 
 
+def test_rejects_a_batched_law_that_takes_one_nu_for_all_rows() -> None:
+    from bendoframe.interfaces import WettingLaw
+
+    class FirstNu(WettingLaw):
+        """-nu / h, declared batched, but its array form uses the first row's nu for every row."""
+
+        name = "first-nu"
+        batched = True
+
+        def pressure(self, state):
+            return -state.bendability / state.h
+
+        def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+            return -np.ravel(bendability)[0] / np.asarray(h)
+
+    with pytest.raises(AssertionError, match="one nu per row"):
+        named_check("wetting", FirstNu, "takes_nu_per_row")()
+
+
 def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
     from bendoframe.interfaces import Geometry
 
