@@ -11,6 +11,7 @@ a run measures.
 from __future__ import annotations
 
 from abc import abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -53,16 +54,6 @@ class Resolvable:
     #: The smallest and largest resolution the scheme accepts.
     resolution_range: tuple[int, int]
 
-    def cases_spatial_errors(self, systems, t: np.ndarray, y: np.ndarray):
-        """``systems[b].spatial_error(t[b], y[b])`` for cases of one layout, as arrays
-        ``(rates[B], gap[B], decay[B], made[B])``; ``made`` is false (the others NaN) where
-        the system makes no estimate."""
-        out = np.full((4, len(systems)), np.nan)
-        for b, (s, tb, yb) in enumerate(zip(systems, t, y)):
-            error = s.spatial_error(float(tb), yb)
-            out[:, b] = (np.nan, np.nan, np.nan, 0.0) if error is None else (error.rates, error.gap, error.decay, 1.0)
-        return out[0], out[1], out[2], out[3] == 1.0
-
     def coarsest_above(self, n: float) -> int:
         """The coarsest resolution the scheme offers at or above ``n`` (a scheme with a ladder
         of its own, whose maps are built once per rung, overrides this)."""
@@ -84,3 +75,18 @@ class Resolvable:
     def at_resolution(self, t: float, y: np.ndarray, resolution: int) -> tuple[System, np.ndarray]:
         """The same model at ``resolution`` and the state ``y`` carried into it: the menisci
         where they are, the drop's volume exactly, the discrete state (meniscus modes) kept."""
+
+    def cases_spatial_errors(self, systems: Sequence[Resolvable], t: np.ndarray,
+                             y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`spatial_error` of each case, ``systems[b]`` at ``(t[b], y[b])``, as arrays
+        ``(rates[B], gap[B], decay[B], made[B])``: ``made[b]`` is False where the estimate is
+        ``None`` (its rates, gap and decay are NaN there). The default loops over the cases;
+        called on the first case, all of one layout."""
+        out = np.full((3, len(systems)), np.nan)
+        made = np.zeros(len(systems), dtype=bool)
+        for b, (system, tb, yb) in enumerate(zip(systems, t, y)):
+            error = system.spatial_error(float(tb), yb)
+            if error is not None:
+                out[:, b] = error.rates, error.gap, error.decay
+                made[b] = True
+        return out[0], out[1], out[2], made

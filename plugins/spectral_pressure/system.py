@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 from bendoframe_plugins.spectral_pressure.balances import GalerkinBalances
+from bendoframe_plugins.spectral_pressure.cases import CaseAxis
 from bendoframe_plugins.spectral_pressure.galerkin import galerkin_maps
 from bendoframe_plugins.spectral_pressure.hysteresis import PinnedMenisci
 from bendoframe_plugins.spectral_pressure.initial_state import flattest_state
@@ -49,7 +50,7 @@ from bendoframe.toolkit.effect_terms import EffectTerms
 from bendoframe.toolkit.matching import dry_cubic
 
 
-class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, ChangesDegree, BalanceSystem):
+class SpectralPressureSystem(CaseAxis, StripMaps, GalerkinBalances, PinnedMenisci, ChangesDegree, BalanceSystem):
     """State ``y = (p_0 .. p_N, x_-, x_+)``; rows 0..N the tested masses, N + 1 and N + 2
     the pressures at x_- and x_+."""
 
@@ -163,12 +164,6 @@ class SpectralPressureSystem(StripMaps, GalerkinBalances, PinnedMenisci, Changes
         if self._last_gap is None or self._last_gap[0] != key:
             self._last_gap = (key, narrowest_gap(self, y))
         return self._last_gap[1]
-
-    def batch_layout(self):
-        if self.effects is not None or self.modes is not None:
-            return None
-        m = self.model
-        return (type(self), self.N, repr(m.support), repr(m.geometry), repr(m.wetting))
 
     def extra_events(self) -> list[Event]:
         """The effects' terminal events (evaporated, ...), and ``pinned`` for a trapped drop."""
