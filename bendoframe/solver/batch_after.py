@@ -18,13 +18,14 @@ from bendoframe.interfaces.observer import Step, Stop
 from bendoframe.solver.controller import terminal_stop
 from bendoframe.solver.events import first_crossing
 from bendoframe.solver.final_state import implausible
+from bendoframe.solver.gap_tolerance import FLOOR
 from bendoframe.solver.resolution_control import Review
 
 
 def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.ndarray) -> list:
     """Carry out what follows the step of every case of ``group`` not ``leaving`` (a mask the
     cases that end or move are added to); the moves to other groups, ``(case, t, y, step)``."""
-    from bendoframe.solver.batch_integrate import dense_of, project, spatial_error
+    from bendoframe.solver.batch_integrate import spatial_error
 
     rows, cases, systems = group.rows, group.cases, group.systems
     first = group.engine.system
@@ -48,61 +49,90 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
     speeds = first.cases_speeds(sub, t, y)
     volumes = first.cases_volumes(sub, y)
     deflection = gaps - np.asarray(first.model.geometry.h0(where), dtype=float)
+    menisci = np.array([s.menisci(yk) for s, yk in zip(sub, y)])
+    touch = np.array([cases[b].settings.touch_gap for b in live])
+    # the events' values at the step's end (their thresholds); the rest watch is per case
+    reached = (menisci[:, 1] >= 1.0) | (menisci[:, 0] <= 0.0) | (gaps <= touch)
+    follow = []
     for k, b in enumerate(live):
         case, system = cases[b], systems[b]
-        xm, xp = system.menisci(y[k])
         review = reviews[b]
         error = None if review is None else review.error
-        fired = 1.0 - xp <= 0.0 or xm <= 0.0 or gaps[k] - case.settings.touch_gap <= 0.0
+        fired = bool(reached[k])
         if case.rest is not None:
-            fired |= case.rest(float(t[k]), system.drop_menisci(y[k]).ravel()) <= 0.0
-        moves = case.moves
-        needs_dense = fired or moves or case.observers or case.guard is not None and case.guard.initial is None
-        dense = dense_of(rows, b) if needs_dense else None
-        hit = first_crossing(case.events(), dense, float(t_old[b]), float(t[k]), y[k]) if fired else None
-        t_stop = hit[1] if hit else float(t[k])
-        state = project(system, float(t[k]), dense(t_stop), float(rows.volume[b])) if hit else y[k]
-        if moves:
-            move = _transition(case, system, moves, dense, float(t_old[b]), t_stop, state, float(t[k]),
-                               float(rows.volume[b]))
-            if move is not None:
-                leaving[b] = True
-                if move[0] is not None:
-                    moves_out.append(move)
+            positions = menisci[k] if case.one_drop else system.drop_menisci(y[k]).ravel()
+            fired |= case.rest(float(t[k]), positions) <= 0.0
+        if fired or case.moves or case.observers or (case.guard is not None and case.guard.initial is None):
+            state, t_stop, done = _carefully(case, system, rows, b, float(t_old[b]), float(t[k]), y[k], fired,
+                                             error, leaving, moves_out)
+            if done:
                 continue
-        stop = _guarded(case, system, state, dense, t_old[b], t_stop, volumes[k] if not hit else None)
-        if stop is not None:  # the guard, before the recorder, keeps the step out of the path
-            _end(case, state, stop, leaving, b)
-            continue
-        if hit:
-            case.kept.recorder.state(system, t_stop, state, error)
-        else:
+        else:  # nothing fired, nothing watches: the path's values are the group's
+            t_stop, state = float(t[k]), y[k]
+            if case.guard is not None and system.conserves_volume and \
+                    abs(volumes[k] / case.guard.initial - 1.0) > case.guard.limit:
+                _end(case, state, _guarded(case, system, state, None, t_old[b], t_stop, volumes[k]), leaving, b)
+                continue
             resolution = math.nan if system.resolution is None else float(system.resolution)
             rates, gap_error = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
-            case.kept.recorder.row(system, (t_stop, xm, xp, float(speeds[k, 0]), float(speeds[k, 1]), float(volumes[k]),
-                                            float(gaps[k]), float(where[k]), float(deflection[k]), resolution, rates,
-                                            gap_error), state)
-        step = Step(float(t_old[b]), t_stop, state, dense, system, error=error)
-        stop = _observed(case.observers, step)
-        if stop is not None:
-            _end(case, state, stop, leaving, b)
-            continue
-        case.y = state
-        if hit:
-            _end(case, state, terminal_stop(system, case.settings, hit[0], t_stop, state), leaving, b)
-            continue
+            case.kept.recorder.row(system, (t_stop, float(menisci[k, 0]), float(menisci[k, 1]), float(speeds[k, 0]),
+                                            float(speeds[k, 1]), float(volumes[k]), float(gaps[k]), float(where[k]),
+                                            float(deflection[k]), resolution, rates, gap_error), state)
         if rows.t[b] >= rows.t_bound[b]:
             _end(case, state, Stop(Status.T_END), leaving, b)
             continue
-        stop = _observed(case.kept.limits, step)
+        stop = _observed(case.kept.limits, Step(float(t_old[b]), t_stop, state, None, system))
         if stop is not None:
             _end(case, state, stop, leaving, b)
         elif review is not None and review.resolution is not None:
             moves_out.append(_resolve(case, system, t_stop, state, review, rows.h[b], leaving, b))
         elif case.settings.follow_gap:
-            rows.rtol[b], rows.atol[b] = case.tolerances(float(gaps[k]))
-            rows.newton_tol[b] = group.engine.newton_tolerance(rows.rtol[b])
+            follow.append(k)
+    _retune(group, cases, live[follow], gaps[follow])
     return moves_out
+
+
+def _carefully(case, system, rows, b: int, t_old: float, t: float, y: np.ndarray, fired: bool, error,
+               leaving, moves_out) -> tuple[np.ndarray, float, bool]:
+    """The step of a case that an event may end, a transition change, or observers watch, as
+    the controller takes it: ``(the state, its time, whether the case is done with here)``."""
+    from bendoframe.solver.batch_integrate import dense_of, project
+
+    dense = dense_of(rows, b)
+    hit = first_crossing(case.events(), dense, t_old, t, y) if fired else None
+    t_stop = hit[1] if hit else t
+    state = project(system, t, dense(t_stop), float(rows.volume[b])) if hit else y
+    if case.moves:
+        move = _transition(case, system, case.moves, dense, t_old, t_stop, state, t, float(rows.volume[b]))
+        if move is not None:
+            leaving[b] = True
+            if move[0] is not None:
+                moves_out.append(move)
+            return state, t_stop, True
+    stop = _guarded(case, system, state, dense, t_old, t_stop, None)
+    if stop is not None:  # the guard, before the recorder, keeps the step out of the path
+        _end(case, state, stop, leaving, b)
+        return state, t_stop, True
+    case.kept.recorder.state(system, t_stop, state, error)
+    stop = _observed(case.observers, Step(t_old, t_stop, state, dense, system, error=error))
+    if stop is not None:
+        _end(case, state, stop, leaving, b)
+        return state, t_stop, True
+    if hit:
+        _end(case, state, terminal_stop(system, case.settings, hit[0], t_stop, state), leaving, b)
+        return state, t_stop, True
+    return state, t_stop, False
+
+
+def _retune(group, cases, rows_of: np.ndarray, gaps: np.ndarray) -> None:
+    """The tolerances of the cases at ``rows_of`` for the gaps they close to (:mod:`~bendoframe.solver.gap_tolerance`)."""
+    if not rows_of.size:
+        return
+    rows = group.rows
+    base = np.array([(cases[b].settings.rtol, cases[b].settings.atol) for b in rows_of])
+    factor = np.where(gaps >= 0.5, 1.0, np.maximum(FLOOR, gaps / (1.0 - gaps)))
+    rows.rtol[rows_of], rows.atol[rows_of] = base[:, 0] * factor, base[:, 1] * factor
+    rows.newton_tol[rows_of] = group.engine.newton_tolerance(rows.rtol[rows_of])
 
 
 def _transition(case, system, moves, dense, t_from: float, t_to: float, y_to: np.ndarray, t_step: float,

@@ -91,6 +91,7 @@ class Case:
         s = self.settings
         self.rest = (None if s.rest_speed is None else
                      MeanSpeedWatch(self.system.drop_menisci(self.system.y0).ravel(), s.rest_speed, resolved=s.atol))
+        self.one_drop = len(self.system.model.drops) == 1
         self.counts = np.zeros(len(COUNTS), dtype=np.int64)
         self.start = time.perf_counter()
         self.y = self.system.y0
@@ -234,8 +235,12 @@ class Batch:
             leaving[b] = True
         moves = after_step(self, group, t_old, y_old, leaving)
         group.keep(~leaving)
-        for case, t, y, step in moves:
-            self._enter([case], np.array([t]), y[None, :], np.array([step]))
+        joining: dict = {}
+        for move in moves:  # the cases that go on at one new layout join its group together
+            joining.setdefault(move[0].system.batch_layout(), []).append(move)
+        for together in joining.values():
+            cases, t, y, step = zip(*together)
+            self._enter(list(cases), np.array(t), np.array(y), np.array(step))
 
 
 def spatial_error(rates: float, gap: float, decay: float, made: bool) -> SpatialError | None:
