@@ -20,6 +20,7 @@ from bendoframe.toolkit.matching import transport_polynomial
 #: Values and z-derivatives of (1, z, z^2, z^3) at z = 1: (w, w_z, w_zz, w_zzz) of the cubic there.
 TAYLOR_AT_1 = np.array([[1.0, 1.0, 1.0, 1.0], [0.0, 1.0, 2.0, 3.0], [0.0, 0.0, 2.0, 6.0], [0.0, 0.0, 0.0, 6.0]])
 _DERIVATIVES_AT_0 = np.array([1.0, 1.0, 2.0, 6.0])  # d^j/dz^j z^j = j! at z = 0
+_EXPONENTS = np.arange(4)
 
 
 class SupportRows:
@@ -57,17 +58,10 @@ class SupportRows:
         return length, out[:16].reshape(4, 4), out[16:].reshape(4, 4)
 
     def many(self, x_minus: np.ndarray, x_plus: np.ndarray):
-        """:meth:`__call__` for several pairs of menisci at once: ``(l[k], system[k], drop[k])``
-        (the monomials by products, as there: a general power costs ten times more)."""
+        """:meth:`__call__` for several pairs of menisci at once: ``(l[k], system[k], drop[k])``."""
         length = x_plus - x_minus
-        i1 = 1.0 / length
-        i2 = i1 * i1
-        inverse = np.stack([np.ones_like(i1), i1, i2, i2 * i1], axis=1)  # (k, l^-j)
-        powers = []
-        for d in (-x_minus, 1.0 - x_plus):
-            d2 = d * d
-            powers.append(np.stack([np.ones_like(d), d, d2, d2 * d], axis=1))  # (k, d^j)
-        monomials = np.stack(powers, axis=1)[:, :, :, None] * inverse[:, None, None, :]  # (k, end, d^j, l^-m)
+        dry = np.stack([-x_minus, 1.0 - x_plus], axis=1)[:, :, None] ** _EXPONENTS  # (k, end, d^j)
+        monomials = dry[:, :, :, None] * ((1.0 / length)[:, None] ** _EXPONENTS)[:, None, None, :]
         out = monomials.reshape(-1, 32) @ self._table
         return length, out[:, :16].reshape(-1, 4, 4), out[:, 16:].reshape(-1, 4, 4)
 
