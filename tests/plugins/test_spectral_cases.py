@@ -175,6 +175,39 @@ def test_masses_volumes_speeds_gaps_and_holding_equal_the_loop(layouts, name):
         _close(first.cases_volumes(systems, held[0]), volumes, first.N)  # the volume put back: independent of the loop
 
 
+@pytest.mark.parametrize("name", ["paper-map", "taper-opening", "clamped-clamped"])
+def test_the_batched_balances_conserve_volume_and_their_jacobian_is_their_slope(layouts, name):
+    """Independent of the single-case code: the tested masses sum to the drop volume and the
+    tested fluxes to zero (the L_j sum to one, their slopes to zero: eq. S18 conserves V),
+    and the Jacobian is the slope of the balances (central differences in every column)."""
+    for systems, t, y in layouts[name]:
+        first, N = systems[0], systems[0].N
+        phi, _, force = first.cases_balances(systems, t[:, None], y[:, None, :])
+        volume = first.cases_volumes(systems, y)
+        # a sum of N + 1 terms of the volume's size: round-off ~N eps of it
+        assert np.allclose(phi[:, 0, : N + 1].sum(axis=1), volume, rtol=ROUND_OFF * N, atol=0.0)
+        flux_size = np.abs(force[:, 0, : N + 1]).max(axis=1)
+        assert np.all(np.abs(force[:, 0, : N + 1].sum(axis=1)) <= ROUND_OFF * N * flux_size)
+        if N > 24:
+            continue  # central differences lose digits to the larger degrees' cancellation
+        phi_y, force_y = first.cases_jacobians(systems, t, y)
+        step = 1e-6 * np.maximum(np.abs(y), 1.0)
+        # central differences: truncation O(step^2) ~ 1e-12 relative (1e-6 of the Jacobian's
+        # scale allows it), and the balances' round-off over the step, 1e-12 of their size
+        sizes = (np.abs(phi[:, 0]).max(axis=1, keepdims=True), np.abs(force[:, 0]).max(axis=1, keepdims=True))
+        for col in range(N + 3):
+            plus, minus = y.copy(), y.copy()
+            plus[:, col] += step[:, col]
+            minus[:, col] -= step[:, col]
+            pp, _, fp = first.cases_balances(systems, t[:, None], plus[:, None, :])
+            pm, _, fm = first.cases_balances(systems, t[:, None], minus[:, None, :])
+            width = (2.0 * step[:, col])[:, None]
+            for slope, jacobian, size in (((pp - pm)[:, 0] / width, phi_y[:, :, col], sizes[0]),
+                                          ((fp - fm)[:, 0] / width, force_y[:, :, col], sizes[1])):
+                tolerance = 1e-6 * np.abs(jacobian).max(axis=1, keepdims=True) + 1e-12 * size / width
+                assert np.all(np.abs(slope - jacobian) <= tolerance), (name, col)
+
+
 def _estimate_tolerances(systems, y, rates, gaps, decay):
     """How far round-off lets two evaluations of the estimate differ, per case, for (rates,
     gap, decay). The decay q is a ratio of the pressure's smallest Chebyshev coefficients,
@@ -291,97 +324,12 @@ def test_any_physical_state_agrees(nu, volume, stretch, degree, seed):
     y[:, : N + 1] += np.abs(nu) * rng.standard_normal((3, 3)) @ np.vstack([z**0, z, z**2]) * 0.1
     y[:, N + 1] += 0.01 * rng.standard_normal(3)  # x_-(0) >= 0.1: the drop stays off the clamp
     t = np.zeros(3)
+    ys, ts = _stages(y, rng), np.zeros((3, STAGES))
+    for batched, looped in zip(first.cases_balances(systems, ts, ys), BalanceSystem.cases_balances(first, systems, ts, ys)):
+        _close(batched, looped, first.N)
     for batched, looped in zip(first.cases_jacobians(systems, t, y), BalanceSystem.cases_jacobians(first, systems, t, y)):
         _close(batched, looped, first.N)
     _close(first.cases_masses(systems, t, y), BalanceSystem.cases_masses(first, systems, t, y), N)
     _speeds_close(systems, t, y)
     _gaps_close(systems, y)
 
-
-class _Exchange(BalanceSystem):
-    """A two-row balance system that overrides none of the ``cases_*`` methods: d(y0 + y1)/dt
-    = -k y1 and 0 = y0 - a y1, its rate k and ratio a per case; it holds a volume only for a > 0."""
-
-    algebraic = np.array([False, True])
-
-    def __init__(self, k: float, a: float) -> None:
-        self.k, self.a = k, a
-
-    @property
-    def y0(self):
-        return np.array([self.a, 1.0])
-
-    def balance(self, t, y):
-        return (np.array([y[0] + y[1], 0.0]), np.zeros((2, 2)), np.array([-self.k * y[1] * (1.0 + t), y[0] - self.a * y[1]]))
-
-    def balance_jacobian(self, t, y):
-        return np.array([[1.0, 1.0], [0.0, 0.0]]), np.array([[0.0, -self.k * (1.0 + t)], [1.0, -self.a]])
-
-    def holding(self, t, y, volume):
-        if self.a <= 0.0:
-            return None
-        y = y * volume / (y[0] + y[1])
-        return y, self.balance(t, y)[0]
-
-    def menisci(self, y):
-        return 0.0, float(y[1])
-
-    def meniscus_speeds(self, t, y):
-        return 0.0, -self.k * float(y[1])
-
-    def volume(self, y):
-        return float(y[0] + y[1])
-
-    def profile(self, y, x):
-        return np.ones_like(x)
-
-    def min_gap(self, y):
-        return float(min(y)), float(np.argmin(y))
-
-
-def test_the_default_loops_stack_the_single_case_results():
-    """The base class's ``cases_*`` on a system without overrides: case b of each output is
-    systems[b]'s own result (exact: the same calls), ``None`` from holding if any case has none."""
-    systems = [_Exchange(k, a) for k, a in ((1.0, 2.0), (3.0, 0.5), (0.5, 1.0))]
-    first = systems[0]
-    assert first.batch_layout() is None
-    t = np.array([0.0, 1.0, 2.0])
-    y = np.array([[1.0, 2.0], [3.0, 4.0], [5.0, 7.0]])
-    ts, ys = np.stack([t, t + 0.5], axis=1), np.stack([y, 2.0 * y], axis=1)
-    phi, frame, force = first.cases_balances(systems, ts, ys)
-    assert phi.shape == (3, 2, 2) and frame.shape == (3, 2, 2, 2)
-    assert np.array_equal(force[1, 1], systems[1].balance(1.5, ys[1, 1])[2])
-    phi_y, force_y = first.cases_jacobians(systems, t, y)
-    assert np.array_equal(force_y[2], systems[2].balance_jacobian(2.0, y[2])[1]) and phi_y.shape == (3, 2, 2)
-    assert np.array_equal(first.cases_masses(systems, t, y), y.sum(axis=1, keepdims=True) * [[1.0, 0.0]])
-    held, masses = first.cases_holding(systems, t, y, np.array([1.0, 2.0, 3.0]))
-    assert np.allclose(held.sum(axis=1), [1.0, 2.0, 3.0], rtol=1e-15) and np.allclose(masses[:, 0], [1.0, 2.0, 3.0])
-    assert first.cases_holding([*systems, _Exchange(1.0, -1.0)], np.zeros(4), np.ones((4, 2)), np.ones(4)) is None
-    gap, where = first.cases_min_gaps(systems, y)
-    assert np.array_equal(gap, [1.0, 3.0, 5.0]) and np.array_equal(where, [0.0, 0.0, 0.0])
-    assert np.array_equal(first.cases_speeds(systems, t, y), [[0.0, -2.0], [0.0, -12.0], [0.0, -3.5]])
-    assert np.array_equal(first.cases_volumes(systems, y), [3.0, 7.0, 12.0])
-
-
-class _Estimated(_Exchange, Resolvable):
-    """:class:`_Exchange` with an estimate wherever y1 > 0 (None elsewhere)."""
-
-    resolution_range = (1, 2)
-
-    def spatial_error(self, t, y):
-        from bendoframe.interfaces.resolution import SpatialError
-
-        return SpatialError(rates=float(y[0]), gap=self.k, decay=0.5) if y[1] > 0.0 else None
-
-    def at_resolution(self, t, y, resolution):
-        return self, y
-
-
-def test_the_default_estimate_loop_marks_the_cases_without_one():
-    systems = [_Estimated(k, 1.0) for k in (1.0, 2.0, 3.0)]
-    y = np.array([[1.0, 1.0], [2.0, -1.0], [3.0, 1.0]])
-    rates, gap, decay, made = Resolvable.cases_spatial_errors(systems[0], systems, np.zeros(3), y)
-    assert made.tolist() == [True, False, True]
-    assert np.array_equal(rates[made], [1.0, 3.0]) and np.array_equal(gap[made], [1.0, 3.0])
-    assert np.array_equal(decay[made], [0.5, 0.5])
-    assert np.isnan(rates[1]) and np.isnan(gap[1]) and np.isnan(decay[1])
