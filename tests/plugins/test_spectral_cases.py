@@ -4,7 +4,8 @@ Every ``cases_*`` method of :class:`SpectralPressureSystem` evaluates many cases
 in one vectorised pass; each must give what the loop over the cases' own single-case methods
 gives (the base classes' defaults), on states taken from real runs: the paper's map (nu in
 {-5, -1, 1, 5, 20}, V in {0.1, 0.3, 0.6}, x_+(0) in {0.5, 0.7}), a tapered channel each way,
-a clamped-clamped strip and unequal contact angles, at the degrees error control chooses.
+a tabulated channel profile, a clamped-clamped strip and unequal contact angles, at the
+degrees error control chooses.
 
 Tolerances: the two sides compute the same formulas with the summation order of a matrix
 product changed (a stacked product against a matrix-vector one) and a stacked LU for 4 x 4
@@ -77,6 +78,8 @@ CHANNELS = {
                       {"channel": {"geometry": {"name": "linear-taper", "alpha": 0.3}}}),
     "taper-closing": ([(5.0, 0.3, 0.7), (-1.0, 0.2, 0.6)],
                       {"channel": {"geometry": {"name": "linear-taper", "alpha": -0.3}}}),
+    "profile": ([(5.0, 0.3, 0.7), (-2.0, 0.2, 0.6)],
+                {"channel": {"geometry": {"name": "profile", "points": [[0.0, 1.0], [0.5, 1.08], [1.0, 1.1]]}}}),
     "clamped-clamped": ([(5.0, 0.2, 0.6), (-5.0, 0.2, 0.7), (20.0, 0.1, 0.5)], {"channel": {"support": "clamped-clamped"}}),
     "unequal-angles": ([(5.0, 0.3, 0.7), (-1.0, 0.3, 0.5)],
                        {"physics": {"wetting": {"name": "unequal-angles", "theta_minus": 30.0, "theta_plus": 40.0,
