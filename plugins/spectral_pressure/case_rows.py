@@ -20,8 +20,11 @@ from bendoframe_plugins.spectral_pressure.strip import CUBIC_ENDS
 from bendoframe.interfaces import Side
 
 _STEP = 1e-30  # complex step: exact to round-off whatever its size
-#: The two end rows: (row of y, side, node of its pressure, index of its h in the ends).
-END_ROWS = ((Side.MINUS, 0, 0), (Side.PLUS, -1, 2))
+
+
+def end_rows(N: int) -> tuple[tuple[int, Side, int, int], ...]:
+    """The wetting law's two rows: (row of y, side, node of its end pressure, index of its h in the ends)."""
+    return (N + 1, Side.MINUS, 0, 0), (N + 2, Side.PLUS, N, 2)
 
 
 class RowStrips(NamedTuple):
@@ -85,9 +88,9 @@ def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray
     phi[:, : N + 1] = g.length[:, None] * tested[:, : N + 1]
     minus_flux = (mobility / g.length)[:, None] * (h * h * h * g.mapped[:, Q : 2 * Q])
     force[:, : N + 1] = -(minus_flux @ s.test_z)
-    for row, (side, j, e) in zip((N + 1, N + 2), END_ROWS):
+    for row, side, j, e in end_rows(N):
         law = law_pressures(s, side, t, y[:, row], g.ends[:, e], g.ends[:, e + 1], bendability, per_case)
-        force[:, row] = y[:, j if j >= 0 else N] - law
+        force[:, row] = y[:, j] - law
     return phi, force, g, tested
 
 
@@ -113,8 +116,8 @@ def pressure_slopes(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray):
     the law: two arrays (R, 2), column 0 at x_-, 1 at x_+."""
     N, R = s.N, y.shape[0]
     dh, dhx = np.empty((R, 2)), np.empty((R, 2))
-    for k, (side, _, e) in enumerate(END_ROWS):
-        x = np.tile(y[:, N + 1 + k], 2)
+    for k, (row, side, _, e) in enumerate(end_rows(N)):
+        x = np.tile(y[:, row], 2)
         h = np.concatenate([g.ends[:, e] + 1j * _STEP, g.ends[:, e].astype(complex)])
         h_x = np.concatenate([g.ends[:, e + 1].astype(complex), g.ends[:, e + 1] + 1j * _STEP])
         slopes = law_pressures(s, side, np.tile(t, 2), x, h, h_x, np.tile(bendability, 2), 1).imag / _STEP
@@ -141,9 +144,9 @@ def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarra
     flux_p = (3.0 * h**2 * p_z)[:, :, None] * h_p + (h**3)[:, :, None] * s.Dq
     force_y[:, : N + 1, : N + 1] = -(mobility / length)[:, None, None] * (s.test_z.T @ flux_p)
     dh, dhx = pressure_slopes(s, t, y, g, bendability)
-    for k, (_, j, e) in enumerate(END_ROWS):
-        force_y[:, N + 1 + k, : N + 1] = -(dh[:, k, None] * ends_p[:, e] + dhx[:, k, None] * ends_p[:, e + 1])
-        force_y[:, N + 1 + k, j if j >= 0 else N] += 1.0
+    for k, (row, _, j, e) in enumerate(end_rows(N)):
+        force_y[:, row, : N + 1] = -(dh[:, k, None] * ends_p[:, e] + dhx[:, k, None] * ends_p[:, e + 1])
+        force_y[:, row, j] += 1.0
     stepped = np.repeat(y[:, None, :].astype(complex), 2, axis=1)  # (R, 2, n): a step in x_-, then in x_+
     stepped[:, 0, N + 1] += 1j * _STEP
     stepped[:, 1, N + 2] += 1j * _STEP
