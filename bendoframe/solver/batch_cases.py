@@ -82,8 +82,8 @@ class CaseRows:
                            for f in fields(self)})
 
     def count(self, name: str, rows, amount=1) -> None:
-        """Add ``amount`` to the count ``name`` of the cases at ``rows``."""
-        np.add.at(self.counts[:, COUNTS.index(name)], rows, amount)
+        """Add ``amount`` to the count ``name`` of the cases at ``rows`` (distinct rows)."""
+        self.counts[rows, COUNTS.index(name)] += amount
 
 
 def fresh_rows(system: BalanceSystem, systems: list[BalanceSystem], t: np.ndarray, y: np.ndarray,

@@ -167,6 +167,8 @@ class Group:
 
     def keep(self, keep: np.ndarray) -> None:
         """Drop the cases not in ``keep`` (a mask), adding their work to their totals."""
+        if keep.all():
+            return
         for b in np.flatnonzero(~keep):
             self.cases[b].counts += self.rows.counts[b]
         self.rows = self.rows.take(np.flatnonzero(keep))
