@@ -132,9 +132,9 @@ def factorised(case: Case):
     return (lu_r, piv_r), (lu_c, piv_c)
 
 
-def export(case: Case, path: Path) -> None:
+def exported(case: Case) -> dict[str, np.ndarray]:
     """The degree's constants, the case and Python's results, in the order the C reads them."""
-    s, N, Q = case.system, case.degree, case.system.zq.size
+    s, N = case.system, case.degree
     times = case.t + case.h * C
     phis, frames, forces = s.balances(times, case.stages)
     phi_n = s.balance(case.t, case.y)[0]
@@ -151,11 +151,43 @@ def export(case: Case, path: Path) -> None:
         "py_force": forces, "py_dz": dz, "test": s.test, "Dq": s.Dq, "I4q": s.I4q, "int4_end": s.cheb.int4_end,
         "c_maps": s.c_maps, "py_phi_y": phi_y, "py_force_y": force_y,
     }
-    lines = [f"N {N} Q {Q}"]
+    return {name: np.array(value, dtype=float) for name, value in arrays.items()}
+
+
+def write(arrays: dict[str, np.ndarray], degree: int, path: Path) -> None:
+    """``N .. Q ..``, then one line per array: its name, its size and its values (row-major)."""
+    lines = [f"N {degree} Q {arrays['powers'].shape[0]}"]
     for name, value in arrays.items():
-        flat = np.ascontiguousarray(value, dtype=float).ravel()
-        lines.append(f"{name} {flat.size} " + " ".join(f"{v:.17g}" for v in flat))
+        lines.append(f"{name} {value.size} " + " ".join(f"{v:.17g}" for v in value.ravel()))
     path.write_text("\n".join(lines) + "\n")
+
+
+def exported_balances(arrays: dict[str, np.ndarray], N: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stages' (Phi, G's columns x_-, x_+, F) from the exported arrays alone, as the C
+    computes them: the export holds everything the balances use (eqs. S13, S16, S17, S26)."""
+    Y, Q = arrays["Y"], arrays["powers"].shape[0]
+    mobility, nu = arrays["scalars"][:2]
+    xm, xp = Y[:, N + 1], Y[:, N + 2]
+    length, powers = xp - xm, np.arange(4)
+    dry = np.stack([-xm, 1.0 - xp], axis=1)[:, :, None] ** powers  # d^j at each end
+    monomials = dry[:, :, :, None] * ((1.0 / length)[:, None] ** powers)[:, None, None, :]
+    out = monomials.reshape(-1, 32) @ arrays["table"]
+    system, drop = out[:, :16].reshape(-1, 4, 4), out[:, 16:].reshape(-1, 4, 4)
+    l4 = length**4
+    mapped = Y[:, : N + 1] @ arrays["p_maps"].T
+    rhs = arrays["support_rhs"] - l4[:, None] * np.einsum("kij,kj->ki", drop, mapped[:, 2 * Q + 2 :])
+    cubic = np.linalg.solve(system, rhs[:, :, None])[:, :, 0]
+    h = l4[:, None] * mapped[:, :Q] + cubic @ arrays["powers"].T + arrays["h0_ends"][0]
+    ends = cubic @ arrays["cubic_ends"].T
+    ends[:, 2:] += l4[:, None] * mapped[:, 2 * Q + 2 : 2 * Q + 4]
+    ends[:, 1::2] /= length[:, None]
+    ends += arrays["h0_ends"]
+    tested = h @ arrays["h_tests"]
+    phi, force = np.zeros_like(Y), np.zeros_like(Y)
+    phi[:, : N + 1] = length[:, None] * tested[:, : N + 1]
+    force[:, : N + 1] = -((mobility / length)[:, None] * h**3 * mapped[:, Q : 2 * Q]) @ arrays["test_z"]
+    force[:, N + 1], force[:, N + 2] = Y[:, 0] + nu / ends[:, 0], Y[:, N] + nu / ends[:, 2]
+    return phi, tested[:, N + 1 :].reshape(-1, 2, N + 1).transpose(0, 2, 1), force
 
 
 def python_parts(case: Case, rounds: int, calls: int) -> dict[str, float]:
@@ -294,7 +326,7 @@ def measure_degree(degree: int, exe: Path, build: Path, args) -> Measured:
     Jacobian must agree with Python's."""
     case = case_at(degree)
     data = build / f"case_{degree}.txt"
-    export(case, data)
+    write(exported(case), degree, data)
     checks, compiled = compiled_parts(exe, data, args.rounds, args.calls)
     for name in ("phi", "force", "frame", "phi_y", "force_y"):
         if not checks[name] <= BALANCE_TOL:

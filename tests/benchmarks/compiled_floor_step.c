@@ -1,16 +1,18 @@
 /* The compiled floor of one Radau IIA step's arithmetic for one case of the spectral-pressure
  * scheme: the three stages' balances (Phi, G, F), the LU factorisations of gamma M - h J and
- * lambda M - h J, their back-substitutions, and one simplified-Newton iteration's algebra,
- * the same arithmetic as GalerkinBalances.balances (plugins/spectral_pressure/balances.py)
- * and BalanceRadau._factorise/_newton (bendoframe/solver/balance_radau.py) for one case.
+ * lambda M - h J, their back-substitutions, one simplified-Newton iteration's algebra and the
+ * Jacobian (M, J): the arithmetic of GalerkinBalances.balances and balance_jacobian
+ * (plugins/spectral_pressure/balances.py) and of BalanceRadau._factorise and _newton
+ * (bendoframe/solver/balance_radau.py), for parallel walls and the equal-angles law.
  *
  *     step DATA ROUNDS CALLS
  *
  * DATA is written by compiled_floor.py: the degree-N constants, one real state's stage values,
  * its matrices and Python's results. Prints "check NAME relative-difference" against Python,
  * then "time NAME microseconds" (CPU time per call, median of ROUNDS rounds of CALLS calls).
- * Compiled with -DHAVE_LAPACK it also times LAPACK's dgetrf/zgetrf/dgetrs/zgetrs.
- * Matrices are row-major; equation numbers are the supplement's (Bradley et al. 2019).
+ * Compiled with -DHAVE_LAPACK it also times LAPACK's dgetrf/zgetrf/dgetrs/zgetrs. One stage's
+ * balances are in compiled_floor_balance.h (real and complex). Matrices are row-major; the
+ * equation numbers are the supplement's (Bradley, Box, Hewitt & Vella 2019).
  */
 #include <complex.h>
 #include <math.h>
@@ -36,7 +38,7 @@ static struct {
 
 /* work shared by the timed parts */
 static double phis[K][MAXN], frames[K][MAXN][2], forces[K][MAXN], dZ[K][MAXN];
-static double phi_y[MAXN * MAXN], force_y[MAXN * MAXN];
+static double jac_phi_y[MAXN * MAXN], jac_force_y[MAXN * MAXN]; /* d Phi/dy, dF/dy */
 static double real_m[MAXN * MAXN], lu_r[MAXN * MAXN];
 static cplx cplx_m[MAXN * MAXN], lu_c[MAXN * MAXN];
 static int piv_r[MAXN], piv_c[MAXN];
@@ -160,20 +162,20 @@ static void jacobian(const double *y) {
         const double h2 = h[q] * h[q], a = 3.0 * h2 * p_z[q], b = h2 * h[q];
         for (int j = 0; j < N1; j++) flux_p[q][j] = a * h_p[q][j] + b * c.Dq[q * N1 + j];
     }
-    memset(phi_y, 0, sizeof(double) * n * n);
-    memset(force_y, 0, sizeof(double) * n * n);
+    memset(jac_phi_y, 0, sizeof(double) * n * n);
+    memset(jac_force_y, 0, sizeof(double) * n * n);
     for (int q = 0; q < Q; q++)  /* l test^T h_p and -(mobility / l) test_z^T flux_p */
         for (int i = 0; i < N1; i++) {
             const double ti = length * c.test[q * N1 + i], tzi = -mobility * inv * c.test_z[q * N1 + i];
             for (int j = 0; j < N1; j++) {
-                phi_y[i * n + j] += ti * h_p[q][j];
-                force_y[i * n + j] += tzi * flux_p[q][j];
+                jac_phi_y[i * n + j] += ti * h_p[q][j];
+                jac_force_y[i * n + j] += tzi * flux_p[q][j];
             }
         }
     /* the end rows' pressure columns: e_j - d(-nu/h)/dh dh/dp, the law's slope nu / h^2 */
     for (int j = 0; j < N1; j++) {
-        force_y[(N + 1) * n + j] = -nu / (ends[0] * ends[0]) * ends_p[0][j] + (j == 0);
-        force_y[(N + 2) * n + j] = -nu / (ends[2] * ends[2]) * ends_p[2][j] + (j == N);
+        jac_force_y[(N + 1) * n + j] = -nu / (ends[0] * ends[0]) * ends_p[0][j] + (j == 0);
+        jac_force_y[(N + 2) * n + j] = -nu / (ends[2] * ends[2]) * ends_p[2][j] + (j == N);
     }
     /* the menisci's columns: one complex-step evaluation each (exact to round-off) */
     const double step = 1e-30;
@@ -183,11 +185,11 @@ static void jacobian(const double *y) {
         yc[col] = CMPLX(y[col], step);
         balance_cplx(yc, phi_c, frame_c, force_c, NULL);
         for (int i = 0; i < n; i++) {
-            phi_y[i * n + col] = cimag(phi_c[i]) / step;
-            force_y[i * n + col] = cimag(force_c[i]) / step;
+            jac_phi_y[i * n + col] = cimag(phi_c[i]) / step;
+            jac_force_y[i * n + col] = cimag(force_c[i]) / step;
         }
     }
-    sink += phi_y[0];
+    sink += jac_phi_y[0];
 }
 
 static void jacobian_at_y_n(void) { jacobian(c.y_n); }
@@ -399,8 +401,8 @@ static void check(void) {
     for (int k = 0; k < K; k++) memcpy(flat + k * n, dZ[k], sizeof(double) * n);
     printf("check dZ %.3e\n", relative(flat, c.py_dz, K * n));
     jacobian(c.y_n);
-    printf("check phi_y %.3e\n", relative(phi_y, c.py_phi_y, n * n));
-    printf("check force_y %.3e\n", relative(force_y, c.py_force_y, n * n));
+    printf("check phi_y %.3e\n", relative(jac_phi_y, c.py_phi_y, n * n));
+    printf("check force_y %.3e\n", relative(jac_force_y, c.py_force_y, n * n));
 #ifdef HAVE_LAPACK
     double mine[MAXN];
     for (int i = 0; i < n; i++) mine[i] = c.phi_n[i];
