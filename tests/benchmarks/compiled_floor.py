@@ -68,6 +68,7 @@ class Case:
 
 
 def scene(degree: int | None = None, t_end: float | None = None):
+    """The reference scene, at a fixed ``degree`` (else the run chooses) and ``t_end``."""
     data = {key: dict(value) for key, value in REFERENCE.items()}
     if degree is not None:
         data["numerics"] = {"discretiser": {"name": "spectral-pressure", "degree": degree}}
@@ -97,8 +98,8 @@ def case_at(degree: int) -> Case:
     stages = np.array([bf.run_scene(scene(degree, T_CASE + ci * h)).y_final for ci in C])
     s = scene(degree)
     system = build_system(s, build_model(s))
-    if not system.parallel or system.effects is not None or system.modes is not None:
-        raise SystemExit("compiled_floor: the kernel carries parallel walls, no effects, no pinning")
+    if not system.parallel or system.effects is not None or system.model.wetting.name != "equal-angles":
+        raise SystemExit("compiled_floor: the kernel carries parallel walls, no effects, the equal-angles law")
     y = np.array(run.y_final)
     phi_y, force_y = system.balance_jacobian(T_CASE, y)
     mass = phi_y + system.balance(T_CASE, y)[1]
@@ -278,7 +279,7 @@ ROWS = (("balances", "three stages' balances (Phi, G, F)"), ("lu_real", "LU, rea
         ("solve_complex", "back-substitution, complex"),
         ("algebra", "Newton algebra (eigen-transform, 2 solves, back)"),
         ("iteration", "Newton iteration (balances + algebra)"), ("jacobian", "Jacobian (M, J)"),
-        ("lapack_lu_real", "LU, real: LAPACK dgetrf (C: the system's liblapack)"),
+        ("lapack_lu_real", "LU, real: LAPACK dgetrf (C: -llapack)"),
         ("lapack_lu_complex", "LU, complex: LAPACK zgetrf"), ("lapack_solve_real", "back-substitution, real: dgetrs"),
         ("lapack_solve_complex", "back-substitution, complex: zgetrs"))
 #: The Python parts the LAPACK rows compare with (scipy's LAPACK calls are those parts).
@@ -311,6 +312,9 @@ def table(measured: list[Measured], stats: dict, steps_at: dict[int, int], pytho
         f"default run: {steps} steps ({', '.join(f'{k} at N = {d}' for d, k in sorted(steps_at.items()))}); "
         + ", ".join(f"{k} {stats[k]} ({stats[k] / steps:.2f}/step)" for k in
                     ("rhs_evaluations", "jacobian_evaluations", "lu_decompositions", "newton_iterations")),
+        ("run = iterations (B3 + A) + (evaluations - 3 iterations) B3 / 3 + LU / 2 (LU_r + LU_c) + steps S_r"
+         " + Jacobians Jac, B3 the three stages' balances, A the Newton algebra, S_r the real solve; each"
+         " degree's parts weighted by its share of the steps"),
         f"counted arithmetic, compiled:                 {floor / steps:8.1f} us/step {floor / 1e3:7.3f} ms/run",
         f"counted arithmetic, Python (same counts):     {python / steps:8.1f} us/step {python / 1e3:7.3f} ms/run",
         (f"measured Python run (median CPU of run_scene): {python_run * 1e6 / steps:7.1f} us/step "
