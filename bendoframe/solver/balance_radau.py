@@ -83,6 +83,39 @@ class BalanceRadau(BalanceNorms, HoldsVolume, OverflowingIterates):
         self._last: CollocationDense | None = None
         self._h_old = self._error_old = None
 
+    @classmethod
+    def from_state(cls, system: BalanceSystem, t: float, y: np.ndarray, t_bound: float, rtol: float, atol: float,
+                   *, h: float, balance: tuple, volume: float, jacobian: tuple | None, mass: np.ndarray | None,
+                   lu_h: float | None,
+                   rate: float | None, fresh: bool, last: CollocationDense | None,
+                   history: tuple[float | None, float | None], overflow: str | None) -> BalanceRadau:
+        """The integrator part-way through a run, from the state another integrator of this
+        algorithm kept (a batch handing one case over): its time, state, next step,
+        tolerances, balance ``(Phi, G, F)`` at ``(t, y)``, volume, matrices ``(dPhi/dy, dF/dy)``
+        and the Newton mass matrix M made with them, the step their factorisations are for, Newton's rate, the last step's polynomial,
+        the controller's last step and error, and what overflowed last. Nothing is evaluated
+        but the factorisations the state had."""
+        self = cls.__new__(cls)
+        self.system, self.t, self.y, self.t_bound = system, float(t), np.array(y, dtype=float), float(t_bound)
+        self._measure_on(system, rtol, atol)
+        self._differential = (~self.algebraic).astype(float)
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+        self.rejected_steps = self.newton_failures = self.newton_iterations = 0
+        self.newton_tol = self.newton_tolerance(rtol)
+        self.phi, self.frame, self.force = balance
+        self._volume, self.h, self._fresh, self._rate, self._last = volume, float(h), fresh, rate, last
+        self._h_old, self._error_old = history
+        self._overflow = overflow
+        self._jacobian = self._matrices = self._lu = None
+        if jacobian is not None:
+            self._jacobian = jacobian
+            self._matrices, self._mass_rows = (mass, jacobian[1]), mass[self._rows]
+            if lu_h is not None:
+                self._lu = (lu_h, *self._factorise(lu_h))
+                self.nlu -= 2  # the state had them: counted where they were made
+        return self
+
     @staticmethod
     def newton_tolerance(rtol: float) -> float:
         """The Newton tolerance of scipy's Radau (Hairer & Wanner's): a fraction of the local

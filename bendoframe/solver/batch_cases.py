@@ -39,6 +39,7 @@ class CaseRows:
     atol: np.ndarray
     newton_tol: np.ndarray
     mass: np.ndarray
+    phi_y: np.ndarray
     force_y: np.ndarray
     has_jac: np.ndarray
     fresh: np.ndarray
@@ -61,7 +62,7 @@ class CaseRows:
     @classmethod
     def empty(cls, n: int) -> CaseRows:
         """No case, for states of ``n`` entries."""
-        shapes = {"y": (n,), "phi": (n,), "frame": (n, n), "force": (n,), "mass": (n, n), "force_y": (n, n),
+        shapes = {"y": (n,), "phi": (n,), "frame": (n, n), "force": (n,), "mass": (n, n), "phi_y": (n, n), "force_y": (n, n),
                   "inv_real": (n, n), "inv_cplx": (n, n), "last_y": (n,), "last_powers": (3, n),
                   "last_Z": (3, n), "counts": (len(COUNTS),)}
         kinds = {"has_jac": bool, "fresh": bool, "has_last": bool, "inv_cplx": complex, "counts": np.int64,
@@ -109,7 +110,7 @@ def fresh_rows(system: BalanceSystem, systems: list[BalanceSystem], t: np.ndarra
     counts[:, 0] = np.where(np.isnan(first_step), 2, 1)  # the balance at the start, and the first step's
     return CaseRows(
         t=t.copy(), t_bound=t_bound.copy(), y=y.copy(), h=h, phi=phi, frame=frame, force=force, volume=volume,
-        rtol=rtol.copy(), atol=atol.copy(), newton_tol=newton_tol(rtol), mass=zeros, force_y=zeros.copy(),
+        rtol=rtol.copy(), atol=atol.copy(), newton_tol=newton_tol(rtol), mass=zeros, phi_y=zeros.copy(), force_y=zeros.copy(),
         has_jac=np.zeros(B, bool), fresh=np.zeros(B, bool), lu_h=nan.copy(), inv_real=zeros.copy(),
         inv_cplx=zeros.astype(complex), rate=nan.copy(), has_last=np.zeros(B, bool), last_t=nan.copy(),
         last_h=nan.copy(), last_y=np.zeros((B, n)), last_powers=np.zeros((B, 3, n)), last_Z=np.zeros((B, 3, n)),

@@ -26,10 +26,11 @@ import numpy as np
 from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.interfaces.resolution import SpatialError
+from bendoframe.solver.balance_radau import BalanceRadau
 from bendoframe.solver.batch_cases import COUNTS, CaseRows, fresh_rows
 from bendoframe.solver.batch_radau import BatchRadau
 from bendoframe.solver.blas_threads import one_blas_thread
-from bendoframe.solver.controller import NUMERICAL_ERRORS, Outcome
+from bendoframe.solver.controller import NUMERICAL_ERRORS, Controller, Outcome
 from bendoframe.solver.events import MeanSpeedWatch, standard_events
 from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import FLOOR
@@ -39,6 +40,10 @@ from bendoframe.solver.radau_iia import CollocationDense
 from bendoframe.solver.record import Trajectory
 from bendoframe.solver.resolution_control import ResolutionControl
 from bendoframe.solver.settings import RunSettings
+from bendoframe.solver.steppers import NDFStepper
+
+#: A group that has held one case for this many ticks hands it over to a run alone.
+ALONE_TICKS = 2
 
 #: What :func:`integrate_batch` takes for each run: the arguments of :func:`integrate`.
 PreparedRun = tuple[System, RunSettings, Sequence[Observer], ResolutionControl | None]
@@ -151,6 +156,7 @@ class Group:
         self.rows = CaseRows.empty(system.y0.size)
         self.cases: list[Case] = []
         self.systems: list[System] = []
+        self.alone = 0  # ticks in a row with one case
 
     def add(self, cases: list[Case], t: np.ndarray, y: np.ndarray, first_step: np.ndarray) -> None:
         """Start ``cases`` at ``(t, y)``, as a fresh stepper starts (a step of ``first_step``
@@ -221,6 +227,23 @@ class Batch:
             for case in cases:
                 case.stop = Stop(Status.FAILED, f"{type(exc).__name__} at t={float(t[0]):.6g}: {exc}")
 
+    def _hand_over(self, group: Group) -> None:
+        """The one case of ``group`` goes on alone, to its end, with the single run's stepper
+        and controller made from its state (a tick of one case costs about three of its steps
+        alone): the same algorithm, so the same decisions."""
+        case, rows = group.cases[0], group.rows
+        y = rows.y[0].copy()
+        controller = Controller(case.system, case.settings, observers=case.kept.own + list(case.watchers),
+                                limits=case.kept.limits, resolution=case.resolution)
+        controller.rest, controller.transitions = case.rest, case.transitions
+        stepper = NDFStepper(stepper_of(rows, 0, case.system))
+        group.keep(np.zeros(1, bool))
+        outcome = controller.go_on(stepper, y)
+        case.counts += np.array([outcome.stats.get(name, 0) for name in COUNTS])
+        case.system, case.y, case.stop = outcome.system, outcome.y_final, Stop(outcome.status, outcome.message)
+        if outcome.status is Status.INTERRUPTED:
+            raise KeyboardInterrupt  # the others end interrupted too
+
     def _tick(self, group: Group) -> None:
         """One accepted step of every case of ``group``, and what follows it."""
         from bendoframe.solver.batch_after import after_step
@@ -243,6 +266,22 @@ class Batch:
         for together in joining.values():
             cases, t, y, step = zip(*together)
             self._enter(list(cases), np.array(t), np.array(y), np.array(step))
+        group.alone = group.alone + 1 if len(group.cases) == 1 else 0
+        if group.alone >= ALONE_TICKS:
+            self._hand_over(group)
+
+
+def stepper_of(rows: CaseRows, b: int, system: System) -> BalanceRadau:
+    """Case ``b``'s integrator as the single run's :class:`BalanceRadau`, from its row."""
+    nan_none = (lambda v: None if np.isnan(v) else float(v))
+    last = dense_of(rows, b) if rows.has_last[b] else None
+    return BalanceRadau.from_state(
+        system, rows.t[b], rows.y[b], rows.t_bound[b], float(rows.rtol[b]), float(rows.atol[b]), h=rows.h[b],
+        balance=(rows.phi[b].copy(), rows.frame[b].copy(), rows.force[b].copy()), volume=float(rows.volume[b]),
+        jacobian=(rows.phi_y[b].copy(), rows.force_y[b].copy()) if rows.has_jac[b] else None,
+        mass=rows.mass[b].copy() if rows.has_jac[b] else None, lu_h=nan_none(rows.lu_h[b]),
+        rate=nan_none(rows.rate[b]), fresh=bool(rows.fresh[b]), last=last,
+        history=(nan_none(rows.h_old[b]), nan_none(rows.error_old[b])), overflow=rows.overflow[b])
 
 
 def spatial_error(rates: float, gap: float, decay: float, made: bool) -> SpatialError | None:

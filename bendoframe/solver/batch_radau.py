@@ -241,7 +241,7 @@ class BatchRadau(CaseNewton):
         mass = values[0] + frame
         mass[:, self.algebraic, :] = 0.0
         ok = np.setdiff1d(np.arange(P.size), list(raised))
-        c.mass[P[ok]], c.force_y[P[ok]] = mass[ok], values[1][ok]
+        c.mass[P[ok]], c.phi_y[P[ok]], c.force_y[P[ok]] = mass[ok], values[0][ok], values[1][ok]
         c.has_jac[P[ok]], c.fresh[P[ok]], c.lu_h[P[ok]], c.rate[P[ok]] = True, True, np.nan, np.nan
         return raised
 

@@ -115,7 +115,17 @@ class Controller:
             return Outcome(status=Status.FAILED, message=f"{type(exc).__name__} at t=0: {exc}", y_final=np.asarray(y0),
                            system=self.system, state_changes=[], stats={}, wall_s=time.perf_counter() - start,
                            transitions=[])
-        stop = self._initial_check()
+        return self._loop(start, self._initial_check())
+
+    def go_on(self, stepper: Stepper, y: np.ndarray) -> Outcome:
+        """The run from a stepper already under way at the accepted state ``y`` (a case a
+        batch hands over, its observers, limits, resolution control and rest watch carried
+        with it): as :meth:`run` goes on after its first step."""
+        self.stepper, self.y = stepper, y
+        self.events, self.moves = self._events(), self.system.transitions()
+        return self._loop(time.perf_counter(), None)
+
+    def _loop(self, start: float, stop: Stop | None) -> Outcome:
         try:
             # an overflow or an invalid operation is a numerical failure of the step that made
             # it (FloatingPointError, an ArithmeticError), never a warning printed to the user
