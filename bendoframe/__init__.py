@@ -17,7 +17,7 @@ if _TYPE_CHECKING:
     from bendoframe.extras import OptionalDependencyError
     from bendoframe.interfaces.status import Status
     from bendoframe.results.result import Result
-    from bendoframe.scenes.runner import build_model, run_scene
+    from bendoframe.scenes.runner import build_model, run_scene, run_scenes
     from bendoframe.scenes.scene import Scene
     from bendoframe.scenes.scene_io import SceneError
 
@@ -30,6 +30,7 @@ _API = {
     "validate": "bendoframe.api",
     "build_model": "bendoframe.scenes.runner",
     "run_scene": "bendoframe.scenes.runner",
+    "run_scenes": "bendoframe.scenes.runner",
     "Scene": "bendoframe.scenes.scene",
     "SceneError": "bendoframe.scenes.scene_io",
     "OptionalDependencyError": "bendoframe.extras",
@@ -39,7 +40,7 @@ _API = {
 
 __all__ = [
     "OptionalDependencyError", "Result", "Scene", "SceneError", "Status", "__version__", "build_model",
-    "load_scene", "run", "run_file", "run_scene", "sweep", "validate",
+    "load_scene", "run", "run_file", "run_scene", "run_scenes", "sweep", "validate",
 ]
 
 

@@ -62,6 +62,8 @@ class Range:
 
 #: Worker processes of a sweep, a figure or a fit (1: in this process).
 JOBS = Range(1, 4096)
+#: Runs advanced together (``--batch``; :func:`~bendoframe.scenes.runner.run_scenes`; 1: one at a time).
+BATCH = Range(1, None)
 #: Channel snapshots of ``plot`` / ``Result.plot``.
 SNAPSHOTS = Range(2, 12)
 #: X of t_X, the fraction of the way out the leading meniscus sets out from (the paper's 0.7).

@@ -2,7 +2,8 @@
 
 The plugins are those the scene was validated against, created from the parameters
 validated then (:meth:`~bendoframe.scenes.scene.PluginSpec.create`); the result records
-that plugin set's versions.
+that plugin set's versions. Many scenes run in batches advanced together
+(:func:`run_scenes`, :func:`~bendoframe.solver.batch_integrate.integrate_batch`).
 """
 
 from __future__ import annotations
@@ -19,13 +20,15 @@ from bendoframe.interfaces.model import Model
 from bendoframe.interfaces.resolution import Resolvable
 from bendoframe.interfaces.status import Status
 from bendoframe.results import error_estimate
+from bendoframe.results.arguments import BATCH
 from bendoframe.results.result import Result
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, load_scene, validate
+from bendoframe.solver.batch_integrate import integrate_batch
 from bendoframe.solver.integrate import integrate
 from bendoframe.solver.record import Trajectory
 from bendoframe.solver.resolution_control import ResolutionControl, gap_accuracy
-from bendoframe.solver.settings import RunSettings
+from bendoframe.solver.settings import DEFAULT_BATCH, RunSettings
 from bendoframe.solver.steppers import methods_for
 
 
@@ -115,6 +118,13 @@ def chosen_accuracy(scene: Scene) -> float | None:
     return scene.numerics.accuracy if scene.numerics.accuracy is not None else declared.accuracy
 
 
+def _checked_watchers(watchers: object, name: str = "watchers") -> Sequence[Observer]:
+    if isinstance(watchers, (str, bytes)) or not isinstance(watchers, Sequence) or \
+            not all(isinstance(w, Observer) for w in watchers):
+        raise TypeError(f"{name} must be a list of Observer instances, not {type(watchers).__name__}")
+    return watchers
+
+
 def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     """Run one scene; the result says how it ended and keeps everything computed.
 
@@ -123,12 +133,72 @@ def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
     runs again at half its resolution, and the result carries the Richardson estimate.
     """
     _is_scene(scene)
-    if isinstance(watchers, (str, bytes)) or not isinstance(watchers, Sequence) or \
-            not all(isinstance(w, Observer) for w in watchers):
-        raise TypeError(f"watchers must be a list of Observer instances, not {type(watchers).__name__}")
-    result = _run_once(scene, watchers)
-    if scene.numerics.richardson and result.status not in (Status.FAILED, Status.INTERRUPTED):
-        result.richardson = _richardson(scene, result)
+    setup = _Setup(scene, _checked_watchers(watchers))
+    return _with_richardson(setup, integrate(*setup.arguments))
+
+
+def run_scenes(scenes: Sequence[Scene], *, batch: int = DEFAULT_BATCH,
+               watchers: Sequence[Sequence[Observer]] | None = None) -> list[Result]:
+    """Run many scenes, ``batch`` at a time advanced together; each result what :func:`run_scene`
+    gives its scene (to the integrator's tolerance), in the scenes' order.
+
+    The runs of a batch go through :func:`~bendoframe.solver.batch_integrate.integrate_batch`;
+    ``batch = 1`` runs each alone, and so does a scene with ``numerics.richardson`` (its
+    second run needs the first). ``watchers[k]`` watch scene k's run (as :func:`run_scene`'s).
+    Every scene's model and system are built before any runs: a scene its plugins or its
+    scheme refuse raises :class:`SceneError` naming its index, and nothing has run. A run
+    interrupted (Ctrl-C) stops them all: :class:`KeyboardInterrupt` once its batch has
+    returned, the other results not kept.
+    """
+    if isinstance(scenes, (str, bytes)) or not isinstance(scenes, Sequence):
+        raise TypeError(f"scenes must be a list of validated Scenes, not {type(scenes).__name__}")
+    for scene in scenes:
+        _is_scene(scene)
+    BATCH.check(batch, "batch")
+    if watchers is None:
+        watchers = [()] * len(scenes)
+    elif isinstance(watchers, (str, bytes)) or not isinstance(watchers, Sequence):
+        raise TypeError(f"watchers must be a list of one list of Observers per scene, not {type(watchers).__name__}")
+    elif len(watchers) != len(scenes):
+        raise ValueError(f"watchers must hold one list of Observers per scene ({len(scenes)}), not {len(watchers)}")
+    setups = []
+    for k, (scene, watching) in enumerate(zip(scenes, watchers)):
+        try:
+            setups.append(_Setup(scene, _checked_watchers(watching, f"watchers[{k}]")))
+        except SceneError as exc:
+            raise SceneError(f"scenes[{k}]: {exc}") from None
+    results: list[Result | None] = [None] * len(scenes)
+    for group in _groups(scenes, batch):
+        trajectories = integrate_batch([setups[k].arguments for k in group])
+        for k, traj in zip(group, trajectories):
+            results[k] = _with_richardson(setups[k], traj)
+        if any(results[k].status == Status.INTERRUPTED for k in group):
+            raise KeyboardInterrupt  # each run kept its path; the others are not run
+    return results
+
+
+def _groups(scenes: Sequence[Scene], batch: int) -> list[list[int]]:
+    """The scenes' indices in the batches they run in: a Richardson scene alone, the others
+    ``batch`` at a time in their order."""
+    groups: list[list[int]] = []
+    open_group: list[int] = []
+    for k, scene in enumerate(scenes):
+        if scene.numerics.richardson or batch == 1:
+            groups.append([k])
+            continue
+        if not open_group:
+            groups.append(open_group)
+        open_group.append(k)
+        if len(open_group) == batch:
+            open_group = []
+    return groups
+
+
+def _with_richardson(setup: _Setup, traj: Trajectory) -> Result:
+    """The scene's result from its trajectory, with the Richardson estimate if it asks for one."""
+    result = setup.result(traj)
+    if setup.scene.numerics.richardson and result.status not in (Status.FAILED, Status.INTERRUPTED):
+        result.richardson = _richardson(setup.scene, result)
     return result
 
 
@@ -142,27 +212,35 @@ def _richardson(scene: Scene, fine: Result) -> dict:
     data["numerics"]["discretiser"][name] = coarse_n
     data["numerics"]["richardson"] = False
     data["run"]["profiles"] = 0
-    coarse = _run_once(validate(data, scene.plugins), ())
-    return error_estimate.richardson(fine, coarse, (n, coarse_n), scheme.settings.ladder.order)
+    coarse = _Setup(validate(data, scene.plugins), ())
+    return error_estimate.richardson(fine, coarse.result(integrate(*coarse.arguments)), (n, coarse_n),
+                                     scheme.settings.ladder.order)
 
 
-def _run_once(scene: Scene, watchers: Sequence[Observer]) -> Result:
-    model = build_model(scene)
-    system = build_system(scene, model)
-    named = {spec.name: spec.create() for spec in scene.run.observers}
-    traj = integrate(system, run_settings(scene), observers=[*named.values(), *watchers],
-                     resolution=resolution_control(scene, system))
-    return Result(
-        **{name: getattr(traj, name) for name in Trajectory.names()},
-        status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
-        state_changes=traj.state_changes, y_final=traj.y_final, transitions=traj.transitions,
-        resolution_name=scene.numerics.discretiser.plugin_class.settings.resolution,
-        accuracy=chosen_accuracy(scene), ends=model.conditions.ends,
-        observers={name: observer.value() for name, observer in named.items()},
-        scene=scene.model_dump(mode="json"),
-        provenance=provenance(scene.plugins),
-        derived={"relative_volume": scene.volume, **scene.laboratory.derived()} if scene.laboratory else {},
-    )
+class _Setup:
+    """A scene's model, system, settings and observers (the arguments of :func:`integrate`),
+    and its result from the trajectory they give."""
+
+    def __init__(self, scene: Scene, watchers: Sequence[Observer]) -> None:
+        self.scene, self.model = scene, build_model(scene)
+        system = build_system(scene, self.model)
+        self.named = {spec.name: spec.create() for spec in scene.run.observers}
+        self.arguments = (system, run_settings(scene), [*self.named.values(), *watchers],
+                          resolution_control(scene, system))
+
+    def result(self, traj: Trajectory) -> Result:
+        scene = self.scene
+        return Result(
+            **{name: getattr(traj, name) for name in Trajectory.names()},
+            status=traj.status, message=traj.message, stats=traj.stats, wall_s=traj.wall_s,
+            state_changes=traj.state_changes, y_final=traj.y_final, transitions=traj.transitions,
+            resolution_name=scene.numerics.discretiser.plugin_class.settings.resolution,
+            accuracy=chosen_accuracy(scene), ends=self.model.conditions.ends,
+            observers={name: observer.value() for name, observer in self.named.items()},
+            scene=scene.model_dump(mode="json"),
+            provenance=provenance(scene.plugins),
+            derived={"relative_volume": scene.volume, **scene.laboratory.derived()} if scene.laboratory else {},
+        )
 
 
 def run_file(path: str | Path, overrides: list[str], plugins: Plugins) -> Result:

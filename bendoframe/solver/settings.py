@@ -13,6 +13,11 @@ import numpy as np
 #: (:mod:`~bendoframe.solver.gap_tolerance`; docs/accuracy.md); the NDF/BDF: 340 at rtol 1e-8 to 1e-6.
 GLOBAL_ERROR_PER_RTOL = {"Radau": 1.0, "BDF": 400.0}
 
+#: Runs advanced together (:func:`~bendoframe.solver.batch_integrate.integrate_batch`) unless
+#: told: the scenes of :func:`~bendoframe.scenes.runner.run_scenes`, the cases a sweep's
+#: worker takes at a time (``--batch``).
+DEFAULT_BATCH = 64
+
 
 @dataclass(frozen=True)
 class RunSettings:
