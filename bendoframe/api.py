@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, default_plugins
 from bendoframe.results.arguments import (
+    BATCH,
     JOBS,
     PROGRESS,
     check_choice,
@@ -38,6 +39,7 @@ from bendoframe.scenes.dotted import set_dotted
 from bendoframe.scenes.runner import run_scene
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, read_mapping
+from bendoframe.solver.settings import DEFAULT_BATCH
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -159,6 +161,7 @@ def sweep(
     output: str | Path | None = None,
     jobs: int = 1,
     progress: bool = False,
+    batch: int = DEFAULT_BATCH,
     **keywords: Any,
 ) -> pd.DataFrame:
     """Run ``base`` over ``axes`` (dotted field -> values) and return the table of records.
@@ -167,10 +170,12 @@ def sweep(
     ``V_hat``, ``status``, ``t_0.7``, ...). ``output`` keeps the record store (a rerun
     resumes); without it the records live in a temporary directory for the call.
     ``jobs > 1`` runs cases in worker processes (from a script, under
-    ``if __name__ == "__main__":``). Further keywords override the base scene as in
-    :func:`run`. Needs the ``sweep`` extra.
+    ``if __name__ == "__main__":``). Each worker runs ``batch`` cases at a time together
+    (:func:`~bendoframe.scenes.runner.run_scenes`; 1: one at a time). Further keywords
+    override the base scene as in :func:`run`. Needs the ``sweep`` extra.
     """
     _sweep_arguments(axes, combine, t_X, output, jobs, progress)
+    BATCH.check(batch, "batch")
     with needs("bendoframe.sweep", "sweep"):
         from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 
@@ -180,5 +185,5 @@ def sweep(
     with tempfile.TemporaryDirectory(prefix="bendoframe-sweep-") as scratch:
         spec = SweepSpec(base=data, axes=dict(axes), combine=combine, t_X=list(t_X),
                          output=Path(output) if output is not None else Path(scratch))
-        run_sweep(spec, jobs=jobs, progress=progress)
+        run_sweep(spec, jobs=jobs, progress=progress, batch=batch)
         return load_results(spec.output)

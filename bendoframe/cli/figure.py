@@ -14,8 +14,9 @@ from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces.discretiser import Discretiser
-from bendoframe.results.arguments import JOBS
+from bendoframe.results.arguments import BATCH, JOBS
 from bendoframe.results.atomic_file import check_output_files
+from bendoframe.solver.settings import DEFAULT_BATCH
 
 NAMES = ("fig3", "fig4", "small-volume", "trapping", "train")
 
@@ -50,6 +51,8 @@ def register(subparsers) -> None:
     p.add_argument("--lab", metavar="CSV", help="fig3 only: overlay laboratory points from CSV "
                    "(SI rows of one channel also draw t_0.7 in seconds)")
     p.add_argument("-j", "--jobs", type=int, help="local worker processes (default: all CPUs)")
+    p.add_argument("--batch", type=int, default=DEFAULT_BATCH, metavar="N",
+                   help=f"cases a worker (or a Dask task) runs together (default {DEFAULT_BATCH}; 1: one at a time)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run the cases on a Dask cluster")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
@@ -60,6 +63,8 @@ def _check(args: argparse.Namespace) -> str | None:
     if args.rtol is not None and not 0.0 < args.rtol < 1.0:
         return f"--rtol must lie in 0 < rtol < 1 (got {args.rtol})"
     if args.jobs is not None and (problem := JOBS.refusal(args.jobs, "--jobs")) is not None:
+        return problem
+    if (problem := BATCH.refusal(args.batch, "--batch")) is not None:
         return problem
     if args.max_wall <= 0.0:
         return f"--max-wall must be > 0 (got {args.max_wall})"
@@ -98,6 +103,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
         rtol=args.rtol,
         discretiser=args.discretiser,
         jobs=args.jobs,
+        batch=args.batch,
         scheduler=args.scheduler,
         progress=not args.no_progress,
         max_wall_s=args.max_wall,

@@ -13,9 +13,10 @@ from pathlib import Path
 from bendoframe.cli import interrupts
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins
-from bendoframe.results.arguments import JOBS
+from bendoframe.results.arguments import BATCH, JOBS
 from bendoframe.results.atomic_file import check_output_files
 from bendoframe.scenes.scene_io import one_line
+from bendoframe.solver.settings import DEFAULT_BATCH
 
 #: The consolidated table a sweep writes in its record directory.
 TABLE = "results.parquet"
@@ -33,6 +34,13 @@ def register(subparsers) -> None:
         type=int,
         default=None,
         help="local worker processes (default: all CPUs; 1 runs in this process)",
+    )
+    p.add_argument(
+        "--batch",
+        type=int,
+        default=DEFAULT_BATCH,
+        metavar="N",
+        help=f"cases a worker (or a Dask task) runs together (default {DEFAULT_BATCH}; 1: one at a time)",
     )
     p.add_argument(
         "--scheduler",
@@ -71,6 +79,9 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
     if args.jobs is not None and (problem := JOBS.refusal(args.jobs, "--jobs")) is not None:
         print(f"bendoframe: {problem}", file=sys.stderr)
         return 2
+    if (problem := BATCH.refusal(args.batch, "--batch")) is not None:
+        print(f"bendoframe: {problem}", file=sys.stderr)
+        return 2
     spec = None
     try:
         spec = load_sweep(args.sweep, args.output)
@@ -83,6 +94,7 @@ def main(args: argparse.Namespace, plugins: Plugins) -> int:
             plugin_modules=tuple(args.plugin),
             retry_failed=args.retry_failed,
             progress=not args.no_progress,
+            batch=args.batch,
         )
     except SweepError as exc:
         print(f"bendoframe: invalid sweep: {one_line(exc)}", file=sys.stderr)

@@ -199,7 +199,8 @@ def test_an_interrupted_sweep_resumes_running_only_what_is_missing(tmp_path):
 
 def test_an_interrupt_stops_the_worker_processes_at_once(tmp_path):
     # One case fails validation at once; the other two would run for minutes (100 cells,
-    # rtol 1e-10). Ctrl-C after the first record must not wait for them.
+    # rtol 1e-10). Ctrl-C after the first record must not wait for them. One case per
+    # task (batch 1): a batch hands over its records when all its cases are done.
     s = spec(tmp_path, {"drop.volume": [2.0, 0.2, 0.25]})
     s = s.model_copy(update={"set": ["numerics.discretiser.cells=100", "numerics.rtol=1e-10"]})
 
@@ -208,7 +209,7 @@ def test_an_interrupt_stops_the_worker_processes_at_once(tmp_path):
 
     start = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
-        run_sweep(s, jobs=2, progress=False, on_record=interrupt)
+        run_sweep(s, jobs=2, progress=False, on_record=interrupt, batch=1)
 
     def managers():  # the pool's thread, which waits for its workers before it ends
         return [t for t in threading.enumerate() if type(t).__name__ == "_ExecutorManagerThread"]

@@ -21,6 +21,7 @@ from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, load_plugins
 from bendoframe.interfaces.discretiser import Discretiser
 from bendoframe.scenes.scene import Numerics
+from bendoframe.solver.settings import DEFAULT_BATCH
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.sweep.store import atomic_write_bytes
 
@@ -49,6 +50,8 @@ class Settings:
     rtol: float | None = None
     discretiser: str | None = None
     jobs: int | None = None
+    #: Cases a worker runs together (:func:`~bendoframe.scenes.runner.run_scenes`); 1: one at a time.
+    batch: int = DEFAULT_BATCH
     scheduler: str | None = None
     progress: bool = True
     max_wall_s: float | None = 900.0
@@ -165,7 +168,7 @@ def run_grid(
         output=directory,
     )
     run_sweep(spec, jobs=settings.jobs, scheduler=settings.scheduler, progress=settings.progress,
-              plugin_modules=settings.plugin_modules)
+              plugin_modules=settings.plugin_modules, batch=settings.batch)
     return load_results(directory)
 
 

@@ -77,7 +77,7 @@ def _sweep(
         output=directory,
     )
     run_sweep(spec, jobs=settings.jobs, scheduler=settings.scheduler, progress=settings.progress,
-              plugin_modules=settings.plugin_modules)
+              plugin_modules=settings.plugin_modules, batch=settings.batch)
     table = load_results(directory)
     table["lambda"] = [
         round(1.0 / math.cos(math.radians(t)) - 1.0, 12)

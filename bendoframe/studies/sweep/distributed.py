@@ -19,8 +19,8 @@ import socket
 
 from bendoframe.extras import needs
 from bendoframe.studies.sweep.cases import Case
-from bendoframe.studies.sweep.local import OnRecord
-from bendoframe.studies.sweep.record import lost_record, run_case
+from bendoframe.studies.sweep.local import OnRecord, batches
+from bendoframe.studies.sweep.record import lost_record, run_cases
 from bendoframe.studies.sweep.spec import SweepError
 
 #: Seconds to wait for the scheduler before giving up.
@@ -50,26 +50,32 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT_S):
         raise SweepError(f"--scheduler {address!r}: cannot reach the scheduler: {reason}") from None
 
 
-def run_dask(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, client) -> None:
-    """Run the cases on the cluster of ``client`` (from :func:`connect`)."""
+def run_dask(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, client,
+             batch: int = 1) -> None:
+    """Run the cases on the cluster of ``client`` (from :func:`connect`), one task per batch
+    of at most ``batch`` cases (:func:`.record.run_cases`), fewer where the cluster has more
+    worker threads than batches."""
     with needs("a sweep on a Dask cluster (--scheduler)", "sweep"):
         from dask.distributed import as_completed
 
+    # batches small enough that every worker thread of the cluster gets one
+    chunks = batches(cases, batch, max(1, sum(client.nthreads().values())))
     futures = client.map(
-        run_case,
-        cases,
+        run_cases,
+        chunks,
         plugin_modules=plugin_modules,
         pure=False,
-        key=[f"bendoframe-case-{c.case_id}-{c.index}" for c in cases],
+        key=[f"bendoframe-cases-{c[0].case_id}-{c[0].index}-{len(c)}" for c in chunks],
     )
-    by_key = {f.key: c for f, c in zip(futures, cases)}
+    by_key = {f.key: c for f, c in zip(futures, chunks)}
     try:
         for future in as_completed(futures):
             try:
-                record = future.result()
-            except Exception as exc:  # noqa: BLE001 - KilledWorker, lost connection: not the case's result
-                record = lost_record(by_key[future.key], exc)
-            on_record(record)
+                records = future.result()
+            except Exception as exc:  # noqa: BLE001 - KilledWorker, lost connection: not the cases' results
+                records = [lost_record(case, exc) for case in by_key[future.key]]
+            for record in records:
+                on_record(record)
     except BaseException:
         client.cancel(futures)
         raise

@@ -1,6 +1,7 @@
 """Running cases on this machine: in-process for one job, else a pool of worker processes.
 
-Each finished record is handed to ``on_record`` in the calling process as soon as it
+The cases go in batches (:func:`batches`): a worker runs a batch's cases together
+(:func:`.record.run_cases`) and hands over their records when the batch is done. Each finished record is handed to ``on_record`` in the calling process as soon as it
 arrives (the store writes it there, so only one process ever writes the directory). On
 ``KeyboardInterrupt`` the cases not yet started are cancelled, the running ones are
 stopped, and the interrupt is raised again; the records already handed over are safe
@@ -27,15 +28,23 @@ from typing import Any
 
 from bendoframe.results.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import Case
-from bendoframe.studies.sweep.record import lost_record, run_case
+from bendoframe.studies.sweep.record import lost_record, run_cases
 
 OnRecord = Callable[[dict[str, Any]], None]
 
 
-def run_serial(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord) -> None:
-    """Run the cases one after another in this process."""
-    for case in cases:
-        on_record(run_case(case, plugin_modules))
+def batches(cases: list[Case], batch: int, jobs: int = 1) -> list[list[Case]]:
+    """The cases in consecutive batches of at most ``batch``, small enough that each of
+    ``jobs`` workers gets one."""
+    size = max(1, min(batch, -(-len(cases) // jobs)))
+    return [cases[k : k + size] for k in range(0, len(cases), size)]
+
+
+def run_serial(cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, batch: int = 1) -> None:
+    """Run the cases in this process, ``batch`` at a time."""
+    for chunk in batches(cases, batch):
+        for record in run_cases(chunk, plugin_modules):
+            on_record(record)
 
 
 def pool_context() -> multiprocessing.context.BaseContext:
@@ -80,15 +89,16 @@ ATTEMPTS = 3
 
 
 def run_processes(
-    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int
+    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int, batch: int = 1
 ) -> None:
-    """Run the cases on ``jobs`` worker processes started by :func:`pool_context`."""
+    """Run the cases on ``jobs`` worker processes started by :func:`pool_context`, each
+    taking ``batch`` cases at a time (fewer, so that every worker has a batch)."""
     if jobs <= 1 or len(cases) <= 1:
-        run_serial(cases, plugin_modules, on_record)
+        run_serial(cases, plugin_modules, on_record, batch)
         return
     todo, lost = list(cases), []
     for _ in range(ATTEMPTS):
-        lost = _run_pool(todo, plugin_modules, on_record, jobs)
+        lost = _run_pool(todo, plugin_modules, on_record, jobs, batch)
         todo = [case for case, _ in lost]
         if not todo:
             return
@@ -97,11 +107,12 @@ def run_processes(
 
 
 def _run_pool(
-    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int
+    cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int, batch: int
 ) -> list[tuple[Case, BaseException]]:
-    """One pool over ``cases``; the cases whose worker died, with the executor's exception."""
+    """One pool over ``cases`` in batches; the cases whose worker died, with the executor's exception."""
+    chunks = batches(cases, batch, jobs)
     pool = ProcessPoolExecutor(
-        max_workers=min(jobs, len(cases)), mp_context=pool_context(), initializer=_worker_init
+        max_workers=min(jobs, len(chunks)), mp_context=pool_context(), initializer=_worker_init
     )
     lost = []
     try:
@@ -109,17 +120,18 @@ def _run_pool(
         # and known to the pool, which :func:`stop` then ends (a worker started after the
         # interrupt would find the pool's queues gone, and say so with a traceback)
         with interrupts_held():
-            pending: dict[Future, Case] = {pool.submit(run_case, c, plugin_modules): c for c in cases}
+            pending: dict[Future, list[Case]] = {pool.submit(run_cases, c, plugin_modules): c for c in chunks}
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
-                case = pending.pop(future)
+                chunk = pending.pop(future)
                 try:
-                    record = future.result()
-                except Exception as exc:  # noqa: BLE001 - run_case returns every case's error: this is the pool's
-                    lost.append((case, exc))
+                    records = future.result()
+                except Exception as exc:  # noqa: BLE001 - run_cases returns every case's error: this is the pool's
+                    lost += [(case, exc) for case in chunk]
                     continue
-                on_record(record)
+                for record in records:
+                    on_record(record)
     except BaseException:
         stop(pool)
         raise

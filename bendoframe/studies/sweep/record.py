@@ -1,10 +1,13 @@
-"""Running one case and reducing its result to a flat record (one row of the sweep table).
+"""Running cases and reducing each result to a flat record (one row of the sweep table).
 
-A record never raises for its case: an invalid scene and a solver failure are recorded
-with status ``failed`` (a result: a rerun keeps it); any other exception is a bug in the
-code, recorded with status ``error``, the exception and the plugin or module it came from
-(shown in the table, but run again by the next rerun, so a fixed plugin gets a fresh
-result). An interrupt is not a record: it stops the sweep. Every record has the same keys.
+A worker runs its cases a batch at a time (:func:`run_cases`, through
+:func:`~bendoframe.scenes.runner.run_scenes`), each with its own ``max_wall_s`` watchdog,
+which ends that case ``failed`` and leaves the others running. A record never raises for
+its case: an invalid scene, a solver failure and a case past its ``max_wall_s`` are
+recorded with status ``failed`` (a result: a rerun keeps it); any other exception is a bug
+in the code, recorded with status ``error``, the exception and the plugin or module it
+came from (shown in the table, but run again by the next rerun, so a fixed plugin gets a
+fresh result). An interrupt is not a record: it stops the sweep. Every record has the same keys.
 """
 
 from __future__ import annotations
@@ -19,11 +22,13 @@ from typing import Any
 from bendoframe.host.blame import culprit
 from bendoframe.host.manager import load_plugins
 from bendoframe.host.provenance import provenance
+from bendoframe.interfaces.observer import Step, Stop
 from bendoframe.interfaces.status import Status
 from bendoframe.results.result import Result
-from bendoframe.scenes.runner import run_scene
+from bendoframe.scenes.runner import run_scene, run_scenes
+from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
-from bendoframe.solver.observers import Progress
+from bendoframe.solver.observers import WallClock
 from bendoframe.studies.sweep.cases import Case
 
 #: The status of a record whose case raised a bug: shown in the table, run again by a rerun.
@@ -50,10 +55,6 @@ FLOAT_FIELDS = (
 )
 
 
-class WallTimeExceeded(RuntimeError):
-    """A case ran longer than the sweep's ``max_wall_s``."""
-
-
 def t_X_column(X: float) -> str:
     """The column holding t_X: ``t_0.7`` for X = 0.7."""
     return f"t_{X:g}"
@@ -66,24 +67,34 @@ def axis_value(value: Any) -> Any:
     return json.dumps(value, sort_keys=True)
 
 
-def _watchdog(limit: float | None) -> list[Progress]:
-    """A watcher that stops a case after ``limit`` seconds of wall time (none without a limit)."""
-    if limit is None:
-        return []
-    start = time.perf_counter()
+class Watchdog(WallClock):
+    """Ends a case ``failed`` once its run has taken the sweep's ``max_wall_s`` of wall time
+    (from its first step, in a batch as alone); ``fired`` keeps the message it ended with."""
 
-    def check(t: float, x_minus: float, x_plus: float) -> None:
-        if time.perf_counter() - start > limit:
-            raise WallTimeExceeded(f"stopped after max_wall_s = {limit:g} s at t = {t:.6g}")
+    name = "sweep-max-wall"
 
-    return [Progress(check)]
+    def __init__(self, limit: float) -> None:
+        super().__init__(limit)
+        self.fired: str | None = None
+
+    def accepted(self, step: Step) -> Stop | None:
+        if super().accepted(step) is None:
+            return None
+        self.fired = f"stopped after max_wall_s = {self.limit:g} s at t = {step.t:.6g}"
+        return Stop(Status.FAILED, self.fired)
+
+
+def _watchdog(limit: float | None) -> list[Watchdog]:
+    """The watchers of a case with this ``max_wall_s`` (none without a limit)."""
+    return [] if limit is None else [Watchdog(limit)]
 
 
 def _finite(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
-def _outcome(result: Result, t_X: tuple[float, ...]) -> dict[str, Any]:
+def _outcome(result: Result, t_X: tuple[float, ...], watchers: list[Watchdog]) -> dict[str, Any]:
+    """The record's fields of a run (a watchdog that ended it: ``WallTimeExceeded``)."""
     s = result.summary()
     touched = result.status == Status.WALLS_TOUCH
     out = {
@@ -104,6 +115,9 @@ def _outcome(result: Result, t_X: tuple[float, ...]) -> dict[str, Any]:
         "solver_wall_s": result.wall_s,
     }
     out.update({t_X_column(X): result.t_X(X) for X in t_X})
+    for watchdog in watchers:
+        if watchdog.fired is not None:
+            out.update(message=watchdog.fired, error="WallTimeExceeded")
     return out
 
 
@@ -142,30 +156,69 @@ def run_case(case: Case, plugin_modules: tuple[str, ...] = ()) -> dict[str, Any]
     """
     start = time.perf_counter()
     plugins = load_plugins(tuple(plugin_modules))
+    record, outcome, scene = _validated(case, plugins)
+    if scene is not None:
+        watchers = _watchdog(case.max_wall_s)
+        try:
+            outcome = _outcome(run_scene(scene, watchers=watchers), case.t_X, watchers)
+        except SceneError as exc:  # a scene its scheme refuses
+            outcome.update(message=f"invalid scene: {exc}", error="SceneError")
+        except Exception as exc:  # noqa: BLE001 - a bug in one case must not stop the sweep: recorded, not cached
+            outcome.update(status=ERROR, error=type(exc).__name__,
+                           message=f"internal error in {culprit(exc, plugins, plugin_modules)}: {type(exc).__name__}: {exc}")
+    return _finished(record, outcome, time.perf_counter() - start, plugins)
+
+
+def run_cases(cases: list[Case], plugin_modules: tuple[str, ...] = ()) -> list[dict[str, Any]]:
+    """Validate and run cases as one batch (:func:`~bendoframe.scenes.runner.run_scenes`);
+    each record as :func:`run_case` gives it, its ``wall_s`` its share of the batch's.
+
+    A batch that raises (a scene its scheme refuses: the batch builds every case's system
+    before any runs; or a bug in one case's plugin) is run again one case at a time, so
+    that each case gets its own record and culprit.
+    """
+    if len(cases) == 1:
+        return [run_case(cases[0], plugin_modules)]
+    start = time.perf_counter()
+    plugins = load_plugins(tuple(plugin_modules))
+    checked = [_validated(case, plugins) for case in cases]
+    runnable = [k for k, (_, _, scene) in enumerate(checked) if scene is not None]
+    watchers = {k: _watchdog(cases[k].max_wall_s) for k in runnable}
+    try:
+        results = run_scenes([checked[k][2] for k in runnable], batch=max(1, len(runnable)),
+                             watchers=[watchers[k] for k in runnable])
+    except Exception:  # noqa: BLE001 - not hidden: each case runs again alone and records its own error
+        return [run_case(case, plugin_modules) for case in cases]
+    outcomes = [outcome for _, outcome, _ in checked]
+    for k, result in zip(runnable, results):
+        outcomes[k] = _outcome(result, cases[k].t_X, watchers[k])
+    share = (time.perf_counter() - start) / len(cases)
+    return [_finished(record, outcome, share, plugins) for (record, _, _), outcome in zip(checked, outcomes)]
+
+
+def _validated(case: Case, plugins) -> tuple[dict[str, Any], dict[str, Any], Scene | None]:
+    """``(record, outcome, scene)``: the case's record so far, its outcome (empty, or an
+    invalid scene's) and the scene to run (``None`` when it is invalid)."""
     record: dict[str, Any] = {"case_id": case.case_id, "case_index": case.index}
     record.update({name: axis_value(v) for name, v in case.values.items()})
     record.update({"nu": None, "V_hat": None, "x_plus0": None})
     outcome = empty_outcome(case.t_X)
     try:
         scene = validate(case.scene, plugins)
-        record.update(
-            {"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.x_plus0}
-        )
-        # a record keeps no wall profiles, so the run computes none
-        scene = scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
-        result = run_scene(scene, watchers=_watchdog(case.max_wall_s))
-        outcome = _outcome(result, case.t_X)
     except SceneError as exc:
         outcome.update(message=f"invalid scene: {exc}", error="SceneError")
-    except WallTimeExceeded as exc:
-        outcome.update(message=str(exc), error="WallTimeExceeded")
-    except Exception as exc:  # noqa: BLE001 - a bug in one case must not stop the sweep: recorded, not cached
-        outcome.update(status=ERROR, error=type(exc).__name__,
-                       message=f"internal error in {culprit(exc, plugins, plugin_modules)}: {type(exc).__name__}: {exc}")
+        return record, outcome, None
+    record.update({"nu": scene.bendability, "V_hat": scene.volume, "x_plus0": scene.x_plus0})
+    # a record keeps no wall profiles, so the run computes none
+    return record, outcome, scene.model_copy(update={"run": scene.run.model_copy(update={"profiles": 0})})
+
+
+def _finished(record: dict[str, Any], outcome: dict[str, Any], wall_s: float, plugins) -> dict[str, Any]:
+    """The record with its outcome, wall time and provenance; an interrupted case stops the sweep."""
     if outcome["status"] == Status.INTERRUPTED.value:
         raise KeyboardInterrupt  # the integrator kept the path; a sweep does not keep half a case
     record.update(outcome)
-    record["wall_s"] = time.perf_counter() - start
+    record["wall_s"] = wall_s
     record.update(_provenance(plugins))
     return record
 

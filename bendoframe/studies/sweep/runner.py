@@ -19,7 +19,9 @@ from pathlib import Path
 from typing import Any
 
 from bendoframe.extras import needs
+from bendoframe.results.arguments import BATCH
 from bendoframe.results.held_interrupts import interrupts_held
+from bendoframe.solver.settings import DEFAULT_BATCH
 from bendoframe.studies.sweep.axis_check import check_axes
 from bendoframe.studies.sweep.cases import expand
 from bendoframe.studies.sweep.distributed import connect, run_dask
@@ -71,6 +73,7 @@ def run_sweep(
     retry_failed: bool = False,
     progress: bool = True,
     on_record: Callable[[dict[str, Any]], None] | None = None,
+    batch: int = DEFAULT_BATCH,
 ) -> SweepOutcome:
     """Run every unfinished case of ``spec`` and write the consolidated table.
 
@@ -84,12 +87,16 @@ def run_sweep(
         Run again the cases recorded as ``failed`` (e.g. after raising ``max_wall_s``).
     on_record
         Called with each new record after it is stored.
+    batch
+        Cases a worker (or a Dask task) runs together (:func:`~bendoframe.scenes.runner.run_scenes`),
+        handing over their records when all are done; 1 runs them one at a time.
 
     Returns
     -------
     SweepOutcome
         Counts of this invocation; the records themselves are in ``outcome.table``.
     """
+    BATCH.check(batch, "batch")
     start = time.perf_counter()
     store = SweepStore(spec.output)
     cases = expand(spec)
@@ -105,7 +112,7 @@ def run_sweep(
                     f"this one sweeps {ours['axes']} ({ours['combine']}): choose another output directory"
                 )
             return _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed,
-                               progress, on_record, start)
+                               progress, on_record, start, batch)
     except DirectoryBusy as exc:
         raise SweepError(str(exc)) from None
     finally:
@@ -113,7 +120,8 @@ def run_sweep(
             client.close()
 
 
-def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, progress, on_record, start):
+def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, progress, on_record, start,
+                batch):
     store.write_manifest(spec.model_dump(mode="json"), cases)
     done = store.finished(cases, retry_failed=retry_failed)
     todo = [c for c in cases if c.case_id not in done]
@@ -131,9 +139,9 @@ def _run_locked(spec, store, cases, client, jobs, plugin_modules, retry_failed, 
 
     try:
         if client is not None:
-            run_dask(todo, plugin_modules, finished, client)
+            run_dask(todo, plugin_modules, finished, client, batch)
         else:
-            run_processes(todo, plugin_modules, finished, jobs or os.cpu_count() or 1)
+            run_processes(todo, plugin_modules, finished, jobs or os.cpu_count() or 1, batch)
     finally:
         bar.close()
         # the table of what finished is written whatever ended the loop, and a second
