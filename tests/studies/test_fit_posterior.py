@@ -49,9 +49,9 @@ class Gaussian:
     mean: np.ndarray
     precision: np.ndarray
 
-    def __call__(self, x: np.ndarray) -> float:
-        d = x - self.mean
-        return -0.5 * float(d @ self.precision @ d)
+    def __call__(self, rows: np.ndarray) -> np.ndarray:  # vectorised: one walker a row
+        d = rows - self.mean
+        return -0.5 * np.einsum("ij,jk,ik->i", d, self.precision, d)
 
 
 def _toy(steps: int, burn: int, walkers: int = 8, seed: int = 0, center=MEAN):

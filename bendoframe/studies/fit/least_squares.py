@@ -9,7 +9,8 @@ size) suits viscosities in Pa s and offsets in seconds alike.
 The search's Jacobian is :func:`jacobian` with forward differences (one run per
 parameter); the covariance's takes central ones at the best fit (two). Their perturbed
 runs are independent and go through :class:`Workers` when the starts alone would not
-fill them.
+fill them, else run together as one batch (:meth:`ModelTrack.predict_many`), as do the
+coarse grid's points in one process.
 
 A least-squares cost over a simulated path can have several minima (an offset t0 trades
 against a slower or faster drop), so a coarse grid of parameter vectors is evaluated
@@ -207,7 +208,10 @@ def fit(
         raise ValueError(f"loss must be one of {', '.join(_LOSSES)}")
     initial = np.array([p.initial for p in model.free])
     candidates = [initial, *grid_starts(model)]
-    costs = workers.map(_cost, [(model, c) for c in candidates])
+    if workers.jobs > 1:
+        costs = workers.map(_cost, [(model, c) for c in candidates])
+    else:  # the grid's runs together, as one batch
+        costs = [0.5 * float(r @ r) for r in map(model.residuals_of, model.predict_many(candidates))]
     order = np.argsort(costs, kind="stable")
     chosen: list[np.ndarray] = []
     for i in order:

@@ -12,6 +12,11 @@ both real predictions that a later measured point is compared with. A parameter 
 that gives no valid scene, or a run that fails, gets a *penalty*: every residual is twice
 the largest possible distance in the channel, so the search moves away from it without
 ever seeing a NaN.
+
+Runs are remembered by their parameters (:meth:`ModelTrack.run`); the independent runs of a
+Jacobian, a coarse grid or a posterior's walkers are run together first
+(:meth:`ModelTrack.run_many`, through :func:`~bendoframe.scenes.runner.run_scenes`), and each
+prediction then reads its run from the memo.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from typing import Any
@@ -29,7 +35,7 @@ from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 from bendoframe.host.manager import Plugins, load_plugins
 from bendoframe.interfaces.status import Status
 from bendoframe.results.result import Result
-from bendoframe.scenes.runner import run_scene
+from bendoframe.scenes.runner import run_scene, run_scenes
 from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.studies.fit.parameters import T0, FreeParameter, set_dotted
@@ -187,25 +193,65 @@ class ModelTrack:
         t0 cost no run. A remembered run that stopped at its ``t_end`` before ``t_needed``
         is run again, longer.
         """
-        key = (self.fingerprint, *(float(v) for p, v in zip(self.free, values) if p.key != T0))
+        key = self._key(values)
+        known = self._known(key, t_needed)
+        if known is not None:
+            return known
+        return self._remember(key, _run_alone(_lasting(scene, t_needed)))
+
+    def run_many(self, values_list: Sequence[np.ndarray]) -> None:
+        """Run together (:func:`~bendoframe.scenes.runner.run_scenes`) the runs of
+        ``values_list`` that :meth:`run` does not remember, and remember them, so that
+        :meth:`predict` at each of them reads its run. Invalid scenes are left to
+        :meth:`predict` (its penalty), as are vectors whose measured times all lie before t0."""
+        wanted: dict[tuple, tuple[Scene, float]] = {}  # the longest run each key needs
+        for values in values_list:
+            try:
+                scene, t0 = self.scene(values)
+            except SceneError:
+                continue
+            t_needed = (self.track.t[-1] - t0) / self.factors(scene)[0]
+            key = self._key(values)
+            if t_needed > max(0.0, wanted.get(key, (scene, 0.0))[1]) and self._known(key, t_needed) is None:
+                wanted[key] = (scene, t_needed)
+        keys = list(wanted)
+        for start in range(0, len(keys), _MEMO):  # no more at once than the memo holds
+            chunk = keys[start : start + _MEMO]
+            scenes = [_lasting(*wanted[k]) for k in chunk]
+            try:
+                outcomes: list[Result | str] = list(run_scenes(scenes))
+            except SceneError:  # a scene its discretiser refuses: each alone, the refusal its penalty
+                outcomes = [_run_alone(scene) for scene in scenes]
+            for key, outcome in zip(chunk, outcomes):
+                self._remember(key, outcome)
+
+    def predict_many(self, values_list: Sequence[np.ndarray]) -> list[Prediction]:
+        """:meth:`predict` at each vector, their runs run together (:meth:`run_many`)."""
+        out = []
+        for start in range(0, len(values_list), _MEMO):
+            chunk = values_list[start : start + _MEMO]
+            self.run_many(chunk)
+            out += [self.predict(values) for values in chunk]
+        return out
+
+    def _key(self, values: np.ndarray) -> tuple:
+        return (self.fingerprint, *(float(v) for p, v in zip(self.free, values) if p.key != T0))
+
+    def _known(self, key: tuple, t_needed: float) -> Result | str | None:
+        """The remembered run of ``key`` if it lasts ``t_needed`` (or ended before it)."""
         known = _RUNS.get(key)
         if known is not None and not (
             isinstance(known, Result) and known.status == Status.T_END and known.t[-1] < t_needed
         ):
             return known
-        if len(_RUNS) >= _MEMO:
-            _RUNS.pop(next(iter(_RUNS)))
-        t_end = t_needed * _T_END_MARGIN
-        # A fit reads the meniscus paths only: no wall profiles (~10 % of a run's cost)
-        run = scene.run.model_copy(update={"t_end": t_end, "profiles": 0})
-        scene = scene.model_copy(update={"run": run})
-        try:
-            outcome: Result | str = run_scene(scene)
-        except SceneError as exc:  # e.g. a discretiser that refuses this model
-            outcome = str(exc).splitlines()[0]
+        return None
+
+    def _remember(self, key: tuple, outcome: Result | str) -> Result | str:
         if isinstance(outcome, Result) and outcome.status == Status.INTERRUPTED:
             # the run kept its path and returned; the fit must stop too (Ctrl-C, SIGTERM)
             raise KeyboardInterrupt
+        if key not in _RUNS and len(_RUNS) >= _MEMO:
+            _RUNS.pop(next(iter(_RUNS)))
         _RUNS[key] = outcome
         return outcome
 
@@ -235,6 +281,21 @@ class ModelTrack:
 
     def residuals(self, values: np.ndarray) -> np.ndarray:
         return self.residuals_of(self.predict(values))
+
+
+def _lasting(scene: Scene, t_needed: float) -> Scene:
+    """The scene's run to a little past ``t_needed``, without wall profiles (a fit reads the
+    meniscus paths only; profiles are ~10 % of a run's cost)."""
+    run = scene.run.model_copy(update={"t_end": t_needed * _T_END_MARGIN, "profiles": 0})
+    return scene.model_copy(update={"run": run})
+
+
+def _run_alone(scene: Scene) -> Result | str:
+    """The scene's result, or why its discretiser refused it."""
+    try:
+        return run_scene(scene)
+    except SceneError as exc:  # e.g. a discretiser that refuses this model
+        return str(exc).splitlines()[0]
 
 
 def _distinct(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -9,6 +9,11 @@ invalid or whose run fails has zero posterior.
 The walkers start from the fit's Laplace approximation, the Gaussian with the fit's
 covariance around the best fit, so that a short burn-in suffices where the posterior is
 near Gaussian. They move by emcee's differential-evolution moves (``MOVES``).
+
+The log posterior is vectorised (emcee's ``vectorize=True``): emcee hands it the positions
+of the walkers it moves, one row each, and their runs go together as one batch
+(:meth:`~bendoframe.studies.fit.model_track.ModelTrack.predict_many`); with ``jobs > 1`` the
+rows are split among the workers, each share one batch.
 """
 
 from __future__ import annotations
@@ -57,30 +62,34 @@ def least_walkers(n_free: int) -> int:
 
 @dataclass(frozen=True)
 class _LogProbability:
-    """Picklable log posterior, so that a process pool can evaluate the walkers."""
+    """The log posterior at walkers' positions (rows); picklable, so that a process pool can
+    evaluate a share of them."""
 
     model: ModelTrack
     variance: float
 
-    def __call__(self, values: np.ndarray) -> float:
-        for p, v in zip(self.model.free, values):
-            if not p.lower <= v <= p.upper:
-                return -math.inf
-        prediction = self.model.predict(values)
-        if not prediction.ok:
-            return -math.inf
-        r = self.model.residuals_of(prediction)
-        return -0.5 * float(r @ r) / self.variance
+    def __call__(self, rows: np.ndarray) -> np.ndarray:
+        lower = np.array([p.lower for p in self.model.free])
+        upper = np.array([p.upper for p in self.model.free])
+        inside = np.flatnonzero(np.all((rows >= lower) & (rows <= upper), axis=1))
+        out = np.full(len(rows), -math.inf)  # the prior: zero outside the bounds
+        for k, prediction in zip(inside, self.model.predict_many([rows[k] for k in inside])):
+            if prediction.ok:
+                r = self.model.residuals_of(prediction)
+                out[k] = -0.5 * float(r @ r) / self.variance
+        return out
 
 
-class _Pool:
-    """The ``map`` emcee asks of a pool, on our workers."""
+@dataclass(frozen=True)
+class _Shared:
+    """A vectorised log probability with its rows split among the workers, each share one call."""
 
-    def __init__(self, workers: Workers) -> None:
-        self.workers = workers
+    log_probability: Callable[[np.ndarray], np.ndarray]
+    workers: Workers
 
-    def map(self, fn, items):
-        return self.workers.map(fn, items)
+    def __call__(self, rows: np.ndarray) -> np.ndarray:
+        shares = np.array_split(rows, min(self.workers.jobs, len(rows)))
+        return np.concatenate(self.workers.map(self.log_probability, shares))
 
 
 def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
@@ -97,7 +106,7 @@ def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
 
 
 def sample(
-    log_probability: Callable[[np.ndarray], float],
+    log_probability: Callable[[np.ndarray], np.ndarray],
     free: Sequence[FreeParameter],
     center: np.ndarray,
     covariance: np.ndarray,
@@ -111,8 +120,10 @@ def sample(
 ) -> Posterior:
     """Run emcee's ensemble sampler from the Gaussian ``N(center, covariance)``.
 
-    ``log_probability`` must be picklable when ``workers`` has a pool; ``on_step`` is
-    called with the steps done after each step (a progress bar).
+    ``log_probability`` is vectorised: it takes walkers' positions, shape ``(n, ndim)``, and
+    gives their log posteriors, shape ``(n,)``; it must be picklable when ``workers`` has a
+    pool, which then evaluates a share of the rows in each worker. ``on_step`` is called with
+    the steps done after each step (a progress bar).
     """
     with needs("a posterior (bendoframe fit --posterior)", "fit"):
         import emcee
@@ -122,8 +133,7 @@ def sample(
     rng = np.random.default_rng(seed)
     start = _start(np.asarray(center, float), np.asarray(covariance, float), free, nwalkers, rng)
     moves = [(getattr(emcee.moves, name)(), weight) for name, weight in MOVES]
-    sampler = emcee.EnsembleSampler(nwalkers, ndim, log_probability, moves=moves,
-                                    pool=_Pool(workers) if workers.jobs > 1 else None)
+    sampler = emcee.EnsembleSampler(nwalkers, ndim, _Shared(log_probability, workers), moves=moves, vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()  # reproducible moves
     wall0, cpu0, worker0 = time.perf_counter(), time.process_time(), workers.worker_cpu_s
     for done, _ in enumerate(sampler.sample(start, iterations=steps), start=1):
