@@ -92,3 +92,17 @@ def test_the_posterior_evaluates_its_walkers_in_batches(rng, batches):
     # the six walkers' starts as one batch, then each half emcee moves (a walker at a
     # remembered nu runs nothing: t0 only re-reads a run)
     assert batches[0] == 6 and max(batches[1:]) == 3
+
+
+def test_the_posterior_on_two_workers_is_the_chain_of_one(rng):
+    pytest.importorskip("emcee")
+    from bendoframe.studies.fit.posterior import sample_fit
+
+    track = synthetic_track(mapping(), TIMES, t0=0.05, noise=0.002, rng=rng, with_sigma=True)
+    model = make_model(track, mapping(), [("t0", -0.3, 0.3)], PLUGINS)  # t0 alone: one run
+    fitted = fit_track(model, Workers(1), starts=1, profile=False)
+    here = sample_fit(fitted, Workers(1), steps=12, burn=2, walkers=4)
+    with Workers(2) as workers:  # each worker a share of the rows, each share one batch
+        shared = sample_fit(fitted, workers, steps=12, burn=2, walkers=4)
+    # the same seed and the same runs (each worker's is the same deterministic computation)
+    np.testing.assert_array_equal(shared.samples, here.samples)
