@@ -5,6 +5,7 @@ from __future__ import annotations
 from abc import abstractmethod
 from dataclasses import dataclass
 from enum import Enum
+from typing import ClassVar
 
 import numpy as np
 
@@ -45,6 +46,9 @@ class MeniscusState:
 
 class WettingLaw(Plugin):
     """The pressure condition at a meniscus (supplement eq. S17: w_xxxx = -nu / h)."""
+
+    #: True when `pressures` takes `bendability` as an array, one nu per state
+    batched: ClassVar[bool] = False
 
     @abstractmethod
     def pressure(self, state: MeniscusState) -> float:

@@ -104,6 +104,25 @@ def check_together(law: WettingLaw, eps: float = 1e-20) -> None:
                 f"they differ: {a[:3]} against {b[:3]}")
 
 
+def check_batched(law: WettingLaw, eps: float = 1e-20) -> None:
+    """A law that declares ``batched`` takes one nu per state: ``pressures`` with
+    ``bendability`` an array, over states of several nu mixed (the cases of a batch of runs),
+    is ``pressure`` state by state, in its value and in its complex-step slope."""
+    states = _meniscus_states(law)
+    for key in dict.fromkeys((s.side, s.mode) for s in states):
+        group = [s for s in states if (s.side, s.mode) == key]
+        t, x, h, h_x, nu = (np.array([getattr(s, name) for s in group]) for name in ("t", "x", "h", "h_x", "bendability"))
+        side, mode = key
+        together = np.asarray(law.pressures(side, t, x, h + 1j * eps, h_x, nu, mode), dtype=complex)
+        alone = np.array([complex(law.pressure(_with_h(s, s.h + 1j * eps))) for s in group])
+        for part, scale in ((np.real, 1.0), (np.imag, 1.0 / eps)):  # the value, then dp/dh
+            a, b = part(together) * scale, part(alone) * scale
+            # the same formula evaluated on arrays: they differ by rounding only, ~1e-16 relative
+            assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
+                f"expected pressures({side.value}, ...) with one nu per state (the law declares "
+                f"batched = True) to be pressure() state by state; they differ: {a[:3]} against {b[:3]}")
+
+
 def check_window(law: PinningLaw) -> None:
     """A pinning law's window has p_r <= p_a (theta_a >= theta_r; the examples are wetting)."""
     for state in (s for s in _meniscus_states(law) if s.bendability > 0.0):
@@ -158,6 +177,8 @@ def wetting_checks(cls: type[WettingLaw], params: dict[str, Any] | None, runs: R
         ("is_holomorphic_in_h", lambda: check_holomorphic(law())),
         ("gives_the_same_pressures_on_arrays", lambda: check_together(law())),
     ]
+    if cls.batched:
+        named.append(("takes_one_nu_per_state_when_batched", lambda: check_batched(law())))
     if issubclass(cls, PinningLaw):
         named.append(("orders_its_pinning_window", lambda: check_window(law())))
     return named + [

@@ -293,6 +293,41 @@ def test_rejects_a_wetting_law_whose_array_form_is_another_law() -> None:
         named_check("wetting", Hasty, "gives_the_same_pressures_on_arrays")()
 
 
+def test_a_batched_wetting_law_is_checked_with_one_nu_per_state() -> None:
+    from bendoframe.interfaces import WettingLaw
+
+    class Plain(WettingLaw):
+        """-nu / h, on arrays by the default loop over its states."""
+
+        name = "plain"
+
+        def pressure(self, state):
+            return -state.bendability / state.h
+
+    class PerState(Plain):
+        """-nu / h, on arrays with one nu per state."""
+
+        name = "per-state"
+        batched = True
+
+        def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+            return -np.asarray(bendability) / np.asarray(h)
+
+    class OneNu(PerState):
+        """-nu / h, but on arrays the first state's nu for all."""
+
+        name = "one-nu"
+
+        def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+            return -np.ravel(bendability)[0] / np.asarray(h)
+
+    named_check("wetting", PerState, "takes_one_nu_per_state_when_batched")()
+    with pytest.raises(AssertionError, match="with one nu per state"):
+        named_check("wetting", OneNu, "takes_one_nu_per_state_when_batched")()
+    # a law that does not declare it is not asked to take an array of nu
+    assert "takes_one_nu_per_state_when_batched" not in dict(testing.checks("wetting", Plain, None))
+
+
 def test_rejects_a_geometry_with_a_wrong_derivative() -> None:
     from bendoframe.interfaces import Geometry
 
