@@ -5,7 +5,8 @@ a finite-difference Jacobian, the sides of the profiles and the walkers of a pos
 sample are independent model runs. With ``jobs > 1`` they go to a
 ``ProcessPoolExecutor`` started by :func:`bendoframe.studies.sweep.local.pool_context` (a fork
 server with bendoframe and its plugins preloaded), kept for the whole fit so workers start
-once. Neither needs an extra.
+once. Neither needs an extra. In this process, the independent runs go together as one
+batch instead (:meth:`~bendoframe.studies.fit.model_track.ModelTrack.predict_many`).
 """
 
 from __future__ import annotations
