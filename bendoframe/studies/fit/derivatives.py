@@ -1,8 +1,8 @@
 """Finite-difference Jacobians of a track's residuals, and the coordinates searches use.
 
 Each column of a Jacobian costs one run (forward differences) or two (central), all
-independent of each other, so they go through :class:`Workers` when it has a pool, and
-run together as one batch in this process (:meth:`ModelTrack.predict_many`) when not. The
+independent of each other, so they run together as one batch
+(:meth:`ModelTrack.residuals_many`), or as one batch per worker of :class:`Workers`. The
 time offset t0 is the exception: its perturbations only re-read the run at the same
 physical parameters, which this process remembers (:meth:`ModelTrack.run`).
 """
@@ -58,10 +58,8 @@ def jacobian(
             up, down = (up, x) if up[k] > x[k] else (x, down)
         pairs.append((k, up, down))
     away = [v for k, up, down in pairs if model.free[k].key != T0 for v in (up, down) if v is not x]
-    if workers is not None and workers.jobs > 1:
-        runs = workers.map(model.residuals, away)
-    else:  # in this process: the perturbed runs together, each residual reads its remembered run
-        runs = [model.residuals_of(prediction) for prediction in model.predict_many(away)]
+    # the perturbed runs as one batch, or one batch per worker
+    runs = workers.map_batches(model.residuals_many, away) if workers is not None else model.residuals_many(away)
     found = iter(runs)
     for k, up, down in pairs:
         r_up, r_down = (next(found) if v is not x and model.free[k].key != T0 else model.residuals(v)

@@ -8,9 +8,9 @@ size) suits viscosities in Pa s and offsets in seconds alike.
 
 The search's Jacobian is :func:`jacobian` with forward differences (one run per
 parameter); the covariance's takes central ones at the best fit (two). Their perturbed
-runs are independent and go through :class:`Workers` when the starts alone would not
-fill them, else run together as one batch (:meth:`ModelTrack.predict_many`), as do the
-coarse grid's points in one process.
+runs are independent and run together as one batch (:meth:`ModelTrack.residuals_many`),
+one batch per worker of :class:`Workers` when the starts alone would not fill them; so do
+the coarse grid's points.
 
 A least-squares cost over a simulated path can have several minima (an offset t0 trades
 against a slower or faster drop), so a coarse grid of parameter vectors is evaluated
@@ -162,12 +162,6 @@ def solve(task: _Task, workers: Workers | None = None, known: tuple[LocalFit, ..
                     prediction)
 
 
-def _cost(item: tuple[ModelTrack, np.ndarray]) -> float:
-    model, values = item
-    r = model.residuals(values)
-    return 0.5 * float(r @ r)
-
-
 def grid_starts(model: ModelTrack, levels: int = 3, limit: int = 27, seed: int = 0) -> list[np.ndarray]:
     """Parameter vectors spread over the bounds (or around the starts where unbounded).
 
@@ -208,10 +202,8 @@ def fit(
         raise ValueError(f"loss must be one of {', '.join(_LOSSES)}")
     initial = np.array([p.initial for p in model.free])
     candidates = [initial, *grid_starts(model)]
-    if workers.jobs > 1:
-        costs = workers.map(_cost, [(model, c) for c in candidates])
-    else:  # the grid's runs together, as one batch
-        costs = [0.5 * float(r @ r) for r in map(model.residuals_of, model.predict_many(candidates))]
+    # the grid's runs as one batch, or one batch per worker
+    costs = [0.5 * float(r @ r) for r in workers.map_batches(model.residuals_many, candidates)]
     order = np.argsort(costs, kind="stable")
     chosen: list[np.ndarray] = []
     for i in order:

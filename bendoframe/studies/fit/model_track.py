@@ -282,6 +282,10 @@ class ModelTrack:
     def residuals(self, values: np.ndarray) -> np.ndarray:
         return self.residuals_of(self.predict(values))
 
+    def residuals_many(self, values_list: Sequence[np.ndarray]) -> list[np.ndarray]:
+        """:meth:`residuals` at each vector, their runs run together (:meth:`predict_many`)."""
+        return [self.residuals_of(prediction) for prediction in self.predict_many(values_list)]
+
 
 def _lasting(scene: Scene, t_needed: float) -> Scene:
     """The scene's run to a little past ``t_needed``, without wall profiles (a fit reads the

@@ -81,6 +81,16 @@ class _LogProbability:
 
 
 @dataclass(frozen=True)
+class _Rows:
+    """A vectorised log probability of a list of rows (a share of :class:`Workers.map_batches`)."""
+
+    log_probability: Callable[[np.ndarray], np.ndarray]
+
+    def __call__(self, rows: list[np.ndarray]) -> list[float]:
+        return list(self.log_probability(np.array(rows)))
+
+
+@dataclass(frozen=True)
 class _Shared:
     """A vectorised log probability with its rows split among the workers, each share one call."""
 
@@ -88,8 +98,7 @@ class _Shared:
     workers: Workers
 
     def __call__(self, rows: np.ndarray) -> np.ndarray:
-        shares = np.array_split(rows, min(self.workers.jobs, len(rows)))
-        return np.concatenate(self.workers.map(self.log_probability, shares))
+        return np.array(self.workers.map_batches(_Rows(self.log_probability), list(rows)))
 
 
 def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:

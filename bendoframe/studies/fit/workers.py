@@ -50,6 +50,15 @@ class Workers:
         self.worker_cpu_s += sum(cpu for _, cpu in out)
         return [result for result, _ in out]
 
+    def map_batches(self, fn: Callable[[list[Any]], list[Any]], items: Iterable[Any]) -> list[Any]:
+        """``fn`` over consecutive shares of ``items``, one share per worker (all of them in
+        this process when ``jobs = 1``), each share one call: ``fn`` takes a list and gives
+        one output per item (a batch of runs); the outputs in the items' order."""
+        items = list(items)
+        n = min(self.jobs, len(items))
+        shares = [items[k * len(items) // n : (k + 1) * len(items) // n] for k in range(n)]
+        return [out for share in self.map(fn, shares) for out in share]
+
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True)
