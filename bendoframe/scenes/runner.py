@@ -2,8 +2,8 @@
 
 The plugins are those the scene was validated against, created from the parameters
 validated then (:meth:`~bendoframe.scenes.scene.PluginSpec.create`); the result records
-that plugin set's versions. Many scenes run in batches advanced together
-(:func:`run_scenes`, :func:`~bendoframe.solver.batch_integrate.integrate_batch`).
+that plugin set's versions. Many scenes run in batches (:func:`run_scenes`), each batch
+handed at once to :func:`~bendoframe.solver.batch_integrate.integrate_batch`.
 """
 
 from __future__ import annotations
@@ -139,10 +139,10 @@ def run_scene(scene: Scene, *, watchers: Sequence[Observer] = ()) -> Result:
 
 def run_scenes(scenes: Sequence[Scene], *, batch: int = DEFAULT_BATCH,
                watchers: Sequence[Sequence[Observer]] | None = None) -> list[Result]:
-    """Run many scenes, ``batch`` at a time advanced together; each result what :func:`run_scene`
-    gives its scene (to the integrator's tolerance), in the scenes' order.
+    """Run many scenes, ``batch`` at a time; each result what :func:`run_scene` gives its
+    scene (to the integrator's tolerance), in the scenes' order.
 
-    The runs of a batch go through :func:`~bendoframe.solver.batch_integrate.integrate_batch`;
+    The runs of a batch go at once to :func:`~bendoframe.solver.batch_integrate.integrate_batch`;
     ``batch = 1`` runs each alone, and so does a scene with ``numerics.richardson`` (its
     second run needs the first). ``watchers[k]`` watch scene k's run (as :func:`run_scene`'s).
     Every scene's model and system are built before any runs: a scene its plugins or its

@@ -68,8 +68,9 @@ def axis_value(value: Any) -> Any:
 
 
 class Watchdog(WallClock):
-    """Ends a case ``failed`` once its run has taken the sweep's ``max_wall_s`` of wall time
-    (from its first step, in a batch as alone); ``fired`` keeps the message it ended with."""
+    """Ends a case ``failed`` once its run has taken the sweep's ``max_wall_s`` of wall time,
+    counted from the start of its run (where a batch advances its runs together, the batch's
+    time since they started), and only that case; ``fired`` keeps the message it ended with."""
 
     name = "sweep-max-wall"
 
