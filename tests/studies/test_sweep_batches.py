@@ -7,6 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+import bendoframe as bf
 from bendoframe.cli import main
 from bendoframe.solver.settings import GLOBAL_ERROR_PER_RTOL
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
@@ -105,3 +106,13 @@ def test_batch_must_be_positive(command, value, words, tmp_path, capsys):
     assert main([command, target, "--batch", value]) == 2
     err = capsys.readouterr().err
     assert f"--batch must be a whole number in 1 <= --batch {words}" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("call", ["bf.sweep", "run_sweep"])
+def test_batch_is_checked_before_any_case_runs(call, tmp_path):
+    with pytest.raises(ValueError, match=r"^batch must be a whole number in 1 <= batch \(got 0\)$"):
+        if call == "bf.sweep":
+            bf.sweep(BASE, {"physics.bendability": [4.0]}, output=tmp_path / "out", batch=0)
+        else:
+            run_sweep(spec(tmp_path, "out", {"physics.bendability": [4.0]}), progress=False, batch=0)
+    assert not (tmp_path / "out").exists()
