@@ -76,7 +76,7 @@ def _free_strip_table(grid: dict, schemes: list[tuple[str, int | None, float | N
     cases = [Case("clamped-free", ((v_r, FRONT - d), (v_f, FRONT)), *scheme, bendability=NU)
              for scheme in schemes for _, v_r, v_f, d in pairs]
     cases += [Case("clamped-free", (single,), *scheme, bendability=NU) for scheme in schemes for single in singles]
-    outcomes = dict(zip(cases, run_cases(cases, settings.jobs, settings.plugin_modules, settings.max_wall_s)))
+    outcomes = dict(zip(cases, run_cases(cases, settings.jobs, settings.plugin_modules, settings.max_wall_s, settings.batch)))
     rows = []
     for name, resolution, rtol in schemes:
         def alone(drop, name=name, resolution=resolution, rtol=rtol):
@@ -98,7 +98,7 @@ def _clamped_table(grid: dict, schemes, settings: Settings) -> pd.DataFrame:
     """Mirrored pairs between clamps: when they meet."""
     keys = [(v, s) for v in grid["clamped_volumes"] for s in grid["clamped_distances"]]
     cases = [Case("clamped-clamped", _mirrored(v, s), *scheme, bendability=NU) for scheme in schemes for v, s in keys]
-    outcomes = run_cases(cases, settings.jobs, settings.plugin_modules, settings.max_wall_s)
+    outcomes = run_cases(cases, settings.jobs, settings.plugin_modules, settings.max_wall_s, settings.batch)
     rows = []
     for case, outcome in zip(cases, outcomes):
         met = [t for kind, _, t in outcome["events"] if kind == "merged"]

@@ -3,21 +3,23 @@ the times of their merges and departures.
 
 Scenes do not carry trains yet, so these runs are built as the core builds any run (the model
 from registered plugins, the discretiser's capabilities checked, its system integrated with
-the error control a scene without a resolution would get) and farmed out to local processes.
+the error control a scene without a resolution would get) and farmed out to local processes,
+each taking a batch of them at a time (:func:`~bendoframe.solver.batch_integrate.integrate_batch`).
 """
 
 from __future__ import annotations
 
-import time
+import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from bendoframe.interfaces.model import DropAt, Model
 from bendoframe.interfaces.resolution import Resolvable
-from bendoframe.solver.integrate import integrate
+from bendoframe.solver.batch_integrate import PreparedRun, integrate_batch
 from bendoframe.solver.resolution_control import ResolutionControl, gap_accuracy
-from bendoframe.solver.settings import RunSettings
+from bendoframe.solver.settings import DEFAULT_BATCH, RunSettings
 from bendoframe.studies.figures.common import _plugins
+from bendoframe.studies.sweep.local import batches
 
 #: Long enough for the slowest case to end by its own events: the smallest drops on a free strip
 #: leave by t ~ 300, drops between clamps come to rest by t ~ 6000.
@@ -54,33 +56,41 @@ def _system(case: Case, plugins):
     return discretiser, discretiser.build(model)
 
 
-def run_case(case: Case, plugin_modules: tuple[str, ...] = (), max_wall_s: float | None = None) -> dict:
-    """Run ``case``: its status and message, the time it ended, and its merges and departures as
-    ``(kind, drops, t)``."""
+def _prepared(case: Case, plugin_modules: tuple[str, ...], max_wall_s: float | None) -> PreparedRun:
+    """The arguments of ``integrate`` for ``case``: its system, settings and error control."""
     discretiser, system = _system(case, _plugins(plugin_modules))
     declared = discretiser.settings
     rtol = case.rtol or declared.rtol
     atol = declared.atol if case.rtol is None else rtol * 1e-3
     adapt = isinstance(system, Resolvable) and case.resolution is None and declared.accuracy is not None
     control = ResolutionControl(declared.accuracy, gap_accuracy(declared.accuracy)) if adapt else None
-    start = time.perf_counter()
-    traj = integrate(system, RunSettings(t_end=T_END, method=declared.method, rtol=rtol, atol=atol,
-                                         max_wall_s=max_wall_s), resolution=control)
-    moves = [(d["kind"], tuple(d["drops"]), float(d["t"])) for d in traj.transitions if d["kind"] in ("merged", "left")]
-    return {"status": traj.status.value, "message": traj.message, "t_end": float(traj.t[-1]), "events": moves,
-            "wall_s": time.perf_counter() - start}
+    settings = RunSettings(t_end=T_END, method=declared.method, rtol=rtol, atol=atol, max_wall_s=max_wall_s)
+    return system, settings, (), control
 
 
-def _run_one(args: tuple) -> dict:
-    return run_case(*args)
+def run_batch(cases: list[Case], plugin_modules: tuple[str, ...] = (), max_wall_s: float | None = None) -> list[dict]:
+    """Run ``cases`` as one batch (:func:`~bendoframe.solver.batch_integrate.integrate_batch`):
+    each one's status and message, the time it ended, its merges and departures as
+    ``(kind, drops, t)`` and its run's wall time."""
+    runs = [_prepared(case, plugin_modules, max_wall_s) for case in cases]
+    out = []
+    for traj in integrate_batch(runs):
+        moves = [(d["kind"], tuple(d["drops"]), float(d["t"])) for d in traj.transitions if d["kind"] in ("merged", "left")]
+        out.append({"status": traj.status.value, "message": traj.message, "t_end": float(traj.t[-1]), "events": moves,
+                    "wall_s": traj.wall_s})
+    return out
+
+
+def _run_batch(args: tuple) -> list[dict]:
+    return run_batch(*args)
 
 
 def run_cases(cases: list[Case], jobs: int | None = None, plugin_modules: tuple[str, ...] = (),
-              max_wall_s: float | None = None) -> list[dict]:
+              max_wall_s: float | None = None, batch: int = DEFAULT_BATCH) -> list[dict]:
     """Every case's outcome, in order; ``jobs`` local processes (``None``: one per CPU, 1: in
-    this process)."""
-    work = [(case, plugin_modules, max_wall_s) for case in cases]
+    this process), each taking ``batch`` cases at a time (fewer, so that every process has a batch)."""
+    work = [(chunk, plugin_modules, max_wall_s) for chunk in batches(cases, batch, jobs or os.cpu_count() or 1)]
     if jobs == 1 or len(work) <= 1:
-        return [_run_one(item) for item in work]
+        return [outcome for item in work for outcome in _run_batch(item)]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        return list(pool.map(_run_one, work))
+        return [outcome for outcomes in pool.map(_run_batch, work) for outcome in outcomes]
