@@ -5,7 +5,8 @@ a finite-difference Jacobian, the sides of the profiles and the walkers of a pos
 sample are independent model runs. With ``jobs > 1`` they go to a
 ``ProcessPoolExecutor`` started by :func:`bendoframe.studies.sweep.local.pool_context` (a fork
 server with bendoframe and its plugins preloaded), kept for the whole fit so workers start
-once. Neither needs an extra.
+once. Neither needs an extra. In this process, the independent runs go together as one
+batch instead (:meth:`~bendoframe.studies.fit.model_track.ModelTrack.predict_many`).
 """
 
 from __future__ import annotations
@@ -48,6 +49,15 @@ class Workers:
         out = list(self._pool.map(partial(_timed, fn), items))
         self.worker_cpu_s += sum(cpu for _, cpu in out)
         return [result for result, _ in out]
+
+    def map_batches(self, fn: Callable[[list[Any]], list[Any]], items: Iterable[Any]) -> list[Any]:
+        """``fn`` over consecutive shares of ``items``, one share per worker (all of them in
+        this process when ``jobs = 1``), each share one call: ``fn`` takes a list and gives
+        one output per item (a batch of runs); the outputs in the items' order."""
+        items = list(items)
+        n = min(self.jobs, len(items))
+        shares = [items[k * len(items) // n : (k + 1) * len(items) // n] for k in range(n)]
+        return [out for share in self.map(fn, shares) for out in share]
 
     def close(self) -> None:
         if self._pool is not None:
