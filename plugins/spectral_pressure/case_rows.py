@@ -43,7 +43,7 @@ def row_strips(s, y: np.ndarray) -> RowStrips:
     every row of ``y`` (R, N + 3): :meth:`.strip.StripMaps._gaps` without effects."""
     N, Q, R = s.N, s.zq.size, y.shape[0]
     xm, xp = y[:, N + 1], y[:, N + 2]
-    length, systems, drops = s.support.many(xm, xp)
+    length, systems, drops = s.support.for_rows(xm, xp)
     l4 = length**4
     mapped = y[:, : N + 1] @ s.p_maps.T
     rhs = s.support.rhs - l4[:, None] * (drops @ mapped[:, 2 * Q + 2 :, None])[:, :, 0]
@@ -130,7 +130,7 @@ def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarra
     the pressure columns from the strip's affine response to p, the menisci's by complex step."""
     N, Q, R = s.N, s.zq.size, y.shape[0]
     g = row_strips(s, y)
-    length, systems, drops = s.support.many(y[:, N + 1], y[:, N + 2])
+    length, systems, drops = s.support.for_rows(y[:, N + 1], y[:, N + 2])
     l4 = length**4
     c_p = np.linalg.solve(systems, -l4[:, None, None] * (drops @ s.cheb.int4_end))  # (R, 4, N + 1)
     cubic_p = s.c_maps @ c_p

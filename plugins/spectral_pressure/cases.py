@@ -90,7 +90,7 @@ class CaseAxis:
             return super().cases_holding(systems, t, y, volume)
         N, Q, B = self.N, self.zq.size, y.shape[0]
         g = row_strips(self, y)
-        length, matrices, drops = self.support.many(y[:, N + 1], y[:, N + 2])
+        length, matrices, drops = self.support.for_rows(y[:, N + 1], y[:, N + 2])
         shift = self._unit_shift
         l4 = length**4
         c = np.linalg.solve(matrices, (-l4[:, None] * (drops @ shift[2 * Q + 2 :]))[:, :, None])[:, :, 0]

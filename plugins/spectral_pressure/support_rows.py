@@ -65,6 +65,19 @@ class SupportRows:
         out = monomials.reshape(-1, 32) @ self._table
         return length, out[:, :16].reshape(-1, 4, 4), out[:, 16:].reshape(-1, 4, 4)
 
+    def for_rows(self, x_minus: np.ndarray, x_plus: np.ndarray):
+        """:meth:`many` with the monomials as products: each within an ulp of :meth:`many`'s
+        powers, in half the time; for the rows of a batch of runs (the single run keeps
+        :meth:`many`, whose rounding its recorded numbers carry)."""
+        length = x_plus - x_minus
+        i1 = 1.0 / length
+        inverse = np.stack([np.ones_like(i1), i1, i1 * i1, i1 * i1 * i1], axis=1)  # l^-j
+        d = np.stack([-x_minus, 1.0 - x_plus], axis=1)
+        d2 = d * d
+        dry = np.stack([np.ones_like(d), d, d2, d2 * d], axis=2)  # (k, end, d^j)
+        out = (dry[:, :, :, None] * inverse[:, None, None, :]).reshape(-1, 32) @ self._table
+        return length, out[:, :16].reshape(-1, 4, 4), out[:, 16:].reshape(-1, 4, 4)
+
     def shear_columns(self, x_minus, x_plus) -> tuple[np.ndarray, np.ndarray]:
         """The rows' coefficients on w_xxx at each meniscus, (rows 0-1, rows 2-3): how a jump
         in the shear force there (a line force) enters the conditions."""
