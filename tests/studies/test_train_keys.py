@@ -33,7 +33,8 @@ def test_a_sweep_moves_one_drop_of_the_train(tmp_path):
     assert list(table["x_plus0"]) == [0.75, 0.9]  # the front drop's start
     np.testing.assert_allclose(table["V_hat"], 0.4, rtol=1e-15)  # all the liquid
     for x_plus, t07 in zip(table["x_plus0"], table["t_0.7"]):  # each case is the run of its scene
-        assert t07 == bf.run(TWO, {"drops.1.x_plus": x_plus}).t_X(0.7)
+        # the sweep runs its cases together: the single run's to round-off (measured 5e-15)
+        assert t07 == pytest.approx(bf.run(TWO, {"drops.1.x_plus": x_plus}).t_X(0.7), rel=1e-10)
 
 
 def test_a_fit_frees_the_volume_of_a_drop_of_a_train(rng):
