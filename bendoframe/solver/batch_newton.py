@@ -104,7 +104,7 @@ class CaseNewton:
             dphi[R], forces[R] = phis - phi[R][:, None], f
             dZ = self._correction(c, A[R], Z[R], dphi[R], frames, f, h[R])
             with np.errstate(over="ignore", invalid="ignore"):
-                moved = np.einsum("brn,bkn->brk", mass_rows[R], dZ)
+                moved = mass_rows[R] @ dZ.transpose(0, 2, 1)
                 v = dZ[:, :, self.measured] / scale_y[R][:, None, :]
                 norm = np.sqrt((np.sum(moved * moved, axis=(1, 2)) / scale_m[R] ** 2
                                 + np.sum(v * v, axis=(1, 2))) / (3 * self.norm_size))
@@ -144,10 +144,9 @@ class CaseNewton:
     def _correction(self, c: CaseRows, A, Z, dphi, frames, forces, h) -> np.ndarray:
         """Newton's correction of the stages through the eigen-split of A^-1 (real and complex
         systems), the matrices' inverses applied as products."""
-        change = np.einsum("ij,bjn->bin", A_INV, dphi) + np.einsum(
-            "bknm,bkm->bkn", frames, np.einsum("ij,bjn->bin", A_INV, Z))
-        transformed = np.einsum("ij,bjn->bin", TO_EIGEN, change * self.differential - h[:, None, None] * forces)
-        w_real = np.einsum("bnm,bm->bn", c.inv_real[A], -transformed[:, 0])
-        w_cplx = np.einsum("bnm,bm->bn", c.inv_cplx[A], -(transformed[:, 1] + 1j * transformed[:, 2]))
+        change = (A_INV @ dphi) + (frames @ (A_INV @ Z)[..., None])[..., 0]
+        transformed = TO_EIGEN @ (change * self.differential - h[:, None, None] * forces)
+        w_real = (c.inv_real[A] @ -transformed[:, 0, :, None])[..., 0]
+        w_cplx = (c.inv_cplx[A] @ -(transformed[:, 1] + 1j * transformed[:, 2])[..., None])[..., 0]
         w = np.stack([w_real, w_cplx.real, w_cplx.imag], axis=1)
-        return np.einsum("ij,bjn->bin", FROM_EIGEN, w)
+        return FROM_EIGEN @ w

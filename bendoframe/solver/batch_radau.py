@@ -163,7 +163,7 @@ class BatchRadau(CaseNewton):
     def _accept(self, c: CaseRows, systems, A, t_new, y_new, volume, Z, error, grow, n_iter, failed) -> None:
         c.has_last[A], c.last_t[A], c.last_h[A], c.last_y[A] = True, c.t[A], c.h[A], c.y[A]
         c.last_Z[A] = Z
-        c.last_powers[A] = np.einsum("ij,bjn->bin", TO_POWERS, Z)
+        c.last_powers[A] = TO_POWERS @ Z
         c.t[A], c.y[A], c.volume[A] = t_new, y_new, volume
         sub = [systems[a] for a in A]
         values, raised = self._evaluate("cases_balances", sub, t_new[:, None], y_new[:, None])
@@ -203,7 +203,7 @@ class BatchRadau(CaseNewton):
             s = (times[have] - c.last_t[R][:, None]) / c.last_h[R][:, None]
             s0 = ((c.t[R] - c.last_t[R]) / c.last_h[R])[:, None]
             powers = np.stack([s - s0, s * s - s0 * s0, s**3 - s0**3], axis=2)
-            Z[have] = np.einsum("bkp,bpn->bkn", powers, c.last_powers[R])
+            Z[have] = powers @ c.last_powers[R]
         return Z
 
     def _matrices(self, c: CaseRows, systems, P, Z) -> dict[int, Exception]:
@@ -214,7 +214,7 @@ class BatchRadau(CaseNewton):
         frame = c.frame[P].copy()
         if Z is not None:
             t_at = t + 0.5 * h
-            q = np.einsum("ij,bjn->bin", TO_POWERS, Z)
+            q = TO_POWERS @ Z
             y_at = y + 0.5 * q[:, 0] + 0.25 * q[:, 1] + 0.125 * q[:, 2]
             mid = np.ones(P.size, bool)
         else:
@@ -268,11 +268,11 @@ class BatchRadau(CaseNewton):
         """Hairer's estimate filtered through gamma M - h J, as :meth:`BalanceRadau._error_norm`."""
         h = c.h[Q][:, None]
         force = c.force[Q]
-        rhs = h * force + np.einsum("k,bkn->bn", E, dphi + np.einsum("bnm,bkm->bkn", c.frame[Q], Z))
+        rhs = h * force + E @ (dphi + Z @ c.frame[Q].transpose(0, 2, 1))
         rhs[:, self.algebraic] = (h * force)[:, self.algebraic]
         with np.errstate(over="ignore", invalid="ignore"):
-            error = np.einsum("bnm,bm->bn", c.inv_real[Q], rhs)
-            masses = np.einsum("bnm,bm->bn", c.mass[Q], error)[:, self.rows]
+            error = (c.inv_real[Q] @ rhs[..., None])[..., 0]
+            masses = (c.mass[Q] @ error[..., None])[:, self.rows, 0]
             m = self.measured
             y = c.y[Q]
             y_scale = c.atol[Q][:, None] + c.rtol[Q][:, None] * np.maximum(np.abs(y[:, m]), np.abs(y_new[:, m]))
