@@ -18,7 +18,7 @@ from bendoframe.interfaces.observer import Step, Stop
 from bendoframe.solver.controller import terminal_stop
 from bendoframe.solver.events import first_crossing
 from bendoframe.solver.final_state import implausible
-from bendoframe.solver.gap_tolerance import FLOOR
+from bendoframe.solver.gap_tolerance import gap_factor
 from bendoframe.solver.resolution_control import Review
 
 
@@ -69,9 +69,9 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
                 continue
         else:  # nothing fired, nothing watches: the path's values are the group's
             t_stop, state = float(t[k]), y[k]
-            if case.guard is not None and system.conserves_volume and \
-                    abs(volumes[k] / case.guard.initial - 1.0) > case.guard.limit:
-                _end(case, state, _guarded(case, system, state, None, t_old[b], t_stop, volumes[k]), leaving, b)
+            stop = _guarded(case, system, state, None, t_old[b], t_stop, float(volumes[k]))
+            if stop is not None:
+                _end(case, state, stop, leaving, b)
                 continue
             resolution = math.nan if system.resolution is None else float(system.resolution)
             rates, gap_error = (math.nan, math.nan) if error is None else (float(error.rates), float(error.gap))
@@ -130,7 +130,7 @@ def _retune(group, cases, rows_of: np.ndarray, gaps: np.ndarray) -> None:
         return
     rows = group.rows
     base = np.array([(cases[b].settings.rtol, cases[b].settings.atol) for b in rows_of])
-    factor = np.where(gaps >= 0.5, 1.0, np.maximum(FLOOR, gaps / (1.0 - gaps)))
+    factor = gap_factor(gaps)
     rows.rtol[rows_of], rows.atol[rows_of] = base[:, 0] * factor, base[:, 1] * factor
     rows.newton_tol[rows_of] = group.engine.newton_tolerance(rows.rtol[rows_of])
 
@@ -200,18 +200,14 @@ def _reviews(first, rows, cases, systems, live, t_old, spatial_error) -> dict:
 
 
 def _guarded(case, system, state, dense, t_old: float, t: float, volume: float | None) -> Stop | None:
-    """The volume guard (:class:`~bendoframe.solver.observers.VolumeGuard`) on the case's step."""
+    """The volume guard (:class:`~bendoframe.solver.observers.VolumeGuard`) on the case's step,
+    with the volume the group evaluated where it is given."""
     guard = case.guard
     if guard is None or not system.conserves_volume:
         return None
     if guard.initial is None:
         guard.initial = system.volume(dense(t_old))
-    volume = system.volume(state) if volume is None else volume
-    drift = abs(volume / guard.initial - 1.0)
-    if drift > guard.limit:
-        return Stop(Status.FAILED, f"volume would drift by {drift:.2g} at t={t:.6g}, beyond "
-                                   f"numerics.max_volume_drift = {guard.limit:g}: round-off in the solves")
-    return None
+    return guard.drifted(system.volume(state) if volume is None else volume, t)
 
 
 def _observed(observers, step: Step) -> Stop | None:

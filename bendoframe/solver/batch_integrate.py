@@ -31,9 +31,9 @@ from bendoframe.solver.batch_cases import COUNTS, CaseRows, fresh_rows
 from bendoframe.solver.batch_radau import BatchRadau
 from bendoframe.solver.blas_threads import one_blas_thread
 from bendoframe.solver.controller import NUMERICAL_ERRORS, Controller, Outcome
-from bendoframe.solver.events import MeanSpeedWatch, standard_events
+from bendoframe.solver.events import MeanSpeedWatch, terminal_events
 from bendoframe.solver.final_state import implausible
-from bendoframe.solver.gap_tolerance import FLOOR
+from bendoframe.solver.gap_tolerance import gap_factor
 from bendoframe.solver.integrate import RunKeeping, integrate
 from bendoframe.solver.observers import PathRecorder, VolumeGuard
 from bendoframe.solver.radau_iia import CollocationDense
@@ -102,11 +102,8 @@ class Case:
         self.y = self.system.y0
 
     def events(self) -> list:
-        """The terminal events of the present system; an end a drop leaves by while others stay
-        (a train's transition) ends nothing (as :meth:`Controller._events`)."""
-        left = {move.status for move in self.moves if move.status is not None}
-        events = standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
-        return [event for event in events if event.status not in left]
+        """The terminal events of the present system (:func:`~bendoframe.solver.events.terminal_events`)."""
+        return terminal_events(self.system, self.settings.touch_gap, self.rest)
 
     @property
     def moves(self) -> list:
@@ -124,10 +121,10 @@ class Case:
                                        f"at x = {where:.3g}): the discretisation cannot represent this drop")
         return None
 
-    def tolerances(self, gap: np.ndarray | float) -> tuple[float, float]:
+    def tolerances(self, gap: float) -> tuple[float, float]:
         """rtol and atol at the smallest gap (:mod:`~bendoframe.solver.gap_tolerance`)."""
         s = self.settings
-        factor = 1.0 if not s.follow_gap or gap >= 0.5 else max(FLOOR, gap / (1.0 - gap))
+        factor = gap_factor(gap) if s.follow_gap else 1.0
         return s.rtol * factor, s.atol * factor
 
     def end(self, stop: Stop) -> None:

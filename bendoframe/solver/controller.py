@@ -18,7 +18,7 @@ import numpy as np
 from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.observer import Observer, Step, Stop
-from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.events import MeanSpeedWatch, first_crossing, terminal_events
 from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import GapTolerance
 from bendoframe.solver.resolution_control import ResolutionControl, Review
@@ -71,11 +71,7 @@ class Controller:
         self.gap_tolerance = GapTolerance(settings.rtol, settings.atol) if settings.follow_gap else None
 
     def _events(self) -> list[Event]:
-        """The terminal events of the system's present state (its modes may change them); an
-        end a drop leaves by while others stay (a train's transition) ends nothing."""
-        left = {move.status for move in self.system.transitions() if move.status is not None}
-        events = standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
-        return [event for event in events if event.status not in left]
+        return terminal_events(self.system, self.settings.touch_gap, self.rest)
 
     def _new_stepper(self, t: float, y: np.ndarray, first_step: float | None = None) -> None:
         s = self.settings

@@ -28,6 +28,15 @@ def standard_events(system: System, touch_gap: float, rest: MeanSpeedWatch | Non
     return events
 
 
+def terminal_events(system: System, touch_gap: float, rest: MeanSpeedWatch | None) -> list[Event]:
+    """The terminal events of the system's present state (its modes may change them): the
+    standard ones and the system's own; an end a drop leaves by while others stay (a train's
+    transition) ends nothing."""
+    left = {move.status for move in system.transitions() if move.status is not None}
+    events = standard_events(system, touch_gap, rest) + system.extra_events()
+    return [event for event in events if event.status not in left]
+
+
 def first_crossing(events: list, dense, t_old: float, t_new: float, y_new: np.ndarray):
     """The earliest event (or transition: anything with a ``g``) that fires in (t_old, t_new],
     as ``(event, t)``, or ``None``.

@@ -15,17 +15,22 @@ steps, which are taken three times tighter.
 
 from __future__ import annotations
 
+import numpy as np
+
 from bendoframe.interfaces import System
 
 #: The smallest factor on the tolerances: a gap of 1e-3 (``run.touch_gap``'s default).
 FLOOR = 1e-3
 
 
-def gap_factor(gap: float) -> float:
-    """The factor on rtol and atol at a smallest half-gap ``gap``: g / (1 - g), within [FLOOR, 1]."""
-    if gap >= 0.5:
-        return 1.0
-    return max(FLOOR, gap / (1.0 - gap))
+def gap_factor(gap):
+    """The factor on rtol and atol at a smallest half-gap ``gap`` (a number, or an array of
+    the cases of a batch): g / (1 - g), within [FLOOR, 1]."""
+    if np.ndim(gap) == 0:
+        return 1.0 if gap >= 0.5 else max(FLOOR, gap / (1.0 - gap))
+    gap = np.asarray(gap, dtype=float)
+    closing = np.minimum(gap, 0.5)  # no division at g = 1: those gaps take 1 below
+    return np.where(gap >= 0.5, 1.0, np.fmax(FLOOR, closing / (1.0 - closing)))
 
 
 class GapTolerance:

@@ -85,9 +85,13 @@ class VolumeGuard(Observer):
             return None
         if self.initial is None:
             self.initial = step.system.volume(step.dense(step.t_old))
-        drift = abs(step.volume() / self.initial - 1.0)
+        return self.drifted(step.volume(), step.t)
+
+    def drifted(self, volume: float, t: float) -> Stop | None:
+        """The run's end if ``volume`` at ``t`` has drifted past the limit (else ``None``)."""
+        drift = abs(volume / self.initial - 1.0)
         if drift > self.limit:
-            return Stop(Status.FAILED, f"volume would drift by {drift:.2g} at t={step.t:.6g}, beyond "
+            return Stop(Status.FAILED, f"volume would drift by {drift:.2g} at t={t:.6g}, beyond "
                                        f"numerics.max_volume_drift = {self.limit:g}: round-off in the solves")
         return None
 
