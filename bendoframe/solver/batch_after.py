@@ -25,7 +25,7 @@ from bendoframe.solver.resolution_control import Review
 def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.ndarray) -> list:
     """Carry out what follows the step of every case of ``group`` not ``leaving`` (a mask the
     cases that end or move are added to); the moves to other groups, ``(case, t, y, step)``."""
-    from bendoframe.solver.batch_integrate import spatial_error
+    from bendoframe.solver.batch_integrate import dense_of, spatial_error
 
     rows, cases, systems = group.rows, group.cases, group.systems
     first = group.engine.system
@@ -62,7 +62,7 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
         if case.rest is not None:
             positions = menisci[k] if case.one_drop else system.drop_menisci(y[k]).ravel()
             fired |= case.rest(float(t[k]), positions) <= 0.0
-        if fired or case.moves or case.observers or (case.guard is not None and case.guard.initial is None):
+        if fired or case.moves or (case.guard is not None and case.guard.initial is None):
             state, t_stop, done = _carefully(case, system, rows, b, float(t_old[b]), float(t[k]), y[k], fired,
                                              error, leaving, moves_out)
             if done:
@@ -78,6 +78,12 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
             case.kept.recorder.row(system, (t_stop, float(menisci[k, 0]), float(menisci[k, 1]), float(speeds[k, 0]),
                                             float(speeds[k, 1]), float(volumes[k]), float(gaps[k]), float(where[k]),
                                             float(deflection[k]), resolution, rates, gap_error), state)
+            if case.observers:  # the wall profiles' keeper, a scene's observers, watchdogs
+                stop = _observed(case.observers, Step(float(t_old[b]), t_stop, state, dense_of(rows, b), system,
+                                                      error=error))
+                if stop is not None:
+                    _end(case, state, stop, leaving, b)
+                    continue
         if rows.t[b] >= rows.t_bound[b]:
             _end(case, state, Stop(Status.T_END), leaving, b)
             continue
