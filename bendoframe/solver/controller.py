@@ -18,7 +18,7 @@ import numpy as np
 from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.events import Event
 from bendoframe.interfaces.observer import Observer, Step, Stop
-from bendoframe.solver.events import MeanSpeedWatch, first_crossing, standard_events
+from bendoframe.solver.events import MeanSpeedWatch, first_crossing, terminal_events
 from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import GapTolerance
 from bendoframe.solver.resolution_control import ResolutionControl, Review
@@ -71,11 +71,7 @@ class Controller:
         self.gap_tolerance = GapTolerance(settings.rtol, settings.atol) if settings.follow_gap else None
 
     def _events(self) -> list[Event]:
-        """The terminal events of the system's present state (its modes may change them); an
-        end a drop leaves by while others stay (a train's transition) ends nothing."""
-        left = {move.status for move in self.system.transitions() if move.status is not None}
-        events = standard_events(self.system, self.settings.touch_gap, self.rest) + self.system.extra_events()
-        return [event for event in events if event.status not in left]
+        return terminal_events(self.system, self.settings.touch_gap, self.rest)
 
     def _new_stepper(self, t: float, y: np.ndarray, first_step: float | None = None) -> None:
         s = self.settings
@@ -115,7 +111,17 @@ class Controller:
             return Outcome(status=Status.FAILED, message=f"{type(exc).__name__} at t=0: {exc}", y_final=np.asarray(y0),
                            system=self.system, state_changes=[], stats={}, wall_s=time.perf_counter() - start,
                            transitions=[])
-        stop = self._initial_check()
+        return self._loop(start, self._initial_check())
+
+    def go_on(self, stepper: Stepper, y: np.ndarray) -> Outcome:
+        """The run from a stepper already under way at the accepted state ``y`` (a case a
+        batch hands over, its observers, limits, resolution control and rest watch carried
+        with it): as :meth:`run` goes on after its first step."""
+        self.stepper, self.y = stepper, y
+        self.events, self.moves = self._events(), self.system.transitions()
+        return self._loop(time.perf_counter(), None)
+
+    def _loop(self, start: float, stop: Stop | None) -> Outcome:
         try:
             # an overflow or an invalid operation is a numerical failure of the step that made
             # it (FloatingPointError, an ArithmeticError), never a warning printed to the user
@@ -275,25 +281,7 @@ class Controller:
         return None
 
     def _terminal(self, event: Event, t: float, y: np.ndarray) -> Stop:
-        """The event's status, if the state where it was located bears it out; a drop at rest
-        ends with the status its system gives rest (:meth:`~bendoframe.interfaces.System.rest_status`)."""
-        if event.status is Status.EQUILIBRIUM:
-            return Stop(self.system.rest_status(), f"at rest: both menisci slower than "
-                                                   f"run.equilibrium_speed = {self.settings.rest_speed:g}")
-        if event.status is Status.REACHED_X1:
-            return Stop(event.status, "x_+ reached the end x = 1")
-        if event.status is Status.REACHED_X0:
-            return Stop(event.status, "x_- reached the end x = 0")
-        if event.status is Status.WALLS_TOUCH:
-            gap = self.system.min_gap(y)[0]
-            touch = self.settings.touch_gap
-            # the interpolant's error is of the order of the tolerances, far below 1 % of the
-            # threshold; a touch that round-off invents is off by orders of magnitude
-            if not math.isfinite(gap) or gap > touch * 1.01:
-                return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
-                                           f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
-                                           "interpolant is not accurate enough to locate it")
-        return Stop(event.status)
+        return terminal_stop(self.system, self.settings, event, t, y)
 
     def _state_changes(self) -> list[dict]:
         if self.switching is None:
@@ -308,3 +296,25 @@ class Controller:
             for key, value in stepper.counts().items():
                 totals[key] = totals.get(key, 0) + value
         return totals
+
+
+def terminal_stop(system: System, settings: RunSettings, event: Event, t: float, y: np.ndarray) -> Stop:
+    """The event's status, if the state where it was located bears it out; a drop at rest
+    ends with the status its system gives rest (:meth:`~bendoframe.interfaces.System.rest_status`)."""
+    if event.status is Status.EQUILIBRIUM:
+        return Stop(system.rest_status(), f"at rest: both menisci slower than "
+                                          f"run.equilibrium_speed = {settings.rest_speed:g}")
+    if event.status is Status.REACHED_X1:
+        return Stop(event.status, "x_+ reached the end x = 1")
+    if event.status is Status.REACHED_X0:
+        return Stop(event.status, "x_- reached the end x = 0")
+    if event.status is Status.WALLS_TOUCH:
+        gap = system.min_gap(y)[0]
+        touch = settings.touch_gap
+        # the interpolant's error is of the order of the tolerances, far below 1 % of the
+        # threshold; a touch that round-off invents is off by orders of magnitude
+        if not math.isfinite(gap) or gap > touch * 1.01:
+            return Stop(Status.FAILED, f"walls_touch located at t={t:.6g}, but the smallest half-gap "
+                                       f"there is {gap:.3g} > run.touch_gap = {touch:g}: the step's "
+                                       "interpolant is not accurate enough to locate it")
+    return Stop(event.status)
