@@ -98,6 +98,7 @@ class Case:
                      MeanSpeedWatch(self.system.drop_menisci(self.system.y0).ravel(), s.rest_speed, resolved=s.atol))
         self.one_drop = len(self.system.model.drops) == 1
         self.counts = np.zeros(len(COUNTS), dtype=np.int64)
+        self.stepped = False  # whether a stepper started: the run's work is counted from there
         self.start = time.perf_counter()
         self.y = self.system.y0
 
@@ -137,8 +138,10 @@ class Case:
         self.stop = stop
 
     def trajectory(self) -> Trajectory:
-        stats = dict(zip(COUNTS, (int(v) for v in self.counts)))
-        stats["rhs_evaluations_in_jacobians"] = 0
+        stats: dict[str, int] = {}
+        if self.stepped:  # a run that could not start has no stepper's work, as alone
+            stats = dict(zip(COUNTS, (int(v) for v in self.counts)))
+            stats["rhs_evaluations_in_jacobians"] = 0
         outcome = Outcome(status=self.stop.status, message=self.stop.message, y_final=np.asarray(self.y),
                           system=self.system, state_changes=[], stats=stats,
                           wall_s=time.perf_counter() - self.start, transitions=self.transitions)
@@ -165,6 +168,8 @@ class Group:
         rows = fresh_rows(systems[0], systems, t, y, t_bound, tol[:, 0], tol[:, 1], first_step,
                           self.engine.newton_tolerance)
         self.rows = self.rows.joined(rows)
+        for case in cases:
+            case.stepped = True
         self.cases += cases
         self.systems += systems
 
@@ -217,12 +222,19 @@ class Batch:
                 group.keep(np.zeros(len(group.cases), bool))
 
     def _enter(self, cases: list[Case], t, y, first_step) -> None:
+        """Start ``cases`` in the group of their layout; one whose state the scheme cannot
+        evaluate (a plugin's NaN) ends failed there, as a run alone ends at its start."""
         group = self.group_of(cases[0].system)
         try:
             group.add(cases, t, y, first_step)
-        except NUMERICAL_ERRORS as exc:  # the scheme cannot evaluate these initial states
-            for case in cases:
-                case.stop = Stop(Status.FAILED, f"{type(exc).__name__} at t={float(t[0]):.6g}: {exc}")
+            return
+        except NUMERICAL_ERRORS:
+            pass
+        for k, case in enumerate(cases):  # which of them: each on its own
+            try:
+                group.add([case], t[k : k + 1], y[k : k + 1], first_step[k : k + 1])
+            except NUMERICAL_ERRORS as exc:
+                case.stop = Stop(Status.FAILED, f"{type(exc).__name__} at t={float(t[k]):.6g}: {exc}")
 
     def _hand_over(self, group: Group) -> None:
         """The one case of ``group`` goes on alone, to its end, with the single run's stepper

@@ -161,3 +161,40 @@ def test_trains_whose_drops_merge_or_leave_run_together_as_alone():
     results = _compare(scenes)
     kinds = [[e["kind"] for e in r.transitions if e["kind"] != "resolution"] for r in results]
     assert kinds[0] == ["left"] and kinds[1] == ["merged"]
+
+
+LAW_NAN_AT_13 = '''
+import numpy as np
+from bendoframe.interfaces import WettingLaw
+from bendoframe.interfaces.hookspecs import hookimpl
+
+
+class NanAt13(WettingLaw):
+    """-nu / h, NaN for nu = 13 (one case of a batch that cannot start)."""
+
+    name = "nan-at-13"
+    batched = True
+
+    def pressure(self, state):
+        return float("nan") if state.bendability == 13.0 else -state.bendability / state.h
+
+    def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+        nu = np.asarray(bendability) * np.ones(np.shape(h))
+        return np.where(nu == 13.0, np.nan, -nu / np.asarray(h))
+
+
+@hookimpl
+def bendoframe_register_wetting_laws(registry):
+    registry.add(NanAt13)
+'''
+
+
+def test_a_case_that_cannot_start_fails_alone_and_its_group_starts(tmp_path):
+    module = tmp_path / "nan_at_13.py"
+    module.write_text(LAW_NAN_AT_13)
+    plugins = load_plugins((str(module),))
+    scenes = [_scene(nu=nu, wetting="nan-at-13", plugins=plugins) for nu in (5.0, 13.0, 7.0)]
+    assert len({build_system(s, build_model(s)).batch_layout() for s in scenes}) == 1  # one group
+    results = _compare(scenes)
+    assert [r.status for r in results] == [bf.Status.REACHED_X1, bf.Status.FAILED, bf.Status.REACHED_X1]
+    assert "nan-at-13" in results[1].message and "t=0" in results[1].message
