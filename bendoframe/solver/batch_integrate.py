@@ -55,15 +55,28 @@ def integrate_batch(runs: Sequence[PreparedRun]) -> list[Trajectory]:
     advanced together."""
     out: list[Trajectory | None] = [None] * len(runs)
     together = [k for k, run in enumerate(runs) if shares(*run[:2])]
+    interrupted = False  # after a Ctrl-C no other run starts: each ends interrupted at its start
     for k in sorted(set(range(len(runs))) - set(together)):
-        out[k] = integrate(*runs[k])
-    if together:
+        out[k] = not_started(*runs[k][:2]) if interrupted else integrate(*runs[k])
+        interrupted = out[k].status is Status.INTERRUPTED
+    if together and interrupted:
+        for k in together:
+            out[k] = not_started(*runs[k][:2])
+    elif together:
         with one_blas_thread():
             cases = [Case(*runs[k]) for k in together]
             Batch(cases).run()
         for k, case in zip(together, cases):
             out[k] = case.trajectory()
     return out
+
+
+def not_started(system: System, settings: RunSettings) -> Trajectory:
+    """The trajectory of a run a Ctrl-C kept from starting: its initial state, ``interrupted``."""
+    kept = RunKeeping(system, settings)
+    kept.recorder.state(system, 0.0, system.y0)
+    return kept.trajectory(system, Outcome(status=Status.INTERRUPTED, message="interrupted before it started",
+                                           y_final=np.asarray(system.y0), system=system))
 
 
 def shares(system: System, settings: RunSettings) -> bool:

@@ -198,3 +198,13 @@ def test_a_case_that_cannot_start_fails_alone_and_its_group_starts(tmp_path):
     results = _compare(scenes)
     assert [r.status for r in results] == [bf.Status.REACHED_X1, bf.Status.FAILED, bf.Status.REACHED_X1]
     assert "nan-at-13" in results[1].message and "t=0" in results[1].message
+
+
+def test_after_ctrl_c_no_other_run_of_the_batch_starts():
+    """Runs that cannot share run one after another: a Ctrl-C in one keeps the others from starting."""
+    bdf = {"method": "BDF", "rtol": 1e-6, "atol": 1e-9}
+    scenes = [_scene(nu, numerics=bdf) for nu in (5.0, 6.0)] + [_scene(7.0)]
+    results = integrate_batch(_prepared(scenes, watchers=[[_Interrupts(5)], [], []]))
+    assert [r.status for r in results] == [bf.Status.INTERRUPTED] * 3
+    assert len(results[0].t) > 1  # the interrupted run keeps its path
+    assert [len(r.t) for r in results[1:]] == [1, 1] and all("before it started" in r.message for r in results[1:])
