@@ -89,38 +89,35 @@ def check_holomorphic(law: WettingLaw, eps: float = 1e-20, dh: float = 1e-6) -> 
 def check_together(law: WettingLaw, eps: float = 1e-20) -> None:
     """``pressures`` on arrays (a law's own, or the default loop) is ``pressure`` state by
     state, in its value and in its complex-step slope."""
-    states = _meniscus_states(law)
-    for key in dict.fromkeys((s.side, s.mode, s.bendability) for s in states):
-        group = [s for s in states if (s.side, s.mode, s.bendability) == key]
-        t, x, h, h_x = (np.array([getattr(s, name) for s in group]) for name in ("t", "x", "h", "h_x"))
-        side, mode, nu = key
-        together = np.asarray(law.pressures(side, t, x, h + 1j * eps, h_x, nu, mode), dtype=complex)
-        alone = np.array([complex(law.pressure(_with_h(s, s.h + 1j * eps))) for s in group])
-        for part, scale in ((np.real, 1.0), (np.imag, 1.0 / eps)):  # the value, then dp/dh
-            a, b = part(together) * scale, part(alone) * scale
-            # the same formula evaluated on arrays: they differ by rounding only, ~1e-16 relative
-            assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
-                f"expected pressures({side.value}, ...) on arrays to be pressure() state by state; "
-                f"they differ: {a[:3]} against {b[:3]}")
+    _arrays_are_states(law, eps, nu_per_state=False)
 
 
 def check_batched(law: WettingLaw, eps: float = 1e-20) -> None:
     """A law that declares ``batched`` takes one nu per state: ``pressures`` with
     ``bendability`` an array, over states of several nu mixed (the cases of a batch of runs),
     is ``pressure`` state by state, in its value and in its complex-step slope."""
+    _arrays_are_states(law, eps, nu_per_state=True)
+
+
+def _arrays_are_states(law: WettingLaw, eps: float, nu_per_state: bool) -> None:
+    """``pressures`` over each side's (and mode's) states, with one nu for all of them or, with
+    ``nu_per_state``, an array of theirs, against ``pressure`` state by state."""
     states = _meniscus_states(law)
-    for key in dict.fromkeys((s.side, s.mode) for s in states):
-        group = [s for s in states if (s.side, s.mode) == key]
-        t, x, h, h_x, nu = (np.array([getattr(s, name) for s in group]) for name in ("t", "x", "h", "h_x", "bendability"))
-        side, mode = key
+    group_of = (lambda s: (s.side, s.mode)) if nu_per_state else (lambda s: (s.side, s.mode, s.bendability))
+    for key in dict.fromkeys(group_of(s) for s in states):
+        group = [s for s in states if group_of(s) == key]
+        t, x, h, h_x, nus = (np.array([getattr(s, name) for s in group]) for name in ("t", "x", "h", "h_x", "bendability"))
+        side, mode = key[:2]
+        nu = nus if nu_per_state else key[2]
         together = np.asarray(law.pressures(side, t, x, h + 1j * eps, h_x, nu, mode), dtype=complex)
         alone = np.array([complex(law.pressure(_with_h(s, s.h + 1j * eps))) for s in group])
+        what = "with one nu per state (the law declares batched = True)" if nu_per_state else "on arrays"
         for part, scale in ((np.real, 1.0), (np.imag, 1.0 / eps)):  # the value, then dp/dh
             a, b = part(together) * scale, part(alone) * scale
             # the same formula evaluated on arrays: they differ by rounding only, ~1e-16 relative
             assert together.shape == alone.shape and np.all(np.abs(a - b) <= 1e-13 * (1.0 + np.abs(b))), (
-                f"expected pressures({side.value}, ...) with one nu per state (the law declares "
-                f"batched = True) to be pressure() state by state; they differ: {a[:3]} against {b[:3]}")
+                f"expected pressures({side.value}, ...) {what} to be pressure() state by state; "
+                f"they differ: {a[:3]} against {b[:3]}")
 
 
 def check_window(law: PinningLaw) -> None:
