@@ -1,7 +1,7 @@
 """From a scene to a result: assemble the model from plugins, discretise, integrate.
 
 The plugins are those the scene was validated against, created from the parameters
-validated then (:meth:`~bendoframe.scenes.scene.PluginSpec.create`); the result records
+validated then (:meth:`~bendoframe.scenes.plugin_spec.PluginSpec.create`); the result records
 that plugin set's versions. Many scenes run in batches (:func:`run_scenes`), each batch
 handed at once to :func:`~bendoframe.solver.batch_integrate.integrate_batch`.
 """
@@ -99,10 +99,13 @@ def run_settings(scene: Scene) -> RunSettings:
 def resolution_control(scene: Scene, system: System) -> ResolutionControl | None:
     """The error control a scene's resolution asks for: adapting it to ``numerics.accuracy``
     when the run chooses it, measuring the estimate at a fixed one; ``None`` for a scheme that
-    makes no estimate of its own."""
+    makes no estimate of its own, or at a fixed resolution whose scene asks for none
+    (``numerics.error_estimate``)."""
     if not isinstance(system, Resolvable):
         return None
     target = chosen_accuracy(scene)
+    if target is None and not scene.numerics.error_estimate:
+        return None
     if target is None:  # a fixed resolution: its error is measured against the scheme's default
         target = scene.numerics.discretiser.plugin_class.settings.accuracy
     return ResolutionControl(target, gap_accuracy(target), adapt=chosen_accuracy(scene) is not None)

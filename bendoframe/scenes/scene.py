@@ -10,10 +10,9 @@ once, and kept with its class, so a scene that validates can run, with exactly t
 from __future__ import annotations
 
 import math
-from typing import Any, Literal
+from typing import Any
 
 from pydantic import (
-    BaseModel,
     ConfigDict,
     Field,
     PrivateAttr,
@@ -23,87 +22,15 @@ from pydantic import (
 )
 
 from bendoframe.host.manager import Plugins
-from bendoframe.interfaces import Plugin, PluginParams
 from bendoframe.interfaces.model import DropAt
 from bendoframe.scenes.drops import Drop, TrainDrop, checked_train
 from bendoframe.scenes.laboratory import Laboratory
+from bendoframe.scenes.numerics import Numerics
+from bendoframe.scenes.plugin_spec import PluginSpec, StrictModel, named, plugins_of, resolved
 from bendoframe.scenes.scene_limits import profile_refusal, volume_refusal
 
 
-class _Strict(BaseModel):
-    # strict: a TOML `true` is not the number 1, nor "0.3" the number 0.3
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True, strict=True)
-
-
-class PluginSpec(_Strict):
-    """A plugin by name, with its parameters: ``"name"`` or ``{ name = "...", key = value }``."""
-
-    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
-    name: str
-    #: The registered class and its validated parameters, set when the scene is validated.
-    _plugin: tuple[type[Plugin], PluginParams] | None = PrivateAttr(default=None)
-
-    @model_validator(mode="before")
-    @classmethod
-    def _from_string(cls, value: Any) -> Any:
-        return {"name": value} if isinstance(value, str) else value
-
-    @property
-    def params(self) -> dict[str, Any]:
-        """The parameters other than the name, as written in the scene."""
-        return dict(self.model_extra or {})
-
-    @property
-    def plugin_class(self) -> type[Plugin]:
-        """The registered class this spec names."""
-        return self._resolved()[0]
-
-    def create(self) -> Plugin:
-        """An instance of the plugin with the parameters validated with the scene."""
-        cls, params = self._resolved()
-        return cls(params)
-
-    def _resolved(self) -> tuple[type[Plugin], PluginParams]:
-        if self._plugin is None:
-            raise RuntimeError(f"plugin spec {self.name!r} was never validated against a plugin set")
-        return self._plugin
-
-
-def _plugins(info: ValidationInfo) -> Plugins:
-    """The plugin set a scene is validated against: given, never a hidden default."""
-    plugins = (info.context or {}).get("plugins")
-    if plugins is None:  # a bug in the caller, not a bad scene: a TypeError, not a field error
-        raise TypeError(
-            "a scene is validated against a plugin set: "
-            "Scene.model_validate(data, context={'plugins': plugins}) or bendoframe.validate(data)"
-        )
-    return plugins
-
-
-def _named(value: Any, default: str) -> Any:
-    """A plugin table that gives only parameters names the default plugin: ``--set
-    numerics.discretiser.degree=12`` on a scene that names no discretiser sets the default's."""
-    if isinstance(value, dict) and "name" not in value:
-        return {"name": default, **value}
-    return value
-
-
-def _resolve(spec: PluginSpec, kind: str, info: ValidationInfo) -> PluginSpec:
-    """Check that ``spec`` names a registered plugin, validate its parameters, keep both."""
-    registry = _plugins(info)[kind]
-    if spec.name not in registry:
-        raise ValueError(f"unknown {kind} {spec.name!r}; registered: {', '.join(registry.names())}")
-    cls = registry.get(spec.name)
-    unknown = sorted(set(spec.params) - set(cls.Params.model_fields))
-    if unknown:
-        known = ", ".join(cls.Params.model_fields) or "none"
-        raise ValueError(f"{kind} {spec.name!r} has no parameter {', '.join(map(repr, unknown))}; "
-                         f"its parameters: {known}")
-    spec._plugin = (cls, cls.Params.model_validate(spec.params))
-    return spec
-
-
-class Channel(_Strict):
+class Channel(StrictModel):
     """How the strips are held and the shape of the undeformed channel."""
 
     support: PluginSpec = Field(default="clamped-free", description="beam support plugin")
@@ -112,25 +39,25 @@ class Channel(_Strict):
     @field_validator("support", mode="before")
     @classmethod
     def _default_support(cls, v: Any) -> Any:
-        return _named(v, "clamped-free")
+        return named(v, "clamped-free")
 
     @field_validator("geometry", mode="before")
     @classmethod
     def _default_geometry(cls, v: Any) -> Any:
-        return _named(v, "parallel")
+        return named(v, "parallel")
 
     @field_validator("support")
     @classmethod
     def _support(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
-        return _resolve(v, "support", info)
+        return resolved(v, "support", info)
 
     @field_validator("geometry")
     @classmethod
     def _geometry(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
-        return _resolve(v, "geometry", info)
+        return resolved(v, "geometry", info)
 
 
-class Physics(_Strict):
+class Physics(StrictModel):
     """Bendability, wetting law and any extra effects."""
 
     bendability: float | None = Field(default=None, description="nu = L^4 gamma cos(theta) / (H0^2 B)")
@@ -140,12 +67,12 @@ class Physics(_Strict):
     @field_validator("wetting", mode="before")
     @classmethod
     def _default_wetting(cls, v: Any) -> Any:
-        return _named(v, "equal-angles")
+        return named(v, "equal-angles")
 
     @field_validator("wetting")
     @classmethod
     def _wetting(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
-        return _resolve(v, "wetting", info)
+        return resolved(v, "wetting", info)
 
     @field_validator("effects")
     @classmethod
@@ -153,93 +80,10 @@ class Physics(_Strict):
         names = [spec.name for spec in v]
         if len(set(names)) != len(names):
             raise ValueError(f"an effect is listed twice: {names}")
-        return [_resolve(spec, "effect", info) for spec in v]
+        return [resolved(spec, "effect", info) for spec in v]
 
 
-class Numerics(_Strict):
-    """How the model is discretised and integrated.
-
-    The scheme's resolution is its own parameter, named for what it is
-    (``numerics.discretiser.degree`` for spectral-pressure, ``.cells`` for finite volume).
-    ``method``, ``rtol`` and ``atol`` left out are the discretiser's declared defaults
-    (:attr:`~bendoframe.interfaces.Discretiser.settings`): for the default ``spectral-pressure``
-    the integrator and tolerances that give the reference scene six significant digits of
-    t_0.7 (docs/performance.md).
-    """
-
-    discretiser: PluginSpec = Field(default="spectral-pressure", description="spatial scheme, with its resolution")
-    method: Literal["BDF", "Radau"] | None = Field(
-        default=None, description="stiff integrator; default: the discretiser's",
-    )
-    rtol: float | None = Field(default=None, gt=0.0, lt=1.0, description="relative tolerance; default: the discretiser's")
-    atol: float | None = Field(default=None, gt=0.0, lt=1.0, description="absolute tolerance; default: the discretiser's")
-    accuracy: float | None = Field(
-        default=None, gt=0.0, lt=1.0,
-        description="relative accuracy of the rates (and so of t_X) when the run chooses the scheme's "
-        "resolution by error control (its resolution left out); left out: the discretiser's",
-    )
-    richardson: bool = Field(
-        default=False,
-        description="also run at half the resolution and report the Richardson estimate of the errors "
-        "(a scheme of algebraic convergence, such as finite-volume, whose error is set by its cells)",
-    )
-    max_steps: int = Field(
-        default=100_000, ge=1, le=10**9,
-        description="give up, with status failed, after this many accepted steps",
-    )
-    max_volume_drift: float = Field(
-        default=1e-6, gt=0.0, le=1.0,
-        description="end with status failed when a scheme that conserves volume exactly drifts by "
-        "more than this (relative): its linear solves have lost accuracy",
-    )
-
-    @model_validator(mode="before")
-    @classmethod
-    def _no_cells(cls, data: Any) -> Any:
-        """``numerics.cells`` named the resolution of every scheme; it is the scheme's own now."""
-        if isinstance(data, dict) and "cells" in data:
-            raise ValueError("numerics.cells: the resolution is the discretiser's own parameter now: "
-                             "numerics.discretiser.degree for spectral-pressure, numerics.discretiser.cells for "
-                             "finite-volume (e.g. [numerics.discretiser] name = \"spectral-pressure\", "
-                             "degree = 16, or --set numerics.discretiser.degree=16)")
-        return data
-
-    @field_validator("discretiser", mode="before")
-    @classmethod
-    def _default_discretiser(cls, v: Any) -> Any:
-        return _named(v, "spectral-pressure")
-
-    @field_validator("discretiser")
-    @classmethod
-    def _discretiser(cls, v: PluginSpec, info: ValidationInfo) -> PluginSpec:
-        return _resolve(v, "discretiser", info)
-
-    @model_validator(mode="after")
-    def _defaults(self) -> Numerics:
-        """Fill the settings left out from the discretiser's declared defaults; an accuracy
-        belongs to a resolution the run chooses."""
-        scheme = self.discretiser.plugin_class
-        declared = scheme.settings
-        if self.method is None:
-            self.method = declared.method
-        if self.rtol is None:
-            self.rtol = declared.rtol
-        if self.atol is None:
-            self.atol = declared.atol
-        chosen = declared.accuracy is not None and self.discretiser.create().resolution is None
-        if self.accuracy is not None and not chosen:
-            why = (f"numerics.discretiser.{declared.resolution} fixes the resolution: give one or the other"
-                   if declared.accuracy is not None else f"{self.discretiser.name!r} does not choose its resolution")
-            raise ValueError(f"numerics.accuracy applies to a resolution the run chooses by error control; {why}")
-        ladder = declared.ladder
-        if self.richardson and (ladder is None or ladder.order is None or chosen):
-            raise ValueError(f"numerics.richardson needs a fixed resolution of a scheme of known algebraic "
-                             f"order; {self.discretiser.name!r} " + ("estimates its own error" if chosen
-                                                                    else "has none"))
-        return self
-
-
-class Run(_Strict):
+class Run(StrictModel):
     """When to stop and what to keep."""
 
     t_end: float = Field(default=1000.0, gt=0.0, description="end time (units of tau_c)")
@@ -275,7 +119,7 @@ class Run(_Strict):
         names = [spec.name for spec in v]
         if len(set(names)) != len(names):
             raise ValueError(f"an observer is listed twice: {names}")
-        return [_resolve(spec, "observer", info) for spec in v]
+        return [resolved(spec, "observer", info) for spec in v]
 
     @field_validator("output")
     @classmethod
@@ -291,7 +135,7 @@ class Run(_Strict):
         return self
 
 
-class Scene(_Strict):
+class Scene(StrictModel):
     """One run: channel, the drop (``[drop]``) or a train of drops (``[[drops]]``), physics,
     numerics and run control; optionally laboratory units.
 
@@ -323,7 +167,7 @@ class Scene(_Strict):
 
     @model_validator(mode="after")
     def _parameters(self, info: ValidationInfo) -> Scene:
-        self._plugins = _plugins(info)
+        self._plugins = plugins_of(info)
         if (self.drop is None) == (self.train is None):
             raise ValueError("give one drop as [drop] or a train as [[drops]]"
                              + (", not both" if self.drop is not None else ""))

@@ -38,8 +38,9 @@ from bendoframe.host.provenance import provenance
 from bendoframe.interfaces.discretiser import Discretiser
 from bendoframe.interfaces.status import Status
 from bendoframe.scenes.dotted import set_dotted
+from bendoframe.scenes.plugin_spec import PluginSpec
 from bendoframe.scenes.runner import run_scene
-from bendoframe.scenes.scene import PluginSpec, Scene
+from bendoframe.scenes.scene import Scene
 from bendoframe.scenes.scene_io import SceneError, validate
 from bendoframe.solver.observers import Progress
 from bendoframe.studies.convergence.geometric import finest_estimate, series_rates

@@ -20,7 +20,7 @@ from typing import Any
 from bendoframe.extras import needs
 from bendoframe.host.manager import Plugins, load_plugins
 from bendoframe.interfaces.discretiser import Discretiser
-from bendoframe.scenes.scene import Numerics
+from bendoframe.scenes.numerics import Numerics
 from bendoframe.solver.settings import DEFAULT_BATCH
 from bendoframe.studies.sweep import SweepSpec, load_results, run_sweep
 from bendoframe.studies.sweep.store import atomic_write_bytes
