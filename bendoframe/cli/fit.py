@@ -45,9 +45,11 @@ def register(subparsers) -> None:
                    help="also sample the posterior with emcee (fit extra): medians, 68%% and 95%% credible "
                         "intervals, and whether the chain is long enough")
     # the defaults are those of bendoframe.studies.fit.posterior (not imported here: it loads scipy)
-    p.add_argument("--steps", type=int, default=None, help="posterior: steps per walker (default 500)")
+    p.add_argument("--steps", type=int, default=None,
+                   help="posterior: steps per walker (default: until the chain is long enough by emcee's "
+                   "criterion, checked every 25 steps, at most 5000)")
     p.add_argument("--burn", type=int, default=None, help="posterior: steps discarded first (default 50)")
-    p.add_argument("--walkers", type=int, default=None, help="posterior: walkers (default max(8, 4 k))")
+    p.add_argument("--walkers", type=int, default=None, help="posterior: walkers (default max(32, 4 k))")
     p.add_argument("--corner", metavar="PNG", help="posterior: draw a corner plot here (plots extra)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="posterior: show its progress and time left on stderr (default: when stderr is a "
@@ -166,9 +168,9 @@ def _check_extras(args: argparse.Namespace) -> None:
 def _chain_options(args: argparse.Namespace, n_free: int) -> dict:
     """``--steps``, ``--burn`` and ``--walkers`` checked together, with the sampler's defaults."""
     from bendoframe.studies.fit.errors import FitInputError
-    from bendoframe.studies.fit.posterior import BURN, STEPS, default_walkers, least_walkers
+    from bendoframe.studies.fit.posterior import BURN, default_walkers, least_walkers
 
-    steps = STEPS if args.steps is None else args.steps
+    steps = args.steps
     burn = BURN if args.burn is None else args.burn
     walkers = default_walkers(n_free) if args.walkers is None else args.walkers
     problem = chain_refusal(steps, burn, walkers, n_free, least_walkers(n_free))
@@ -180,10 +182,11 @@ def _chain_options(args: argparse.Namespace, n_free: int) -> dict:
 def _posterior(fitted: TrackFit, workers: Workers, chain: dict, args: argparse.Namespace, n_tracks: int) -> dict:
     """Sample one track's posterior (with a progress bar) and draw its corner plot: its report."""
     from bendoframe.cli.chain_progress import ChainProgress
-    from bendoframe.studies.fit.posterior import sample_fit
+    from bendoframe.studies.fit.posterior import MAX_STEPS, sample_fit
 
     name = fitted.track.name
-    progress = ChainProgress(chain["steps"], f"posterior {name}" if n_tracks > 1 else "posterior", args.progress)
+    progress = ChainProgress(chain["steps"] or MAX_STEPS, f"posterior {name}" if n_tracks > 1 else "posterior",
+                             args.progress, until=chain["steps"] is None)
     try:
         post = sample_fit(fitted, workers, **chain, on_step=progress)
     finally:

@@ -40,10 +40,10 @@ def check_numbers(args: argparse.Namespace) -> str | None:
     return None
 
 
-def chain_refusal(steps: int, burn: int, walkers: int, n_free: int, least: int) -> str | None:
-    """Why a chain of ``steps`` (``burn`` discarded) with ``walkers`` cannot sample ``n_free``
+def chain_refusal(steps: int | None, burn: int, walkers: int, n_free: int, least: int) -> str | None:
+    """Why a chain of ``steps`` (``burn`` discarded; ``None``: until long enough) with ``walkers`` cannot sample ``n_free``
     parameters (``least``: the fewest walkers the moves work with), or ``None``."""
-    if not steps > burn:
+    if steps is not None and not steps > burn:
         return (f"--steps must be > --burn, to keep a chain after the burn-in (got --steps {steps}, "
                 f"--burn {burn})")
     if not least <= walkers <= MOST_WALKERS:

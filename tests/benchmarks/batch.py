@@ -3,8 +3,8 @@
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py map --rounds 3
     python tests/benchmarks/batch.py fig4 --work /tmp/fig4
     python tests/benchmarks/batch.py sweep --cases 10000 --work /tmp/sweep
-    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py fit
-    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py posterior
+    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py fit [--jobs 2]
+    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py posterior [--jobs 2]
 
 ``map``: the first 64 cases of fig. 4's map (x_+(0) = 0.7, nu in -10..10 without 0, V_hat in
 0.1..0.55, the default setting, no wall profiles, as a sweep runs them), run one at a time
@@ -16,7 +16,8 @@ over a grid of the map, ``-j 2``, with ``--batch 64`` and ``--batch 1``, each fr
 work directory. ``fit`` and ``posterior``: the fit benchmark's two-parameter fit (nu and V_hat
 of its 50-point track, tests/benchmarks/test_fit_benchmarks.py) with its runs in batches, and
 a two-parameter posterior (nu and t0) with 32 walkers, its chain as long as emcee's
-autocorrelation criterion asks (50 tau).
+autocorrelation criterion asks (50 tau), each with ``--jobs`` workers (wall time, and CPU time
+of this process and the workers).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_report import emit, head
 
 import bendoframe as bf
 from bendoframe.scenes.runner import run_scenes
@@ -130,17 +132,18 @@ def bench_fit(args) -> list[str]:
     from bendoframe.studies.fit import fit_track
     from bendoframe.studies.fit.workers import Workers
 
-    walls = []
+    walls, cpus = [], []
     for _ in range(args.rounds):
         model = _fit_model([("physics.bendability", 1.0, 20.0), ("drop.volume", 0.1, 0.55)])
         model.forget()
-        start = time.perf_counter()
-        with Workers(1) as workers:
+        start, cpu = time.perf_counter(), time.process_time()
+        with Workers(args.jobs) as workers:
             fitted = fit_track(model, workers)
+            cpus.append(time.process_time() - cpu + workers.worker_cpu_s)
         walls.append(time.perf_counter() - start)
-    return [(f"two-parameter fit (nu, V_hat), jobs 1: {statistics.median(walls):.1f} s wall (rounds "
-            f"{', '.join(f'{w:.1f}' for w in walls)}); nu = {fitted.best.x[0]:.4f}, V = {fitted.best.x[1]:.4f} "
-            "(target < 5 s)")]
+    return [(f"two-parameter fit (nu, V_hat), jobs {args.jobs}: {statistics.median(walls):.1f} s wall (rounds "
+             f"{', '.join(f'{w:.1f}' for w in walls)}), {statistics.median(cpus):.1f} s CPU with the workers'; "
+             f"nu = {fitted.best.x[0]:.5f}, V = {fitted.best.x[1]:.5f} (target < 5 s)")]
 
 
 def bench_posterior(args) -> list[str]:
@@ -150,14 +153,16 @@ def bench_posterior(args) -> list[str]:
 
     model = _fit_model([("physics.bendability", 1.0, 20.0), ("t0", -0.5, 0.5)])
     model.forget()
-    with Workers(1) as workers:
+    with Workers(args.jobs) as workers:
         fitted = fit_track(model, workers)
-        start = time.perf_counter()
         post = sample_fit(fitted, workers, walkers=32)
-        wall = time.perf_counter() - start
+    from bendoframe.studies.fit.report import posterior_lines
+
     tau = ", ".join(f"{t:.1f}" for t in post.autocorrelation_time)
-    return [(f"posterior (nu, t0), 32 walkers, jobs 1: {wall:.1f} s wall; autocorrelation times {tau} steps; "
-            f"long enough by emcee's criterion: {post.long_enough} (target < 60 s)")]
+    return [(f"posterior (nu, t0), 32 walkers, jobs {args.jobs}: {post.wall_s:.1f} s wall, {post.cpu_s:.1f} s CPU "
+             f"with the workers'; {post.steps} steps ({post.burn} burn-in), {post.evaluations} evaluations; "
+             f"autocorrelation times {tau} steps; long enough by emcee's criterion: {post.long_enough} "
+             "(target < 60 s)"), *posterior_lines(post.as_dict())]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -165,20 +170,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("what", choices=("map", "fig4", "sweep", "fit", "posterior"))
     p.add_argument("--cases", type=int, default=None)
     p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--jobs", type=int, default=2, help="fit and posterior: workers (default: the two cores)")
     p.add_argument("--work", default="/tmp/bendoframe-batch-benchmark")
     p.add_argument("--out", default=None, help="append the report to this file")
     args = p.parse_args(argv)
     args.cases = args.cases or (64 if args.what == "map" else 10_000)
-    load = Path("/proc/loadavg").read_text().split()[:3]
-    head = [f"# python tests/benchmarks/batch.py {' '.join(argv if argv is not None else sys.argv[1:])}",
-            f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, load average {' '.join(load)} (2 cores)"]
     body = {"map": bench_map, "fit": bench_fit, "posterior": bench_posterior}.get(args.what)
     lines = body(args) if body else bench_cli(args, args.what)
-    text = "\n".join(head + lines)
-    print(text)
-    if args.out:
-        with open(args.out, "a") as f:
-            f.write(text + "\n\n")
+    emit(head("batch.py", argv) + lines, args.out)
     return 0
 
 

@@ -120,8 +120,9 @@ def _fit_and_sample(model):
 # three rounds of a ~2 minute analysis, longer on a loaded machine: past the suite's 300 s a test
 @pytest.mark.timeout(3600)
 def test_posterior_two_parameters(benchmark):
-    """nu and t0 with the default chain (8 walkers x 500 steps, 50 discarded) on two workers:
-    4008 runs, one per evaluation (t0 alone would re-read a run, but every move changes nu)."""
+    """nu and t0 with the default chain (32 walkers until long enough, 50 steps discarded) on
+    two workers: ~7 000 runs, one per evaluation (t0 alone would re-read a run, but every move
+    changes nu)."""
     pytest.importorskip("emcee")
     model = make_model(_track(), _start(physics={"bendability": 4.0}),
                        [("physics.bendability", 1.0, 20.0), ("t0", -0.5, 0.5)], PLUGINS)

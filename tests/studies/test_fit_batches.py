@@ -89,9 +89,10 @@ def test_the_posterior_evaluates_its_walkers_in_batches(rng, batches):
     batches.clear()
     post = sample_fit(fitted, Workers(1), steps=12, burn=2, walkers=6)
     assert post.samples.shape == (6 * 10, 2) and np.all(np.isfinite(post.samples))
-    # the six walkers' starts as one batch, then each half emcee moves (a walker at a
-    # remembered nu runs nothing: t0 only re-reads a run)
-    assert batches[0] == 6 and max(batches[1:]) == 3
+    # the six walkers' starts as one batch, then all six of a Laplace proposal or each half a
+    # differential-evolution move moves (a walker at a remembered nu runs nothing: t0 only
+    # re-reads a run)
+    assert batches[0] == 6 and max(batches[1:]) == 6 and 3 in batches[1:]
 
 
 def test_the_posterior_on_two_workers_is_the_chain_of_one(rng):

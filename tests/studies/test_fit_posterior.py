@@ -20,6 +20,7 @@ import pytest
 import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.fit.fit_track import fit_track, make_model
+from bendoframe.studies.fit.model_setting import with_numerics
 from bendoframe.studies.fit.model_track import fit_mapping
 from bendoframe.studies.fit.parameters import FreeParameter
 from bendoframe.studies.fit.posterior import sample, sample_fit
@@ -74,7 +75,9 @@ def test_a_gaussian_posterior_is_given_back_with_its_credible_intervals() -> Non
             assert hi - lo == pytest.approx(2 * z * SD[i], rel=0.08)
             assert 0.5 * (lo + hi) == pytest.approx(MEAN[i], abs=0.15 * SD[i])
     assert 0.2 < post.acceptance < 0.8
-    assert np.all(post.autocorrelation_time < 15)  # differential evolution: ~8 steps here
+    # the Laplace proposal mixed with differential evolution: ~3 steps here (9 without the
+    # proposal, docs/fitting.md); 6 is twice the mix's and two-thirds of the moves' alone
+    assert np.all(post.autocorrelation_time < 6)
 
 
 def test_the_intervals_nest_and_hold_the_median_in_the_report() -> None:
@@ -98,11 +101,15 @@ def test_a_short_chain_is_reported_too_short_with_the_steps_it_needs() -> None:
 def test_walkers_start_inside_the_bounds_even_at_a_bound(rng) -> None:
     """A best fit on a bound: half the Laplace draws fall outside and are drawn again (a
     walker outside would start at zero posterior)."""
-    from bendoframe.studies.fit.posterior import _start
+    from bendoframe.studies.fit.posterior import _factor, _start
 
-    walkers = _start(np.array([5.0, 0.5]), COV, FREE, 64, rng)
+    factor, proper = _factor(COV, FREE)
+    assert proper and np.allclose(factor @ factor.T, COV, rtol=1e-12)
+    walkers = _start(np.array([5.0, 0.5]), factor, FREE, 64, rng)
     assert np.all(walkers[:, 1] <= 0.5) and np.unique(walkers[:, 1]).size == 64  # none clipped
-    spread = _start(MEAN, np.full((2, 2), np.nan), FREE, 64, rng)  # no covariance: a hundredth of each size
+    factor, proper = _factor(np.full((2, 2), np.nan), FREE)  # no covariance: a hundredth of each size
+    assert not proper
+    spread = _start(MEAN, factor, FREE, 64, rng)
     assert np.std(spread, axis=0) == pytest.approx([0.05, 0.001], rel=0.3)
 
 
@@ -123,8 +130,9 @@ def test_the_fits_posterior_in_t0_is_its_laplace_approximation(rng) -> None:
     are 3.5 to 4 of those."""
     fitted = _fitted_offset(rng)
     best, se = fitted.best.x[0], fitted.uncertainty.standard_errors[0]
-    post = sample_fit(fitted, Workers(1), steps=350, burn=50)
-    assert fitted.model.remembered() == 1  # every evaluation re-read the one run
+    post = sample_fit(fitted, Workers(1), steps=350, burn=50, walkers=8)
+    chain_model = with_numerics(fitted.model, post.numerics["setting"])
+    assert chain_model.remembered() == 1  # every evaluation re-read the chain's one run
     assert post.median[0] == pytest.approx(best, abs=0.2 * se)
     lo, hi = post.intervals[0.68][0]
     assert hi - lo == pytest.approx(2 * se, abs=0.4 * se)
@@ -144,7 +152,7 @@ def test_the_cli_prints_the_posterior_and_the_corner_plots_path(rng, tmp_path, m
               "--posterior", "--steps", "40", "--burn", "10"]
     assert main([*common, "--corner", "corner.png"]) == 0
     out, err = capsys.readouterr()
-    assert "posterior (emcee): 8 walkers x 40 steps, the first 10 discarded: 240 samples" in out
+    assert "posterior (emcee): 32 walkers x 40 steps, the first 10 discarded: 960 samples" in out
     assert "68% credible interval" in out and "95% credible interval" in out
     assert "acceptance fraction" in out and "chain too short: 30 steps" in out
     assert "corner plot corner.png" in out
@@ -179,12 +187,20 @@ def test_bad_chain_options_exit_2_with_one_line(args, words, tmp_path, monkeypat
 def test_the_commands_help_gives_the_samplers_defaults(capsys) -> None:
     """The command line does not import the sampler (it loads scipy), so it states its defaults itself."""
     from bendoframe.cli import main
-    from bendoframe.studies.fit.posterior import BURN, STEPS
+    from bendoframe.studies.fit.posterior import (
+        BURN,
+        CHECK_EVERY,
+        MAX_STEPS,
+        MIN_WALKERS,
+        WALKERS_PER_PARAMETER,
+    )
 
     with pytest.raises(SystemExit):
         main(["fit", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert f"steps per walker (default {STEPS})" in text and f"discarded first (default {BURN})" in text
+    assert (f"checked every {CHECK_EVERY} steps, at most {MAX_STEPS})" in text
+            and f"discarded first (default {BURN})" in text
+            and f"walkers (default max({MIN_WALKERS}, {WALKERS_PER_PARAMETER} k))" in text)
 
 
 class _Terminal(io.StringIO):
@@ -210,3 +226,89 @@ def test_progress_is_plain_lines_without_tqdm_and_nothing_unasked_off_a_terminal
     progress.close()
     lines = terminal.getvalue().splitlines()
     assert len(lines) == 4 and lines[1].startswith("posterior: step 2/4, ") and lines[1].endswith(" s left")
+
+
+def test_the_laplace_proposal_is_the_t_it_says_and_its_ratio_is_q_x_over_q_x_new() -> None:
+    """The Metropolis-Hastings ratio is right only if the log-ratio is log q(x) - log q(x') of
+    the density the draws come from: both checked against scipy's multivariate t. 20 000
+    draws estimate the t's covariance (df / (df - 2) times its scale) to ~2 % (its fourth
+    moment is infinite at df = 4, so the estimate is heavy-tailed: 15 %)."""
+    from scipy import stats
+
+    from bendoframe.studies.fit.laplace_move import DF, WIDEN, LaplaceProposal
+
+    factor = np.linalg.cholesky(COV)
+    proposal = LaplaceProposal(MEAN, factor)
+    random = np.random.RandomState(3)
+    x = MEAN + random.standard_normal((50, 2)) @ factor.T
+    proposed, log_ratio = proposal(x, random)
+    t = stats.multivariate_t(MEAN, WIDEN**2 * COV, df=DF)
+    np.testing.assert_allclose(log_ratio, t.logpdf(x) - t.logpdf(proposed), rtol=1e-10, atol=1e-10)
+    draws, _ = proposal(np.tile(MEAN, (20_000, 1)), random)
+    np.testing.assert_allclose(np.cov(draws.T), WIDEN**2 * COV * DF / (DF - 2), rtol=0.15)
+    assert np.corrcoef(draws.T)[0, 1] == pytest.approx(0.978, abs=0.01)
+
+
+def test_a_chain_runs_until_it_is_long_enough_by_a_margin() -> None:
+    """Without ``steps`` the chain stops at a check that keeps LENGTH_MARGIN x 50 tau, so its
+    report says long enough, long before MAX_STEPS (tau ~ 3 steps here)."""
+    from bendoframe.studies.fit.posterior import CHECK_EVERY, LENGTH_MARGIN, MAX_STEPS
+
+    post = sample(Gaussian(MEAN, np.linalg.inv(COV)), FREE, MEAN, COV, Workers(1), walkers=32)
+    assert post.until_long_enough and post.long_enough
+    assert post.steps % CHECK_EVERY == 0 and post.steps < MAX_STEPS
+    assert post.steps_kept >= LENGTH_MARGIN * 50 * max(post.autocorrelation_time)
+    assert post.evaluations == 32 * (post.steps + 1)
+
+
+def test_a_chain_that_reaches_its_most_steps_is_reported_too_short(monkeypatch) -> None:
+    from bendoframe.studies.fit import posterior
+
+    monkeypatch.setattr(posterior, "MAX_STEPS", 40)
+    post = posterior.sample(Gaussian(MEAN, np.linalg.inv(COV)), FREE, MEAN, COV, Workers(1), burn=10)
+    assert post.steps == 40 and post.until_long_enough and not post.long_enough
+
+
+def test_without_a_proper_covariance_there_is_no_laplace_proposal(monkeypatch) -> None:
+    """A singular covariance (a degenerate pair) is no approximation to propose from: the
+    chain moves by differential evolution alone; a proper one builds the proposal."""
+    from bendoframe.studies.fit import posterior
+
+    built = []
+    monkeypatch.setattr(posterior, "LaplaceProposal", lambda *a: built.append(a) or LaplaceStub())
+    singular = np.outer(SD, SD)  # correlation exactly 1
+    post = posterior.sample(Gaussian(MEAN, np.linalg.inv(COV)), FREE, MEAN, singular, Workers(1), steps=12, burn=2)
+    assert built == [] and post.samples.shape == (posterior.MIN_WALKERS * 10, 2)
+    posterior.sample(Gaussian(MEAN, np.linalg.inv(COV)), FREE, MEAN, COV, Workers(1), steps=12, burn=2)
+    assert len(built) == 1
+
+
+class LaplaceStub:
+    """Proposes where the walkers are (always accepted): enough to run a chain."""
+
+    def __call__(self, coords, random):
+        return coords.copy(), np.zeros(len(coords))
+
+
+def test_the_chain_runs_the_cheapest_sampling_setting_within_the_fits_rule(rng) -> None:
+    """The chain needs no smooth residuals, so its runs may be Radau's (batched): the cheapest
+    step of SAMPLING_LADDER whose error at the best fit is below the rule, said in the report;
+    a scene that names its own numerics keeps them."""
+    from bendoframe.studies.fit.model_setting import NOISE_FRACTION
+    from bendoframe.studies.fit.sampling_setting import SAMPLING_LADDER
+
+    fitted = _fitted_offset(rng)
+    post = sample_fit(fitted, Workers(1), steps=30, burn=10).as_dict()
+    num = post["numerics"]
+    assert num["sampling_ladder_level"] == 0 and num["setting"]["method"] == SAMPLING_LADDER[0]["method"] == "Radau"
+    assert num["error_over_noise"] < NOISE_FRACTION
+    text = "\n".join(posterior_lines(post))
+    assert "chain's runs: spectral-pressure, degree 8, Radau rtol 1e-05 (sampling step 0; error at the best fit" in text
+
+    own = {**REFERENCE, "numerics": {"discretiser": {"name": "spectral-pressure", "degree": 10}, "method": "BDF"}}
+    mapping = fit_mapping(own, bf.validate(own))
+    track = synthetic_track(mapping, TIMES, t0=0.05, noise=0.002, rng=rng)
+    fitted = fit_track(make_model(track, mapping, [("t0", -0.5, 0.5)], PLUGINS), Workers(1), starts=1, profile=False)
+    num = sample_fit(fitted, Workers(1), steps=30, burn=10).as_dict()["numerics"]
+    assert num["sampling_ladder_level"] is None and num["setting"]["method"] == "BDF"
+    assert num["setting"]["discretiser"]["degree"] == 10

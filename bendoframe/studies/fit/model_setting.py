@@ -34,13 +34,17 @@ NOISE_FRACTION = 0.1
 #: The settings a fit may use, cheapest first (the first is the fit's fast scheme).
 LADDER: tuple[dict[str, Any], ...] = (
     FAST_NUMERICS,
-    {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-7, "atol": 1e-10, "method": "BDF"},
-    {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-8, "atol": 1e-11, "method": "BDF"},
-    {"discretiser": {"name": "spectral-pressure", "degree": 12}, "rtol": 1e-9, "atol": 1e-12, "method": "BDF"},
+    {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-7, "atol": 1e-10, "method": "BDF",
+     "error_estimate": False},
+    {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-8, "atol": 1e-11, "method": "BDF",
+     "error_estimate": False},
+    {"discretiser": {"name": "spectral-pressure", "degree": 12}, "rtol": 1e-9, "atol": 1e-12, "method": "BDF",
+     "error_estimate": False},
 )
 #: The converged run the error is measured against (see the module's docstring).
 REFERENCE: dict[str, Any] = {"discretiser": {"name": "spectral-pressure"}, "accuracy": 1e-10,
-                             "method": None, "rtol": None, "atol": None}  # the scheme's own
+                             "method": None, "rtol": None, "atol": None,  # the scheme's own
+                             "error_estimate": True}
 
 
 @dataclass

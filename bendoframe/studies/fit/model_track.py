@@ -49,8 +49,11 @@ from bendoframe.studies.fit.track import LENGTH_UNITS, TIME_UNITS, Track, resolv
 #: and over Radau's long steps that made the covariance's difference quotients see the
 #: step sequence (the exactly degenerate (E, b) pair measured a correlation of -0.9987).
 #: It is the first step of :data:`.model_setting.LADDER`: a fit whose track is less noisy
-#: than its error allows moves to a finer step (``fit_track``).
-FAST_NUMERICS = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "method": "BDF"}
+#: than its error allows moves to a finer step (``fit_track``). The runs make no spatial
+#: estimate of their own (``numerics.error_estimate``: a fifth of their cost): a fit measures
+#: its model's error against a converged run (:mod:`.model_setting`).
+FAST_NUMERICS = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "method": "BDF",
+                 "error_estimate": False}
 #: The run is asked to last this much longer than the track's last time needs, so that a
 #: later t0 a little earlier can use the same run.
 _T_END_MARGIN = 1.25

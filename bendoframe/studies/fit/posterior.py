@@ -8,7 +8,10 @@ invalid or whose run fails has zero posterior.
 
 The walkers start from the fit's Laplace approximation, the Gaussian with the fit's
 covariance around the best fit, so that a short burn-in suffices where the posterior is
-near Gaussian. They move by emcee's differential-evolution moves (``MOVES``).
+near Gaussian. They move by a proposal drawn from that approximation
+(:mod:`.laplace_move`) and by emcee's differential-evolution moves (``MOVES``), until the
+chain is long enough by emcee's autocorrelation criterion (or for the steps asked). The
+model runs at the setting of :mod:`.sampling_setting`.
 
 The log posterior is vectorised (emcee's ``vectorize=True``): emcee hands it the positions
 of the walkers it moves, one row each, and their runs go together as one batch
@@ -28,22 +31,34 @@ import numpy as np
 from bendoframe.extras import needs
 from bendoframe.studies.fit.errors import FitInputError
 from bendoframe.studies.fit.fit_track import TrackFit
+from bendoframe.studies.fit.laplace_move import LaplaceProposal
 from bendoframe.studies.fit.model_track import ModelTrack
 from bendoframe.studies.fit.parameters import FreeParameter
 from bendoframe.studies.fit.posterior_summary import AUTOCORR_TOL, Posterior
+from bendoframe.studies.fit.sampling_setting import sampling_model
 from bendoframe.studies.fit.workers import Workers
 
-#: Steps per walker, steps discarded first, and walkers per free parameter (at least
-#: ``MIN_WALKERS``). With ``MOVES`` the benchmark's two-parameter posterior (nu and t0,
-#: correlated by 0.98) has an autocorrelation time of 7 steps (8 on a Gaussian of that
-#: shape), so the 450 steps kept are the 50 tau emcee asks for with a margin: 4008 runs
-#: (docs/fitting.md).
-STEPS, BURN, WALKERS_PER_PARAMETER, MIN_WALKERS = 500, 50, 4, 8
-#: emcee's differential-evolution moves (weights 0.8, 0.2, the mix emcee's tutorial on
-#: moves uses): on a two-parameter Gaussian correlated by 0.98 with 8 walkers their
-#: autocorrelation time is 8 steps against 32 for emcee's default stretch move, which
-#: would need four times the runs for a chain of the same worth.
-MOVES = (("DEMove", 0.8), ("DESnookerMove", 0.2))
+#: Steps discarded first, and walkers per free parameter (at least ``MIN_WALKERS``). A move's
+#: walkers run as one batch, so more walkers cost less per sample: on the benchmark's
+#: posterior 32 walkers gave ~2 000 independent samples for 72 s of CPU, 8 walkers ~530 for
+#: 54 s (docs/fitting.md).
+BURN, WALKERS_PER_PARAMETER, MIN_WALKERS = 50, 4, 32
+#: Without a given number of steps the chain runs until it is long enough: at a check every
+#: ``CHECK_EVERY`` steps, the steps kept after the burn-in are at least ``LENGTH_MARGIN`` times
+#: emcee's criterion (``AUTOCORR_TOL`` tau, tau estimated from the chain so far), or the chain
+#: has ``MAX_STEPS``. The margin: tau estimated from a chain that has just met the criterion
+#: is 10-30 % below the estimate from one ten times as long (on the Gaussians of
+#: docs/fitting.md), so a chain stopped at the criterion itself would keep ~40 true tau.
+CHECK_EVERY, LENGTH_MARGIN, MAX_STEPS = 25, 1.25, 5000
+#: The moves, by weight: ``"laplace"`` is the independence proposal from the fit's Laplace
+#: approximation (:mod:`.laplace_move`), the others emcee's differential-evolution moves
+#: (the mix emcee's tutorial on moves uses), which need no approximation and keep the chain
+#: mixing where the posterior is far from it. On a Gaussian of the benchmark posterior's
+#: shape (nu and t0, correlated by 0.978) with 32 walkers the mix's autocorrelation time is 3.0
+#: steps against 9.4 for the differential-evolution moves alone (docs/fitting.md). Without a
+#: positive definite covariance there is no approximation to propose from: the
+#: differential-evolution moves alone, in the same proportion.
+MOVES = (("laplace", 0.5), ("DEMove", 0.4), ("DESnookerMove", 0.1))
 #: Draws of the start from the Laplace approximation before a walker outside the bounds
 #: is clipped into them.
 _REDRAWS = 20
@@ -102,7 +117,12 @@ class _Shared:
 
 
 def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
-    """The posterior of a fitted track around its best fit (``options``: those of :func:`sample`)."""
+    """The posterior of a fitted track around its best fit (``options``: those of :func:`sample`).
+
+    The chain's runs use the cheapest setting of :data:`.sampling_setting.SAMPLING_LADDER`
+    whose error at the best fit is within the fit's rule (one or two runs to measure it),
+    which the batched integrator advances for all the walkers of a move together.
+    """
     model, unc = fitted.model, fitted.uncertainty
     variance = 1.0 if model.track.has_uncertainties else unc.residual_variance
     if not variance > 0:
@@ -111,7 +131,11 @@ def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
     # the fit's covariance carries its residual variance; the likelihood's carries `variance`
     ratio = variance / unc.residual_variance if unc.residual_variance > 0 else math.nan
     laplace = unc.covariance * ratio
-    return sample(_LogProbability(model, variance), model.free, fitted.best.x, laplace, workers, **options)
+    dof = fitted.residuals.size - model.n_free
+    chain_model, numerical, level = sampling_model(model, fitted.numerical, fitted.best.x, fitted.residuals, dof)
+    post = sample(_LogProbability(chain_model, variance), model.free, fitted.best.x, laplace, workers, **options)
+    post.numerics = {**(numerical.as_dict() if numerical is not None else {}), "sampling_ladder_level": level}
+    return post
 
 
 def sample(
@@ -121,7 +145,7 @@ def sample(
     covariance: np.ndarray,
     workers: Workers,
     *,
-    steps: int = STEPS,
+    steps: int | None = None,
     burn: int = BURN,
     walkers: int | None = None,
     seed: int = 0,
@@ -131,8 +155,9 @@ def sample(
 
     ``log_probability`` is vectorised: it takes walkers' positions, shape ``(n, ndim)``, and
     gives their log posteriors, shape ``(n,)``; it must be picklable when ``workers`` has a
-    pool, which then evaluates a share of the rows in each worker. ``on_step`` is called with
-    the steps done after each step (a progress bar).
+    pool, which then evaluates a share of the rows in each worker. ``steps`` fixes the chain's
+    length; ``None`` runs it until it is long enough (``CHECK_EVERY``, ``LENGTH_MARGIN``,
+    ``MAX_STEPS``). ``on_step`` is called with the steps done after each step (a progress bar).
     """
     with needs("a posterior (bendoframe fit --posterior)", "fit"):
         import emcee
@@ -140,14 +165,19 @@ def sample(
     ndim = len(free)
     nwalkers = walkers or default_walkers(ndim)
     rng = np.random.default_rng(seed)
-    start = _start(np.asarray(center, float), np.asarray(covariance, float), free, nwalkers, rng)
-    moves = [(getattr(emcee.moves, name)(), weight) for name, weight in MOVES]
-    sampler = emcee.EnsembleSampler(nwalkers, ndim, _Shared(log_probability, workers), moves=moves, vectorize=True)
+    center, covariance = np.asarray(center, float), np.asarray(covariance, float)
+    factor, proper = _factor(covariance, free)
+    start = _start(center, factor, free, nwalkers, rng)
+    sampler = emcee.EnsembleSampler(nwalkers, ndim, _Shared(log_probability, workers),
+                                    moves=_moves(emcee, center, factor if proper else None), vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()  # reproducible moves
     wall0, cpu0, worker0 = time.perf_counter(), time.process_time(), workers.worker_cpu_s
-    for done, _ in enumerate(sampler.sample(start, iterations=steps), start=1):
+    done = 0
+    for done, _ in enumerate(sampler.sample(start, iterations=MAX_STEPS if steps is None else steps), start=1):
         if on_step is not None:
             on_step(done)
+        if steps is None and done % CHECK_EVERY == 0 and _long_enough(sampler, done, burn):
+            break
     wall_s = time.perf_counter() - wall0
     cpu_s = time.process_time() - cpu0 + workers.worker_cpu_s - worker0
     try:
@@ -160,31 +190,54 @@ def sample(
     tau = np.asarray(tau, float)
     return Posterior(
         keys=[p.key for p in free], samples=sampler.get_chain(discard=burn, flat=True),
-        walkers=nwalkers, steps=steps, burn=burn,
+        walkers=nwalkers, steps=done, burn=burn,
         acceptance=float(np.mean(sampler.acceptance_fraction)),
         autocorrelation_time=tau, long_enough=trusted and bool(np.all(np.isfinite(tau))),
-        evaluations=nwalkers * (steps + 1), wall_s=wall_s, cpu_s=cpu_s,
+        evaluations=nwalkers * (done + 1), wall_s=wall_s, cpu_s=cpu_s, until_long_enough=steps is None,
     )
 
 
-def _start(center: np.ndarray, covariance: np.ndarray, free: Sequence[FreeParameter], nwalkers: int,
-           rng: np.random.Generator) -> np.ndarray:
-    """Walkers drawn from ``N(center, covariance)`` inside the bounds.
+def _long_enough(sampler, done: int, burn: int) -> bool:
+    """Whether the chain so far keeps ``LENGTH_MARGIN`` times the steps emcee's criterion asks."""
+    if done <= burn:
+        return False
+    tau = sampler.get_autocorr_time(discard=burn, tol=0)
+    return bool(np.all(np.isfinite(tau)) and done - burn >= LENGTH_MARGIN * AUTOCORR_TOL * float(np.max(tau)))
 
-    A covariance that is not finite and positive definite (a degenerate or undetermined
-    parameter) is replaced by independent spreads: the standard error where it is finite,
-    else a hundredth of the parameter's size. A draw outside the bounds is drawn again.
-    """
-    lower = np.array([p.lower for p in free])
-    upper = np.array([p.upper for p in free])
+
+def _moves(emcee, center: np.ndarray, factor: np.ndarray | None) -> list:
+    """emcee's moves of ``MOVES`` with their weights; without a factor, no Laplace proposal."""
+    out = []
+    for name, weight in MOVES:
+        if name == "laplace":
+            if factor is not None:
+                out.append((emcee.moves.MHMove(LaplaceProposal(center, factor)), weight))
+        else:
+            out.append((getattr(emcee.moves, name)(), weight))
+    return out
+
+
+def _factor(covariance: np.ndarray, free: Sequence[FreeParameter]) -> tuple[np.ndarray, bool]:
+    """A Cholesky factor of ``covariance`` and true; or, where it is not finite and positive
+    definite (a degenerate or undetermined parameter), independent spreads and false: the
+    standard error where it is finite, else a hundredth of the parameter's size."""
     try:
         factor = np.linalg.cholesky(covariance)
     except np.linalg.LinAlgError:  # not positive definite
         factor = np.full_like(covariance, np.nan)
-    if not np.all(np.isfinite(factor)):
-        var = np.diag(covariance)
-        ok = np.isfinite(var) & (var > 0)
-        factor = np.diag(np.where(ok, np.sqrt(np.where(ok, var, 1.0)), [1e-2 * p.scale for p in free]))
+    if np.all(np.isfinite(factor)):
+        return factor, True
+    var = np.diag(covariance)
+    ok = np.isfinite(var) & (var > 0)
+    return np.diag(np.where(ok, np.sqrt(np.where(ok, var, 1.0)), [1e-2 * p.scale for p in free])), False
+
+
+def _start(center: np.ndarray, factor: np.ndarray, free: Sequence[FreeParameter], nwalkers: int,
+           rng: np.random.Generator) -> np.ndarray:
+    """Walkers drawn from ``N(center, factor @ factor.T)`` inside the bounds (a draw outside
+    them is drawn again, at most ``_REDRAWS`` times, then clipped)."""
+    lower = np.array([p.lower for p in free])
+    upper = np.array([p.upper for p in free])
     walkers = center + rng.standard_normal((nwalkers, len(free))) @ factor.T
     for _ in range(_REDRAWS):
         out = np.any((walkers < lower) | (walkers > upper), axis=1)

@@ -42,7 +42,8 @@ class Posterior:
 
     ``autocorrelation_time`` is emcee's estimate per parameter (in steps), given even when
     the chain is too short to trust it; ``long_enough`` is emcee's verdict (no
-    ``AutocorrError`` at ``tol = AUTOCORR_TOL``) on a finite estimate. ``evaluations``
+    ``AutocorrError`` at ``tol = AUTOCORR_TOL``) on a finite estimate. ``steps`` are the
+    steps run (the first ``burn`` discarded). ``evaluations``
     counts the log-posterior evaluations (each a model run unless a remembered run
     served); ``wall_s`` and ``cpu_s`` are the sampling's times (CPU: this process and the
     pool's workers).
@@ -59,6 +60,10 @@ class Posterior:
     evaluations: int
     wall_s: float
     cpu_s: float
+    #: whether the chain ran until long enough (else for the ``steps`` asked)
+    until_long_enough: bool = False
+    #: the setting its runs used and its measured error (:mod:`.sampling_setting`), if measured
+    numerics: dict = field(default_factory=dict)
     #: per parameter, and per level of ``LEVELS`` an array (parameters, 2): from the samples
     median: np.ndarray = field(init=False)
     intervals: dict[float, np.ndarray] = field(init=False)
@@ -92,6 +97,8 @@ class Posterior:
             "acceptance": self.acceptance,
             "parameters": parameters,
             "chain": {"tol": AUTOCORR_TOL, "steps_kept": self.steps_kept,
-                      "steps_needed": self.steps_needed, "long_enough": self.long_enough},
+                      "steps_needed": self.steps_needed, "long_enough": self.long_enough,
+                      "until_long_enough": self.until_long_enough},
+            "numerics": self.numerics,
             "evaluations": self.evaluations, "wall_s": self.wall_s, "cpu_s": self.cpu_s,
         }

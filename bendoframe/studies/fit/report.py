@@ -136,9 +136,24 @@ def posterior_lines(post: dict[str, Any]) -> list[str]:
         lines.append(f"  chain too short: {chain['steps_kept']} steps after the burn-in, need >= {needed} "
                      f"(emcee's criterion; tau is estimated anyway from this chain, so take it as a "
                      f"rough guide: run{more or ' a longer chain'})")
+    lines += _chain_numerics(post.get("numerics") or {})
     if "corner" in post:
         lines.append(f"  corner plot {post['corner']}")
     return lines
+
+
+def _chain_numerics(num: dict[str, Any]) -> list[str]:
+    """The line that says which setting the chain's runs used and its error at the best fit."""
+    setting = num.get("setting")
+    if not setting:
+        return []
+    disc = setting["discretiser"]
+    scheme = ", ".join([disc["name"], *(f"{k} {v}" for k, v in disc.items() if k != "name")])
+    where = "the fit's setting" if num.get("sampling_ladder_level") is None else \
+        f"sampling step {num['sampling_ladder_level']}"
+    error = "" if num.get("numerical_error") is None else \
+        f"; error at the best fit {num['numerical_error']:.2g} = {num['error_over_noise']:.2g} of the noise"
+    return [f"  chain's runs: {scheme}, {setting['method']} rtol {setting['rtol']:g} ({where}{error})"]
 
 
 def spread_text(spread: dict[str, dict[str, float]]) -> str:

@@ -1,0 +1,88 @@
+"""How fast the posterior chain's moves mix, on Gaussians the Laplace approximation gets right or wrong.
+
+    python tests/benchmarks/chain_moves.py [--seeds 3] [--steps 2000] [--out FILE]
+
+The target is a two-parameter Gaussian; the Laplace approximation the chain starts from and
+proposes from is always the benchmark posterior's shape (nu and t0: standard deviations 0.007
+and 0.005, correlated by 0.978), and the target is that shape (``exact``), twice as wide, half
+as wide, or the same spreads without the correlation. For each set of moves: emcee's
+integrated autocorrelation time (the largest over the parameters, median over the seeds) of a
+chain of 32 walkers, ``--steps`` steps, the first 50 discarded, and the acceptance fraction.
+The moves are ``posterior.MOVES`` (the Laplace proposal with the differential-evolution
+moves), the differential-evolution moves alone (in their proportion), and the Laplace
+proposal alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import warnings
+
+import numpy as np
+from bench_report import emit, head
+
+from bendoframe.studies.fit.laplace_move import LaplaceProposal
+from bendoframe.studies.fit.posterior import MOVES
+
+MEAN = np.array([5.0, 0.001])
+SD = np.array([0.007, 0.005])
+LAPLACE = np.outer(SD, SD) * np.array([[1.0, 0.978], [0.978, 1.0]])
+TARGETS = {"exact": LAPLACE, "twice as wide": 4.0 * LAPLACE, "half as wide": LAPLACE / 4.0,
+           "uncorrelated": np.diag(SD**2)}
+WALKERS, BURN = 32, 50
+
+
+def _moves(emcee, which: str) -> list:
+    factor = np.linalg.cholesky(LAPLACE)
+    out = []
+    for name, weight in MOVES:
+        if name == "laplace" and which != "differential evolution":
+            out.append((emcee.moves.MHMove(LaplaceProposal(MEAN, factor)), weight))
+        elif name != "laplace" and which != "laplace alone":
+            out.append((getattr(emcee.moves, name)(), weight))
+    return out
+
+
+def _chain(emcee, target: np.ndarray, which: str, steps: int, seed: int) -> tuple[float, float]:
+    precision = np.linalg.inv(target)
+
+    def log_probability(rows: np.ndarray) -> np.ndarray:
+        d = rows - MEAN
+        return -0.5 * np.einsum("ij,jk,ik->i", d, precision, d)
+
+    rng = np.random.default_rng(seed)
+    start = MEAN + rng.standard_normal((WALKERS, 2)) @ np.linalg.cholesky(LAPLACE).T
+    sampler = emcee.EnsembleSampler(WALKERS, 2, log_probability, moves=_moves(emcee, which), vectorize=True)
+    sampler.random_state = np.random.RandomState(seed).get_state()
+    sampler.run_mcmc(start, steps)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # a chain too short for its tau says so below
+        tau = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
+    return tau, float(np.mean(sampler.acceptance_fraction))
+
+
+def main(argv: list[str] | None = None) -> int:
+    import emcee
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seeds", type=int, default=3)
+    p.add_argument("--steps", type=int, default=2000)
+    p.add_argument("--out", default=None, help="append the report to this file")
+    args = p.parse_args(argv)
+    lines = [*head("chain_moves.py", argv), f"# emcee {emcee.__version__}",
+             (f"{'target':<15} {'moves':<24} {'tau (steps)':>11} {'acceptance':>10}  ({WALKERS} walkers, "
+              f"{args.steps} steps, {args.seeds} seeds; tau < {args.steps - BURN} / 50 = "
+              f"{(args.steps - BURN) / 50:.0f} is trusted)")]
+    for label, target in TARGETS.items():
+        for which in ("posterior.MOVES", "differential evolution", "laplace alone"):
+            runs = [_chain(emcee, target, which, args.steps, seed) for seed in range(args.seeds)]
+            tau = statistics.median(t for t, _ in runs)
+            accepted = statistics.median(a for _, a in runs)
+            lines.append(f"{label:<15} {which:<24} {tau:11.2f} {accepted:10.2f}")
+    emit(lines, args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
