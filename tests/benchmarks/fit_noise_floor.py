@@ -3,7 +3,8 @@
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/fit_noise_floor.py
 
 On the held-out track tests/data/fit_restart_track.csv (nu and t0 free), at its best fit,
-for each step of ``model_setting.LADDER`` and the reference: the rms of chi^2 about its
+for each step of ``model_setting.LADDER``, of the posterior chain's
+``sampling_setting.SAMPLING_LADDER`` and the reference: the rms of chi^2 about its
 quadratic over 21 steps of 1e-3 and of 1e-2 standard errors (``fit_minimum.noise_floor``,
 in units of the one-sigma threshold), the same less the reference's chi^2 (what is left is
 the runs' noise), the model's error in x_+ against the reference, and
@@ -26,6 +27,7 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.fit import fit_mapping, fit_track, make_model, read_tracks
 from bendoframe.studies.fit.model_setting import LADDER, REFERENCE, with_numerics
+from bendoframe.studies.fit.sampling_setting import SAMPLING_LADDER
 from bendoframe.studies.fit.workers import Workers
 
 TRACK = Path(__file__).resolve().parents[1] / "data" / "fit_restart_track.csv"
@@ -45,7 +47,9 @@ def main() -> None:
     print("| setting | CPU per run | error in x_+ / noise | chi^2 about its quadratic, nu: 1e-3 SE | 1e-2 SE | "
           "t0: 1e-3 SE | 1e-2 SE | less the reference's, nu: 1e-2 SE | t0: 1e-2 SE |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for name, setting in [*((f"step {i}", s) for i, s in enumerate(LADDER)), ("reference", REFERENCE)]:
+    settings = [*((f"step {i}", s) for i, s in enumerate(LADDER)),
+                *((f"chain {i}", s) for i, s in enumerate(SAMPLING_LADDER)), ("reference", REFERENCE)]
+    for name, setting in settings:
         m = with_numerics(model, setting)
         m.forget()  # time a run, not a remembered one
         c0 = time.process_time()

@@ -312,3 +312,30 @@ def test_the_chain_runs_the_cheapest_sampling_setting_within_the_fits_rule(rng) 
     num = sample_fit(fitted, Workers(1), steps=30, burn=10).as_dict()["numerics"]
     assert num["sampling_ladder_level"] is None and num["setting"]["method"] == "BDF"
     assert num["setting"]["discretiser"]["degree"] == 10
+
+
+@dataclass
+class _InterruptedAt:
+    """The toy posterior, interrupted (as Ctrl-C would) at its ``at``-th evaluation."""
+
+    at: int
+    calls: int = 0
+
+    def __call__(self, rows: np.ndarray) -> np.ndarray:
+        self.calls += 1
+        if self.calls == self.at:
+            raise KeyboardInterrupt
+        return Gaussian(MEAN, np.linalg.inv(COV))(rows)
+
+
+@pytest.mark.parametrize("at", [1, 4])
+def test_an_interrupt_stops_the_chain_without_emcees_printout(at, capsys) -> None:
+    """emcee prints the walkers and a traceback to standard output for any exception in the
+    log probability; an interrupt must reach the caller as itself, with nothing printed, and
+    no evaluation after it (at the start's evaluation too)."""
+    log_probability = _InterruptedAt(at)
+    with pytest.raises(KeyboardInterrupt):
+        sample(log_probability, FREE, MEAN, COV, Workers(1), steps=20, burn=5)
+    out, err = capsys.readouterr()
+    assert out == "" and "emcee" not in err
+    assert log_probability.calls == at

@@ -105,15 +105,28 @@ class _Rows:
         return list(self.log_probability(np.array(rows)))
 
 
-@dataclass(frozen=True)
+@dataclass
 class _Shared:
-    """A vectorised log probability with its rows split among the workers, each share one call."""
+    """A vectorised log probability with its rows split among the workers, each share one call.
+
+    An interrupt (Ctrl-C, SIGTERM) during an evaluation is kept, not raised through emcee,
+    which would print every walker's position and a traceback to standard output (where
+    ``--json`` goes) before passing it on: the evaluation gives -inf (every proposal of the
+    step rejected) and :func:`sample` raises the interrupt once the step is over (or at once,
+    in the start's evaluation, which it makes itself).
+    """
 
     log_probability: Callable[[np.ndarray], np.ndarray]
     workers: Workers
+    interrupt: KeyboardInterrupt | None = None
 
     def __call__(self, rows: np.ndarray) -> np.ndarray:
-        return np.array(self.workers.map_batches(_Rows(self.log_probability), list(rows)))
+        if self.interrupt is None:
+            try:
+                return np.array(self.workers.map_batches(_Rows(self.log_probability), list(rows)))
+            except KeyboardInterrupt as interrupt:
+                self.interrupt = interrupt
+        return np.full(len(rows), -math.inf)
 
 
 def sample_fit(fitted: TrackFit, workers: Workers, **options) -> Posterior:
@@ -168,12 +181,19 @@ def sample(
     center, covariance = np.asarray(center, float), np.asarray(covariance, float)
     factor, proper = _factor(covariance, free)
     start = _start(center, factor, free, nwalkers, rng)
-    sampler = emcee.EnsembleSampler(nwalkers, ndim, _Shared(log_probability, workers),
-                                    moves=_moves(emcee, center, factor if proper else None), vectorize=True)
+    shared = _Shared(log_probability, workers)
+    sampler = emcee.EnsembleSampler(nwalkers, ndim, shared, moves=_moves(emcee, center, factor if proper else None),
+                                    vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()  # reproducible moves
     wall0, cpu0, worker0 = time.perf_counter(), time.process_time(), workers.worker_cpu_s
+    first = shared(start)  # here, not in emcee: an interrupt now has no step to finish
+    if shared.interrupt is not None:
+        raise shared.interrupt
     done = 0
-    for done, _ in enumerate(sampler.sample(start, iterations=MAX_STEPS if steps is None else steps), start=1):
+    for done, _ in enumerate(sampler.sample(emcee.State(start, log_prob=first),
+                                            iterations=MAX_STEPS if steps is None else steps), start=1):
+        if shared.interrupt is not None:
+            raise shared.interrupt
         if on_step is not None:
             on_step(done)
         if steps is None and done % CHECK_EVERY == 0 and _long_enough(sampler, done, burn):
