@@ -226,6 +226,13 @@ def test_progress_is_plain_lines_without_tqdm_and_nothing_unasked_off_a_terminal
     progress.close()
     lines = terminal.getvalue().splitlines()
     assert len(lines) == 4 and lines[1].startswith("posterior: step 2/4, ") and lines[1].endswith(" s left")
+    # a chain that runs until it is long enough has no time left to tell, only its most steps
+    terminal = _Terminal()
+    progress = ChainProgress(5000, "posterior", None, terminal, until=True)
+    progress(25)
+    progress.close()
+    line = terminal.getvalue().strip()
+    assert line.startswith("posterior: step 25 (until long enough, at most 5000), ") and "left" not in line
 
 
 def test_the_laplace_proposal_is_the_t_it_says_and_its_ratio_is_q_x_over_q_x_new() -> None:
