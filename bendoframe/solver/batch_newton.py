@@ -12,9 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from bendoframe.solver.balance_radau import _NOISE_FLOOR, _ROUNDOFF_TOL, NEWTON_MAXITER
+from bendoframe.solver.batch_arithmetic import newton_norm, stage_correction
 from bendoframe.solver.batch_cases import CaseRows
 from bendoframe.solver.overflow import OVERFLOWS
-from bendoframe.solver.radau_iia import A_INV, FROM_EIGEN, TO_EIGEN, C
+from bendoframe.solver.radau_iia import C
 
 
 class CaseNewton:
@@ -102,12 +103,10 @@ class CaseNewton:
                 break
             phis, frames, f = values
             dphi[R], forces[R] = phis - phi[R][:, None], f
-            dZ = self._correction(c, A[R], Z[R], dphi[R], frames, f, h[R])
+            a = A[R]
+            dZ = stage_correction(dphi[R], frames, Z[R], self.differential, h[R], f, c.inv_real[a], c.inv_cplx[a])
             with np.errstate(over="ignore", invalid="ignore"):
-                moved = mass_rows[R] @ dZ.transpose(0, 2, 1)
-                v = dZ[:, :, self.measured] / scale_y[R][:, None, :]
-                norm = np.sqrt((np.sum(moved * moved, axis=(1, 2)) / scale_m[R] ** 2
-                                + np.sum(v * v, axis=(1, 2))) / (3 * self.norm_size))
+                norm = newton_norm(mass_rows[R], dZ, self.measured, scale_m[R], scale_y[R], self.norm_size)
             nonfinite = ~np.isfinite(norm)
             done[R[nonfinite]] = True
             keep = R[~nonfinite]
@@ -140,13 +139,3 @@ class CaseNewton:
             slow = going & ~win & (rate ** (NEWTON_MAXITER - 1 - iteration) / (1.0 - rate) * norm > tol[keep])
         converged[keep[win]] = True
         done[keep[win | slow]] = True
-
-    def _correction(self, c: CaseRows, A, Z, dphi, frames, forces, h) -> np.ndarray:
-        """Newton's correction of the stages through the eigen-split of A^-1 (real and complex
-        systems), the matrices' inverses applied as products."""
-        change = (A_INV @ dphi) + (frames @ (A_INV @ Z)[..., None])[..., 0]
-        transformed = TO_EIGEN @ (change * self.differential - h[:, None, None] * forces)
-        w_real = (c.inv_real[A] @ -transformed[:, 0, :, None])[..., 0]
-        w_cplx = (c.inv_cplx[A] @ -(transformed[:, 1] + 1j * transformed[:, 2])[..., None])[..., 0]
-        w = np.stack([w_real, w_cplx.real, w_cplx.imag], axis=1)
-        return FROM_EIGEN @ w

@@ -24,11 +24,17 @@ from bendoframe.solver.balance_radau import (
     MIN_FACTOR,
     NEWTON_MAXITER,
 )
+from bendoframe.solver.batch_arithmetic import (
+    error_estimate,
+    error_norm,
+    newton_matrices,
+    stacked_inverse,
+)
 from bendoframe.solver.batch_cases import CaseRows
 from bendoframe.solver.batch_newton import CaseNewton
 from bendoframe.solver.overflow import TOO_SMALL
 from bendoframe.solver.radau_iia import _TO_POWERS as TO_POWERS
-from bendoframe.solver.radau_iia import GAMMA, LAMBDA, B, C, E
+from bendoframe.solver.radau_iia import B, C
 
 NUMERICAL = (ArithmeticError, np.linalg.LinAlgError)
 
@@ -247,10 +253,9 @@ class BatchRadau(CaseNewton):
 
     def _factorise(self, c: CaseRows, P) -> None:
         """The inverses of gamma M - h J and lambda M - h J (NaN where singular)."""
-        stiff = c.h[P][:, None, None] * c.force_y[P]
-        real, cplx = GAMMA * c.mass[P] - stiff, LAMBDA * c.mass[P] - stiff
+        real, cplx = newton_matrices(c.h[P], c.mass[P], c.force_y[P])
         c.count("lu_decompositions", P, 2)
-        c.inv_real[P], c.inv_cplx[P] = _inverse(real), _inverse(cplx)
+        c.inv_real[P], c.inv_cplx[P] = stacked_inverse(real), stacked_inverse(cplx)
         c.lu_h[P], c.rate[P] = c.h[P], np.nan
 
     @staticmethod
@@ -266,32 +271,7 @@ class BatchRadau(CaseNewton):
 
     def _error_norm(self, c: CaseRows, Q, Z, dphi, phi_new, y_new) -> np.ndarray:
         """Hairer's estimate filtered through gamma M - h J, as :meth:`BalanceRadau._error_norm`."""
-        h = c.h[Q][:, None]
-        force = c.force[Q]
-        rhs = h * force + E @ (dphi + Z @ c.frame[Q].transpose(0, 2, 1))
-        rhs[:, self.algebraic] = (h * force)[:, self.algebraic]
         with np.errstate(over="ignore", invalid="ignore"):
-            error = (c.inv_real[Q] @ rhs[..., None])[..., 0]
-            masses = (c.mass[Q] @ error[..., None])[:, self.rows, 0]
-            m = self.measured
-            y = c.y[Q]
-            y_scale = c.atol[Q][:, None] + c.rtol[Q][:, None] * np.maximum(np.abs(y[:, m]), np.abs(y_new[:, m]))
-            v = error[:, m] / y_scale
-            out = np.sqrt((np.sum(masses * masses, axis=1) / self._mass_scale(c, Q, phi_new) ** 2
-                           + np.sum(v * v, axis=1)) / self.norm_size)
-        return np.where(np.isfinite(out), out, np.inf)
-
-
-def _inverse(matrices: np.ndarray) -> np.ndarray:
-    """Stacked inverses; a singular matrix's is NaN (its Newton iterations then fail)."""
-    try:
-        return np.linalg.inv(matrices)
-    except np.linalg.LinAlgError:
-        out = np.full_like(matrices, np.nan)
-        for b, matrix in enumerate(matrices):
-            try:
-                out[b] = np.linalg.inv(matrix)
-            except np.linalg.LinAlgError:
-                pass
-        return out
-
+            error = error_estimate(c.h[Q], c.force[Q], dphi, Z, c.frame[Q], self.algebraic, c.inv_real[Q])
+            return error_norm(error, c.mass[Q], self.rows, c.y[Q], y_new, self.measured, c.atol[Q], c.rtol[Q],
+                              self._mass_scale(c, Q, phi_new), self.norm_size)
