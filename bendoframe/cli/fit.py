@@ -168,12 +168,12 @@ def _check_extras(args: argparse.Namespace) -> None:
 def _chain_options(args: argparse.Namespace, n_free: int) -> dict:
     """``--steps``, ``--burn`` and ``--walkers`` checked together, with the sampler's defaults."""
     from bendoframe.studies.fit.errors import FitInputError
-    from bendoframe.studies.fit.posterior import BURN, default_walkers, least_walkers
+    from bendoframe.studies.fit.posterior import BURN, MAX_STEPS, default_walkers, least_walkers
 
     steps = args.steps
     burn = BURN if args.burn is None else args.burn
     walkers = default_walkers(n_free) if args.walkers is None else args.walkers
-    problem = chain_refusal(steps, burn, walkers, n_free, least_walkers(n_free))
+    problem = chain_refusal(steps, burn, walkers, n_free, least_walkers(n_free), MAX_STEPS)
     if problem is not None:
         raise FitInputError(problem)
     return {"steps": steps, "burn": burn, "walkers": walkers}

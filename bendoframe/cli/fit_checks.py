@@ -40,12 +40,16 @@ def check_numbers(args: argparse.Namespace) -> str | None:
     return None
 
 
-def chain_refusal(steps: int | None, burn: int, walkers: int, n_free: int, least: int) -> str | None:
-    """Why a chain of ``steps`` (``burn`` discarded; ``None``: until long enough) with ``walkers`` cannot sample ``n_free``
-    parameters (``least``: the fewest walkers the moves work with), or ``None``."""
+def chain_refusal(steps: int | None, burn: int, walkers: int, n_free: int, least: int, most_steps: int) -> str | None:
+    """Why a chain of ``steps`` (``burn`` discarded; ``None``: until it is long enough, at most
+    ``most_steps``) with ``walkers`` cannot sample ``n_free`` parameters (``least``: the fewest
+    walkers the moves work with), or ``None``."""
     if steps is not None and not steps > burn:
         return (f"--steps must be > --burn, to keep a chain after the burn-in (got --steps {steps}, "
                 f"--burn {burn})")
+    if steps is None and not burn < most_steps:
+        return (f"--burn must be < {most_steps}, the most steps a chain runs until it is long enough, "
+                f"or give --steps (got --burn {burn})")
     if not least <= walkers <= MOST_WALKERS:
         return (f"--walkers must lie in {least} <= --walkers <= {MOST_WALKERS} for {n_free} free parameter(s): "
                 f"emcee's moves need twice the parameters and at least 4 (got {walkers})")

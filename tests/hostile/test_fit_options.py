@@ -18,6 +18,7 @@ TRACK = "t,x_plus\n0.1,0.73\n0.2,0.74\n0.3,0.75\n"
     (["--posterior", "--burn", "-5"], "--burn must be a whole number in 0 <= --burn"),
     (["--posterior", "--steps", "0"], "--steps must be a whole number in 1 <= --steps <= 1000000"),
     (["--posterior", "--steps", "10", "--burn", "10"], "--steps must be > --burn"),
+    (["--posterior", "--burn", "5000"], "--burn must be < 5000, the most steps a chain runs until it is long enough"),
     (["--walkers", "8"], "--walkers sets the posterior's chain: add --posterior"),
     (["--steps", "100"], "--steps sets the posterior's chain: add --posterior"),
     (["--starts", "0"], "--starts must be a whole number in 1 <= --starts <= 1000"),
@@ -42,5 +43,5 @@ def test_two_free_parameters_need_four_walkers_and_five_is_accepted_by_the_check
     so the check asks for the count its moves need, not an even one."""
     from bendoframe.cli.fit_checks import chain_refusal
 
-    assert chain_refusal(100, 10, 5, 2, least=4) is None
-    assert "4 <= --walkers" in chain_refusal(100, 10, 3, 2, least=4)
+    assert chain_refusal(100, 10, 5, 2, least=4, most_steps=5000) is None
+    assert "4 <= --walkers" in chain_refusal(100, 10, 3, 2, least=4, most_steps=5000)

@@ -133,7 +133,7 @@ def _options() -> list[Case]:
     post = [*fit, "--posterior"]
     table = {
         "fit": [(post, ["--walkers", w]) for w in ("1", "0", "-3", "2.5")]
-        + [(post, ["--burn", b]) for b in ("-5", "600", "nan")]
+        + [(post, ["--burn", b]) for b in ("-5", "6000", "nan")] + [(post, ["--steps", "400", "--burn", "600"])]
         + [(post, ["--steps", s_]) for s_ in ("0", "-1", "1e9")]
         + [(fit, ["--starts", v]) for v in ("0", "-1")] + [(fit, ["--f-scale", v]) for v in ("-1", "0", "nan")]
         + [(fit, ["-j", v]) for v in ("0", "-2")],
