@@ -11,6 +11,12 @@ chain of 32 walkers, ``--steps`` steps, the first 50 discarded, and the acceptan
 The moves are ``posterior.MOVES`` (the Laplace proposal with the differential-evolution
 moves), the differential-evolution moves alone (in their proportion), and the Laplace
 proposal alone.
+
+The second table is the stopping rule's reason for its margin: with ``posterior.MOVES``, at
+checks every ``posterior.CHECK_EVERY`` steps, where a chain would stop at 50 tau estimated
+from the chain so far and where it stops with ``posterior.LENGTH_MARGIN`` times that; for
+each, the estimate there against tau from the whole chain of ``--steps`` steps, and how many
+of those (truer) tau the stopped chain keeps.
 """
 
 from __future__ import annotations
@@ -62,6 +68,33 @@ def _chain(emcee, target: np.ndarray, which: str, steps: int, seed: int) -> tupl
     return tau, float(np.mean(sampler.acceptance_fraction))
 
 
+def _stopping(emcee, target: np.ndarray, steps: int, seed: int) -> list[tuple[int, float]]:
+    """For 50 tau and for LENGTH_MARGIN x 50 tau: (the first check that keeps them, tau there);
+    then (all the steps, tau from them)."""
+    from bendoframe.studies.fit.posterior import CHECK_EVERY, LENGTH_MARGIN
+
+    precision = np.linalg.inv(target)
+
+    def log_probability(rows: np.ndarray) -> np.ndarray:
+        d = rows - MEAN
+        return -0.5 * np.einsum("ij,jk,ik->i", d, precision, d)
+
+    rng = np.random.default_rng(seed)
+    start = MEAN + rng.standard_normal((WALKERS, 2)) @ np.linalg.cholesky(LAPLACE).T
+    sampler = emcee.EnsembleSampler(WALKERS, 2, log_probability, moves=_moves(emcee, "posterior.MOVES"),
+                                    vectorize=True)
+    sampler.random_state = np.random.RandomState(seed).get_state()
+    stops: dict[float, tuple[int, float]] = {}
+    for done, _ in enumerate(sampler.sample(start, iterations=steps), start=1):
+        if done % CHECK_EVERY == 0 and done > BURN:
+            tau = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
+            for margin in (1.0, LENGTH_MARGIN):
+                if margin not in stops and done - BURN >= margin * 50 * tau:
+                    stops[margin] = (done, tau)
+    whole = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
+    return [stops.get(1.0, (0, float("nan"))), stops.get(LENGTH_MARGIN, (0, float("nan"))), (steps, whole)]
+
+
 def main(argv: list[str] | None = None) -> int:
     import emcee
 
@@ -80,6 +113,13 @@ def main(argv: list[str] | None = None) -> int:
             tau = statistics.median(t for t, _ in runs)
             accepted = statistics.median(a for _, a in runs)
             lines.append(f"{label:<15} {which:<24} {tau:11.2f} {accepted:10.2f}")
+    lines.append(f"{'target':<15} {'seed':>4} {'tau, all':>8} | at 50 tau: {'stop':>5} {'tau':>6} {'kept/tau_all':>12} "
+                 f"| with the margin: {'stop':>5} {'tau':>6} {'kept/tau_all':>12}")
+    for label, target in TARGETS.items():
+        for seed in range(args.seeds):
+            (s50, t50), (sm, tm), (_, whole) = _stopping(emcee, target, args.steps, seed)
+            lines.append(f"{label:<15} {seed:4d} {whole:8.2f} | {'':11}{s50:5d} {t50:6.2f} {(s50 - BURN) / whole:12.1f} "
+                         f"| {'':17}{sm:5d} {tm:6.2f} {(sm - BURN) / whole:12.1f}")
     emit(lines, args.out)
     return 0
 

@@ -47,8 +47,9 @@ BURN, WALKERS_PER_PARAMETER, MIN_WALKERS = 50, 4, 32
 #: ``CHECK_EVERY`` steps, the steps kept after the burn-in are at least ``LENGTH_MARGIN`` times
 #: emcee's criterion (``AUTOCORR_TOL`` tau, tau estimated from the chain so far), or the chain
 #: has ``MAX_STEPS``. The margin: tau estimated from a chain that has just met the criterion
-#: is 10-30 % below the estimate from one ten times as long (on the Gaussians of
-#: docs/fitting.md), so a chain stopped at the criterion itself would keep ~40 true tau.
+#: is low, so that on twelve chains on Gaussians (docs/fitting.md) one stopped at 50
+#: estimated tau kept 34 to 50 of the tau estimated from 2000 steps, and with the margin 50
+#: to 67 (tests/benchmarks/chain_moves.py).
 CHECK_EVERY, LENGTH_MARGIN, MAX_STEPS = 25, 1.25, 5000
 #: The moves, by weight: ``"laplace"`` is the independence proposal from the fit's Laplace
 #: approximation (:mod:`.laplace_move`), the others emcee's differential-evolution moves
