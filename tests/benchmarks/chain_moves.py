@@ -24,6 +24,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import warnings
+from dataclasses import dataclass
 
 import numpy as np
 from bench_report import emit, head
@@ -50,22 +51,39 @@ def _moves(emcee, which: str) -> list:
     return out
 
 
-def _chain(emcee, target: np.ndarray, which: str, steps: int, seed: int) -> tuple[float, float]:
-    precision = np.linalg.inv(target)
+@dataclass(frozen=True)
+class _Gaussian:
+    """The log density of a Gaussian target around MEAN (vectorised: one walker a row)."""
 
-    def log_probability(rows: np.ndarray) -> np.ndarray:
+    precision: np.ndarray
+
+    def __call__(self, rows: np.ndarray) -> np.ndarray:
         d = rows - MEAN
-        return -0.5 * np.einsum("ij,jk,ik->i", d, precision, d)
+        return -0.5 * np.einsum("ij,jk,ik->i", d, self.precision, d)
 
+
+def _sampler(emcee, target: np.ndarray, which: str, seed: int):
+    """A sampler of ``target`` with the moves ``which`` and its walkers' start, drawn from the
+    Laplace approximation."""
     rng = np.random.default_rng(seed)
     start = MEAN + rng.standard_normal((WALKERS, 2)) @ np.linalg.cholesky(LAPLACE).T
-    sampler = emcee.EnsembleSampler(WALKERS, 2, log_probability, moves=_moves(emcee, which), vectorize=True)
+    sampler = emcee.EnsembleSampler(WALKERS, 2, _Gaussian(np.linalg.inv(target)), moves=_moves(emcee, which),
+                                    vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()
-    sampler.run_mcmc(start, steps)
+    return sampler, start
+
+
+def _tau(sampler) -> float:
+    """emcee's estimate, largest over the parameters, however short the chain (it says so below)."""
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # a chain too short for its tau says so below
-        tau = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
-    return tau, float(np.mean(sampler.acceptance_fraction))
+        warnings.simplefilter("ignore")
+        return float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
+
+
+def _chain(emcee, target: np.ndarray, which: str, steps: int, seed: int) -> tuple[float, float]:
+    sampler, start = _sampler(emcee, target, which, seed)
+    sampler.run_mcmc(start, steps)
+    return _tau(sampler), float(np.mean(sampler.acceptance_fraction))
 
 
 def _stopping(emcee, target: np.ndarray, steps: int, seed: int) -> list[tuple[int, float]]:
@@ -73,26 +91,15 @@ def _stopping(emcee, target: np.ndarray, steps: int, seed: int) -> list[tuple[in
     then (all the steps, tau from them)."""
     from bendoframe.studies.fit.posterior import CHECK_EVERY, LENGTH_MARGIN
 
-    precision = np.linalg.inv(target)
-
-    def log_probability(rows: np.ndarray) -> np.ndarray:
-        d = rows - MEAN
-        return -0.5 * np.einsum("ij,jk,ik->i", d, precision, d)
-
-    rng = np.random.default_rng(seed)
-    start = MEAN + rng.standard_normal((WALKERS, 2)) @ np.linalg.cholesky(LAPLACE).T
-    sampler = emcee.EnsembleSampler(WALKERS, 2, log_probability, moves=_moves(emcee, "posterior.MOVES"),
-                                    vectorize=True)
-    sampler.random_state = np.random.RandomState(seed).get_state()
+    sampler, start = _sampler(emcee, target, "posterior.MOVES", seed)
     stops: dict[float, tuple[int, float]] = {}
     for done, _ in enumerate(sampler.sample(start, iterations=steps), start=1):
         if done % CHECK_EVERY == 0 and done > BURN:
-            tau = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
+            tau = _tau(sampler)
             for margin in (1.0, LENGTH_MARGIN):
                 if margin not in stops and done - BURN >= margin * 50 * tau:
                     stops[margin] = (done, tau)
-    whole = float(np.max(sampler.get_autocorr_time(discard=BURN, tol=0)))
-    return [stops.get(1.0, (0, float("nan"))), stops.get(LENGTH_MARGIN, (0, float("nan"))), (steps, whole)]
+    return [stops.get(1.0, (0, float("nan"))), stops.get(LENGTH_MARGIN, (0, float("nan"))), (steps, _tau(sampler))]
 
 
 def main(argv: list[str] | None = None) -> int:
