@@ -104,20 +104,21 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
     check_outputs(args, [t.name for t in tracks])
     models = [make_model(t, mapping, free, plugins, tuple(args.plugin)) for t in tracks]
     reports, fits, failed = [], [], 0
-    with Workers(args.jobs or default_jobs(args.starts, len(free), chain.get("walkers", 0))) as workers:
-        for model in models:
-            fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
-                               starts=args.starts, profile=not args.no_profile)
-            report = track_report(fitted)
-            if _every_start_failed(fitted):  # its report's warnings say why; no posterior of a failed run
-                failed += 1
-            elif args.posterior:
-                report["posterior"] = _posterior(fitted, workers, chain, args, len(models))
-            fits.append(fitted)
-            reports.append(report)
+    try:
+        with Workers(args.jobs or default_jobs(args.starts, len(free), chain.get("walkers", 0))) as workers:
+            for model in models:
+                fitted = fit_track(model, workers, loss=args.loss, f_scale=args.f_scale,
+                                   starts=args.starts, profile=not args.no_profile)
+                fits.append(fitted)
+                reports.append(track_report(fitted))
+                if _every_start_failed(fitted):  # its report's warnings say why; no posterior of a failed run
+                    failed += 1
+                elif args.posterior:
+                    reports[-1]["posterior"] = _posterior(fitted, workers, chain, args, len(models))
+    except KeyboardInterrupt as interrupt:
+        return _interrupted(args, reports, interrupt, len(models))
     if failed == len(fits):
-        print(json.dumps({"scene": str(args.scene), "tracks": reports}, default=_json_default) if args.json
-              else "\n\n".join(text(r) for r in reports))
+        _print_reports(args, reports)
         print("bendoframe fit: every start ended on a failed run or an invalid scene (see the warnings above); "
               "nothing was written", file=sys.stderr)
         return 1
@@ -140,6 +141,31 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
         if "plot" in out:
             print(f"\nplot {out['plot']}")
     return 0
+
+
+def _print_reports(args: argparse.Namespace, reports: list[dict], **top) -> None:
+    """The tracks' reports on standard output: JSON with ``--json``, else their tables."""
+    from bendoframe.studies.fit.report import text
+
+    print(json.dumps({"scene": str(args.scene), **top, "tracks": reports}, default=_json_default) if args.json
+          else "\n\n".join(text(r) for r in reports))
+
+
+def _interrupted(args: argparse.Namespace, reports: list[dict], interrupt: KeyboardInterrupt, n_tracks: int) -> int:
+    """An interrupt (Ctrl-C, SIGTERM): the reports of the tracks fitted so far are printed,
+    a posterior with the chain up to its last finished step; no plot is drawn."""
+    from bendoframe.cli import interrupts
+    from bendoframe.studies.fit.posterior import ChainInterrupted
+
+    if not reports:
+        return interrupts.report("nothing was computed or saved")
+    where = "the fit"
+    if isinstance(interrupt, ChainInterrupted):
+        reports[-1]["posterior"] = interrupt.posterior.as_dict()
+        where = f"the posterior, after {interrupt.posterior.steps} steps"
+    _print_reports(args, reports, interrupted=True)
+    fitted = f"{len(reports)} of the {n_tracks} tracks" if n_tracks > 1 else "the track"
+    return interrupts.report(f"during {where}; the report of {fitted} fitted so far is printed, no plot was drawn")
 
 
 def _every_start_failed(fitted: TrackFit) -> bool:

@@ -23,7 +23,7 @@ from bendoframe.studies.fit.fit_track import fit_track, make_model
 from bendoframe.studies.fit.model_setting import with_numerics
 from bendoframe.studies.fit.model_track import fit_mapping
 from bendoframe.studies.fit.parameters import FreeParameter
-from bendoframe.studies.fit.posterior import sample, sample_fit
+from bendoframe.studies.fit.posterior import ChainInterrupted, sample, sample_fit
 from bendoframe.studies.fit.posterior_summary import LEVELS
 from bendoframe.studies.fit.report import posterior_lines
 from bendoframe.studies.fit.synthetic import synthetic_track, write_track
@@ -165,6 +165,44 @@ def test_the_cli_prints_the_posterior_and_the_corner_plots_path(rng, tmp_path, m
     assert set(post["parameters"]["t0"]) == {"median", "interval_68", "interval_95", "autocorrelation_time"}
     assert post["chain"]["long_enough"] is False and post["chain"]["tol"] == 50
     assert "posterior: step 40/40" in err  # asked for: plain lines on a non-terminal
+
+
+def test_an_interrupted_posterior_prints_the_fit_and_its_chain_so_far(rng, tmp_path, monkeypatch, capsys) -> None:
+    """Ctrl-C during the chain must not lose the finished fit: its report is printed with the
+    chain up to its last finished step, marked interrupted, and one line on stderr; exit 130.
+    The corner plot asked for is not drawn (the line says so)."""
+    from bendoframe.cli import main
+    from bendoframe.studies.fit import posterior
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.toml").write_text(SCENE)
+    mapping = fit_mapping(REFERENCE, bf.validate(REFERENCE))
+    write_track(synthetic_track(mapping, TIMES, t0=0.05, noise=0.002, rng=rng), tmp_path / "track.csv")
+    evaluate = posterior._LogProbability.__call__
+    calls = []
+
+    def interrupted_at_the_30th(self, rows):
+        calls.append(len(rows))
+        if len(calls) == 30:
+            raise KeyboardInterrupt
+        return evaluate(self, rows)
+
+    monkeypatch.setattr(posterior._LogProbability, "__call__", interrupted_at_the_30th)
+    common = ["fit", "scene.toml", "track.csv", "--free", "t0=-0.5:0.5", "-j", "1", "--no-profile",
+              "--posterior", "--steps", "40", "--burn", "5", "--corner", "corner.png"]
+    assert main(common) == 130
+    out, err = capsys.readouterr()
+    assert "best fit" in out and "32 walkers interrupted after" in out and "chain interrupted:" in out
+    assert err.count("\n") == 1 and err.startswith("bendoframe: interrupted; during the posterior, after ")
+    assert "the report of the track fitted so far is printed, no plot was drawn" in err
+    assert not (tmp_path / "corner.png").exists()
+
+    calls.clear()
+    assert main([*common, "--json"]) == 130
+    report = json.loads(capsys.readouterr().out)
+    post = report["tracks"][0]["posterior"]
+    assert report["interrupted"] is True and post["chain"]["interrupted"] is True
+    assert 0 < post["steps"] < 40 and post["samples"] == 32 * (post["steps"] - 5)
 
 
 @pytest.mark.parametrize(("args", "words"), [
@@ -333,6 +371,32 @@ class _InterruptedAt:
         if self.calls == self.at:
             raise KeyboardInterrupt
         return Gaussian(MEAN, np.linalg.inv(COV))(rows)
+
+
+@pytest.mark.parametrize("at", [1, 4, 30])
+def test_an_interrupted_chain_keeps_its_finished_steps(at) -> None:
+    """The interrupt carries the chain up to its last finished step. After the start's
+    evaluation a step takes one evaluation (the Laplace proposal moves every walker) or two
+    (a differential-evolution move, one per half of the ensemble), and the step cut short is
+    not kept. With the same seed the steps kept are exactly the first steps of the chain run
+    to its end, so nothing in them depends on the interrupt."""
+    with pytest.raises(ChainInterrupted) as caught:
+        sample(_InterruptedAt(at), FREE, MEAN, COV, Workers(1), steps=20, burn=5, walkers=8)
+    part = caught.value.posterior
+    whole = _toy(20, 5)
+    finished = part.steps
+    assert part.interrupted and not part.long_enough
+    assert (at - 2) // 2 <= finished <= max(at - 2, 0)
+    kept = max(finished - 5, 0)
+    assert part.samples.shape == (8 * kept, 2)
+    np.testing.assert_array_equal(part.samples, whole.samples[: 8 * kept])
+    report = part.as_dict()
+    assert report["chain"]["interrupted"] is True
+    assert (report["parameters"]["a"]["median"] is None) == (kept == 0)  # no samples: nothing to say, not NaN
+    json.dumps(report, allow_nan=False)
+    text = "\n".join(posterior_lines({**report, "numerics": {}}))
+    assert f"8 walkers interrupted after {finished} steps" in text
+    assert ("chain interrupted in its burn-in" if kept == 0 else "chain interrupted: ") in text
 
 
 @pytest.mark.parametrize("at", [1, 4])

@@ -186,35 +186,63 @@ def sample(
     sampler = emcee.EnsembleSampler(nwalkers, ndim, shared, moves=_moves(emcee, center, factor if proper else None),
                                     vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()  # reproducible moves
-    wall0, cpu0, worker0 = time.perf_counter(), time.process_time(), workers.worker_cpu_s
-    first = shared(start)  # here, not in emcee: an interrupt now has no step to finish
-    if shared.interrupt is not None:
-        raise shared.interrupt
-    done = 0
-    for done, _ in enumerate(sampler.sample(emcee.State(start, log_prob=first),
-                                            iterations=MAX_STEPS if steps is None else steps), start=1):
+    times = (time.perf_counter(), time.process_time(), workers.worker_cpu_s)
+    done, accepted = 0, np.zeros(nwalkers)  # the steps finished with every walker's evaluation made
+    try:
+        first = shared(start)  # here, not in emcee: an interrupt now has no step to finish
         if shared.interrupt is not None:
             raise shared.interrupt
-        if on_step is not None:
-            on_step(done)
-        if steps is None and done % CHECK_EVERY == 0 and _long_enough(sampler, done, burn):
-            break
-    wall_s = time.perf_counter() - wall0
-    cpu_s = time.process_time() - cpu0 + workers.worker_cpu_s - worker0
-    try:
-        tau = sampler.get_autocorr_time(discard=burn, tol=AUTOCORR_TOL)
-        trusted = True
-    except emcee.autocorr.AutocorrError as exc:
-        # shorter than AUTOCORR_TOL tau: the error carries the estimate that quiet=True
-        # would return (with a logged warning: the report says so instead)
-        tau, trusted = exc.tau, False
+        for k, _ in enumerate(sampler.sample(emcee.State(start, log_prob=first),
+                                             iterations=MAX_STEPS if steps is None else steps), start=1):
+            if shared.interrupt is not None:  # step k's proposals were rejected unevaluated: not kept
+                raise shared.interrupt
+            done, accepted = k, sampler.backend.accepted.copy()
+            if on_step is not None:
+                on_step(done)
+            if steps is None and done % CHECK_EVERY == 0 and _long_enough(sampler, done, burn):
+                break
+    except KeyboardInterrupt as interrupt:
+        raise ChainInterrupted(_summary(sampler, free, done, accepted, burn, times, workers, steps is None,
+                                        interrupted=True)) from interrupt
+    return _summary(sampler, free, done, accepted, burn, times, workers, steps is None)
+
+
+class ChainInterrupted(KeyboardInterrupt):
+    """An interrupt (Ctrl-C, SIGTERM) during the chain, carrying the chain up to its last
+    finished step as a :class:`Posterior` marked ``interrupted``."""
+
+    def __init__(self, posterior: Posterior) -> None:
+        super().__init__(f"the chain was interrupted after {posterior.steps} steps")
+        self.posterior = posterior
+
+
+def _summary(sampler, free: Sequence[FreeParameter], done: int, accepted: np.ndarray, burn: int,
+             times: tuple[float, float, float], workers: Workers, until: bool, interrupted: bool = False) -> Posterior:
+    """The chain's first ``done`` steps (``accepted``: each walker's accepted proposals in them)
+    after the burn-in, and what they say."""
+    from emcee.autocorr import AutocorrError, integrated_time
+
+    wall_s = time.perf_counter() - times[0]
+    cpu_s = time.process_time() - times[1] + workers.worker_cpu_s - times[2]
+    ndim = len(free)
+    chain = sampler.get_chain()[:done] if done else np.empty((0, sampler.nwalkers, ndim))
+    tau, trusted = np.full(ndim, math.nan), False
+    if done > burn:
+        try:
+            tau = integrated_time(chain[burn:], tol=AUTOCORR_TOL)
+            trusted = True
+        except AutocorrError as exc:
+            # shorter than AUTOCORR_TOL tau: the error carries the estimate that quiet=True
+            # would return (with a logged warning: the report says so instead)
+            tau = exc.tau
     tau = np.asarray(tau, float)
     return Posterior(
-        keys=[p.key for p in free], samples=sampler.get_chain(discard=burn, flat=True),
-        walkers=nwalkers, steps=done, burn=burn,
-        acceptance=float(np.mean(sampler.acceptance_fraction)),
-        autocorrelation_time=tau, long_enough=trusted and bool(np.all(np.isfinite(tau))),
-        evaluations=nwalkers * (done + 1), wall_s=wall_s, cpu_s=cpu_s, until_long_enough=steps is None,
+        keys=[p.key for p in free], samples=chain[burn:].reshape(-1, ndim),
+        walkers=sampler.nwalkers, steps=done, burn=burn,
+        acceptance=float(np.mean(accepted)) / done if done else math.nan,
+        autocorrelation_time=tau, long_enough=trusted and bool(np.all(np.isfinite(tau))) and not interrupted,
+        evaluations=sampler.nwalkers * (done + 1), wall_s=wall_s, cpu_s=cpu_s, until_long_enough=until,
+        interrupted=interrupted,
     )
 
 

@@ -23,8 +23,12 @@ AUTOCORR_TOL = 50
 def credible_intervals(samples: np.ndarray) -> tuple[np.ndarray, dict[float, np.ndarray]]:
     """The median of each column of ``samples`` and its equal-tailed interval at each of ``LEVELS``.
 
-    Returns the medians (one per column) and, per level, an array of shape (columns, 2).
+    Returns the medians (one per column) and, per level, an array of shape (columns, 2);
+    NaN where there are no samples (a chain interrupted in its burn-in).
     """
+    if not samples.shape[0]:
+        nan = np.full(samples.shape[1], math.nan)
+        return nan, {level: np.full((samples.shape[1], 2), math.nan) for level in LEVELS}
     tails = [q for level in LEVELS for q in ((1.0 - level) / 2.0, (1.0 + level) / 2.0)]
     q = np.quantile(samples, [0.5, *tails], axis=0)
     intervals = {level: q[1 + 2 * i: 3 + 2 * i].T for i, level in enumerate(LEVELS)}
@@ -62,6 +66,8 @@ class Posterior:
     cpu_s: float
     #: whether the chain ran until long enough (else for the ``steps`` asked)
     until_long_enough: bool = False
+    #: whether an interrupt (Ctrl-C, SIGTERM) ended it: the chain up to its last finished step
+    interrupted: bool = False
     #: the setting its runs used and its measured error (:mod:`.sampling_setting`), if measured
     numerics: dict = field(default_factory=dict)
     #: per parameter, and per level of ``LEVELS`` an array (parameters, 2): from the samples
@@ -86,19 +92,19 @@ class Posterior:
         parameters = {}
         for i, key in enumerate(self.keys):
             parameters[key] = {
-                "median": float(self.median[i]),
-                **{f"interval_{round(100 * level)}": [float(v) for v in self.intervals[level][i]]
+                "median": _num(self.median[i]),
+                **{f"interval_{round(100 * level)}": [_num(v) for v in self.intervals[level][i]]
                    for level in LEVELS},
                 "autocorrelation_time": _num(self.autocorrelation_time[i]),
             }
         return {
             "walkers": self.walkers, "steps": self.steps, "burn": self.burn,
             "samples": int(self.samples.shape[0]),
-            "acceptance": self.acceptance,
+            "acceptance": _num(self.acceptance),
             "parameters": parameters,
             "chain": {"tol": AUTOCORR_TOL, "steps_kept": self.steps_kept,
                       "steps_needed": self.steps_needed, "long_enough": self.long_enough,
-                      "until_long_enough": self.until_long_enough},
+                      "until_long_enough": self.until_long_enough, "interrupted": self.interrupted},
             "numerics": self.numerics,
             "evaluations": self.evaluations, "wall_s": self.wall_s, "cpu_s": self.cpu_s,
         }

@@ -116,20 +116,27 @@ def posterior_lines(post: dict[str, Any]) -> list[str]:
     """The posterior's part of the table: per parameter the median, the equal-tailed 68 % and
     95 % credible intervals and the autocorrelation time; then whether the chain is long enough."""
     chain = post["chain"]
-    lines = [(f"  posterior (emcee): {post['walkers']} walkers x {post['steps']} steps, the first "
+    run = "interrupted after" if chain["interrupted"] else "x"
+    lines = [(f"  posterior (emcee): {post['walkers']} walkers {run} {post['steps']} steps, the first "
               f"{post['burn']} discarded: {post['samples']} samples, {post['evaluations']} evaluations "
               f"in {post['wall_s']:.0f} s (CPU {post['cpu_s']:.0f} s)")]
     width = max(len(k) for k in post["parameters"])
     lines.append(f"  {'parameter':<{width}}  {'median':>12}  {'68% credible interval':<27}  "
                  f"{'95% credible interval':<27}  tau (steps)")
     for key, p in post["parameters"].items():
-        i68, i95 = (f"[{lo:.6g}, {hi:.6g}]" for lo, hi in (p["interval_68"], p["interval_95"]))
+        i68, i95 = (f"[{_g(lo)}, {_g(hi)}]" for lo, hi in (p["interval_68"], p["interval_95"]))
         tau = "nan" if p["autocorrelation_time"] is None else f"{p['autocorrelation_time']:.3g}"
-        lines.append(f"  {key:<{width}}  {p['median']:12.6g}  {i68:<27}  {i95:<27}  {tau}")
-    lines.append(f"  acceptance fraction {post['acceptance']:.3f} (mean over walkers)")
+        lines.append(f"  {key:<{width}}  {_g(p['median']):>12}  {i68:<27}  {i95:<27}  {tau}")
+    if post["acceptance"] is not None:
+        lines.append(f"  acceptance fraction {post['acceptance']:.3f} (mean over walkers)")
     needed = "an autocorrelation time that is not finite" if chain["steps_needed"] is None else \
         f"{chain['tol']} tau = {chain['steps_needed']}"
-    if chain["long_enough"]:
+    if chain["interrupted"] and chain["steps_kept"] <= 0:
+        lines.append(f"  chain interrupted in its burn-in ({post['steps']} of {post['burn']} steps): no samples kept")
+    elif chain["interrupted"]:
+        lines.append(f"  chain interrupted: {chain['steps_kept']} steps after the burn-in, the numbers above "
+                     "are those of the steps finished (not a chain long enough by emcee's criterion: run it again)")
+    elif chain["long_enough"]:
         lines.append(f"  chain long enough: {chain['steps_kept']} steps after the burn-in >= {needed}")
     else:
         more = "" if chain["steps_needed"] is None else f" --steps {chain['steps_needed'] + post['burn']} or more"
@@ -140,6 +147,11 @@ def posterior_lines(post: dict[str, Any]) -> list[str]:
     if "corner" in post:
         lines.append(f"  corner plot {post['corner']}")
     return lines
+
+
+def _g(value: float | None) -> str:
+    """A posterior number to six digits; ``nan`` where there is none (no samples)."""
+    return "nan" if value is None else f"{value:.6g}"
 
 
 def _chain_numerics(num: dict[str, Any]) -> list[str]:
