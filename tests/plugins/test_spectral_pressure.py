@@ -325,3 +325,29 @@ def test_short_drops_move_at_the_point_force_speed(nu, load, x_plus):
     moved, expected = result.x_plus[-1] - x_plus, predicted - x_plus
     assert moved > 0.0
     assert moved == pytest.approx(expected, rel=4.0 * load + 2e-3)
+
+
+@pytest.mark.parametrize("n", [12, 48, 192])
+def test_the_chebyshev_maps_give_a_series_its_values_slope_and_fourfold_integral(n):
+    """A polynomial of degree n given by its nodal values: the maps at the Gauss-Legendre points
+    must give its values, z-derivative and four-fold integral from z = 0 as Clenshaw's recurrence
+    evaluates them from the series itself (numpy's chebval, chebder, chebint: independent of the
+    maps' Vandermonde product). Tolerances: values and integrals to 10 n ulps of the series' size
+    (the interpolation at Chebyshev-Lobatto nodes is well conditioned; measured 4e-15 at n = 192),
+    the slope to 2 n^2 times that (Markov's inequality bounds the slope of the error polynomial
+    by n^2 its size, twice for z in [0, 1]; measured 4e-11)."""
+    from bendoframe_plugins.spectral_pressure.chebyshev import ChebyshevMaps
+    from numpy.polynomial import chebyshev as C
+
+    maps = ChebyshevMaps(n)
+    coeffs = np.random.default_rng(n).standard_normal(n + 1) / (1.0 + np.arange(n + 1))
+    nodes = (1.0 - np.cos(np.pi * np.arange(n + 1) / n)) / 2.0
+    z = (np.polynomial.legendre.leggauss((5 * n + 12) // 2)[0] + 1.0) / 2.0
+    values = C.chebval(2.0 * nodes - 1.0, coeffs)
+    p, p_z, i4 = (m @ values for m in maps.at(z))
+    s = 2.0 * z - 1.0
+    scale = np.abs(coeffs).sum()
+    tol = 10 * n * np.finfo(float).eps * scale
+    np.testing.assert_allclose(p, C.chebval(s, coeffs), rtol=0, atol=tol)
+    np.testing.assert_allclose(p_z, C.chebval(s, C.chebder(coeffs, scl=2.0)), rtol=0, atol=2 * n * n * tol)
+    np.testing.assert_allclose(i4, C.chebval(s, C.chebint(coeffs, m=4, lbnd=-1.0, scl=0.5)), rtol=0, atol=tol)
