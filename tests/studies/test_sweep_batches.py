@@ -64,6 +64,8 @@ def test_batches_keep_every_worker_busy():
     assert batches(cases, 64, jobs=2) == [cases[:5], cases[5:]]  # two workers: two batches
     assert batches(cases, 1, jobs=2) == [[k] for k in cases]
     assert batches([], 64, jobs=2) == []
+    sizes = [len(b) for b in batches(list(range(200)), 64, jobs=2)]
+    assert sizes == [50, 50, 50, 50]  # two rounds of the two workers, even: not 64, 64, 64, 8
 
 
 def test_a_case_past_its_max_wall_ends_alone_in_its_batch(tmp_path):

@@ -9,7 +9,9 @@ bendability nu*(V_hat) above which the free ends of the wetted strips touch (the
 ``walls_touch``) is bracketed by bisection on 0 < nu <= nu_max. nu = 0 cannot touch (the
 strips do not bend); a V_hat that does not touch at nu_max has no point on the curve.
 Each bisection level is one sweep over all V_hat, so the levels run in parallel and a
-rerun resumes. Bisection assumes touching is monotone in nu at fixed V_hat.
+rerun resumes; the map and the levels share one pool of workers
+(:mod:`~bendoframe.studies.sweep.kept_workers`). Bisection assumes touching is monotone in
+nu at fixed V_hat.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import numpy as np
 from bendoframe.extras import needs
 from bendoframe.studies.figures.common import FigureData, Settings, finish, run_grid
 from bendoframe.studies.sweep import t_X_column
+from bendoframe.studies.sweep.kept_workers import workers_kept
 
 with needs("bendoframe.studies.figures", "figures"):
     import pandas as pd
@@ -117,16 +120,17 @@ def make(out_dir: str | Path, settings: Settings | None = None) -> FigureData:
     settings = settings or Settings()
     out_dir = Path(out_dir)
     grid = QUICK if settings.quick else FULL
-    table = run_grid(
-        settings.sweep_dir(out_dir, "fig4"),
-        settings,
-        {"drop.volume": grid["volumes"], "physics.bendability": grid["nus"]},
-        x_plus=X,
-    )
+    with workers_kept():  # the map and every level of the bisection on the same workers
+        table = run_grid(
+            settings.sweep_dir(out_dir, "fig4"),
+            settings,
+            {"drop.volume": grid["volumes"], "physics.bendability": grid["nus"]},
+            x_plus=X,
+        )
+        curve, touch_runs = touching_curve(
+            out_dir, settings, grid["touch_volumes"], grid["nu_max"], grid["levels"]
+        )
     data = map_data(table)
-    curve, touch_runs = touching_curve(
-        out_dir, settings, grid["touch_volumes"], grid["nu_max"], grid["levels"]
-    )
     fig = draw(data, curve, nus=sorted({*grid["nus"], 0.0}), volumes=sorted(grid["volumes"]))
     notes = {
         "x_plus0": X,

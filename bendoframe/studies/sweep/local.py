@@ -7,6 +7,9 @@ arrives (the store writes it there, so only one process ever writes the director
 stopped, and the interrupt is raised again; the records already handed over are safe
 on disk, and a rerun starts the stopped cases afresh.
 
+Inside :func:`.kept_workers.workers_kept` the pool is kept for the next sweep instead of
+being shut down at the end of this one.
+
 A worker that dies (killed, out of memory, a script that starts a sweep without the
 ``if __name__ == "__main__":`` guard) breaks the pool: its cases are not results. They are
 run again on a fresh pool, up to :data:`ATTEMPTS` times, and then handed over as ``lost``
@@ -28,15 +31,21 @@ from typing import Any
 
 from bendoframe.results.held_interrupts import interrupts_held
 from bendoframe.studies.sweep.cases import Case
+from bendoframe.studies.sweep.kept_workers import forget, kept_pool
 from bendoframe.studies.sweep.record import lost_record, run_cases
 
 OnRecord = Callable[[dict[str, Any]], None]
 
 
 def batches(cases: list[Case], batch: int, jobs: int = 1) -> list[list[Case]]:
-    """The cases in consecutive batches of at most ``batch``, small enough that each of
-    ``jobs`` workers gets one."""
-    size = max(1, min(batch, -(-len(cases) // jobs)))
+    """The cases in consecutive batches of at most ``batch``, as many as a whole number of
+    rounds of the ``jobs`` workers needs and as even as they can be, so that no worker is
+    left with the others' tail (200 cases, batches of 64 and two workers: four of 50, where
+    64, 64, 64 and 8 kept one worker busy for 128 of them)."""
+    if not cases:
+        return []
+    count = jobs * -(-len(cases) // (batch * jobs))
+    size = -(-len(cases) // count)
     return [cases[k : k + size] for k in range(0, len(cases), size)]
 
 
@@ -111,9 +120,10 @@ def _run_pool(
 ) -> list[tuple[Case, BaseException]]:
     """One pool over ``cases`` in batches; the cases whose worker died, with the executor's exception."""
     chunks = batches(cases, batch, jobs)
-    pool = ProcessPoolExecutor(
-        max_workers=min(jobs, len(chunks)), mp_context=pool_context(), initializer=_worker_init
-    )
+    pool = kept_pool(jobs, lambda: _new_pool(jobs))
+    kept = pool is not None
+    if pool is None:
+        pool = _new_pool(min(jobs, len(chunks)))
     lost = []
     try:
         # the workers start as the cases are submitted: a Ctrl-C waits until each is started
@@ -133,10 +143,18 @@ def _run_pool(
                 for record in records:
                     on_record(record)
     except BaseException:
+        forget(pool)
         stop(pool)
         raise
-    pool.shutdown(wait=True)
+    if lost:  # a worker died: the pool is broken
+        forget(pool)
+    if lost or not kept:
+        pool.shutdown(wait=True)
     return lost
+
+
+def _new_pool(workers: int) -> ProcessPoolExecutor:
+    return ProcessPoolExecutor(max_workers=workers, mp_context=pool_context(), initializer=_worker_init)
 
 
 def _worker_init() -> None:
