@@ -116,7 +116,7 @@ def _run(args: argparse.Namespace, plugins: Plugins) -> int:
                 elif args.posterior:
                     reports[-1]["posterior"] = _posterior(fitted, workers, chain, args, len(models))
     except KeyboardInterrupt as interrupt:
-        return _interrupted(args, reports, interrupt, len(models))
+        return _interrupted(args, reports, interrupt, len(models), [k for k, _, _ in free])
     if failed == len(fits):
         _print_reports(args, reports)
         print("bendoframe fit: every start ended on a failed run or an invalid scene (see the warnings above); "
@@ -151,7 +151,8 @@ def _print_reports(args: argparse.Namespace, reports: list[dict], **top) -> None
           else "\n\n".join(text(r) for r in reports))
 
 
-def _interrupted(args: argparse.Namespace, reports: list[dict], interrupt: KeyboardInterrupt, n_tracks: int) -> int:
+def _interrupted(args: argparse.Namespace, reports: list[dict], interrupt: KeyboardInterrupt, n_tracks: int,
+                 free: list[str]) -> int:
     """An interrupt (Ctrl-C, SIGTERM): the reports of the tracks fitted so far are printed,
     a posterior with the chain up to its last finished step; no plot is drawn."""
     from bendoframe.cli import interrupts
@@ -163,7 +164,7 @@ def _interrupted(args: argparse.Namespace, reports: list[dict], interrupt: Keybo
     if isinstance(interrupt, ChainInterrupted):
         reports[-1]["posterior"] = interrupt.posterior.as_dict()
         where = f"the posterior, after {interrupt.posterior.steps} steps"
-    _print_reports(args, reports, interrupted=True)
+    _print_reports(args, reports, free=free, interrupted=True)
     fitted = f"{len(reports)} of the {n_tracks} tracks" if n_tracks > 1 else "the track"
     return interrupts.report(f"during {where}; the report of {fitted} fitted so far is printed, no plot was drawn")
 

@@ -201,7 +201,7 @@ def test_an_interrupted_posterior_prints_the_fit_and_its_chain_so_far(rng, tmp_p
     assert main([*common, "--json"]) == 130
     report = json.loads(capsys.readouterr().out)
     post = report["tracks"][0]["posterior"]
-    assert report["interrupted"] is True and post["chain"]["interrupted"] is True
+    assert report["interrupted"] is True and post["chain"]["interrupted"] is True and report["free"] == ["t0"]
     assert 0 < post["steps"] < 40 and post["samples"] == 32 * (post["steps"] - 5)
 
 

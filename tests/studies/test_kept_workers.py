@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from paths import DOCS
 
 from bendoframe.studies.sweep import SweepSpec, load_results, local, run_sweep
 from bendoframe.studies.sweep.kept_workers import forget, kept_pool, workers_kept
@@ -82,3 +83,26 @@ def test_kept_pools_are_per_worker_count_only_inside_a_block_and_end_with_it():
         fresh = kept_pool(2, _StandIn)
         assert fresh is not two
     assert fresh.shut and three.shut and not two.shut
+
+
+def test_the_pages_example_is_its_script_and_brackets_where_t07_is_one(tmp_path):
+    """docs/sweeps.md shows docs/examples/kept_workers.py (run here as the script it is: its
+    workers import it again); the bracket it prints must hold t_0.7 = 1 between its ends."""
+    import subprocess
+    import sys
+
+    import bendoframe as bf
+
+    script = DOCS / "examples" / "kept_workers.py"
+    code = script.read_text()
+    assert code[code.index('"""', 3) + 3 :].lstrip("\n") in (DOCS / "sweeps.md").read_text()
+    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=120, check=False)
+    assert out.returncode == 0, out.stderr
+    lo, hi = (float(v) for v in out.stdout.strip().strip("()").split(","))
+    assert (lo, hi) == (4.90625, 5.0)  # three levels, each a quarter of the last: (8 - 2) / 64 wide
+
+    def t07(nu):
+        return bf.run(bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": nu}})).t_X(0.7)
+
+    assert t07(lo) > 1.0 > t07(hi)

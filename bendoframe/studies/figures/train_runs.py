@@ -10,6 +10,7 @@ each taking a batch of them at a time (:func:`~bendoframe.solver.batch_integrate
 from __future__ import annotations
 
 import os
+import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
@@ -71,13 +72,18 @@ def _prepared(case: Case, plugin_modules: tuple[str, ...], max_wall_s: float | N
 def run_batch(cases: list[Case], plugin_modules: tuple[str, ...] = (), max_wall_s: float | None = None) -> list[dict]:
     """Run ``cases`` as one batch (:func:`~bendoframe.solver.batch_integrate.integrate_batch`):
     each one's status and message, the time it ended, its merges and departures as
-    ``(kind, drops, t)`` and its run's wall time."""
+    ``(kind, drops, t)`` and its share of the batch's wall time (as a sweep's record: a run's
+    own wall time in a batch is the batch's until it ends, so their sum would count the
+    batch's time once for each case)."""
+    start = time.perf_counter()
     runs = [_prepared(case, plugin_modules, max_wall_s) for case in cases]
+    trajectories = integrate_batch(runs)
+    share = (time.perf_counter() - start) / max(len(cases), 1)
     out = []
-    for traj in integrate_batch(runs):
+    for traj in trajectories:
         moves = [(d["kind"], tuple(d["drops"]), float(d["t"])) for d in traj.transitions if d["kind"] in ("merged", "left")]
         out.append({"status": traj.status.value, "message": traj.message, "t_end": float(traj.t[-1]), "events": moves,
-                    "wall_s": traj.wall_s})
+                    "wall_s": share})
     return out
 
 
@@ -88,7 +94,7 @@ def _run_batch(args: tuple) -> list[dict]:
 def run_cases(cases: list[Case], jobs: int | None = None, plugin_modules: tuple[str, ...] = (),
               max_wall_s: float | None = None, batch: int = DEFAULT_BATCH) -> list[dict]:
     """Every case's outcome, in order; ``jobs`` local processes (``None``: one per CPU, 1: in
-    this process), each taking ``batch`` cases at a time (fewer, so that every process has a batch)."""
+    this process), each taking ``batch`` cases at a time (fewer: :func:`~bendoframe.studies.sweep.local.batches`)."""
     work = [(chunk, plugin_modules, max_wall_s) for chunk in batches(cases, batch, jobs or os.cpu_count() or 1)]
     if jobs == 1 or len(work) <= 1:
         return [outcome for item in work for outcome in _run_batch(item)]

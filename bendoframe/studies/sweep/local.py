@@ -101,7 +101,7 @@ def run_processes(
     cases: list[Case], plugin_modules: tuple[str, ...], on_record: OnRecord, jobs: int, batch: int = 1
 ) -> None:
     """Run the cases on ``jobs`` worker processes started by :func:`pool_context`, each
-    taking ``batch`` cases at a time (fewer, so that every worker has a batch)."""
+    taking ``batch`` cases at a time (fewer: :func:`batches`)."""
     if jobs <= 1 or len(cases) <= 1:
         run_serial(cases, plugin_modules, on_record, batch)
         return
