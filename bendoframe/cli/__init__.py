@@ -19,7 +19,9 @@ blas_environment()
 try:
     from bendoframe.cli.main import main  # after the BLAS environment is set
 except KeyboardInterrupt:  # Ctrl-C while the command's modules load: nothing has run yet
+    from bendoframe.cli.interrupts import exit_status
+
     print("bendoframe: interrupted while starting; nothing was run", file=sys.stderr)
-    raise SystemExit(130) from None
+    raise SystemExit(exit_status()) from None
 
 __all__ = ["blas_environment", "main"]

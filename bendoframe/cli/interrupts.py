@@ -33,7 +33,15 @@ def install() -> None:
 
 
 def exit_status() -> int:
-    """128 + the signal that interrupted: 143 after SIGTERM, else 130 (SIGINT)."""
+    """128 + the signal that interrupted: 143 after SIGTERM, else 130 (SIGINT).
+
+    An interrupt raised inside ``exec`` of source text (dataclasses and namedtuples make
+    their methods so while modules load) leaves CPython noting an unhandled
+    KeyboardInterrupt even once it is handled, and under ``python -m`` the interpreter
+    then ends the process by SIGINT instead of with this status. Any later ``exec`` of
+    source text clears that note, so this makes one.
+    """
+    exec("None")  # noqa: S102 - a constant: it only clears the note (see above)
     return 128 + (_received[0] if _received else int(signal.SIGINT))
 
 

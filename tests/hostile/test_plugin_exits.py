@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from cli_process import fork_cli
+from cli_process import fork_cli, start_cli
 
 import bendoframe.cli  # noqa: F401 - imported before the children fork, so each starts warm
 from bendoframe.host.manager import default_plugins
@@ -39,3 +39,16 @@ def test_a_real_interrupt_while_a_plugin_imports_is_an_interrupt(tmp_path: Path)
     out = fork_cli(["-p", "slow.py", "run", "s.toml", "--no-save"], tmp_path)
     assert out.status == 130, out.stderr
     assert "Traceback" not in out.stderr
+
+
+def test_an_interrupt_inside_exec_of_source_text_still_exits_130(tmp_path: Path):
+    """Ctrl-C that lands in ``exec`` of source text (as dataclasses and namedtuples make their
+    methods, while modules load) leaves CPython noting an unhandled KeyboardInterrupt even once
+    it is handled, and ``python -m`` would then end the process by SIGINT (-2) instead of with
+    the command's 130. The plugin here interrupts itself inside such an exec."""
+    (tmp_path / "s.toml").write_text(SCENE)
+    (tmp_path / "made.py").write_text('exec("import signal; signal.raise_signal(signal.SIGINT)")\n')
+    proc = start_cli(["-p", "made.py", "run", "s.toml", "--no-save"], tmp_path)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, (proc.returncode, err)
+    assert err.count("\n") == 1 and "interrupted" in err and "Traceback" not in err
