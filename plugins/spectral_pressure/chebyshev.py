@@ -34,11 +34,8 @@ class ChebyshevMaps:
 
     @staticmethod
     def _values(coeffs: np.ndarray, z) -> np.ndarray:
-        """(len(z), N + 1): the polynomial with these coefficient columns at the points z, as
-        the Chebyshev-Vandermonde matrix there times the coefficients: one matrix product,
-        where Clenshaw's recurrence on every column costs N times a map's size (at degree
-        192, 2.4 ms against 43 ms; the two agree to 1.2e-13 of the largest entry)."""
-        return C.chebvander(2.0 * np.asarray(z, dtype=float) - 1.0, coeffs.shape[0] - 1) @ coeffs
+        """(len(z), N + 1): the polynomial with these coefficient columns at the points z."""
+        return C.chebval(2.0 * np.asarray(z, dtype=float) - 1.0, coeffs).T
 
     def at(self, z) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The maps from nodal values to p, p_z and I4 at the points ``z``."""

@@ -331,11 +331,11 @@ def test_short_drops_move_at_the_point_force_speed(nu, load, x_plus):
 def test_the_chebyshev_maps_give_a_series_its_values_slope_and_fourfold_integral(n):
     """A polynomial of degree n given by its nodal values: the maps at the Gauss-Legendre points
     must give its values, z-derivative and four-fold integral from z = 0 as Clenshaw's recurrence
-    evaluates them from the series itself (numpy's chebval, chebder, chebint: independent of the
-    maps' Vandermonde product). Tolerances: values and integrals to 10 n ulps of the series' size
-    (the interpolation at Chebyshev-Lobatto nodes is well conditioned; measured 4e-15 at n = 192),
+    evaluates them from the series itself (numpy's chebval, chebder, chebint, on the series, not
+    on the maps' matrices). Tolerances: values and integrals to 10 n ulps of the series' size
+    (the interpolation at Chebyshev-Lobatto nodes is well conditioned; measured 2e-14 at n = 192),
     the slope to 2 n^2 times that (Markov's inequality bounds the slope of the error polynomial
-    by n^2 its size, twice for z in [0, 1]; measured 4e-11)."""
+    by n^2 its size, twice for z in [0, 1]; measured 1.2e-10)."""
     from bendoframe_plugins.spectral_pressure.chebyshev import ChebyshevMaps
     from numpy.polynomial import chebyshev as C
 

@@ -202,9 +202,9 @@ def sample(
             if steps is None and done % CHECK_EVERY == 0 and _long_enough(sampler, done, burn):
                 break
     except KeyboardInterrupt as interrupt:
-        raise ChainInterrupted(_summary(sampler, free, done, accepted, burn, times, workers, steps is None,
+        raise ChainInterrupted(_summary(emcee.autocorr, sampler, free, done, accepted, burn, times, workers, steps is None,
                                         interrupted=True)) from interrupt
-    return _summary(sampler, free, done, accepted, burn, times, workers, steps is None)
+    return _summary(emcee.autocorr, sampler, free, done, accepted, burn, times, workers, steps is None)
 
 
 class ChainInterrupted(KeyboardInterrupt):
@@ -216,12 +216,10 @@ class ChainInterrupted(KeyboardInterrupt):
         self.posterior = posterior
 
 
-def _summary(sampler, free: Sequence[FreeParameter], done: int, accepted: np.ndarray, burn: int,
+def _summary(autocorr, sampler, free: Sequence[FreeParameter], done: int, accepted: np.ndarray, burn: int,
              times: tuple[float, float, float], workers: Workers, until: bool, interrupted: bool = False) -> Posterior:
     """The chain's first ``done`` steps (``accepted``: each walker's accepted proposals in them)
-    after the burn-in, and what they say."""
-    from emcee.autocorr import AutocorrError, integrated_time
-
+    after the burn-in, and what they say (``autocorr``: emcee's module of that name)."""
     wall_s = time.perf_counter() - times[0]
     cpu_s = time.process_time() - times[1] + workers.worker_cpu_s - times[2]
     ndim = len(free)
@@ -229,9 +227,9 @@ def _summary(sampler, free: Sequence[FreeParameter], done: int, accepted: np.nda
     tau, trusted = np.full(ndim, math.nan), False
     if done > burn:
         try:
-            tau = integrated_time(chain[burn:], tol=AUTOCORR_TOL)
+            tau = autocorr.integrated_time(chain[burn:], tol=AUTOCORR_TOL)
             trusted = True
-        except AutocorrError as exc:
+        except autocorr.AutocorrError as exc:
             # shorter than AUTOCORR_TOL tau: the error carries the estimate that quiet=True
             # would return (with a logged warning: the report says so instead)
             tau = exc.tau
