@@ -3,8 +3,8 @@
 A sweep's local pool lives for that sweep. A figure runs several in turn (fig. 4: its map,
 then eleven levels of bisection, each needing the last one's results), and a fresh pool for
 each pays again for its workers' start and for the maps of every degree their runs climb to,
-which each worker builds once (0.27 s to degree 192): fig. 4 took 13.8 s at ``-j 2`` so, and
-takes 10.4 s with one pool. Inside :func:`workers_kept` a sweep's pool is kept when the sweep
+which each worker builds once (0.27 s to degree 192; docs/performance.md measures what fig. 4
+saves). Inside :func:`workers_kept` a sweep's pool is kept when the sweep
 ends and the next sweep with the same number of workers takes it; the pools are shut down
 when the block ends. A pool that a worker died in, or that an interrupt stopped, is
 forgotten (:func:`forget`), so the next sweep starts a fresh one.

@@ -40,8 +40,8 @@ OnRecord = Callable[[dict[str, Any]], None]
 def batches(cases: list[Case], batch: int, jobs: int = 1) -> list[list[Case]]:
     """The cases in consecutive batches of at most ``batch``, as many as a whole number of
     rounds of the ``jobs`` workers needs and as even as they can be, so that no worker is
-    left with the others' tail (200 cases, batches of 64 and two workers: four of 50, where
-    64, 64, 64 and 8 kept one worker busy for 128 of them)."""
+    left with the others' tail (200 cases, batches of 64 and two workers: four of 50, not
+    64, 64, 64 and 8, which would leave one worker 128 of them)."""
     if not cases:
         return []
     count = jobs * -(-len(cases) // (batch * jobs))
