@@ -91,6 +91,35 @@ class BalanceBDF(BalanceNorms, HoldsVolume, OverflowingIterates):
         self._started = False
         self._last = None
 
+    @classmethod
+    def from_state(cls, system: BalanceSystem, t: float, y: np.ndarray, t_bound: float, rtol: float, atol: float,
+                   *, h: float, order: int, equal_steps: int, started: bool, table: np.ndarray, volume: float,
+                   jacobian: tuple | None, inverse: tuple[float, np.ndarray] | None, rate: float | None,
+                   fresh: bool, last: NDFDenseOutput | None, overflow: str | None) -> BalanceBDF:
+        """The integrator part-way through a run, from the state another integrator of this
+        algorithm kept (a batch handing one case over): its time, state, next step, order and
+        steps taken at it, whether it has left backward Euler, tolerances, backward
+        differences of y and Phi, volume, matrices ``(dPhi/dy, dF/dy)``, the inverse of the
+        Newton matrix with the c it was made for (used as the single run uses its LU, until c
+        changes), Newton's rate, the last step's interpolant and what overflowed last.
+        Nothing is evaluated."""
+        self = cls.__new__(cls)
+        self.system, self.t, self.y, self.t_bound = system, float(t), np.array(y, dtype=float), float(t_bound)
+        self._measure_on(system, rtol, atol)
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+        self.rejected_steps = self.newton_failures = self.newton_iterations = 0
+        self.order_steps = [0] * (MAX_ORDER + 1)
+        self.newton_tol = self.newton_tolerance(rtol)
+        self.order, self.n_equal_steps, self.h, self._started = order, equal_steps, float(h), started
+        n = self.y.size
+        self.table = np.array(table, dtype=float)
+        self.D, self.E = self.table[:, :n], self.table[:, n:]
+        self._jacobian, self._fresh, self._rate = jacobian, fresh, rate
+        self._lu = None if inverse is None else (inverse[0], lambda b, inv=inverse[1]: inv @ b)
+        self._volume, self._last, self._overflow = volume, last, overflow
+        return self
+
     @staticmethod
     def newton_tolerance(rtol: float) -> float:
         """Newton's error is kept below 3 % of the local error scale (ode15s allows ~50 %),

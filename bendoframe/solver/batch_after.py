@@ -4,7 +4,7 @@
 observers and the path, the end of a run, the limits, and the next step's resolution or
 tolerances. The values every case needs (estimates, gaps, speeds, volumes) are evaluated
 for the group at once; an event that fired is located case by case on its step's
-collocation polynomial, as in a run alone.
+interpolant, as in a run alone.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from bendoframe.solver.resolution_control import Review
 def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.ndarray) -> list:
     """Carry out what follows the step of every case of ``group`` not ``leaving`` (a mask the
     cases that end or move are added to); the moves to other groups, ``(case, t, y, step)``."""
-    from bendoframe.solver.batch_integrate import dense_of, spatial_error
+    from bendoframe.solver.batch_integrate import spatial_error
 
     rows, cases, systems = group.rows, group.cases, group.systems
     first = group.engine.system
@@ -63,8 +63,8 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
             positions = menisci[k] if case.one_drop else system.drop_menisci(y[k]).ravel()
             fired |= case.rest(float(t[k]), positions) <= 0.0
         if fired or case.moves or (case.guard is not None and case.guard.initial is None):
-            state, t_stop, done = _carefully(case, system, rows, b, float(t_old[b]), float(t[k]), y[k], fired,
-                                             error, leaving, moves_out)
+            state, t_stop, done = _carefully(case, system, rows, group.engine.dense(rows, b), b, float(t_old[b]),
+                                             float(t[k]), y[k], fired, error, leaving, moves_out)
             if done:
                 continue
         else:  # nothing fired, nothing watches: the path's values are the group's
@@ -79,7 +79,7 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
                                             float(speeds[k, 1]), float(volumes[k]), float(gaps[k]), float(where[k]),
                                             float(deflection[k]), resolution, rates, gap_error), state)
             if case.observers:  # the wall profiles' keeper, a scene's observers, watchdogs
-                stop = _observed(case.observers, Step(float(t_old[b]), t_stop, state, dense_of(rows, b), system,
+                stop = _observed(case.observers, Step(float(t_old[b]), t_stop, state, group.engine.dense(rows, b), system,
                                                       error=error))
                 if stop is not None:
                     _end(case, state, stop, leaving, b)
@@ -98,13 +98,13 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
     return moves_out
 
 
-def _carefully(case, system, rows, b: int, t_old: float, t: float, y: np.ndarray, fired: bool, error,
+def _carefully(case, system, rows, dense, b: int, t_old: float, t: float, y: np.ndarray, fired: bool, error,
                leaving, moves_out) -> tuple[np.ndarray, float, bool]:
     """The step of a case that an event may end, a transition change, or observers watch, as
-    the controller takes it: ``(the state, its time, whether the case is done with here)``."""
-    from bendoframe.solver.batch_integrate import dense_of, project
+    the controller takes it, on its step's interpolant ``dense``: ``(the state, its time,
+    whether the case is done with here)``."""
+    from bendoframe.solver.batch_integrate import project
 
-    dense = dense_of(rows, b)
     hit = first_crossing(case.events(), dense, t_old, t, y) if fired else None
     t_stop = hit[1] if hit else t
     state = project(system, t, dense(t_stop), float(rows.volume[b])) if hit else y

@@ -2,14 +2,18 @@
 
 A batch advances B runs whose systems share a layout (the same scheme, resolution and
 plugins; any parameter values, drop and t_end: :meth:`BalanceSystem.batch_layout`), so
-every array of :class:`~bendoframe.solver.balance_radau.BalanceRadau`'s state gains a
-leading case axis here. A case joins with the state a fresh stepper starts from, and leaves
-(it ended, or goes on at another resolution) by being dropped from every row.
+every array of an integrator's state gains a leading case axis: :class:`Rows` is what the
+rows of any integrator share, :class:`CaseRows` those of
+:class:`~bendoframe.solver.balance_radau.BalanceRadau` (the BDF's are in
+:mod:`~bendoframe.solver.batch_bdf_rows`). A case joins with the state a fresh stepper
+starts from, and leaves (it ended, or goes on at another resolution) by being dropped from
+every row.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from typing import ClassVar, Self
 
 import numpy as np
 
@@ -20,8 +24,42 @@ COUNTS = ("rhs_evaluations", "jacobian_evaluations", "lu_decompositions", "newto
           "newton_failures", "rejected_steps")
 
 
+class Rows:
+    """A dataclass of arrays whose first axis is the case: ``t``, ``y``, ``h``, ``t_bound``,
+    ``volume``, the tolerances ``rtol``, ``atol``, ``newton_tol``, and the work ``counts``,
+    one column per name of ``COUNTS``, at least (what the batch reads and sets of every
+    integrator)."""
+
+    COUNTS: ClassVar[tuple[str, ...]]
+    t: np.ndarray
+    counts: np.ndarray
+
+    def __len__(self) -> int:
+        return self.t.size
+
+    def take(self, rows: np.ndarray) -> Self:
+        """The cases at ``rows``, in that order."""
+        return type(self)(**{f.name: getattr(self, f.name)[rows] for f in fields(self)})
+
+    def joined(self, other: Self) -> Self:
+        """These cases, then ``other``'s."""
+        return type(self)(**{f.name: np.concatenate([getattr(self, f.name), getattr(other, f.name)])
+                             for f in fields(self)})
+
+    @classmethod
+    def _empty(cls, shapes: dict[str, tuple], kinds: dict[str, type]) -> Self:
+        """No case: every field of zero rows, of its shape per case (``shapes``; default a
+        number) and its dtype (``kinds``; default float)."""
+        return cls(**{f.name: np.zeros((0, *shapes.get(f.name, ())), dtype=kinds.get(f.name, float))
+                      for f in fields(cls)})
+
+    def count(self, name: str, rows, amount=1) -> None:
+        """Add ``amount`` to the count ``name`` of the cases at ``rows`` (distinct rows)."""
+        self.counts[rows, self.COUNTS.index(name)] += amount
+
+
 @dataclass
-class CaseRows:
+class CaseRows(Rows):
     """Row b of every array is case b's: its time, state, step, tolerances, matrices (with
     ``has_jac`` and ``lu_h``, the step their inverses were made for, NaN for none), Newton's
     last rate (NaN: none), the last step's collocation polynomial (``has_last``), the
@@ -59,6 +97,8 @@ class CaseRows:
     #: what overflowed last in each case's Newton iterations (``None``: nothing)
     overflow: np.ndarray
 
+    COUNTS: ClassVar[tuple[str, ...]] = COUNTS
+
     @classmethod
     def empty(cls, n: int) -> CaseRows:
         """No case, for states of ``n`` entries."""
@@ -67,24 +107,7 @@ class CaseRows:
                   "last_Z": (3, n), "counts": (len(COUNTS),)}
         kinds = {"has_jac": bool, "fresh": bool, "has_last": bool, "inv_cplx": complex, "counts": np.int64,
                  "overflow": object}
-        return cls(**{f.name: np.zeros((0, *shapes.get(f.name, ())), dtype=kinds.get(f.name, float))
-                      for f in fields(cls)})
-
-    def __len__(self) -> int:
-        return self.t.size
-
-    def take(self, rows: np.ndarray) -> CaseRows:
-        """The cases at ``rows``, in that order."""
-        return CaseRows(**{f.name: getattr(self, f.name)[rows] for f in fields(self)})
-
-    def joined(self, other: CaseRows) -> CaseRows:
-        """These cases, then ``other``'s."""
-        return CaseRows(**{f.name: np.concatenate([getattr(self, f.name), getattr(other, f.name)])
-                           for f in fields(self)})
-
-    def count(self, name: str, rows, amount=1) -> None:
-        """Add ``amount`` to the count ``name`` of the cases at ``rows`` (distinct rows)."""
-        self.counts[rows, COUNTS.index(name)] += amount
+        return cls._empty(shapes, kinds)
 
 
 def fresh_rows(system: BalanceSystem, systems: list[BalanceSystem], t: np.ndarray, y: np.ndarray,

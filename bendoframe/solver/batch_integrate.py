@@ -1,9 +1,10 @@
 """Many runs advanced together: the controller of :mod:`~bendoframe.solver.controller` on a case axis.
 
 Runs whose systems share a layout (:meth:`BalanceSystem.batch_layout`: one scheme, resolution
-and plugin set, any parameter values, drops and t_end) and are advanced by Radau IIA form a
-group; each tick every group's cases take one accepted step together
-(:class:`~bendoframe.solver.batch_radau.BatchRadau`), and what the controller does after a
+and plugin set, any parameter values, drops and t_end) and are advanced by one integrator
+form a group; each tick every group's cases take one accepted step together (Radau IIA's
+:class:`~bendoframe.solver.batch_radau.BatchRadau`, the BDF's
+:class:`~bendoframe.solver.batch_bdf.BatchBDF`), and what the controller does after a
 step is done for the whole group in arrays: the spatial-error estimate and its review, the
 events' values at the step's end, the recorded path, the volume guard, the tolerances that
 follow the gap. What is rare is done case by case as the controller does it: locating an
@@ -12,7 +13,8 @@ resolution leaves its group and joins the group of its new layout, carrying its 
 the single run goes on in a new system; a finished case leaves, so no work is spent on it.
 A train whose drops merge or leave goes on in the group of the system that makes, as a
 run alone goes on in it. Runs that cannot share (another integrator, a system with state
-changes such as a pinning law's, a layout of ``None``) are integrated one at a time by :func:`~bendoframe.solver.integrate.integrate`.
+changes such as a pinning law's, a layout of ``None``) are integrated one at a time by
+:func:`~bendoframe.solver.integrate.integrate`.
 """
 
 from __future__ import annotations
@@ -26,8 +28,7 @@ import numpy as np
 from bendoframe.interfaces import Status, System
 from bendoframe.interfaces.observer import Observer, Step, Stop
 from bendoframe.interfaces.resolution import SpatialError
-from bendoframe.solver.balance_radau import BalanceRadau
-from bendoframe.solver.batch_cases import COUNTS, CaseRows, fresh_rows
+from bendoframe.solver.batch_bdf import BatchBDF
 from bendoframe.solver.batch_radau import BatchRadau
 from bendoframe.solver.blas_threads import one_blas_thread
 from bendoframe.solver.controller import NUMERICAL_ERRORS, Controller, Outcome
@@ -36,14 +37,16 @@ from bendoframe.solver.final_state import implausible
 from bendoframe.solver.gap_tolerance import gap_factor
 from bendoframe.solver.integrate import RunKeeping, integrate
 from bendoframe.solver.observers import PathRecorder, VolumeGuard
-from bendoframe.solver.radau_iia import CollocationDense
 from bendoframe.solver.record import Trajectory
 from bendoframe.solver.resolution_control import ResolutionControl
 from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import NDFStepper
 
-#: A group that has held one case for this many ticks hands it over to a run alone.
+#: A group that has held fewer cases than its integrator's ``FEWEST`` for this many ticks
+#: hands them over to runs alone.
 ALONE_TICKS = 2
+#: numerics.method -> the integrator that advances a group of its runs
+ENGINES = {"Radau": BatchRadau, "BDF": BatchBDF}
 
 #: What :func:`integrate_batch` takes for each run: the arguments of :func:`integrate`.
 PreparedRun = tuple[System, RunSettings, Sequence[Observer], ResolutionControl | None]
@@ -55,6 +58,9 @@ def integrate_batch(runs: Sequence[PreparedRun]) -> list[Trajectory]:
     advanced together."""
     out: list[Trajectory | None] = [None] * len(runs)
     together = [k for k, run in enumerate(runs) if shares(*run[:2])]
+    layouts = [(runs[k][1].method, runs[k][0].batch_layout()) for k in together]
+    together = [k for k, key in zip(together, layouts)  # a group too small to gain runs alone
+                if layouts.count(key) >= ENGINES[key[0]].FEWEST]
     interrupted = False  # after a Ctrl-C no other run starts: each ends interrupted at its start
     for k in sorted(set(range(len(runs))) - set(together)):
         out[k] = not_started(*runs[k][:2]) if interrupted else integrate(*runs[k])
@@ -81,7 +87,7 @@ def not_started(system: System, settings: RunSettings) -> Trajectory:
 
 def shares(system: System, settings: RunSettings) -> bool:
     """True when a run can be advanced in a batch."""
-    return (system.form == "balance" and settings.method == "Radau" and not system.switches()
+    return (system.form == "balance" and settings.method in ENGINES and not system.switches()
             and system.batch_layout() is not None)
 
 
@@ -110,10 +116,16 @@ class Case:
         self.rest = (None if s.rest_speed is None else
                      MeanSpeedWatch(self.system.drop_menisci(self.system.y0).ravel(), s.rest_speed, resolved=s.atol))
         self.one_drop = len(self.system.model.drops) == 1
-        self.counts = np.zeros(len(COUNTS), dtype=np.int64)
+        self.engine = ENGINES[self.settings.method]
+        self.counts = np.zeros(len(self.engine.Rows.COUNTS), dtype=np.int64)
         self.stepped = False  # whether a stepper started: the run's work is counted from there
         self.start = time.perf_counter()
         self.y = self.system.y0
+
+    @property
+    def layout(self) -> tuple:
+        """The group the case is advanced in: its integrator and its system's layout."""
+        return self.settings.method, self.system.batch_layout()
 
     def events(self) -> list:
         """The terminal events of the present system (:func:`~bendoframe.solver.events.terminal_events`)."""
@@ -153,7 +165,7 @@ class Case:
     def trajectory(self) -> Trajectory:
         stats: dict[str, int] = {}
         if self.stepped:  # a run that could not start has no stepper's work, as alone
-            stats = dict(zip(COUNTS, (int(v) for v in self.counts)))
+            stats = dict(zip(self.engine.Rows.COUNTS, (int(v) for v in self.counts)))
             stats["rhs_evaluations_in_jacobians"] = 0
         outcome = Outcome(status=self.stop.status, message=self.stop.message, y_final=np.asarray(self.y),
                           system=self.system, state_changes=[], stats=stats,
@@ -162,11 +174,11 @@ class Case:
 
 
 class Group:
-    """The cases of one layout: their rows in the integrator and their systems."""
+    """The cases of one layout and integrator: their rows in the integrator and their systems."""
 
-    def __init__(self, system: System) -> None:
-        self.engine = BatchRadau(system)
-        self.rows = CaseRows.empty(system.y0.size)
+    def __init__(self, case: Case) -> None:
+        self.engine = case.engine(case.system)
+        self.rows = self.engine.Rows.empty(case.system.y0.size)
         self.cases: list[Case] = []
         self.systems: list[System] = []
         self.alone = 0  # ticks in a row with one case
@@ -178,8 +190,7 @@ class Group:
         gaps = self.engine.system.cases_min_gaps(systems, y)[0]
         tol = np.array([case.tolerances(g) for case, g in zip(cases, gaps)]).reshape(len(cases), 2)
         t_bound = np.array([case.settings.t_end for case in cases], dtype=float)
-        rows = fresh_rows(systems[0], systems, t, y, t_bound, tol[:, 0], tol[:, 1], first_step,
-                          self.engine.newton_tolerance)
+        rows = self.engine.fresh(systems, t, y, t_bound, tol[:, 0], tol[:, 1], first_step)
         self.rows = self.rows.joined(rows)
         for case in cases:
             case.stepped = True
@@ -204,10 +215,10 @@ class Batch:
         self.cases = cases
         self.groups: dict = {}
 
-    def group_of(self, system: System) -> Group:
-        key = system.batch_layout()
+    def group_of(self, case: Case) -> Group:
+        key = case.layout
         if key not in self.groups:
-            self.groups[key] = Group(system)
+            self.groups[key] = Group(case)
         return self.groups[key]
 
     def run(self) -> None:
@@ -217,7 +228,7 @@ class Batch:
             if stop is not None:
                 case.stop = stop
                 continue
-            starting.setdefault(case.system.batch_layout(), []).append(case)
+            starting.setdefault(case.layout, []).append(case)
         for members in starting.values():
             self._enter(members, np.zeros(len(members)), np.array([c.y for c in members]),
                         np.full(len(members), np.nan))
@@ -237,7 +248,7 @@ class Batch:
     def _enter(self, cases: list[Case], t, y, first_step) -> None:
         """Start ``cases`` in the group of their layout; one whose state the scheme cannot
         evaluate (a plugin's NaN) ends failed there, as a run alone ends at its start."""
-        group = self.group_of(cases[0].system)
+        group = self.group_of(cases[0])
         try:
             group.add(cases, t, y, first_step)
             return
@@ -250,21 +261,24 @@ class Batch:
                 case.stop = Stop(Status.FAILED, f"{type(exc).__name__} at t={float(t[k]):.6g}: {exc}")
 
     def _hand_over(self, group: Group) -> None:
-        """The one case of ``group`` goes on alone, to its end, with the single run's stepper
-        and controller made from its state (a tick of one case costs about three of its steps
-        alone): the same algorithm, so the same decisions."""
-        case, rows = group.cases[0], group.rows
-        y = rows.y[0].copy()
-        controller = Controller(case.system, case.settings, observers=case.kept.own + list(case.watchers),
-                                limits=case.kept.limits, resolution=case.resolution)
-        controller.rest, controller.transitions = case.rest, case.transitions
-        stepper = NDFStepper(stepper_of(rows, 0, case.system))
-        group.keep(np.zeros(1, bool))
-        outcome = controller.go_on(stepper, y)
-        case.counts += np.array([outcome.stats.get(name, 0) for name in COUNTS])
-        case.system, case.y, case.stop = outcome.system, outcome.y_final, Stop(outcome.status, outcome.message)
-        if outcome.status is Status.INTERRUPTED:
-            raise KeyboardInterrupt  # the others end interrupted too
+        """The cases of ``group`` go on alone, one after another, each to its end with the
+        single run's stepper and controller made from its state (a tick of a few cases costs
+        more than their steps alone: ``FEWEST``): the same algorithm, so the same decisions."""
+        rows = group.rows
+        handed = [(case, group.engine.alone(rows, b, case.system), rows.y[b].copy(), float(rows.t[b]))
+                  for b, case in enumerate(group.cases)]
+        group.keep(np.zeros(len(group.cases), bool))
+        for k, (case, solver, y, _) in enumerate(handed):
+            controller = Controller(case.system, case.settings, observers=case.kept.own + list(case.watchers),
+                                    limits=case.kept.limits, resolution=case.resolution)
+            controller.rest, controller.transitions = case.rest, case.transitions
+            outcome = controller.go_on(NDFStepper(solver), y)
+            case.counts += np.array([outcome.stats.get(name, 0) for name in case.engine.Rows.COUNTS])
+            case.system, case.y, case.stop = outcome.system, outcome.y_final, Stop(outcome.status, outcome.message)
+            if outcome.status is Status.INTERRUPTED:  # the others end interrupted too
+                for waiting, _, y_waiting, t_waiting in handed[k + 1 :]:
+                    waiting.y, waiting.stop = y_waiting, Stop(Status.INTERRUPTED, f"interrupted at t={t_waiting:.6g}")
+                raise KeyboardInterrupt
 
     def _tick(self, group: Group) -> None:
         """One accepted step of every case of ``group``, and what follows it."""
@@ -284,36 +298,18 @@ class Batch:
         group.keep(~leaving)
         joining: dict = {}
         for move in moves:  # the cases that go on at one new layout join its group together
-            joining.setdefault(move[0].system.batch_layout(), []).append(move)
+            joining.setdefault(move[0].layout, []).append(move)
         for together in joining.values():
             cases, t, y, step = zip(*together)
             self._enter(list(cases), np.array(t), np.array(y), np.array(step))
-        group.alone = group.alone + 1 if len(group.cases) == 1 else 0
+        group.alone = group.alone + 1 if len(group.cases) < group.engine.FEWEST else 0
         if group.alone >= ALONE_TICKS:
             self._hand_over(group)
-
-
-def stepper_of(rows: CaseRows, b: int, system: System) -> BalanceRadau:
-    """Case ``b``'s integrator as the single run's :class:`BalanceRadau`, from its row."""
-    nan_none = (lambda v: None if np.isnan(v) else float(v))
-    last = dense_of(rows, b) if rows.has_last[b] else None
-    return BalanceRadau.from_state(
-        system, rows.t[b], rows.y[b], rows.t_bound[b], float(rows.rtol[b]), float(rows.atol[b]), h=rows.h[b],
-        balance=(rows.phi[b].copy(), rows.frame[b].copy(), rows.force[b].copy()), volume=float(rows.volume[b]),
-        jacobian=(rows.phi_y[b].copy(), rows.force_y[b].copy()) if rows.has_jac[b] else None,
-        mass=rows.mass[b].copy() if rows.has_jac[b] else None, lu_h=nan_none(rows.lu_h[b]),
-        rate=nan_none(rows.rate[b]), fresh=bool(rows.fresh[b]), last=last,
-        history=(nan_none(rows.h_old[b]), nan_none(rows.error_old[b])), overflow=rows.overflow[b])
 
 
 def spatial_error(rates: float, gap: float, decay: float, made: bool) -> SpatialError | None:
     """The estimate of one case from the arrays of :meth:`Resolvable.cases_spatial_errors`."""
     return SpatialError(rates=rates, gap=gap, decay=decay) if made else None
-
-
-def dense_of(rows: CaseRows, b: int) -> CollocationDense:
-    """Case ``b``'s last step as the single run's stepper shows it."""
-    return CollocationDense(float(rows.last_t[b]), float(rows.last_h[b]), rows.last_y[b], rows.last_Z[b])
 
 
 def project(system: System, t: float, y: np.ndarray, volume: float) -> np.ndarray:

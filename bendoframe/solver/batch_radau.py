@@ -23,6 +23,7 @@ from bendoframe.solver.balance_radau import (
     MAX_FACTOR,
     MIN_FACTOR,
     NEWTON_MAXITER,
+    BalanceRadau,
 )
 from bendoframe.solver.batch_arithmetic import (
     error_estimate,
@@ -30,81 +31,59 @@ from bendoframe.solver.batch_arithmetic import (
     newton_matrices,
     stacked_inverse,
 )
-from bendoframe.solver.batch_cases import CaseRows
+from bendoframe.solver.batch_cases import CaseRows, fresh_rows
+from bendoframe.solver.batch_engine import BatchEngine
 from bendoframe.solver.batch_newton import CaseNewton
-from bendoframe.solver.overflow import TOO_SMALL
 from bendoframe.solver.radau_iia import _TO_POWERS as TO_POWERS
-from bendoframe.solver.radau_iia import B, C
-
-NUMERICAL = (ArithmeticError, np.linalg.LinAlgError)
+from bendoframe.solver.radau_iia import B, C, CollocationDense
 
 
-class BatchRadau(CaseNewton):
+class BatchRadau(BatchEngine, CaseNewton):
     """One accepted step of every case of a group (:meth:`step`); a case whose step cannot be
     taken is reported failed with the reason, as :meth:`BalanceRadau.step` would say it."""
+
+    #: A group of fewer cases hands them over to runs alone (a tick of one case costs about
+    #: three of its steps alone); a layout with fewer at the start runs alone.
+    FEWEST = 2
 
     @staticmethod
     def newton_tolerance(rtol):
         """:meth:`BalanceRadau.newton_tolerance` of each case's rtol."""
         return np.maximum(10.0 * np.finfo(float).eps / rtol, np.minimum(0.03, np.sqrt(rtol)))
 
-    def __init__(self, system) -> None:
-        self.system = system  # the first case: it evaluates every case of its layout
-        self.algebraic = np.asarray(system.algebraic, dtype=bool)
-        self.rows = np.flatnonzero(~self.algebraic)
-        self.measured = np.asarray(system.measured, dtype=int)
-        self.norm_size = self.rows.size + self.measured.size
-        self.differential = (~self.algebraic).astype(float)
-        rows = system.volume_rows
-        self.volume_rows = self.rows if rows is None else np.asarray(rows)
-        self.conserves = system.conserves_volume
+    #: the rows of this integrator's state
+    Rows = CaseRows
 
-    # -- guarded evaluations ---------------------------------------------------------------
+    # -- the cases' rows, as a fresh stepper starts and as the single run's stepper goes on --
 
-    def _evaluate(self, method: str, systems, *arrays):
-        """``system.<method>(systems, *arrays)``, or, if it raises a numerical error, the same
-        case by case: ``(values, {row: the exception})``, NaN in the rows that raised."""
-        try:
-            return getattr(self.system, method)(systems, *arrays), {}
-        except NUMERICAL:
-            pass
-        parts, raised = [], {}
-        for b, s in enumerate(systems):
-            try:
-                parts.append(getattr(s, method)([s], *(a[b : b + 1] for a in arrays)))
-            except NUMERICAL as exc:
-                raised[b] = exc
-                parts.append(None)
-        good = next((p for p in parts if p is not None), None)
-        if good is None:
-            return None, raised
-        filled = [p if p is not None else tuple(np.full_like(g, np.nan) for g in good) for p in parts]
-        return tuple(np.concatenate(part) for part in zip(*filled)), raised
+    def fresh(self, systems: list, t, y, t_bound, rtol, atol, first_step) -> CaseRows:
+        """The rows of cases starting at ``(t, y)`` (:func:`~.batch_cases.fresh_rows`)."""
+        return fresh_rows(self.system, systems, t, y, t_bound, rtol, atol, first_step, self.newton_tolerance)
+
+    @staticmethod
+    def dense(c: CaseRows, b: int) -> CollocationDense:
+        """Case ``b``'s last step as the single run's stepper shows it."""
+        return CollocationDense(float(c.last_t[b]), float(c.last_h[b]), c.last_y[b], c.last_Z[b])
+
+    def alone(self, c: CaseRows, b: int, system) -> BalanceRadau:
+        """Case ``b``'s integrator as the single run's :class:`BalanceRadau`, from its row."""
+        nan_none = (lambda v: None if np.isnan(v) else float(v))
+        last = self.dense(c, b) if c.has_last[b] else None
+        return BalanceRadau.from_state(
+            system, c.t[b], c.y[b], c.t_bound[b], float(c.rtol[b]), float(c.atol[b]), h=c.h[b],
+            balance=(c.phi[b].copy(), c.frame[b].copy(), c.force[b].copy()), volume=float(c.volume[b]),
+            jacobian=(c.phi_y[b].copy(), c.force_y[b].copy()) if c.has_jac[b] else None,
+            mass=c.mass[b].copy() if c.has_jac[b] else None, lu_h=nan_none(c.lu_h[b]),
+            rate=nan_none(c.rate[b]), fresh=bool(c.fresh[b]), last=last,
+            history=(nan_none(c.h_old[b]), nan_none(c.error_old[b])), overflow=c.overflow[b])
 
     # -- one step of every case -----------------------------------------------------------
 
-    def step(self, c: CaseRows, systems: list) -> dict[int, str]:
-        """Advance every case of ``c`` by one accepted step (in place); ``{row: why}`` for the
-        cases that could not take one."""
-        failed: dict[int, str] = {}
-        spacing = 10.0 * np.spacing(np.abs(c.t))
-        over = c.h > c.t_bound - c.t
+    def _to_bound(self, c: CaseRows, over: np.ndarray) -> None:
+        """The cases ``over``, whose next step would pass t_bound, step to it."""
         c.h[over], c.lu_h[over] = (c.t_bound - c.t)[over], np.nan
-        pending = np.arange(len(c))
-        while pending.size:
-            small = c.h[pending] < spacing[pending]
-            for b in pending[small]:
-                reason = c.overflow[b]
-                message = TOO_SMALL + "." if reason is None else \
-                    f"{TOO_SMALL}: the balances overflow at every step tried ({reason})"
-                failed[int(b)] = f"{message} (t={c.t[b]:.6g})"
-            pending = pending[~small]
-            if not pending.size:
-                break
-            pending = self._attempt(c, systems, pending, failed)
-        return failed
 
-    def _attempt(self, c: CaseRows, systems: list, P: np.ndarray, failed: dict) -> np.ndarray:
+    def _attempt(self, c: CaseRows, systems: list, P: np.ndarray, spacing, failed: dict) -> np.ndarray:
         """One try at the step of the cases ``P``: those that must try again (smaller) are returned."""
         t, y, h = c.t[P], c.y[P], c.h[P]
         Z0 = self._predicted(c, P, t[:, None] + h[:, None] * C)
@@ -131,14 +110,15 @@ class BatchRadau(CaseNewton):
             return P[retry]
         k = np.flatnonzero(ok)
         Q = P[k]
-        return np.concatenate([P[retry], self._judge(c, systems, Q, Z[k], dphi[k], forces[k], n_iter[k], failed)])
+        judged = self._judge(c, systems, Q, Z[k], dphi[k], forces[k], n_iter[k], spacing[Q], failed)
+        return np.concatenate([P[retry], judged])
 
-    def _judge(self, c: CaseRows, systems, Q, Z, dphi, forces, n_iter, failed: dict) -> np.ndarray:
+    def _judge(self, c: CaseRows, systems, Q, Z, dphi, forces, n_iter, spacing, failed: dict) -> np.ndarray:
         """The error test of the converged cases ``Q``: accepted ones step on, the others are
         returned with a smaller step."""
         t, h, y = c.t[Q], c.h[Q], c.y[Q]
         t_new = t + h
-        t_new = np.where(c.t_bound[Q] - t_new < 10.0 * np.spacing(np.abs(t)), c.t_bound[Q], t_new)
+        t_new = np.where(c.t_bound[Q] - t_new < spacing, c.t_bound[Q], t_new)
         volume = c.volume[Q]
         if not self.conserves:
             volume = volume + h * (forces[:, :, self.volume_rows].sum(axis=2) @ B)
@@ -265,9 +245,6 @@ class BatchRadau(CaseNewton):
         c.overflow[a] = str(exc)
 
     # -- norms ----------------------------------------------------------------------------
-
-    def _mass_scale(self, c: CaseRows, P, phi) -> np.ndarray:
-        return c.atol[P] + c.rtol[P] * np.abs(phi[:, self.rows]).sum(axis=1) / self.rows.size
 
     def _error_norm(self, c: CaseRows, Q, Z, dphi, phi_new, y_new) -> np.ndarray:
         """Hairer's estimate filtered through gamma M - h J, as :meth:`BalanceRadau._error_norm`."""

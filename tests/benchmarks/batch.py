@@ -3,6 +3,7 @@
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py map --rounds 3
     python tests/benchmarks/batch.py fig4 --work /tmp/fig4
     python tests/benchmarks/batch.py sweep --cases 10000 --work /tmp/sweep
+    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py bdf --rounds 3
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py fit [--jobs 2]
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py posterior [--jobs 2]
 
@@ -13,7 +14,9 @@ CPU time of each (medians over the rounds), their ratio, the largest difference 
 of the step counts between the two, and where a batched pass spends its time (cProfile).
 ``fig4`` and ``sweep``: the wall time of ``bendoframe figure fig4`` and of ``bendoframe sweep``
 over a grid of the map, ``-j 2``, with ``--batch 64`` and ``--batch 1``, each from an empty
-work directory. ``fit`` and ``posterior``: the fit benchmark's two-parameter fit (nu and V_hat
+work directory. ``bdf``: batches of 2, 6, 10 and 64 runs at a fit's setting (the BDF at
+degree 8, rtol 1e-6, no spatial estimate: ``FAST_NUMERICS``) over a grid of nu in 3..7 and
+V_hat in 0.2..0.4, alone and together, one core. ``fit`` and ``posterior``: the fit benchmark's two-parameter fit (nu and V_hat
 of its 50-point track, tests/benchmarks/test_fit_benchmarks.py) with its runs in batches, and
 a two-parameter posterior (nu and t0) with 32 walkers, its chain as long as emcee's
 autocorrelation criterion asks (50 tau), each with ``--jobs`` workers (wall time, and CPU time
@@ -87,6 +90,33 @@ def bench_map(args) -> list[str]:
         f"{np.nanmax(np.abs(t2 - t1) / t1):.1e}"),
         "", "where a batched pass spends its time (cProfile, own time):", _profile(scenes, args.cases),
     ]
+
+
+def bench_bdf(args) -> list[str]:
+    from bendoframe.studies.fit.model_track import FAST_NUMERICS
+
+    lines = []
+    for size in (2, 6, 10, 64):
+        side = int(np.ceil(size**0.5))
+        pairs = [(nu, V) for nu in np.linspace(3.0, 7.0, side) for V in np.linspace(0.2, 0.4, side)][:size]
+        scenes = [bf.validate({"drop": {"volume": float(V), "x_plus": 0.6}, "physics": {"bendability": float(nu)},
+                               "numerics": FAST_NUMERICS, "run": {"t_end": 1000.0, "profiles": 0}})
+                  for nu, V in pairs]
+        run_scenes(scenes[:1], batch=1)  # the degree's maps built once, untimed
+        alone, together = [], []
+        for _ in range(args.rounds):
+            cpu, single = _cpu(scenes, 1)
+            alone.append(cpu)
+            cpu, batched = _cpu(scenes, size)
+            together.append(cpu)
+        a, b = statistics.median(alone), statistics.median(together)
+        same = sum(x.status == y.status and x.stats == y.stats for x, y in zip(single, batched))
+        t1 = np.array([r.t_X(0.7) for r in single])
+        t2 = np.array([r.t_X(0.7) for r in batched])
+        lines.append(f"BDF batch of {size}: alone {a:.3f} s CPU, together {b:.3f} s: {a / b:.2f} times; "
+                     f"same status and work counts {same} of {size}, largest relative t_0.7 difference "
+                     f"{np.max(np.abs(t2 - t1) / t1):.1e}")
+    return lines
 
 
 def _wall(command: list[str]) -> float:
@@ -167,7 +197,7 @@ def bench_posterior(args) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=("map", "fig4", "sweep", "fit", "posterior"))
+    p.add_argument("what", choices=("map", "fig4", "sweep", "bdf", "fit", "posterior"))
     p.add_argument("--cases", type=int, default=None)
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--jobs", type=int, default=2, help="fit and posterior: workers (default: the two cores)")
@@ -175,7 +205,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default=None, help="append the report to this file")
     args = p.parse_args(argv)
     args.cases = args.cases or (64 if args.what == "map" else 10_000)
-    body = {"map": bench_map, "fit": bench_fit, "posterior": bench_posterior}.get(args.what)
+    body = {"map": bench_map, "bdf": bench_bdf, "fit": bench_fit, "posterior": bench_posterior}.get(args.what)
     lines = body(args) if body else bench_cli(args, args.what)
     emit(head("batch.py", argv) + lines, args.out)
     return 0

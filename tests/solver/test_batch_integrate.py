@@ -21,6 +21,7 @@ import bendoframe as bf
 from bendoframe.host.manager import load_plugins
 from bendoframe.interfaces import Observer
 from bendoframe.scenes.runner import build_model, build_system, resolution_control, run_settings
+from bendoframe.solver.batch_bdf import BatchBDF
 from bendoframe.solver.batch_integrate import integrate_batch, shares
 from bendoframe.solver.integrate import integrate
 
@@ -47,7 +48,7 @@ def _scene(nu=5.0, volume=0.3, x_plus=0.7, numerics=None, run=None, plugins=None
     return bf.validate(data, plugins) if plugins is not None else bf.validate(data)
 
 
-def _same(alone, together, rtol: float) -> None:
+def _same(alone, together, rtol: float, estimated_above: float = 1e-12) -> None:
     assert together.status == alone.status
     assert together.message.split(" t=")[0] == alone.message.split(" t=")[0]
     assert together.stats == alone.stats
@@ -69,16 +70,16 @@ def _same(alone, together, rtol: float) -> None:
     if alone.profile_t.size:
         np.testing.assert_allclose(together.profile_t, alone.profile_t, rtol=1e-4)
         np.testing.assert_allclose(together.profile_h, alone.profile_h, rtol=0, atol=10 * rtol)
-    made = np.isfinite(alone.rate_error) & (alone.rate_error > 1e-12)
+    made = np.isfinite(alone.rate_error) & (alone.rate_error > estimated_above)
     assert np.array_equal(np.isfinite(together.rate_error), np.isfinite(alone.rate_error))
     np.testing.assert_allclose(together.rate_error[made], alone.rate_error[made], rtol=0.5)  # an estimate's estimate
 
 
-def _compare(scenes, watchers=None):
+def _compare(scenes, watchers=None, estimated_above: float = 1e-12):
     alone = [integrate(*run) for run in _prepared(scenes, watchers)]
     together = integrate_batch(_prepared(scenes, watchers))
     for scene, a, b in zip(scenes, alone, together):
-        _same(a, b, scene.numerics.rtol)
+        _same(a, b, scene.numerics.rtol, estimated_above)
     return together
 
 
@@ -105,10 +106,9 @@ def test_fixed_degree_tolerances_profiles_and_t_end_run_together_as_alone():
 
 def test_cases_that_cannot_share_run_alone_beside_the_batch():
     finite_volume = _scene(numerics={"discretiser": {"name": "finite-volume", "cells": 40}, "method": "BDF"})
-    batchable = _scene(nu=7.0)
     system = build_system(finite_volume, build_model(finite_volume))
     assert not shares(system, run_settings(finite_volume))
-    _compare([finite_volume, batchable])
+    _compare([finite_volume, _scene(nu=7.0), _scene(nu=8.0)])
 
 
 def test_a_case_that_fails_ends_failed_with_its_path_while_the_others_go_on():
@@ -201,10 +201,74 @@ def test_a_case_that_cannot_start_fails_alone_and_its_group_starts(tmp_path):
 
 
 def test_after_ctrl_c_no_other_run_of_the_batch_starts():
-    """Runs that cannot share run one after another: a Ctrl-C in one keeps the others from starting."""
+    """Runs alone run one after another (two BDF runs are fewer than a BDF group needs, one
+    Radau run fewer than a Radau group): a Ctrl-C in one keeps the others from starting."""
     bdf = {"method": "BDF", "rtol": 1e-6, "atol": 1e-9}
     scenes = [_scene(nu, numerics=bdf) for nu in (5.0, 6.0)] + [_scene(7.0)]
     results = integrate_batch(_prepared(scenes, watchers=[[_Interrupts(5)], [], []]))
     assert [r.status for r in results] == [bf.Status.INTERRUPTED] * 3
     assert len(results[0].t) > 1  # the interrupted run keeps its path
     assert [len(r.t) for r in results[1:]] == [1, 1] and all("before it started" in r.message for r in results[1:])
+
+
+#: the fit's runs: the BDF at a fixed degree, no spatial estimate (FAST_NUMERICS of a fit)
+FIT_BDF = {"discretiser": {"name": "spectral-pressure", "degree": 8}, "rtol": 1e-6, "method": "BDF",
+           "error_estimate": False}
+
+
+def test_bdf_runs_together_as_alone(monkeypatch):
+    """Every case keeps its own order and step: the same work counts, steps at each order included."""
+    scenes = [_scene(nu, volume, numerics=FIT_BDF) for nu in (5.0, 1.0, -1.0, 20.0) for volume in (0.3, 0.2, 0.1)]
+    ticks = []
+    step = BatchBDF.step
+    monkeypatch.setattr(BatchBDF, "step", lambda self, rows, systems: ticks.append(len(rows)) or step(self, rows, systems))
+    results = _compare(scenes)
+    assert ticks[0] == len(scenes) and sum(size >= BatchBDF.FEWEST for size in ticks) > 40  # advanced together
+    assert {r.status for r in results} == {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH}
+    orders = {k for r in results for k in range(1, 6) if r.stats[f"steps_at_order_{k}"]}
+    assert len(orders) >= 3  # the cases climb through the orders, each at its own pace
+
+
+def test_bdf_cases_that_change_degree_move_between_groups_as_alone():
+    """The BDF with error control on the degree: a case whose review changes its degree leaves
+    its group for the group of its new layout, and starts there at order 1, as alone."""
+    numerics = {"method": "BDF", "rtol": 1e-5, "atol": 1e-8}
+    # The BDF's Newton iterations stop at 3 % of the local error scale (rtol^0.25 capped at
+    # 0.03), so its states carry Newton noise of ~3e-7 at rtol 1e-5, which the batched and
+    # single arithmetic leave differently; spatial estimates below that (measured down to
+    # 1e-11, 30 times apart) measure the noise, not the discretisation.
+    scenes = [_scene(nu, 0.3, numerics=numerics) for nu in np.linspace(4.0, 6.0, BatchBDF.FEWEST + 1)]
+    results = _compare(scenes, estimated_above=3e-7)
+    assert sum(len(r.transitions) for r in results) > 0
+
+
+def test_bdf_layouts_of_few_cases_run_alone():
+    """Fewer BDF cases of a layout than ``FEWEST`` lose in a tick's fixed cost: they run alone,
+    so their results are those of the runs alone to the bit."""
+    scenes = [_scene(nu, numerics=FIT_BDF) for nu in (5.0, 6.0)]
+    alone = [integrate(*run) for run in _prepared(scenes)]
+    together = integrate_batch(_prepared(scenes))
+    for a, b in zip(alone, together):
+        np.testing.assert_array_equal(b.t, a.t)
+        np.testing.assert_array_equal(b.x_plus, a.x_plus)
+        assert b.stats == a.stats
+
+
+def test_a_bdf_group_that_shrinks_hands_its_cases_over_as_alone():
+    """Six of nine cases end early; the three left are fewer than a group needs and go on
+    alone from their rows (the single run's stepper made from each case's state)."""
+    scenes = [_scene(nu, numerics=FIT_BDF, run={"t_end": 0.05} if nu < 5.0 else None)
+              for nu in (4.0, 4.1, 4.2, 4.3, 4.4, 4.5, 5.0, 5.5, 6.0)]
+    assert len(scenes) - 6 < BatchBDF.FEWEST <= len(scenes)
+    results = _compare(scenes)
+    assert [r.status for r in results] == [bf.Status.T_END] * 6 + [bf.Status.REACHED_X1] * 3
+
+
+def test_ctrl_c_in_a_case_handed_over_ends_the_waiting_ones_interrupted():
+    scenes = [_scene(nu, numerics=FIT_BDF, run={"t_end": 0.05} if nu < 5.0 else None)
+              for nu in (4.0, 4.1, 4.2, 4.3, 4.4, 4.5, 5.0, 5.5, 6.0)]
+    watchers = [[]] * 7 + [[_Interrupts(100)], []]  # past the hand-over, after ~75 steps
+    results = integrate_batch(_prepared(scenes, watchers=watchers))
+    assert [r.status for r in results] == [bf.Status.T_END] * 6 + [bf.Status.REACHED_X1] + \
+        [bf.Status.INTERRUPTED] * 2
+    assert all(len(r.t) > 20 and np.isfinite(r.x_plus).all() for r in results[6:])  # each keeps its path
