@@ -272,3 +272,26 @@ def test_ctrl_c_in_a_case_handed_over_ends_the_waiting_ones_interrupted():
     assert [r.status for r in results] == [bf.Status.T_END] * 6 + [bf.Status.REACHED_X1] + \
         [bf.Status.INTERRUPTED] * 2
     assert all(len(r.t) > 20 and np.isfinite(r.x_plus).all() for r in results[6:])  # each keeps its path
+
+
+def test_bdf_cases_that_fail_end_failed_with_their_paths_while_the_others_go_on():
+    plugins = load_plugins((str(SUPPORT_PLUGINS / "broken_wetting.py"),))
+    nus = np.linspace(4.0, 7.5, BatchBDF.FEWEST)
+    broken = [_scene(nu, wetting="breaks-down", plugins=plugins, numerics=FIT_BDF, run={"t_end": 1.0}) for nu in nus]
+    others = [_scene(nu, numerics=FIT_BDF) for nu in nus[1:]] + [_scene(2.0, numerics={**FIT_BDF, "max_steps": 12})]
+    results = _compare(broken + others)
+    for r in results[: nus.size]:
+        assert r.status == bf.Status.FAILED and "breaks-down" in r.message
+        assert r.t[-1] <= 0.0101 and np.isfinite(r.x_plus).all()
+    assert [r.status for r in results[nus.size :]] == [bf.Status.REACHED_X1] * (nus.size - 1) + [bf.Status.FAILED]
+    assert "max_steps" in results[-1].message
+
+
+def test_a_bdf_case_that_cannot_start_fails_alone_and_its_group_starts(tmp_path):
+    module = tmp_path / "nan_at_13.py"
+    module.write_text(LAW_NAN_AT_13)
+    plugins = load_plugins((str(module),))
+    nus = (5.0, 13.0, 5.5, 6.0, 6.5, 7.0, 7.5, 4.5, 4.0)
+    results = _compare([_scene(nu=nu, wetting="nan-at-13", plugins=plugins, numerics=FIT_BDF) for nu in nus])
+    assert [r.status for r in results] == [bf.Status.REACHED_X1, bf.Status.FAILED] + [bf.Status.REACHED_X1] * 7
+    assert "nan-at-13" in results[1].message and "t=0" in results[1].message
