@@ -1,5 +1,6 @@
 """Checks of discretisers on the paper's reference case: the initial state, a sparsity that
-covers the Jacobian, the volume over a short run, and convergence as the scheme's ladder says."""
+covers the Jacobian, the volume over a short run, evaluations of many cases at once
+(:mod:`~bendoframe.testing.case_axis`), and convergence as the scheme's ladder says."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import numpy as np
 from bendoframe.host.manager import Plugins
 from bendoframe.interfaces import Discretiser, OdeSystem, System
 from bendoframe.interfaces.model import Model
+from bendoframe.testing.case_axis import check_cases_agree
 from bendoframe.testing.params import instance
 from bendoframe.testing.runs import Runs, reference_model, short_run
 
@@ -23,9 +25,14 @@ def _built(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugi
     """The discretiser, the reference model, its system and the resolution it is built at."""
     discretiser = instance(cls, params)
     model = reference_model(plugins)
-    resolution = None if cls.settings.resolution is None else max(cls.resolution_range()[0], COARSEST)
+    resolution = _coarsest(cls)
     system = (discretiser if resolution is None else discretiser.at(resolution)).build(model)
     return discretiser, model, system, resolution
+
+
+def _coarsest(cls: type[Discretiser]) -> int | None:
+    """The resolution the checks build a scheme at (``None``: it has none)."""
+    return None if cls.settings.resolution is None else max(cls.resolution_range()[0], COARSEST)
 
 
 def check_initial_state(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins) -> None:
@@ -128,6 +135,8 @@ def discretiser_checks(cls: type[Discretiser], params: dict[str, Any] | None, ru
         ("starts_where_the_scene_puts_the_drop", lambda: check_initial_state(cls, params, runs.plugins)),
         ("covers_its_jacobian_with_its_sparsity", lambda: check_sparsity(cls, params, runs.plugins)),
         ("keeps_its_volume", lambda: check_volume(cls, params, runs.plugins, volume_rtol)),
+        ("evaluates_many_cases_as_one_at_a_time",
+         lambda: check_cases_agree(cls, params, runs.plugins, _coarsest(cls))),
     ]
     ladder = cls.settings.ladder
     if ladder is not None and ladder.convergence == "geometric":

@@ -371,3 +371,23 @@ def test_point_load_matches_the_supplement_cantilever() -> None:
     expected = np.where(x <= s, (3 * s * x**2 - x**3) / 6, (3 * s**2 * (x - s) + 2 * s**3) / 6)
     got = testing.point_load_deflection(ClampedFree().conditions(), s, x)
     assert np.allclose(got, expected, atol=1e-14)  # exact cubics: round-off only
+
+
+@pytest.mark.parametrize("method", ["cases_speeds", "cases_balances", "cases_spatial_errors"])
+def test_a_scheme_whose_cases_are_crossed_fails_the_case_axis_check(monkeypatch, method):
+    """A vectorised pass that gives case b the values of another case is named, with the
+    method and the array that differ."""
+    from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
+
+    from bendoframe.testing.case_axis import check_cases_agree
+
+    own = getattr(SpectralPressureSystem, method)
+
+    def crossed(self, systems, *arrays):
+        return tuple(np.roll(part, 1, axis=0) for part in own(self, systems, *arrays)) \
+            if method != "cases_speeds" else np.roll(own(self, systems, *arrays), 1, axis=0)
+
+    monkeypatch.setattr(SpectralPressureSystem, method, crossed)
+    plugins = default_plugins()
+    with pytest.raises(AssertionError, match=f"expected {method}"):
+        check_cases_agree(plugins["discretiser"].get("spectral-pressure"), None, plugins, 8)
