@@ -11,10 +11,8 @@ the arithmetic: the balances of every iterating case are one evaluation
 dPhi/dy + G - c dF/dy are inverted as one stacked call (numpy's ``linalg.inv``, where the
 single run factorises with LAPACK's getrf; the solves are then matrix products, equal to
 round-off). The backward differences of the cases at one order are updated together, a
-handful of orders at most.
-
-A balance that overflows, or a plugin that fails, in one case's rows is found by evaluating
-those rows case by case; that case's iteration fails as it would alone, and the others go on.
+handful of orders at most. A case whose rows overflow or whose plugin fails is found as
+:class:`~bendoframe.solver.batch_engine.BatchEngine` finds it, and only its iteration fails.
 """
 
 from __future__ import annotations
