@@ -20,6 +20,7 @@ changes such as a pinning law's, a layout of ``None``) are integrated one at a t
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -59,8 +60,9 @@ def integrate_batch(runs: Sequence[PreparedRun]) -> list[Trajectory]:
     out: list[Trajectory | None] = [None] * len(runs)
     together = [k for k, run in enumerate(runs) if shares(*run[:2])]
     layouts = [(runs[k][1].method, runs[k][0].batch_layout()) for k in together]
+    sizes = Counter(layouts)
     together = [k for k, key in zip(together, layouts)  # a group too small to gain runs alone
-                if layouts.count(key) >= ENGINES[key[0]].FEWEST]
+                if sizes[key] >= ENGINES[key[0]].FEWEST]
     interrupted = False  # after a Ctrl-C no other run starts: each ends interrupted at its start
     for k in sorted(set(range(len(runs))) - set(together)):
         out[k] = not_started(*runs[k][:2]) if interrupted else integrate(*runs[k])
@@ -181,7 +183,7 @@ class Group:
         self.rows = self.engine.Rows.empty(case.system.y0.size)
         self.cases: list[Case] = []
         self.systems: list[System] = []
-        self.alone = 0  # ticks in a row with one case
+        self.alone = 0  # ticks in a row with fewer cases than its integrator's FEWEST
 
     def add(self, cases: list[Case], t: np.ndarray, y: np.ndarray, first_step: np.ndarray) -> None:
         """Start ``cases`` at ``(t, y)``, as a fresh stepper starts (a step of ``first_step``
