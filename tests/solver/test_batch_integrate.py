@@ -295,3 +295,40 @@ def test_a_bdf_case_that_cannot_start_fails_alone_and_its_group_starts(tmp_path)
     results = _compare([_scene(nu=nu, wetting="nan-at-13", plugins=plugins, numerics=FIT_BDF) for nu in nus])
     assert [r.status for r in results] == [bf.Status.REACHED_X1, bf.Status.FAILED] + [bf.Status.REACHED_X1] * 7
     assert "nan-at-13" in results[1].message and "t=0" in results[1].message
+
+
+LAW_BLOWS_UP_AT_6 = '''
+import numpy as np
+from bendoframe.interfaces import WettingLaw
+from bendoframe.interfaces.hookspecs import hookimpl
+
+
+class BlowsUpAt6(WettingLaw):
+    """-nu / h, times exp(1e4 (t - 0.02)) for nu = 6: that case's pressure overflows near t = 0.09."""
+
+    name = "blows-up-at-6"
+    batched = True
+
+    def pressure(self, state):
+        return self.pressures(None, state.t, state.x, state.h, state.h_x, state.bendability)
+
+    def pressures(self, side, t, x, h, h_x, bendability, mode=None):
+        nu = np.asarray(bendability) * np.ones(np.shape(h))
+        return -nu / np.asarray(h) * np.exp(np.where(nu == 6.0, 1e4 * (np.real(t) - 0.02), 0.0))
+
+
+@hookimpl
+def bendoframe_register_wetting_laws(registry):
+    registry.add(BlowsUpAt6)
+'''
+
+
+def test_a_bdf_case_whose_balances_overflow_fails_as_alone_while_the_others_go_on(tmp_path):
+    module = tmp_path / "blows_up_at_6.py"
+    module.write_text(LAW_BLOWS_UP_AT_6)
+    plugins = load_plugins((str(module),))
+    nus = (4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5)
+    results = _compare([_scene(nu, wetting="blows-up-at-6", plugins=plugins, numerics=FIT_BDF, run={"t_end": 0.2})
+                        for nu in nus])
+    assert [r.status for r in results] == [bf.Status.T_END] * 4 + [bf.Status.FAILED] + [bf.Status.T_END] * 3
+    assert "overflow" in results[4].message
