@@ -33,6 +33,7 @@ class Inclination(Effect):
 
     name = "inclination"
     Params = InclinationParams
+    batched = True  # G per row: |nu| of each row's case
 
     def check(self, bendability: float) -> None:
         if bendability == 0.0:
@@ -41,8 +42,8 @@ class Inclination(Effect):
             )
 
     def body_force(self, state: DropState, x: np.ndarray) -> np.ndarray:
-        g = abs(state.bendability) * self.params.bond * math.sin(math.radians(self.params.angle))
-        return np.full(np.shape(x), g)
+        g = np.abs(state.bendability) * self.params.bond * math.sin(math.radians(self.params.angle))
+        return np.asarray(g)[..., None] * np.ones(np.shape(x))  # one G per row of x
 
 
 @hookimpl

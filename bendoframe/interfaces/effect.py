@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -62,6 +63,13 @@ class EffectEvent:
 
 class Effect(Plugin):
     """An extra physical effect; a discretiser adds the terms it :meth:`provides`."""
+
+    #: True when the effect's terms take a :class:`DropState` whose numbers (``t``, the
+    #: menisci, their gaps, the volumes and ``bendability``) are arrays, one entry per row
+    #: (the cases of a batch of runs, one nu each), with ``x`` of shape (rows, m) for
+    #: :meth:`body_force`, and give one value per row (per row and position): then runs of
+    #: a scheme that evaluates many cases at once can be advanced together with it.
+    batched: ClassVar[bool] = False
 
     def provides(self, term: str) -> bool:
         """True when this effect overrides the method named ``term`` (one of :data:`TERMS`)."""

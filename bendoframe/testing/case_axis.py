@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from bendoframe.host.manager import Plugins
-from bendoframe.interfaces import Discretiser
+from bendoframe.interfaces import Discretiser, Effect
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.resolution import Resolvable
 from bendoframe.solver.integrate import integrate
@@ -42,10 +42,11 @@ AGREE = 1e-10
 ESTIMATES = 1e-6
 
 
-def _systems(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins, resolution: int | None):
+def _systems(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins, resolution: int | None,
+             effects: tuple[Effect, ...]):
     discretiser = instance(cls, params)
     built = discretiser if resolution is None else discretiser.at(resolution)
-    return [built.build(reference_model(plugins, bendability=nu, volume=volume, x_plus0=x_plus))
+    return [built.build(reference_model(plugins, effects, bendability=nu, volume=volume, x_plus0=x_plus))
             for nu, volume, x_plus in CASES]
 
 
@@ -76,10 +77,11 @@ def _agree(name: str, together, alone, bound: float = AGREE) -> None:
 
 
 def check_cases_agree(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins,
-                      resolution: int | None) -> None:
-    """Every ``cases_*`` method on three cases of one layout equals the loop over their own
-    single-case methods (nothing to check for a scheme evaluated alone: no layout)."""
-    systems = _systems(cls, params, plugins, resolution)
+                      resolution: int | None, effects: tuple[Effect, ...] = ()) -> None:
+    """Every ``cases_*`` method on three cases of one layout (with ``effects``) equals the
+    loop over their own single-case methods (nothing to check for a scheme evaluated alone:
+    no layout)."""
+    systems = _systems(cls, params, plugins, resolution, effects)
     first = systems[0]
     if not isinstance(first, BalanceSystem) or first.batch_layout() is None:
         return

@@ -25,12 +25,12 @@ def _built(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugi
     """The discretiser, the reference model, its system and the resolution it is built at."""
     discretiser = instance(cls, params)
     model = reference_model(plugins)
-    resolution = _coarsest(cls)
+    resolution = coarsest(cls)
     system = (discretiser if resolution is None else discretiser.at(resolution)).build(model)
     return discretiser, model, system, resolution
 
 
-def _coarsest(cls: type[Discretiser]) -> int | None:
+def coarsest(cls: type[Discretiser]) -> int | None:
     """The resolution the checks build a scheme at (``None``: it has none)."""
     return None if cls.settings.resolution is None else max(cls.resolution_range()[0], COARSEST)
 
@@ -136,7 +136,7 @@ def discretiser_checks(cls: type[Discretiser], params: dict[str, Any] | None, ru
         ("covers_its_jacobian_with_its_sparsity", lambda: check_sparsity(cls, params, runs.plugins)),
         ("keeps_its_volume", lambda: check_volume(cls, params, runs.plugins, volume_rtol)),
         ("evaluates_many_cases_as_one_at_a_time",
-         lambda: check_cases_agree(cls, params, runs.plugins, _coarsest(cls))),
+         lambda: check_cases_agree(cls, params, runs.plugins, coarsest(cls))),
     ]
     ladder = cls.settings.ladder
     if ladder is not None and ladder.convergence == "geometric":

@@ -41,6 +41,13 @@ class EffectTerms:
             bendability=self.model.bendability,
         )
 
+    def state_rows(self, t: np.ndarray, x_minus, x_plus, h_minus, h_plus, volume, initial_volume: np.ndarray,
+                   bendability: np.ndarray) -> DropState:
+        """The :class:`DropState` of many rows at once (each number an array, one entry per
+        row: the cases of a batch), for effects that declare ``batched``."""
+        return DropState(t=t, x_minus=x_minus, x_plus=x_plus, h_minus=h_minus, h_plus=h_plus, volume=volume,
+                         initial_volume=initial_volume, bendability=bendability)
+
     def body_force(self, state: DropState, x: np.ndarray) -> np.ndarray:
         """The summed body-force gradient G at positions ``x``."""
         total = self.body[0].body_force(state, x)

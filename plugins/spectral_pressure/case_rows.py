@@ -6,8 +6,9 @@ maps, the support's rows and the undeformed gap are those of the layout's first 
 ``s`` for every row; the bendability nu enters per row, through the mobility 1 / (3 |nu|)
 (eq. S13) and the wetting law's pressure (eq. S17). Each function is the single-case one of
 :class:`.strip.StripMaps` or :class:`.balances.GalerkinBalances` with a leading row axis, real
-or complex (the Jacobian's complex steps), and no effects or pinned menisci (such a case has
-no layout and is evaluated alone).
+or complex (the Jacobian's complex steps), and no pinned menisci; of the effects, only body
+forces of effects that declare ``batched`` (a case with others has no layout and is
+evaluated alone), which see one :class:`~bendoframe.interfaces.DropState` entry per row.
 """
 
 from __future__ import annotations
@@ -74,11 +75,22 @@ def law_pressures(s, side: Side, t, x, h, h_x, bendability: np.ndarray, per_case
     return s._finite(pressure, side, t, x, h, h_x)
 
 
+def body_forces(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray, initial: np.ndarray,
+                x: np.ndarray) -> np.ndarray:
+    """The effects' body force G (eq. S13 with a body force) at positions ``x`` (R, m) of
+    each row, each row's effects seeing its own :class:`~bendoframe.interfaces.DropState`."""
+    N = s.N
+    state = s.effects.state_rows(t, y[:, N + 1], y[:, N + 2], g.ends[:, 0], g.ends[:, 2], g.length * (g.h @ s.wq),
+                                 initial, bendability)
+    return s.effects.body_force(state, x)
+
+
 def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray,
-                 per_case: int) -> tuple[np.ndarray, np.ndarray, RowStrips, np.ndarray]:
-    """``(Phi, F, strips, tested)`` at every row (``mobility``, ``bendability``, ``t`` per row):
-    the tested mass balances (eq. S26) and the wetting law's rows (eq. S17), as
-    :meth:`.balances.GalerkinBalances._rows`; ``tested`` is h against the tests and frame weights."""
+                 per_case: int, initial: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, RowStrips, np.ndarray]:
+    """``(Phi, F, strips, tested)`` at every row (``mobility``, ``bendability``, ``t`` and, with
+    a body force, the ``initial`` volume per row): the tested mass balances (eq. S26) and the
+    wetting law's rows (eq. S17), as :meth:`.balances.GalerkinBalances._rows`; ``tested`` is h
+    against the tests and frame weights."""
     N, Q = s.N, s.zq.size
     g = row_strips(s, y)
     h = g.h
@@ -87,6 +99,9 @@ def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray
     force = np.zeros(y.shape, dtype=h.dtype)
     phi[:, : N + 1] = g.length[:, None] * tested[:, : N + 1]
     minus_flux = (mobility / g.length)[:, None] * (h * h * h * g.mapped[:, Q : 2 * Q])
+    if s.effects is not None:  # -q = h^3 (p_x - G) / (3 |nu|)
+        xq = y[:, N + 1, None] + g.length[:, None] * s.zq
+        minus_flux = minus_flux - mobility[:, None] * h**3 * body_forces(s, t, y, g, bendability, initial, xq)
     force[:, : N + 1] = -(minus_flux @ s.test_z)
     for row, side, j, e in end_rows(N):
         law = law_pressures(s, side, t, y[:, row], g.ends[:, e], g.ends[:, e + 1], bendability, per_case)
@@ -102,12 +117,16 @@ def frames(s, tested: np.ndarray) -> np.ndarray:
     return frame
 
 
-def row_speeds(s, mobility: np.ndarray, y: np.ndarray, g: RowStrips | None = None) -> np.ndarray:
-    """(dx_-/dt, dx_+/dt) = q / h at each meniscus, q = -h^3 p_x / (3 |nu|) (eq. S18), (R, 2)."""
+def row_speeds(s, mobility: np.ndarray, y: np.ndarray, g: RowStrips | None = None, t=None,
+               bendability: np.ndarray | None = None, initial: np.ndarray | None = None) -> np.ndarray:
+    """(dx_-/dt, dx_+/dt) = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18),
+    (R, 2); ``t``, ``bendability`` and ``initial`` per row where effects give a body force G."""
     g = g if g is not None else row_strips(s, y)
     h = g.ends[:, ::2]
     p_x = (y[:, : s.N + 1] @ s.cheb.diff_end.T) / g.length[:, None]
     q = -mobility[:, None] * h**3 * p_x
+    if s.effects is not None:
+        q = q + mobility[:, None] * h**3 * body_forces(s, t, y, g, bendability, initial, y[:, s.N + 1 :])
     return q / h
 
 
@@ -125,9 +144,11 @@ def pressure_slopes(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray):
     return dh, dhx
 
 
-def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray):
+def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray,
+                  initial: np.ndarray | None = None):
     """``(dPhi/dy, dF/dy)`` (R, n, n) at every row, as :meth:`.balances.GalerkinBalances.balance_jacobian`:
-    the pressure columns from the strip's affine response to p, the menisci's by complex step."""
+    the pressure columns from the strip's affine response to p (a body force left out, as
+    there), the menisci's by complex step."""
     N, Q, R = s.N, s.zq.size, y.shape[0]
     g = row_strips(s, y)
     length, systems, drops = s.support.for_rows(y[:, N + 1], y[:, N + 2])
@@ -151,7 +172,8 @@ def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarra
     stepped[:, 0, N + 1] += 1j * _STEP
     stepped[:, 1, N + 2] += 1j * _STEP
     phi_c, force_c, _, _ = row_balances(s, np.repeat(mobility, 2), np.repeat(bendability, 2), np.repeat(t, 2),
-                                        stepped.reshape(2 * R, N + 3), 2)
+                                        stepped.reshape(2 * R, N + 3), 2,
+                                        None if initial is None else np.repeat(initial, 2))
     phi_y[:, :, N + 1 :] = (phi_c.imag / _STEP).reshape(R, 2, N + 3).transpose(0, 2, 1)
     force_y[:, :, N + 1 :] = (force_c.imag / _STEP).reshape(R, 2, N + 3).transpose(0, 2, 1)
     return phi_y, force_y

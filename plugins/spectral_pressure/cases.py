@@ -3,10 +3,11 @@
 A batch of runs advanced in lockstep (B cases, a leading case axis) calls the ``cases_*``
 methods of :class:`~bendoframe.interfaces.balance.BalanceSystem` and
 :class:`~bendoframe.interfaces.resolution.Resolvable` on its first case. Cases of one layout
-(:meth:`CaseAxis.batch_layout`: the same degree, support, geometry and wetting law, any nu
-and any drop) share every fixed map, so each evaluation here is one vectorised pass over all
-their rows (:mod:`.case_rows`, :mod:`.case_gaps`); a case with effects or pinning menisci has
-no layout, and its methods are the base class's loops over the single-case ones.
+(:meth:`CaseAxis.batch_layout`: the same degree, support, geometry, wetting law and effects,
+any nu and any drop) share every fixed map, so each evaluation here is one vectorised pass
+over all their rows (:mod:`.case_rows`, :mod:`.case_gaps`); a case with pinning menisci, or
+with an effect that is not ``batched`` or gives more than a body force, has no layout, and
+its methods are the base class's loops over the single-case ones.
 """
 
 from __future__ import annotations
@@ -36,18 +37,24 @@ class CaseAxis:
     the ``cases_*`` evaluations, vectorised over the cases where they share a layout."""
 
     def _shared(self) -> bool:
-        """True where the rows of several cases can go through one evaluation: no effects
-        (their terms are per case) and no meniscus modes (a pinning law's state is per case)."""
-        return self.effects is None and self.modes is None
+        """True where the rows of several cases can go through one evaluation: no meniscus
+        modes (a pinning law's state is per case), and effects only if each declares
+        ``batched`` and none gives more than a body force (the rows carry no losses, shear
+        jumps or events)."""
+        effects = self.effects
+        return self.modes is None and (effects is None or (
+            all(type(e).batched for e in self.model.effects) and not (effects.loss or effects.shear or effects.events)))
 
     def batch_layout(self) -> Hashable | None:
-        """``(class, degree, support, geometry, wetting law)`` with their parameters: what the
-        cases evaluated together share; ``None`` with effects, a pinning law, or a law whose
-        ``pressures`` takes one nu for all rows (not ``batched``)."""
+        """``(class, degree, support, geometry, wetting law, effects)`` with their parameters:
+        what the cases evaluated together share; ``None`` with a pinning law, an effect the
+        rows do not carry (:meth:`_shared`), or a law whose ``pressures`` takes one nu for
+        all rows (not ``batched``)."""
         model = self.model
         if not self._shared() or not type(model.wetting).batched:
             return None
-        return (type(self), self.N, repr(model.support), repr(model.geometry), repr(model.wetting))
+        return (type(self), self.N, repr(model.support), repr(model.geometry), repr(model.wetting),
+                tuple(repr(e) for e in model.effects))
 
     @staticmethod
     def _nu(systems: Sequence, per_case: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -55,6 +62,11 @@ class CaseAxis:
         mobility = np.array([s.mobility for s in systems], dtype=float)
         bendability = np.array([s.model.bendability for s in systems], dtype=float)
         return np.repeat(mobility, per_case), np.repeat(bendability, per_case)
+
+    @staticmethod
+    def _initial(systems: Sequence, per_case: int = 1) -> np.ndarray:
+        """Each case's initial volume (what an effect's state holds), repeated for its rows."""
+        return np.repeat(np.array([s.model.volume for s in systems], dtype=float), per_case)
 
     def cases_balances(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
         """``(Phi, G, F)`` of every case's states ``y[b, k]`` at ``t[b, k]`` (eq. S26 tested,
@@ -64,7 +76,7 @@ class CaseAxis:
         B, K, n = y.shape
         mobility, bendability = self._nu(systems, K)
         phi, force, _, tested = row_balances(self, mobility, bendability, np.asarray(t, dtype=float).reshape(B * K),
-                                             y.reshape(B * K, n), K)
+                                             y.reshape(B * K, n), K, self._initial(systems, K))
         return phi.reshape(B, K, n), frames(self, tested).reshape(B, K, n, n), force.reshape(B, K, n)
 
     def cases_jacobians(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
@@ -72,7 +84,7 @@ class CaseAxis:
         if not self._shared():
             return super().cases_jacobians(systems, t, y)
         mobility, bendability = self._nu(systems)
-        return row_jacobians(self, mobility, bendability, np.asarray(t, dtype=float), y)
+        return row_jacobians(self, mobility, bendability, np.asarray(t, dtype=float), y, self._initial(systems))
 
     def cases_masses(self, systems: Sequence, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Phi of each case: the tested masses (and zeros in the wetting law's rows)."""
@@ -113,7 +125,9 @@ class CaseAxis:
         """(dx_-/dt, dx_+/dt) of each case (eq. S18), (B, 2)."""
         if not self._shared():
             return super().cases_speeds(systems, t, y)
-        return row_speeds(self, self._nu(systems)[0], np.asarray(y, dtype=float))
+        mobility, bendability = self._nu(systems)
+        return row_speeds(self, mobility, np.asarray(y, dtype=float), None, np.asarray(t, dtype=float), bendability,
+                          self._initial(systems))
 
     def cases_volumes(self, systems: Sequence, y: np.ndarray) -> np.ndarray:
         """The drop volume of each case, l int h dz by the quadrature."""
@@ -141,10 +155,11 @@ class CaseAxis:
         factor = q / (1.0 - q)
         lower = self._companion(N - STEP_DOWN)
         y_low = np.concatenate([y[:, : N + 1] @ carry_map(N, lower.N).T, y[:, N + 1 :]], axis=1)
-        mobility = self._nu(systems)[0]
+        mobility, bendability = self._nu(systems)
+        rows = (np.asarray(t, dtype=float), bendability, self._initial(systems))
         here_strips, there_strips = row_strips(self, y), row_strips(lower, y_low)
-        here = row_speeds(self, mobility, y, here_strips)
-        there = row_speeds(lower, mobility, y_low, there_strips)
+        here = row_speeds(self, mobility, y, here_strips, *rows)
+        there = row_speeds(lower, mobility, y_low, there_strips, *rows)
         speed = np.maximum(np.abs(here).max(axis=1), np.finfo(float).tiny)
         gap, gap_low = row_min_gaps(self, y, here_strips)[0], row_min_gaps(lower, y_low, there_strips)[0]
         rates = np.where(plateau, 0.0, factor * np.abs(here - there).max(axis=1) / speed)

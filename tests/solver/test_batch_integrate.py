@@ -332,3 +332,28 @@ def test_a_bdf_case_whose_balances_overflow_fails_as_alone_while_the_others_go_o
                         for nu in nus])
     assert [r.status for r in results] == [bf.Status.T_END] * 4 + [bf.Status.FAILED] + [bf.Status.T_END] * 3
     assert "overflow" in results[4].message
+
+
+def _tilted(nu, numerics=None):
+    return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
+                        "physics": {"bendability": nu, "effects": [{"name": "inclination", "bond": 0.5, "angle": 10.0}]},
+                        "numerics": numerics or {}, "run": {"profiles": 0}})
+
+
+def test_runs_with_a_batched_body_force_run_together_as_alone():
+    """``inclination`` declares ``batched``: its G = |nu| Bo sin(beta) per row joins each case's
+    flux and speeds, and the tilted runs share a layout (Radau with changes of degree, and the BDF)."""
+    radau = [_tilted(nu) for nu in (5.0, 1.0, -2.0, 8.0)]
+    first = build_system(radau[0], build_model(radau[0]))
+    assert first.batch_layout() is not None and first.batch_layout() != build_system(
+        _scene(5.0), build_model(_scene(5.0))).batch_layout()  # the effect is part of the layout
+    results = _compare(radau)
+    assert all(r.status == bf.Status.REACHED_X1 for r in results) and sum(len(r.transitions) for r in results) > 0
+    _compare([_tilted(nu, FIT_BDF) for nu in np.linspace(3.0, 7.0, BatchBDF.FEWEST + 1)])
+
+
+@pytest.mark.parametrize("effect", [{"name": "evaporation", "rate": 0.1}, {"name": "line-force", "ratio": 0.01}])
+def test_effects_the_rows_do_not_carry_leave_a_case_alone(effect):
+    """A meniscus loss, its events and a shear jump are per case: such a case has no layout."""
+    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0, "effects": [effect]}})
+    assert build_system(scene, build_model(scene)).batch_layout() is None

@@ -10,6 +10,7 @@ that have none yet.
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 
@@ -391,3 +392,22 @@ def test_a_scheme_whose_cases_are_crossed_fails_the_case_axis_check(monkeypatch,
     plugins = default_plugins()
     with pytest.raises(AssertionError, match=f"expected {method}"):
         check_cases_agree(plugins["discretiser"].get("spectral-pressure"), None, plugins, 8)
+
+
+def test_a_batched_effect_that_gives_every_row_one_rows_terms_fails():
+    """A body force declared batched that reads the first row's nu for all rows is named."""
+    from bendoframe_plugins.inclination import Inclination
+
+    from bendoframe.testing.effects import check_batched_effect
+    from bendoframe.testing.params import instance
+
+    class FirstRowsNu(Inclination):
+        name = "first-rows-nu"
+
+        def body_force(self, state, x):
+            nu = np.ravel(state.bendability)[0]
+            return super().body_force(dataclasses.replace(state, bendability=nu), x)
+
+    with pytest.raises(AssertionError, match="body_force on a DropState of 3 rows to give each row's own value"):
+        check_batched_effect(instance(FirstRowsNu, {"bond": 0.5, "angle": 10.0}))
+    check_batched_effect(instance(Inclination, {"bond": 0.5, "angle": 10.0}))  # the built-in passes
