@@ -12,6 +12,7 @@ drop length then goes to zero and the model's stiffness grows like l^-6).
 
 from __future__ import annotations
 
+import numpy as np
 from pydantic import Field
 
 from bendoframe.interfaces import DropState, Effect, EffectEvent, PluginParams, Side
@@ -35,10 +36,11 @@ class Evaporation(Effect):
 
     name = "evaporation"
     Params = EvaporationParams
+    batched = True  # one loss per row, the event on each row's volume
 
-    def meniscus_loss(self, side: Side, state: DropState) -> float:
+    def meniscus_loss(self, side: Side, state: DropState):
         f = self.params.front_fraction
-        return self.params.rate * (f if side is Side.PLUS else 1.0 - f)
+        return np.full(np.shape(state.volume), self.params.rate * (f if side is Side.PLUS else 1.0 - f))
 
     def events(self) -> list[EffectEvent]:
         end = self.params.end_fraction

@@ -6,9 +6,10 @@ maps, the support's rows and the undeformed gap are those of the layout's first 
 ``s`` for every row; the bendability nu enters per row, through the mobility 1 / (3 |nu|)
 (eq. S13) and the wetting law's pressure (eq. S17). Each function is the single-case one of
 :class:`.strip.StripMaps` or :class:`.balances.GalerkinBalances` with a leading row axis, real
-or complex (the Jacobian's complex steps), and no pinned menisci; of the effects, only body
-forces of effects that declare ``batched`` (a case with others has no layout and is
-evaluated alone), which see one :class:`~bendoframe.interfaces.DropState` entry per row.
+or complex (the Jacobian's complex steps), and no pinned menisci; the effects' body forces
+and meniscus losses where each effect declares ``batched`` and none gives a shear jump (a
+case with others has no layout and is evaluated alone), each row's effects seeing its own
+entry of one :class:`~bendoframe.interfaces.DropState`.
 """
 
 from __future__ import annotations
@@ -75,14 +76,12 @@ def law_pressures(s, side: Side, t, x, h, h_x, bendability: np.ndarray, per_case
     return s._finite(pressure, side, t, x, h, h_x)
 
 
-def body_forces(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray, initial: np.ndarray,
-                x: np.ndarray) -> np.ndarray:
-    """The effects' body force G (eq. S13 with a body force) at positions ``x`` (R, m) of
-    each row, each row's effects seeing its own :class:`~bendoframe.interfaces.DropState`."""
+def row_state(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray, initial: np.ndarray):
+    """What the effects see at each row: one :class:`~bendoframe.interfaces.DropState` whose
+    numbers are arrays, one entry per row."""
     N = s.N
-    state = s.effects.state_rows(t, y[:, N + 1], y[:, N + 2], g.ends[:, 0], g.ends[:, 2], g.length * (g.h @ s.wq),
-                                 initial, bendability)
-    return s.effects.body_force(state, x)
+    return s.effects.state_rows(t, y[:, N + 1], y[:, N + 2], g.ends[:, 0], g.ends[:, 2], g.length * (g.h @ s.wq),
+                                initial, bendability)
 
 
 def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray,
@@ -99,10 +98,15 @@ def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray
     force = np.zeros(y.shape, dtype=h.dtype)
     phi[:, : N + 1] = g.length[:, None] * tested[:, : N + 1]
     minus_flux = (mobility / g.length)[:, None] * (h * h * h * g.mapped[:, Q : 2 * Q])
-    if s.effects is not None:  # -q = h^3 (p_x - G) / (3 |nu|)
-        xq = y[:, N + 1, None] + g.length[:, None] * s.zq
-        minus_flux = minus_flux - mobility[:, None] * h**3 * body_forces(s, t, y, g, bendability, initial, xq)
-    force[:, : N + 1] = -(minus_flux @ s.test_z)
+    if s.effects is not None:
+        state = row_state(s, t, y, g, bendability, initial)
+        if s.effects.body:  # -q = h^3 (p_x - G) / (3 |nu|)
+            xq = y[:, N + 1, None] + g.length[:, None] * s.zq
+            minus_flux = minus_flux - mobility[:, None] * h**3 * s.effects.body_force(state, xq)
+        if s.effects.loss:  # the volume leaving through each meniscus
+            losses = s.effects.losses(state)
+            force[:, 0], force[:, N] = -losses[0], -losses[1]
+    force[:, : N + 1] -= minus_flux @ s.test_z
     for row, side, j, e in end_rows(N):
         law = law_pressures(s, side, t, y[:, row], g.ends[:, e], g.ends[:, e + 1], bendability, per_case)
         force[:, row] = y[:, j] - law
@@ -120,13 +124,20 @@ def frames(s, tested: np.ndarray) -> np.ndarray:
 def row_speeds(s, mobility: np.ndarray, y: np.ndarray, g: RowStrips | None = None, t=None,
                bendability: np.ndarray | None = None, initial: np.ndarray | None = None) -> np.ndarray:
     """(dx_-/dt, dx_+/dt) = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18),
-    (R, 2); ``t``, ``bendability`` and ``initial`` per row where effects give a body force G."""
+    less the volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+), (R, 2);
+    ``t``, ``bendability`` and ``initial`` per row where the effects need them."""
     g = g if g is not None else row_strips(s, y)
     h = g.ends[:, ::2]
     p_x = (y[:, : s.N + 1] @ s.cheb.diff_end.T) / g.length[:, None]
     q = -mobility[:, None] * h**3 * p_x
-    if s.effects is not None:
-        q = q + mobility[:, None] * h**3 * body_forces(s, t, y, g, bendability, initial, y[:, s.N + 1 :])
+    if s.effects is None:
+        return q / h
+    state = row_state(s, t, y, g, bendability, initial)
+    if s.effects.body:
+        q = q + mobility[:, None] * h**3 * s.effects.body_force(state, y[:, s.N + 1 :])
+    if s.effects.loss:
+        losses = s.effects.losses(state)
+        q = q + np.stack([losses[0], -losses[1]], axis=-1)
     return q / h
 
 

@@ -6,8 +6,8 @@ methods of :class:`~bendoframe.interfaces.balance.BalanceSystem` and
 (:meth:`CaseAxis.batch_layout`: the same degree, support, geometry, wetting law and effects,
 any nu and any drop) share every fixed map, so each evaluation here is one vectorised pass
 over all their rows (:mod:`.case_rows`, :mod:`.case_gaps`); a case with pinning menisci, or
-with an effect that is not ``batched`` or gives more than a body force, has no layout, and
-its methods are the base class's loops over the single-case ones.
+with an effect that is not ``batched`` or gives a shear jump, has no layout, and its methods
+are the base class's loops over the single-case ones.
 """
 
 from __future__ import annotations
@@ -39,11 +39,10 @@ class CaseAxis:
     def _shared(self) -> bool:
         """True where the rows of several cases can go through one evaluation: no meniscus
         modes (a pinning law's state is per case), and effects only if each declares
-        ``batched`` and none gives more than a body force (the rows carry no losses, shear
-        jumps or events)."""
+        ``batched`` and none gives a shear jump (which changes each row's end conditions)."""
         effects = self.effects
         return self.modes is None and (effects is None or (
-            all(type(e).batched for e in self.model.effects) and not (effects.loss or effects.shear or effects.events)))
+            all(type(e).batched for e in self.model.effects) and not effects.shear))
 
     def batch_layout(self) -> Hashable | None:
         """``(class, degree, support, geometry, wetting law, effects)`` with their parameters:

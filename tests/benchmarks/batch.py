@@ -1,6 +1,6 @@
 """Many runs at once against one at a time, on the targets of docs/performance.md ("Many runs at once").
 
-    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py map --rounds 3 [--tilted]
+    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py map --rounds 3 [--effect inclination]
     python tests/benchmarks/batch.py fig4 --work /tmp/fig4
     python tests/benchmarks/batch.py sweep --cases 10000 --work /tmp/sweep
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py bdf --rounds 3
@@ -12,7 +12,7 @@
 (``run_scenes(batch=1)``) and together (``batch=64``) in turn in this process, on one core: the
 CPU time of each (medians over the rounds), their ratio, the largest difference of t_0.7 and
 of the step counts between the two, and where a batched pass spends its time (cProfile);
-``--tilted`` runs them with the batched body force of ``inclination`` (``TILT``).
+``--effect`` runs them with a batched effect (``EFFECTS``: a tilt, or evaporation).
 ``fig4`` and ``sweep``: the wall time of ``bendoframe figure fig4`` and of ``bendoframe sweep``
 over a grid of the map, ``-j 2``, with ``--batch 64`` and ``--batch 1``, each from an empty
 work directory. ``bdf``: batches of 2, 6, 10 and 64 runs at a fit's setting (the BDF at
@@ -45,14 +45,15 @@ import bendoframe as bf
 from bendoframe.scenes.runner import run_scenes
 from bendoframe.studies.figures.fig4 import FULL, X
 
-#: The tilt of ``map --tilted``: the effect ``inclination``, Bo = 0.5, beta = 10 degrees.
-TILT = [{"name": "inclination", "bond": 0.5, "angle": 10.0}]
+#: The effects of ``map --effect``: a tilt (Bo = 0.5, beta = 10 degrees), evaporation (E = 0.05).
+EFFECTS = {"inclination": {"name": "inclination", "bond": 0.5, "angle": 10.0},
+           "evaporation": {"name": "evaporation", "rate": 0.05}}
 
 
-def map_scenes(count: int, tilted: bool = False) -> list[bf.Scene]:
-    """The first ``count`` cases of fig. 4's map, at the default setting (with ``TILT``)."""
+def map_scenes(count: int, effect: str | None = None) -> list[bf.Scene]:
+    """The first ``count`` cases of fig. 4's map, at the default setting (with ``EFFECTS[effect]``)."""
     pairs = [(nu, V) for nu in FULL["nus"] for V in FULL["volumes"]][:count]
-    effects = TILT if tilted else []
+    effects = [EFFECTS[effect]] if effect else []
     return [bf.validate({"drop": {"volume": V, "x_plus": X}, "physics": {"bendability": nu, "effects": effects},
                          "run": {"t_end": 1000.0, "profiles": 0}}) for nu, V in pairs]
 
@@ -72,7 +73,7 @@ def _profile(scenes: list[bf.Scene], batch: int, lines: int = 16) -> str:
 
 
 def bench_map(args) -> list[str]:
-    scenes = map_scenes(args.cases, args.tilted)
+    scenes = map_scenes(args.cases, args.effect)
     run_scenes(scenes[:4], batch=4)  # imports and each degree's maps built once, untimed
     alone, together = [], []
     for _ in range(args.rounds):
@@ -86,7 +87,7 @@ def bench_map(args) -> list[str]:
     a, b = statistics.median(alone), statistics.median(together)
     steps = sum(r.stats["steps"] for r in batched)
     return [
-        (f"{args.cases} cases of the paper's map{' tilted (' + str(TILT[0]) + ')' if args.tilted else ''}, "
+        (f"{args.cases} cases of the paper's map{' with ' + str(EFFECTS[args.effect]) if args.effect else ''}, "
          f"{steps} accepted steps in all; CPU s per round: "
         f"one at a time {', '.join(f'{v:.3f}' for v in alone)}; batch {', '.join(f'{v:.3f}' for v in together)}"),
         f"one at a time: {a:.3f} s CPU ({a / args.cases * 1e3:.2f} ms per case)",
@@ -205,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("what", choices=("map", "fig4", "sweep", "bdf", "fit", "posterior"))
     p.add_argument("--cases", type=int, default=None)
-    p.add_argument("--tilted", action="store_true", help="map: with the effect inclination (TILT)")
+    p.add_argument("--effect", choices=sorted(EFFECTS), default=None, help="map: with this effect (EFFECTS)")
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--jobs", type=int, default=2, help="fit and posterior: workers (default: the two cores)")
     p.add_argument("--work", default="/tmp/bendoframe-batch-benchmark")

@@ -292,11 +292,12 @@ def test_a_law_that_takes_one_nu_is_called_case_by_case(rng):
 
 
 @pytest.mark.parametrize("extra", [
-    {"physics": {"effects": [{"name": "evaporation", "rate": 0.01}]}},
+    {"physics": {"effects": [{"name": "line-force", "ratio": 0.01}]}},  # a shear jump: not carried by the rows
     {"physics": {"wetting": {"name": "hysteresis", "theta_advancing": 40.0, "theta_receding": 30.0, "theta_ref": 35.0}}},
 ], ids=["effect", "pinning"])
 def test_effects_and_pinning_laws_are_evaluated_alone(extra, rng):
-    """No layout, and the ``cases_*`` methods are the loops over the single-case ones."""
+    """A shear jump (``line-force``) and a pinning law: no layout, and the ``cases_*`` methods
+    are the loops over the single-case ones."""
     systems = [_system(_scene(nu, 0.3, 0.7, **extra)) for nu in (5.0, 2.0)]
     first = systems[0]
     assert first.batch_layout() is None

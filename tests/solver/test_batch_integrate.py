@@ -58,13 +58,16 @@ def _same(alone, together, rtol: float, estimated_above: float = 1e-12) -> None:
         assert together.t[-1] == pytest.approx(alone.t[-1], rel=1e-10)  # the event, located on the physics
     # the steps at the same places (measured 8e-6 relative at rtol 1e-7: the controller's round-off)
     np.testing.assert_allclose(together.t, alone.t, rtol=1e-4, atol=1e-12)
-    for name in CURVES:
+    # a drop that loses liquid (a meniscus loss) has a volume that is a path like x_+, not an invariant
+    kept = np.allclose(alone.volume, alone.volume[0], rtol=1e-10)
+    curves, exact = (CURVES, EXACT) if kept else (CURVES + ("volume", "drop_volume"), EXACT[2:])
+    for name in curves:
         a, b = np.asarray(getattr(alone, name)), np.asarray(getattr(together, name))
         assert a.shape == b.shape, name
         on_alone = np.interp(alone.t, together.t, b.ravel()) if a.ndim == 1 or a.shape[1] == 1 else b
         np.testing.assert_allclose(on_alone, a.ravel() if on_alone.ndim == 1 else a, rtol=0, atol=10 * rtol,
                                    equal_nan=True, err_msg=name)
-    for name in EXACT:
+    for name in exact:
         a, b = np.asarray(getattr(alone, name)), np.asarray(getattr(together, name))
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12, equal_nan=True, err_msg=name)
     if alone.profile_t.size:
@@ -352,8 +355,24 @@ def test_runs_with_a_batched_body_force_run_together_as_alone():
     _compare([_tilted(nu, FIT_BDF) for nu in np.linspace(3.0, 7.0, BatchBDF.FEWEST + 1)])
 
 
-@pytest.mark.parametrize("effect", [{"name": "evaporation", "rate": 0.1}, {"name": "line-force", "ratio": 0.01}])
-def test_effects_the_rows_do_not_carry_leave_a_case_alone(effect):
-    """A meniscus loss, its events and a shear jump are per case: such a case has no layout."""
-    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7}, "physics": {"bendability": 5.0, "effects": [effect]}})
+def _evaporating(nu, rate, numerics=None):
+    return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.6},
+                        "physics": {"bendability": nu, "effects": [{"name": "evaporation", "rate": rate}]},
+                        "numerics": numerics or {}, "run": {"profiles": 0}})
+
+
+def test_runs_with_a_batched_loss_and_its_event_run_together_as_alone():
+    """``evaporation`` declares ``batched``: each row loses its own volume through its menisci,
+    and a case ends ``evaporated`` where its own volume falls to 5 % of its start, located
+    on its own step as alone; the others go on (one drop reaches touching first)."""
+    results = _compare([_evaporating(nu, rate) for nu, rate in ((5.0, 0.05), (1.0, 0.6), (-2.0, 0.6), (8.0, 0.02))])
+    assert [r.status for r in results] == [bf.Status.EVAPORATED] * 3 + [bf.Status.WALLS_TOUCH]
+    results = _compare([_evaporating(nu, 0.5, FIT_BDF) for nu in np.linspace(1.0, 7.0, BatchBDF.FEWEST + 1)])
+    assert all(r.status == bf.Status.EVAPORATED for r in results)
+
+
+def test_a_shear_jump_leaves_a_case_alone():
+    """A shear jump changes each case's end conditions, which the rows do not carry: no layout."""
+    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
+                         "physics": {"bendability": 5.0, "effects": [{"name": "line-force", "ratio": 0.01}]}})
     assert build_system(scene, build_model(scene)).batch_layout() is None
