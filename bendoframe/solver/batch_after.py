@@ -62,7 +62,8 @@ def after_step(batch, group, t_old: np.ndarray, y_old: np.ndarray, leaving: np.n
         if case.rest is not None:
             positions = menisci[k] if case.one_drop else system.drop_menisci(y[k]).ravel()
             fired |= case.rest(float(t[k]), positions) <= 0.0
-        fired |= any(event.g(float(t[k]), y[k]) <= 0.0 for event in system.extra_events())  # an effect's
+        # an effect's own events (evaporated), each on this case's state
+        fired |= any(event.g(float(t[k]), y[k]) <= 0.0 for event in system.extra_events())
         if fired or case.moves or (case.guard is not None and case.guard.initial is None):
             state, t_stop, done = _carefully(case, system, rows, group.engine.dense(rows, b), b, float(t_old[b]),
                                              float(t[k]), y[k], fired, error, leaving, moves_out)

@@ -87,7 +87,7 @@ def row_state(s, t, y: np.ndarray, g: RowStrips, bendability: np.ndarray, initia
 def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray, y: np.ndarray,
                  per_case: int, initial: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, RowStrips, np.ndarray]:
     """``(Phi, F, strips, tested)`` at every row (``mobility``, ``bendability``, ``t`` and, with
-    a body force, the ``initial`` volume per row): the tested mass balances (eq. S26) and the
+    effects, the ``initial`` volume per row): the tested mass balances (eq. S26) and the
     wetting law's rows (eq. S17), as :meth:`.balances.GalerkinBalances._rows`; ``tested`` is h
     against the tests and frame weights."""
     N, Q = s.N, s.zq.size
