@@ -226,7 +226,9 @@ def test_bdf_runs_together_as_alone(monkeypatch):
     step = BatchBDF.step
     monkeypatch.setattr(BatchBDF, "step", lambda self, rows, systems: ticks.append(len(rows)) or step(self, rows, systems))
     results = _compare(scenes)
-    assert ticks[0] == len(scenes) and sum(size >= BatchBDF.FEWEST for size in ticks) > 40  # advanced together
+    # advanced together: measured 64 ticks of at least eight cases (of 65 before the hand-over);
+    # 40 leaves room for a step more or less per case, while a batch that ran alone gives none
+    assert ticks[0] == len(scenes) and sum(size >= BatchBDF.FEWEST for size in ticks) > 40
     assert {r.status for r in results} == {bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH}
     orders = {k for r in results for k in range(1, 6) if r.stats[f"steps_at_order_{k}"]}
     assert len(orders) >= 3  # the cases climb through the orders, each at its own pace
