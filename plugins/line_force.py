@@ -32,6 +32,7 @@ class LineForce(Effect):
 
     name = "line-force"
     Params = LineForceParams
+    batched = True  # -nu lambda per row: each row's case its own nu
 
     def check(self, bendability: float) -> None:
         if bendability * self.params.ratio < 0.0:

@@ -78,7 +78,8 @@ class BalanceSystem(System):
     def batch_layout(self) -> Hashable | None:
         """What this system shares with the cases it may be evaluated with (cases with equal
         keys go through the ``cases_*`` methods together); ``None`` (the default): it is
-        evaluated alone."""
+        evaluated alone. A system whose :meth:`holding` may give ``None`` gives a key only if
+        it takes complex steps (``complex_step``): a batch then moves ``volume_coordinate``."""
         return None
 
     def cases_balances(self, systems: Sequence[BalanceSystem], t: np.ndarray,

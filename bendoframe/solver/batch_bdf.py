@@ -151,7 +151,7 @@ class BatchBDF(BatchEngine):
         if not self.conserves:  # the formulas' volume row, linear in V, with the fluxes' sum
             rows = self.volume_rows
             volume = (phi_pred - psi)[:, rows].sum(axis=1) + cc * force[:, rows].sum(axis=1)
-        held, raised = self._evaluate("cases_holding", [systems[q] for q in Q], t_new, y_new, volume)
+        held, raised = self._hold([systems[q] for q in Q], t_new, y_new, volume)
         for i, exc in raised.items():
             failed[int(Q[i])] = f"{type(exc).__name__} at t={c.t[Q[i]]:.6g}: {exc}"
         if held is None:

@@ -16,6 +16,7 @@ import numpy as np
 
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.solver.overflow import TOO_SMALL
+from bendoframe.solver.volume_hold import moved_by_complex_step
 
 NUMERICAL = (ArithmeticError, np.linalg.LinAlgError)
 
@@ -70,8 +71,35 @@ class BatchEngine:
         good = next((p for p in parts if p is not None), None)
         if good is None:
             return None, raised
+        if isinstance(good, np.ndarray):  # a method of one array (cases_masses)
+            return np.concatenate([p if p is not None else np.full_like(good, np.nan) for p in parts]), raised
         filled = [p if p is not None else tuple(np.full_like(g, np.nan) for g in good) for p in parts]
         return tuple(np.concatenate(part) for part in zip(*filled)), raised
+
+    def _hold(self, systems, t: np.ndarray, y: np.ndarray, volume: np.ndarray):
+        """Each case's state with its volume put back, and its masses there, as
+        :meth:`HoldsVolume._restore_volume` alone: the system's closed form
+        (``cases_holding``), or where it has none (it returns ``None`` without raising: a shear
+        jump in spectral-pressure), ``system.volume_coordinate`` moved by one complex step of
+        ``cases_masses`` for all the cases at once. ``(values, {row: the exception})``."""
+        held, raised = self._evaluate("cases_holding", systems, t, y, volume)
+        if held is not None or raised:
+            return held, raised
+        system, k = self.system, self.system.volume_coordinate
+        if k is None:
+            masses, raised = self._evaluate("cases_masses", systems, t, y)
+            return (None if masses is None else (y, masses)), raised
+        if not system.complex_step:
+            raise TypeError(f"{type(system).__name__} gives a batch layout, but holds no volume in closed form and "
+                            "takes no complex step: a batch cannot put its volume back")
+        raised = {}
+
+        def masses(t, yc):
+            values, raised_here = self._evaluate("cases_masses", systems, t, yc)
+            raised.update(raised_here)
+            return values
+
+        return moved_by_complex_step(masses, k, lambda phi: phi[:, self.volume_rows].sum(axis=1), t, y, volume), raised
 
     def _mass_scale(self, c, P, phi) -> np.ndarray:
         """:meth:`BalanceNorms._mass_scale` of each case ``P``: one scale for its balanced rows."""

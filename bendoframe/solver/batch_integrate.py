@@ -42,6 +42,7 @@ from bendoframe.solver.record import Trajectory
 from bendoframe.solver.resolution_control import ResolutionControl
 from bendoframe.solver.settings import RunSettings
 from bendoframe.solver.steppers import NDFStepper
+from bendoframe.solver.volume_hold import held
 
 #: A group that has held fewer cases than its integrator's ``FEWEST`` for this many ticks
 #: hands them over to runs alone.
@@ -319,6 +320,6 @@ def project(system: System, t: float, y: np.ndarray, volume: float) -> np.ndarra
     if not system.conserves_volume:
         return y
     for _ in range(3):
-        y = system.holding(t, y, volume)[0]
+        y = held(system, t, y, volume)
     return y
 

@@ -123,7 +123,7 @@ class BatchRadau(BatchEngine, CaseNewton):
         if not self.conserves:
             volume = volume + h * (forces[:, :, self.volume_rows].sum(axis=2) @ B)
         sub = [systems[q] for q in Q]
-        held, raised = self._evaluate("cases_holding", sub, t_new, y + Z[:, 2], volume)
+        held, raised = self._hold(sub, t_new, y + Z[:, 2], volume)
         for k, exc in raised.items():
             failed[int(Q[k])] = f"{type(exc).__name__} at t={t[k]:.6g}: {exc}"
         if held is None:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from bendoframe.host.manager import Plugins
-from bendoframe.interfaces import Discretiser, Effect
+from bendoframe.interfaces import Discretiser, Effect, PluginConfigError
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.resolution import Resolvable
 from bendoframe.solver.integrate import integrate
@@ -42,12 +42,27 @@ AGREE = 1e-10
 ESTIMATES = 1e-6
 
 
+def _accepts(effects: tuple[Effect, ...], bendability: float) -> bool:
+    try:
+        for effect in effects:
+            effect.check(bendability)
+    except PluginConfigError:
+        return False
+    return True
+
+
 def _systems(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins, resolution: int | None,
              effects: tuple[Effect, ...]):
+    """The scheme built for each of :data:`CASES` that the effects accept (``line-force``, whose
+    lambda shares the sign of nu, takes only the wetting ones): at least two."""
     discretiser = instance(cls, params)
     built = discretiser if resolution is None else discretiser.at(resolution)
+    cases = [case for case in CASES if _accepts(effects, case[0])]
+    assert len(cases) >= 2, (
+        f"expected the effects to accept at least two of the cases (nu, V_hat, x_+(0)) = {CASES}; "
+        f"they accept {cases}")
     return [built.build(reference_model(plugins, effects, bendability=nu, volume=volume, x_plus0=x_plus))
-            for nu, volume, x_plus in CASES]
+            for nu, volume, x_plus in cases]
 
 
 def _states(systems: list[BalanceSystem]) -> tuple[np.ndarray, np.ndarray]:
@@ -78,7 +93,7 @@ def _agree(name: str, together, alone, bound: float = AGREE) -> None:
 
 def check_cases_agree(cls: type[Discretiser], params: dict[str, Any] | None, plugins: Plugins,
                       resolution: int | None, effects: tuple[Effect, ...] = ()) -> None:
-    """Every ``cases_*`` method on three cases of one layout (with ``effects``) equals the
+    """Every ``cases_*`` method on three cases of one layout (those ``effects`` accept) equals the
     loop over their own single-case methods (nothing to check for a scheme evaluated alone:
     no layout)."""
     systems = _systems(cls, params, plugins, resolution, effects)

@@ -10,7 +10,7 @@ from bendoframe_plugins.spectral_pressure.case_rows import RowStrips, row_strips
 
 def dry_values(s, y: np.ndarray, g: RowStrips) -> tuple[np.ndarray, np.ndarray]:
     """(w, w_x, w_xx, w_xxx) at x_- and at x_+ of each row (R, 4) each, where the dry cubics
-    start (eq. S16): :meth:`.strip.StripMaps._dry_values` without shear jumps."""
+    start (eq. S16; past a shear jump where the strips carry one): :meth:`.strip.StripMaps._dry_values`."""
     c0, c1, c2, c3 = g.c.T
     e0, e1, e2, e3 = ((g.length**4)[:, None] * (y[:, : s.N + 1] @ s.cheb.int4_end.T)).T
     i1 = 1.0 / g.length
@@ -19,6 +19,9 @@ def dry_values(s, y: np.ndarray, g: RowStrips) -> tuple[np.ndarray, np.ndarray]:
     c_minus = np.stack([c0, c1 * i1, 2.0 * c2 * i2, 6.0 * c3 * i3], axis=1)
     c_plus = np.stack([c0 + c1 + c2 + c3 + e0, (c1 + 2.0 * c2 + 3.0 * c3 + e1) * i1,
                        (2.0 * c2 + 6.0 * c3 + e2) * i2, (6.0 * c3 + e3) * i3], axis=1)
+    if g.jumps is not None:  # the dry side of each meniscus: w_xxx -/+ the jump (effect_terms.dry_side)
+        c_minus[:, 3] -= g.jumps[:, 0]
+        c_plus[:, 3] += g.jumps[:, 1]
     return c_minus, c_plus
 
 

@@ -6,10 +6,10 @@ maps, the support's rows and the undeformed gap are those of the layout's first 
 ``s`` for every row; the bendability nu enters per row, through the mobility 1 / (3 |nu|)
 (eq. S13) and the wetting law's pressure (eq. S17). Each function is the single-case one of
 :class:`.strip.StripMaps` or :class:`.balances.GalerkinBalances` with a leading row axis, real
-or complex (the Jacobian's complex steps), and no pinned menisci; the effects' body forces
-and meniscus losses where each effect declares ``batched`` and none gives a shear jump (a
-case with others has no layout and is evaluated alone), each row's effects seeing its own
-entry of one :class:`~bendoframe.interfaces.DropState`.
+or complex (the Jacobian's complex steps), and no pinned menisci; the effects' body forces,
+meniscus losses and shear jumps where each effect declares ``batched`` (a case with others
+has no layout and is evaluated alone), each row's effects seeing its own entry of one
+:class:`~bendoframe.interfaces.DropState`.
 """
 
 from __future__ import annotations
@@ -31,24 +31,44 @@ def end_rows(N: int) -> tuple[tuple[int, Side, int, int], ...]:
 
 class RowStrips(NamedTuple):
     """The strip of each row: drop length (R,), h at the quadrature points (R, Q), (h, h_x) at
-    x_- and x_+ (R, 4), the support's cubic (R, 4) and the Galerkin maps of p (R, 2Q + 6)."""
+    x_- and x_+ (R, 4), the support's cubic (R, 4), the Galerkin maps of p (R, 2Q + 6) and,
+    where an effect gives one, the shear jumps [w_xxx] at x_- and x_+ (R, 2)."""
 
     length: np.ndarray
     h: np.ndarray
     ends: np.ndarray
     c: np.ndarray
     mapped: np.ndarray
+    jumps: np.ndarray | None = None
 
 
-def row_strips(s, y: np.ndarray) -> RowStrips:
+def row_strips(s, y: np.ndarray, t=None, bendability: np.ndarray | None = None,
+               initial: np.ndarray | None = None) -> RowStrips:
     """w = l^4 I4[p] + the cubic the support's conditions fix (eq. S16), h = h0 + w, for
-    every row of ``y`` (R, N + 3): :meth:`.strip.StripMaps._gaps` without effects."""
-    N, Q, R = s.N, s.zq.size, y.shape[0]
+    every row of ``y`` (R, N + 3), as :meth:`.strip.StripMaps._gaps`: with a shear jump, the
+    dry cubics start past it (the conditions solved again), the jumps seeing each row's drop
+    as it is without them at its ``t``, ``bendability`` and ``initial`` volume."""
+    N, Q = s.N, s.zq.size
     xm, xp = y[:, N + 1], y[:, N + 2]
     length, systems, drops = s.support.for_rows(xm, xp)
     l4 = length**4
     mapped = y[:, : N + 1] @ s.p_maps.T
     rhs = s.support.rhs - l4[:, None] * (drops @ mapped[:, 2 * Q + 2 :, None])[:, :, 0]
+    g = _strips(s, y, length, systems, rhs, mapped)
+    if s.effects is None or not s.effects.shear:
+        return g
+    state = row_state(s, t, y, g, bendability, initial)
+    jumps = np.stack([np.broadcast_to(j, length.shape) for j in s.effects.jumps(state)], axis=1)
+    minus_rows, plus_rows = s.support.shear_columns(xm, xp)
+    rhs = rhs + np.concatenate([minus_rows * jumps[:, :1], -plus_rows * jumps[:, 1:]], axis=1)
+    return _strips(s, y, length, systems, rhs, mapped)._replace(jumps=jumps)
+
+
+def _strips(s, y: np.ndarray, length, systems, rhs, mapped) -> RowStrips:
+    """The strip of each row for the support's ``rhs``: :meth:`.strip.StripMaps._strip`."""
+    N, Q, R = s.N, s.zq.size, y.shape[0]
+    xm = y[:, N + 1]
+    l4 = length**4
     c = np.linalg.solve(systems, rhs[:, :, None])[:, :, 0]  # one stacked LU for every row
     h = l4[:, None] * mapped[:, :Q] + c @ s.powers.T
     ends = c @ CUBIC_ENDS.T
@@ -91,7 +111,7 @@ def row_balances(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarray
     wetting law's rows (eq. S17), as :meth:`.balances.GalerkinBalances._rows`; ``tested`` is h
     against the tests and frame weights."""
     N, Q = s.N, s.zq.size
-    g = row_strips(s, y)
+    g = row_strips(s, y, t, bendability, initial)
     h = g.h
     tested = h @ s.h_tests
     phi = np.zeros(y.shape, dtype=h.dtype)
@@ -126,7 +146,7 @@ def row_speeds(s, mobility: np.ndarray, y: np.ndarray, g: RowStrips | None = Non
     """(dx_-/dt, dx_+/dt) = q / h at each meniscus, q = -h^3 (p_x - G) / (3 |nu|) (eq. S18),
     less the volume a loss removes there (h dx_-/dt = q + e_-, h dx_+/dt = q - e_+), (R, 2);
     ``t``, ``bendability`` and ``initial`` per row where the effects need them."""
-    g = g if g is not None else row_strips(s, y)
+    g = g if g is not None else row_strips(s, y, t, bendability, initial)
     h = g.ends[:, ::2]
     p_x = (y[:, : s.N + 1] @ s.cheb.diff_end.T) / g.length[:, None]
     q = -mobility[:, None] * h**3 * p_x
@@ -161,7 +181,7 @@ def row_jacobians(s, mobility: np.ndarray, bendability: np.ndarray, t: np.ndarra
     the pressure columns from the strip's affine response to p (a body force left out, as
     there), the menisci's by complex step."""
     N, Q, R = s.N, s.zq.size, y.shape[0]
-    g = row_strips(s, y)
+    g = row_strips(s, y, t, bendability, initial)
     length, systems, drops = s.support.for_rows(y[:, N + 1], y[:, N + 2])
     l4 = length**4
     c_p = np.linalg.solve(systems, -l4[:, None, None] * (drops @ s.cheb.int4_end))  # (R, 4, N + 1)

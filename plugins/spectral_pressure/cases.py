@@ -6,8 +6,8 @@ methods of :class:`~bendoframe.interfaces.balance.BalanceSystem` and
 (:meth:`CaseAxis.batch_layout`: the same degree, support, geometry, wetting law and effects,
 any nu and any drop) share every fixed map, so each evaluation here is one vectorised pass
 over all their rows (:mod:`.case_rows`, :mod:`.case_gaps`); a case with pinning menisci, or
-with an effect that is not ``batched`` or gives a shear jump, has no layout, and its methods
-are the base class's loops over the single-case ones.
+with an effect that is not ``batched``, has no layout, and its methods are the base class's
+loops over the single-case ones.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from collections.abc import Hashable, Sequence
 import numpy as np
 from bendoframe_plugins.spectral_pressure.case_gaps import row_min_gaps
 from bendoframe_plugins.spectral_pressure.case_rows import (
+    RowStrips,
     frames,
     row_balances,
     row_jacobians,
@@ -39,10 +40,8 @@ class CaseAxis:
     def _shared(self) -> bool:
         """True where the rows of several cases can go through one evaluation: no meniscus
         modes (a pinning law's state is per case), and effects only if each declares
-        ``batched`` and none gives a shear jump (which changes each row's end conditions)."""
-        effects = self.effects
-        return self.modes is None and (effects is None or (
-            all(type(e).batched for e in self.model.effects) and not effects.shear))
+        ``batched``."""
+        return self.modes is None and all(type(e).batched for e in self.model.effects)
 
     def batch_layout(self) -> Hashable | None:
         """``(class, degree, support, geometry, wetting law, effects)`` with their parameters:
@@ -67,6 +66,12 @@ class CaseAxis:
         """Each case's initial volume (what an effect's state holds), repeated for its rows."""
         return np.repeat(np.array([s.model.volume for s in systems], dtype=float), per_case)
 
+    def _strips(self, systems: Sequence, y: np.ndarray, t=None) -> RowStrips:
+        """The strip of each case's state (:func:`.case_rows.row_strips`), its shear jumps at
+        ``t`` (at t = 0 where the single case's ``gaps(y)`` does not say)."""
+        t = np.zeros(y.shape[0]) if t is None else np.asarray(t, dtype=float)
+        return row_strips(self, y, t, self._nu(systems)[1], self._initial(systems))
+
     def cases_balances(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
         """``(Phi, G, F)`` of every case's states ``y[b, k]`` at ``t[b, k]`` (eq. S26 tested,
         eq. S17 at the menisci), as ``systems[b].balances``: one pass over the B * K rows."""
@@ -89,16 +94,19 @@ class CaseAxis:
         """Phi of each case: the tested masses (and zeros in the wetting law's rows)."""
         if not self._shared():
             return super().cases_masses(systems, t, y)
-        g = row_strips(self, y)
+        g = self._strips(systems, y, t)
         phi = np.zeros(y.shape, dtype=g.h.dtype)
         phi[:, : self.N + 1] = g.length[:, None] * (g.h @ self.test)
         return phi
 
     def cases_holding(self, systems: Sequence, t: np.ndarray, y: np.ndarray, volume: np.ndarray):
         """Each case's pressures shifted by one constant so that its drop holds ``volume[b]``
-        (exact: h is affine in p at fixed menisci), and its masses there, as ``systems[b].holding``."""
+        (exact: h is affine in p at fixed menisci), and its masses there, as ``systems[b].holding``;
+        ``None`` with a shear jump, as there."""
         if not self._shared():
             return super().cases_holding(systems, t, y, volume)
+        if self.effects is not None and self.effects.shear:
+            return None
         N, Q, B = self.N, self.zq.size, y.shape[0]
         g = row_strips(self, y)
         length, matrices, drops = self.support.for_rows(y[:, N + 1], y[:, N + 2])
@@ -118,7 +126,8 @@ class CaseAxis:
         """The narrowest half-gap of each case and where it is (:mod:`.case_gaps`)."""
         if not self._shared():
             return super().cases_min_gaps(systems, y)
-        return row_min_gaps(self, np.asarray(y, dtype=float))
+        y = np.asarray(y, dtype=float)
+        return row_min_gaps(self, y, self._strips(systems, y))
 
     def cases_speeds(self, systems: Sequence, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """(dx_-/dt, dx_+/dt) of each case (eq. S18), (B, 2)."""
@@ -132,7 +141,7 @@ class CaseAxis:
         """The drop volume of each case, l int h dz by the quadrature."""
         if not self._shared():
             return super().cases_volumes(systems, y)
-        g = row_strips(self, np.asarray(y, dtype=float))
+        g = self._strips(systems, np.asarray(y, dtype=float))
         return g.length * (g.h @ self.wq)
 
     def cases_spatial_errors(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
@@ -156,10 +165,13 @@ class CaseAxis:
         y_low = np.concatenate([y[:, : N + 1] @ carry_map(N, lower.N).T, y[:, N + 1 :]], axis=1)
         mobility, bendability = self._nu(systems)
         rows = (np.asarray(t, dtype=float), bendability, self._initial(systems))
-        here_strips, there_strips = row_strips(self, y), row_strips(lower, y_low)
+        here_strips, there_strips = row_strips(self, y, *rows), row_strips(lower, y_low, *rows)
         here = row_speeds(self, mobility, y, here_strips, *rows)
         there = row_speeds(lower, mobility, y_low, there_strips, *rows)
         speed = np.maximum(np.abs(here).max(axis=1), np.finfo(float).tiny)
+        if self.effects is not None and self.effects.shear:  # the gaps as ``min_gap(y)`` sees them: at t = 0
+            rows = (np.zeros(B), *rows[1:])
+            here_strips, there_strips = row_strips(self, y, *rows), row_strips(lower, y_low, *rows)
         gap, gap_low = row_min_gaps(self, y, here_strips)[0], row_min_gaps(lower, y_low, there_strips)[0]
         rates = np.where(plateau, 0.0, factor * np.abs(here - there).max(axis=1) / speed)
         gaps = np.where(plateau, 0.0, factor * np.abs(gap - gap_low) / np.abs(gap))

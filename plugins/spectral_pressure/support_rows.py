@@ -80,10 +80,12 @@ class SupportRows:
 
     def shear_columns(self, x_minus, x_plus) -> tuple[np.ndarray, np.ndarray]:
         """The rows' coefficients on w_xxx at each meniscus, (rows 0-1, rows 2-3): how a jump
-        in the shear force there (a line force) enters the conditions."""
+        in the shear force there (a line force) enters the conditions; (R, 2) each for the
+        menisci of R rows."""
         P = self._polynomial[:, :, 3]
         return _powers(-x_minus) @ P[:, :2], _powers(1.0 - x_plus) @ P[:, 2:]
 
 
 def _powers(d) -> np.ndarray:
-    return np.array([1.0, d, d * d, d * d * d])
+    """(1, d, d^2, d^3), along a last axis where ``d`` is an array (the rows of a batch)."""
+    return np.stack([np.ones_like(d), d, d * d, d * d * d], axis=-1)

@@ -12,7 +12,7 @@
 (``run_scenes(batch=1)``) and together (``batch=64``) in turn in this process, on one core: the
 CPU time of each (medians over the rounds), their ratio, the largest difference of t_0.7 and
 of the step counts between the two, and where a batched pass spends its time (cProfile);
-``--effect`` runs them with a batched effect (``EFFECTS``: a tilt, or evaporation).
+``--effect`` runs them with a batched effect (``EFFECTS``: a tilt, evaporation, or the line force).
 ``fig4`` and ``sweep``: the wall time of ``bendoframe figure fig4`` and of ``bendoframe sweep``
 over a grid of the map, ``-j 2``, with ``--batch 64`` and ``--batch 1``, each from an empty
 work directory. ``bdf``: batches of 2, 6, 10 and 64 runs at a fit's setting (the BDF at
@@ -30,6 +30,7 @@ import argparse
 import cProfile
 import io
 import json
+import math
 import pstats
 import shutil
 import statistics
@@ -45,16 +46,18 @@ import bendoframe as bf
 from bendoframe.scenes.runner import run_scenes
 from bendoframe.studies.figures.fig4 import FULL, X
 
-#: The effects of ``map --effect``: a tilt (Bo = 0.5, beta = 10 degrees), evaporation (E = 0.05).
-EFFECTS = {"inclination": {"name": "inclination", "bond": 0.5, "angle": 10.0},
-           "evaporation": {"name": "evaporation", "rate": 0.05}}
+#: The effects of ``map --effect`` at each nu: a tilt (Bo = 0.5, beta = 10 degrees), evaporation
+#: (E = 0.05), the meniscus line force (lambda = 0.03, with the sign of nu as tan(theta) has).
+EFFECTS = {"inclination": lambda nu: {"name": "inclination", "bond": 0.5, "angle": 10.0},
+           "evaporation": lambda nu: {"name": "evaporation", "rate": 0.05},
+           "line-force": lambda nu: {"name": "line-force", "ratio": math.copysign(0.03, nu)}}
 
 
 def map_scenes(count: int, effect: str | None = None) -> list[bf.Scene]:
     """The first ``count`` cases of fig. 4's map, at the default setting (with ``EFFECTS[effect]``)."""
     pairs = [(nu, V) for nu in FULL["nus"] for V in FULL["volumes"]][:count]
-    effects = [EFFECTS[effect]] if effect else []
-    return [bf.validate({"drop": {"volume": V, "x_plus": X}, "physics": {"bendability": nu, "effects": effects},
+    return [bf.validate({"drop": {"volume": V, "x_plus": X},
+                         "physics": {"bendability": nu, "effects": [EFFECTS[effect](nu)] if effect else []},
                          "run": {"t_end": 1000.0, "profiles": 0}}) for nu, V in pairs]
 
 
@@ -87,7 +90,7 @@ def bench_map(args) -> list[str]:
     a, b = statistics.median(alone), statistics.median(together)
     steps = sum(r.stats["steps"] for r in batched)
     return [
-        (f"{args.cases} cases of the paper's map{' with ' + str(EFFECTS[args.effect]) if args.effect else ''}, "
+        (f"{args.cases} cases of the paper's map{' with ' + str(EFFECTS[args.effect](1.0)) if args.effect else ''}, "
          f"{steps} accepted steps in all; CPU s per round: "
         f"one at a time {', '.join(f'{v:.3f}' for v in alone)}; batch {', '.join(f'{v:.3f}' for v in together)}"),
         f"one at a time: {a:.3f} s CPU ({a / args.cases * 1e3:.2f} ms per case)",

@@ -25,6 +25,7 @@ import dataclasses
 import numpy as np
 import pytest
 from bendoframe_plugins.equal_angles import EqualAngles
+from bendoframe_plugins.line_force import LineForce
 from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
 from hypothesis import given
 from hypothesis import strategies as st
@@ -291,14 +292,29 @@ def test_a_law_that_takes_one_nu_is_called_case_by_case(rng):
         _close(batched, looped, first.N)
 
 
-@pytest.mark.parametrize("extra", [
-    {"physics": {"effects": [{"name": "line-force", "ratio": 0.01}]}},  # a shear jump: not carried by the rows
-    {"physics": {"wetting": {"name": "hysteresis", "theta_advancing": 40.0, "theta_receding": 30.0, "theta_ref": 35.0}}},
-], ids=["effect", "pinning"])
-def test_effects_and_pinning_laws_are_evaluated_alone(extra, rng):
-    """A shear jump (``line-force``) and a pinning law: no layout, and the ``cases_*`` methods
-    are the loops over the single-case ones."""
-    systems = [_system(_scene(nu, 0.3, 0.7, **extra)) for nu in (5.0, 2.0)]
+class _OneRowAtATime(LineForce):
+    """The line force as an effect that does not declare ``batched``."""
+
+    name = "one-row-at-a-time"
+    batched = False
+
+
+def _unbatched_effect(nu: float) -> SpectralPressureSystem:
+    base = _system(_scene(nu, 0.3, 0.7, physics={"effects": [{"name": "line-force", "ratio": 0.01}]}))
+    effects = (_OneRowAtATime(base.model.effects[0].params),)
+    return SpectralPressureSystem(dataclasses.replace(base.model, effects=effects), base.N)
+
+
+def _pinning(nu: float) -> SpectralPressureSystem:
+    return _system(_scene(nu, 0.3, 0.7, physics={"wetting": {
+        "name": "hysteresis", "theta_advancing": 40.0, "theta_receding": 30.0, "theta_ref": 35.0}}))
+
+
+@pytest.mark.parametrize("make", [_unbatched_effect, _pinning], ids=["effect", "pinning"])
+def test_unbatched_effects_and_pinning_laws_are_evaluated_alone(make, rng):
+    """An effect that does not declare ``batched`` and a pinning law: no layout, and the
+    ``cases_*`` methods are the loops over the single-case ones."""
+    systems = [make(nu) for nu in (5.0, 2.0)]
     first = systems[0]
     assert first.batch_layout() is None
     y = np.array([s.y0 for s in systems])

@@ -373,8 +373,20 @@ def test_runs_with_a_batched_loss_and_its_event_run_together_as_alone():
     assert all(r.status == bf.Status.EVAPORATED for r in results)
 
 
-def test_a_shear_jump_leaves_a_case_alone():
-    """A shear jump changes each case's end conditions, which the rows do not carry: no layout."""
-    scene = bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
-                         "physics": {"bendability": 5.0, "effects": [{"name": "line-force", "ratio": 0.01}]}})
-    assert build_system(scene, build_model(scene)).batch_layout() is None
+def _pulled(nu, numerics=None):
+    ratio = float(np.copysign(0.03, nu))  # lambda = H0 tan(theta) / L shares the sign of nu
+    return bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
+                        "physics": {"bendability": nu, "effects": [{"name": "line-force", "ratio": ratio}]},
+                        "numerics": numerics or {}, "run": {"profiles": 0}})
+
+
+def test_runs_with_a_batched_shear_jump_run_together_as_alone():
+    """``line-force`` declares ``batched``: each row's dry cubics start past its own jump
+    -nu lambda (the support's conditions solved again per row), and since the jump enters the
+    strip, the volume is put back by moving x_- with one complex step for all the cases at
+    once, as alone (no closed-form pressure shift). Radau with changes of degree, and the BDF."""
+    radau = [_pulled(nu) for nu in (5.0, 6.0, 1.0, -2.0, -3.0, 8.0)]  # two layouts: lambda has the sign of nu
+    results = _compare(radau)
+    assert all(r.status in (bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH) for r in results)
+    assert sum(len(r.transitions) for r in results) > 0
+    _compare([_pulled(nu, FIT_BDF) for nu in np.linspace(3.0, 7.0, BatchBDF.FEWEST + 1)])
