@@ -13,6 +13,7 @@ import bendoframe as bf
 from bendoframe.host.manager import default_plugins
 from bendoframe.studies.fit import model_track
 from bendoframe.studies.fit.fit_track import fit_track, make_model
+from bendoframe.studies.fit.least_squares import JOINED, _repeats, fit
 from bendoframe.studies.fit.model_track import fit_mapping
 from bendoframe.studies.fit.synthetic import synthetic_track
 from bendoframe.studies.fit.workers import Workers
@@ -107,3 +108,21 @@ def test_the_posterior_on_two_workers_is_the_chain_of_one(rng):
         shared = sample_fit(fitted, workers, steps=12, burn=2, walkers=4)
     # the same seed and the same runs (each worker's is the same deterministic computation)
     np.testing.assert_array_equal(shared.samples, here.samples)
+
+
+def test_the_best_fit_is_the_earliest_starts_whether_the_starts_ran_in_turn_or_side_by_side():
+    """In turn, the second start stops where the first ended; side by side (one worker
+    each) it runs to its own end, a hair from the first's (within the search's XTOL) and on
+    this track a hair lower (by 3.5e-10 in the cost). Either way the earliest start's
+    fit is the best, so one worker and two give the same fit."""
+    track = synthetic_track(mapping(), TIMES, t0=0.0, noise=0.002, rng=np.random.default_rng(1))
+    model = make_model(track, mapping(bendability=4.0), [("physics.bendability", 1.0, 20.0),
+                                                          ("drop.volume", 0.1, 0.55)], PLUGINS)
+    in_turn_best, in_turn = fit(model, Workers(1))
+    with Workers(2) as workers:
+        side_best, side = fit(model, workers)
+    assert in_turn[1].message == JOINED and side[1].message != JOINED
+    assert side[1].cost < side[0].cost  # the lower cost is not what makes a fit the best here
+    assert _repeats(model, side[1], side[:1])  # found the same minimum, by the rule the search stops by
+    np.testing.assert_array_equal(side[0].x, in_turn[0].x)  # the first start: the same runs either way
+    np.testing.assert_array_equal(side_best.x, in_turn_best.x)

@@ -71,6 +71,8 @@ class LocalFit:
     ok: bool = True  # false if the fit ended on a failed run or an invalid scene
     #: the model at ``x`` (kept, so a fit run in a pool worker is not run again here)
     prediction: Prediction | None = None
+    #: the search's last Jacobian, in its coordinates u of the free parameters
+    jacobian: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,9 @@ class _Task:
 
 def _bounds(model: ModelTrack) -> tuple[np.ndarray, np.ndarray]:
     return np.array([p.lower for p in model.free]), np.array([p.upper for p in model.free])
+
+
+JOINED = "reached the minimum of an earlier start"
 
 
 class _Joined(Exception):
@@ -155,11 +160,24 @@ def solve(task: _Task, workers: Workers | None = None, known: tuple[LocalFit, ..
         )
         u_end, message = sol.x, sol.message
     except _Joined as joined:
-        u_end, message = joined.args[0], "reached the minimum of an earlier start"
+        u_end, message = joined.args[0], JOINED
     prediction = model.predict(values(u_end))  # remembered: no new run
     r = model.residuals_of(prediction)
     return LocalFit(values(u_end), 0.5 * float(r @ r), evaluations[0], base, message, prediction.ok,
-                    prediction)
+                    prediction, last.get("J"))
+
+
+def _repeats(model: ModelTrack, later: LocalFit, earlier: list[LocalFit]) -> bool:
+    """Whether ``later`` (all parameters free) ended at the minimum of an ``earlier`` start:
+    it stopped there, or, run beside them, its last Jacobian's linear model puts its end
+    within ``JOIN`` of one's (the rule a search that follows them stops by)."""
+    if later.message == JOINED:
+        return True
+    if later.jacobian is None:
+        return False
+    to_u = search_coordinates(model, list(range(model.n_free)))[1]
+    dof = max(model.data().size - model.n_free, 1)
+    return any(_near(later.jacobian, to_u(later.x) - to_u(f.x), 2.0 * f.cost / dof) for f in earlier if f.ok)
 
 
 def grid_starts(model: ModelTrack, levels: int = 3, limit: int = 27, seed: int = 0) -> list[np.ndarray]:
@@ -196,7 +214,9 @@ def fit(
     """The best of ``starts`` trust-region fits begun at the best points of a coarse grid.
 
     Returns the best fit and every fit (for the report: starts that ended elsewhere show a
-    cost surface with more than one minimum).
+    cost surface with more than one minimum). Of the fits at one minimum, the earliest start's
+    is the best (:func:`_repeats`), so the best fit is the same whether the starts ran one
+    after another (each later one stopping where an earlier one ended) or side by side.
     """
     if loss not in _LOSSES:
         raise ValueError(f"loss must be one of {', '.join(_LOSSES)}")
@@ -220,5 +240,6 @@ def fit(
         fits = []
         for task in tasks:
             fits.append(solve(task, workers if workers.jobs > 1 else None, tuple(fits)))
-    best = min(fits, key=lambda f: f.cost)
+    distinct = [f for k, f in enumerate(fits) if not _repeats(model, f, fits[:k])]
+    best = min(distinct, key=lambda f: f.cost)
     return best, fits
