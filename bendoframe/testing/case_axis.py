@@ -36,10 +36,13 @@ CASES = ((5.0, 0.3, 0.7), (-2.0, 0.2, 0.6), (12.0, 0.4, 0.65))
 AGREE = 1e-10
 #: The same for the spatial-error estimates, which are ratios of a scheme's smallest terms
 #: (spectral-pressure's: of its pressure's last Chebyshev coefficients), each carrying the
-#: round-off of the largest, and sink to it as the degree grows: spectral-pressure measured
-#: 2.8e-9 at degree 8 (where the kit builds it), 1e-8 at 48, 3.8e-7 at 96. An estimate only
-#: chooses a resolution, and a wrong case or row moves it by order one.
-ESTIMATES = 1e-6
+#: round-off of the largest, about N eps of it: just above the plateau that ends the ratios
+#: (1e3 eps of the largest), that round-off is ~1e-2 of the coefficient, and two correct
+#: passes that order their sums differently give ratios that far apart. Measured: 2.8e-9 at
+#: degree 8 on these cases, 2.9e-6 on a wetting case at degree 12 whose coefficients fall to
+#: 1e-12 of the largest. An estimate only chooses a resolution, and a wrong case or row moves
+#: it by order one: 5e-2 of the largest estimate tells them apart.
+ESTIMATES = 5e-2
 
 
 def _accepts(effects: tuple[Effect, ...], bendability: float) -> bool:
@@ -96,13 +99,20 @@ def check_cases_agree(cls: type[Discretiser], params: dict[str, Any] | None, plu
     """Every ``cases_*`` method on three cases of one layout (those ``effects`` accept) equals the
     loop over their own single-case methods (nothing to check for a scheme evaluated alone:
     no layout)."""
-    systems = _systems(cls, params, plugins, resolution, effects)
+    check_systems_agree(_systems(cls, params, plugins, resolution, effects))
+
+
+def check_systems_agree(systems: list) -> None:
+    """Every ``cases_*`` method on ``systems`` (cases that share a layout: built to differ in
+    nu, V_hat, x_+(0) or their plugins' parameters), at each one's initial state and its state
+    after a short run, equals the loop over their own single-case methods."""
     first = systems[0]
     if not isinstance(first, BalanceSystem) or first.batch_layout() is None:
         return
     layouts = [s.batch_layout() for s in systems]
     assert all(key == layouts[0] for key in layouts), (
-        f"expected cases that differ only in nu, V_hat and x_+(0) to share a batch_layout(); got {layouts}")
+        f"expected cases that differ only in nu, V_hat, x_+(0) and plugin parameters to share a batch_layout(); "
+        f"got {layouts}")
     t, y = _states(systems)
     K, n = y.shape[1:]
     flat_t, flat_y = t.reshape(-1), y.reshape(-1, n)

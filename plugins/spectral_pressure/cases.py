@@ -31,6 +31,7 @@ from bendoframe_plugins.spectral_pressure.resolution import (
     STEP_DOWN,
     carry_map,
 )
+from bendoframe_plugins.spectral_pressure.row_plugins import RowCases
 
 
 class CaseAxis:
@@ -44,33 +45,23 @@ class CaseAxis:
         return self.modes is None and all(type(e).batched for e in self.model.effects)
 
     def batch_layout(self) -> Hashable | None:
-        """``(class, degree, support, geometry, wetting law, effects)`` with their parameters:
-        what the cases evaluated together share; ``None`` with a pinning law, an effect the
-        rows do not carry (:meth:`_shared`), or a law whose ``pressures`` takes one nu for
-        all rows (not ``batched``)."""
+        """``(class, degree, support, geometry, wetting law's class, effects' classes)``: what
+        the cases evaluated together share, the support and geometry with their parameters
+        (they fix the maps), the law and the effects without theirs (each row evaluates its
+        own case's: :class:`.row_plugins.RowCases`); ``None`` with a pinning law, an effect
+        the rows do not carry (:meth:`_shared`), or a law whose ``pressures`` takes one nu
+        for all rows (not ``batched``)."""
         model = self.model
         if not self._shared() or not type(model.wetting).batched:
             return None
-        return (type(self), self.N, repr(model.support), repr(model.geometry), repr(model.wetting),
-                tuple(repr(e) for e in model.effects))
-
-    @staticmethod
-    def _nu(systems: Sequence, per_case: int = 1) -> tuple[np.ndarray, np.ndarray]:
-        """The mobility 1 / (3 |nu|) (eq. S13) and nu of each case, repeated for its rows."""
-        mobility = np.array([s.mobility for s in systems], dtype=float)
-        bendability = np.array([s.model.bendability for s in systems], dtype=float)
-        return np.repeat(mobility, per_case), np.repeat(bendability, per_case)
-
-    @staticmethod
-    def _initial(systems: Sequence, per_case: int = 1) -> np.ndarray:
-        """Each case's initial volume (what an effect's state holds), repeated for its rows."""
-        return np.repeat(np.array([s.model.volume for s in systems], dtype=float), per_case)
+        return (type(self), self.N, repr(model.support), repr(model.geometry), type(model.wetting),
+                tuple(type(e) for e in model.effects))
 
     def _strips(self, systems: Sequence, y: np.ndarray, t=None) -> RowStrips:
         """The strip of each case's state (:func:`.case_rows.row_strips`), its shear jumps at
         ``t`` (at t = 0 where the single case's ``gaps(y)`` does not say)."""
         t = np.zeros(y.shape[0]) if t is None else np.asarray(t, dtype=float)
-        return row_strips(self, y, t, self._nu(systems)[1], self._initial(systems))
+        return row_strips(self, y, t, RowCases.of(systems))
 
     def cases_balances(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
         """``(Phi, G, F)`` of every case's states ``y[b, k]`` at ``t[b, k]`` (eq. S26 tested,
@@ -78,17 +69,15 @@ class CaseAxis:
         if not self._shared():
             return super().cases_balances(systems, t, y)
         B, K, n = y.shape
-        mobility, bendability = self._nu(systems, K)
-        phi, force, _, tested = row_balances(self, mobility, bendability, np.asarray(t, dtype=float).reshape(B * K),
-                                             y.reshape(B * K, n), K, self._initial(systems, K))
+        phi, force, _, tested = row_balances(self, RowCases.of(systems, K), np.asarray(t, dtype=float).reshape(B * K),
+                                             y.reshape(B * K, n))
         return phi.reshape(B, K, n), frames(self, tested).reshape(B, K, n, n), force.reshape(B, K, n)
 
     def cases_jacobians(self, systems: Sequence, t: np.ndarray, y: np.ndarray):
         """``(dPhi/dy, dF/dy)`` of each case, as ``systems[b].balance_jacobian``."""
         if not self._shared():
             return super().cases_jacobians(systems, t, y)
-        mobility, bendability = self._nu(systems)
-        return row_jacobians(self, mobility, bendability, np.asarray(t, dtype=float), y, self._initial(systems))
+        return row_jacobians(self, RowCases.of(systems), np.asarray(t, dtype=float), y)
 
     def cases_masses(self, systems: Sequence, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Phi of each case: the tested masses (and zeros in the wetting law's rows)."""
@@ -133,9 +122,7 @@ class CaseAxis:
         """(dx_-/dt, dx_+/dt) of each case (eq. S18), (B, 2)."""
         if not self._shared():
             return super().cases_speeds(systems, t, y)
-        mobility, bendability = self._nu(systems)
-        return row_speeds(self, mobility, np.asarray(y, dtype=float), None, np.asarray(t, dtype=float), bendability,
-                          self._initial(systems))
+        return row_speeds(self, RowCases.of(systems), np.asarray(y, dtype=float), None, np.asarray(t, dtype=float))
 
     def cases_volumes(self, systems: Sequence, y: np.ndarray) -> np.ndarray:
         """The drop volume of each case, l int h dz by the quadrature."""
@@ -163,15 +150,13 @@ class CaseAxis:
         factor = q / (1.0 - q)
         lower = self._companion(N - STEP_DOWN)
         y_low = np.concatenate([y[:, : N + 1] @ carry_map(N, lower.N).T, y[:, N + 1 :]], axis=1)
-        mobility, bendability = self._nu(systems)
-        rows = (np.asarray(t, dtype=float), bendability, self._initial(systems))
-        here_strips, there_strips = row_strips(self, y, *rows), row_strips(lower, y_low, *rows)
-        here = row_speeds(self, mobility, y, here_strips, *rows)
-        there = row_speeds(lower, mobility, y_low, there_strips, *rows)
+        cases, t = RowCases.of(systems), np.asarray(t, dtype=float)
+        here_strips, there_strips = row_strips(self, y, t, cases), row_strips(lower, y_low, t, cases)
+        here = row_speeds(self, cases, y, here_strips, t)
+        there = row_speeds(lower, cases, y_low, there_strips, t)
         speed = np.maximum(np.abs(here).max(axis=1), np.finfo(float).tiny)
         if self.effects is not None and self.effects.shear:  # the gaps as ``min_gap(y)`` sees them: at t = 0
-            rows = (np.zeros(B), *rows[1:])
-            here_strips, there_strips = row_strips(self, y, *rows), row_strips(lower, y_low, *rows)
+            here_strips, there_strips = row_strips(self, y, np.zeros(B), cases), row_strips(lower, y_low, np.zeros(B), cases)
         gap, gap_low = row_min_gaps(self, y, here_strips)[0], row_min_gaps(lower, y_low, there_strips)[0]
         rates = np.where(plateau, 0.0, factor * np.abs(here - there).max(axis=1) / speed)
         gaps = np.where(plateau, 0.0, factor * np.abs(gap - gap_low) / np.abs(gap))

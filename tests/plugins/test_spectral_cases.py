@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from bendoframe_plugins.equal_angles import EqualAngles
 from bendoframe_plugins.line_force import LineForce
+from bendoframe_plugins.spectral_pressure.row_plugins import RowCases
 from bendoframe_plugins.spectral_pressure.system import SpectralPressureSystem
 from hypothesis import given
 from hypothesis import strategies as st
@@ -35,6 +36,7 @@ from bendoframe.interfaces import Observer
 from bendoframe.interfaces.balance import BalanceSystem
 from bendoframe.interfaces.resolution import Resolvable
 from bendoframe.scenes.runner import build_model, build_system
+from bendoframe.testing.case_axis import check_systems_agree
 
 ROUND_OFF = 4e-14  # per unit of degree, relative to each array's largest entry (module docstring)
 STAGES = 3  # states per case, as the three stages of a Radau IIA step
@@ -353,3 +355,29 @@ def test_any_physical_state_agrees(nu, volume, stretch, degree, seed):
     _speeds_close(systems, t, y)
     _gaps_close(systems, y)
 
+
+
+#: Three cases of one layout, each with its own parameters of the law or the effects: the
+#: first and the third alike, so their rows form one group (not contiguous) and the second's
+#: another. All wetting, as line-force's lambda must share the sign of nu.
+OWN_PARAMETERS = {
+    "angles": [{"wetting": {"name": "unequal-angles", "theta_minus": a, "theta_plus": b, "theta_ref": 35.0}}
+               for a, b in ((30.0, 40.0), (45.0, 25.0), (30.0, 40.0))],
+    "tilt": [{"effects": [{"name": "inclination", "bond": bond, "angle": 10.0}]} for bond in (0.2, 0.6, 0.2)],
+    "loss-and-line-force": [{"effects": [{"name": "evaporation", "rate": rate}, {"name": "line-force", "ratio": lam}]}
+                            for rate, lam in ((0.1, 0.01), (0.3, 0.03), (0.1, 0.01))],
+}
+
+
+@pytest.mark.parametrize("name", list(OWN_PARAMETERS))
+def test_cases_with_their_own_plugin_parameters_share_a_layout_and_equal_the_loop(name):
+    """The layout holds the law's and the effects' classes, not their parameters, and each
+    row evaluates its own case's plugins: every ``cases_*`` method equals the loop over the
+    cases' single-case ones (the kit's check, to 1e-10 of each array's largest entry)."""
+    cases = ((5.0, 0.3, 0.7), (8.0, 0.2, 0.6), (3.0, 0.4, 0.75))
+    systems = [_system(_scene(nu, volume, x_plus, physics=physics))
+               for (nu, volume, x_plus), physics in zip(cases, OWN_PARAMETERS[name])]
+    assert systems[0].batch_layout() is not None
+    assert len({s.batch_layout() for s in systems}) == 1
+    assert len(RowCases.of(systems).groups) == 2
+    check_systems_agree(systems)

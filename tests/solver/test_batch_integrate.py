@@ -23,6 +23,7 @@ from bendoframe.interfaces import Observer
 from bendoframe.scenes.runner import build_model, build_system, resolution_control, run_settings
 from bendoframe.solver.batch_bdf import BatchBDF
 from bendoframe.solver.batch_integrate import integrate_batch, shares
+from bendoframe.solver.batch_radau import BatchRadau
 from bendoframe.solver.integrate import integrate
 
 #: the path as a function of time, held to ten times the scene's rtol (the integrators' global
@@ -390,3 +391,21 @@ def test_runs_with_a_batched_shear_jump_run_together_as_alone():
     assert all(r.status in (bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH) for r in results)
     assert sum(len(r.transitions) for r in results) > 0
     _compare([_pulled(nu, FIT_BDF) for nu in np.linspace(3.0, 7.0, BatchBDF.FEWEST + 1)])
+
+
+def test_cases_with_their_own_plugin_parameters_run_together_as_alone(monkeypatch):
+    """A sweep over a tilt and a contact angle is one layout: each case's rows evaluate its
+    own law and effect, and the cases advance together (ticks with more cases than any one
+    parameter set has), each with the work counts and path of its run alone."""
+    ticks: list[int] = []
+    step = BatchRadau.step
+    monkeypatch.setattr(BatchRadau, "step", lambda self, rows, systems: ticks.append(len(rows)) or step(self, rows, systems))
+    scenes = [bf.validate({"drop": {"volume": 0.3, "x_plus": 0.7},
+                           "physics": {"bendability": nu, "effects": [{"name": "inclination", "bond": bond, "angle": 10.0}],
+                                       "wetting": {"name": "unequal-angles", "theta_minus": theta, "theta_plus": 35.0,
+                                                   "theta_ref": 35.0}},
+                           "run": {"profiles": 0}})
+              for nu in (5.0, 6.0) for bond, theta in ((0.2, 30.0), (0.5, 35.0), (0.8, 40.0))]
+    results = _compare(scenes)
+    assert all(r.status == bf.Status.REACHED_X1 for r in results)
+    assert max(ticks) > 2  # each parameter set has two cases
