@@ -5,7 +5,8 @@ at its ends and at the turning points inside its stretch of the strip."""
 from __future__ import annotations
 
 import numpy as np
-from bendoframe_plugins.spectral_pressure.case_rows import RowStrips, row_strips
+from bendoframe_plugins.spectral_pressure.case_rows import RowStrips
+from bendoframe_plugins.spectral_pressure.row_plugins import RowCases
 
 
 def dry_values(s, y: np.ndarray, g: RowStrips) -> tuple[np.ndarray, np.ndarray]:
@@ -40,10 +41,10 @@ def quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray):
     return np.where(real, np.stack([first, second], axis=-1), 0.0), real
 
 
-def row_min_gaps(s, y: np.ndarray, g: RowStrips | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(h, x) at the smallest gap of each row of ``y`` (real states), two arrays (R,)."""
+def row_min_gaps(s, y: np.ndarray, g: RowStrips, cases: RowCases) -> tuple[np.ndarray, np.ndarray]:
+    """(h, x) at the smallest gap of each row of ``y`` (real states, their strips ``g``), two
+    arrays (R,)."""
     N, R = s.N, y.shape[0]
-    g = g if g is not None else row_strips(s, y)
     xm, xp = y[:, N + 1], y[:, N + 2]
     i = np.argmin(g.h, axis=1)
     drop_h = np.stack([g.h[np.arange(R), i], g.ends[:, 0], g.ends[:, 2]], axis=1)
@@ -57,7 +58,7 @@ def row_min_gaps(s, y: np.ndarray, g: RowStrips | None = None) -> tuple[np.ndarr
     inside = (np.concatenate([np.ones((R, 2, 2), dtype=bool), real], axis=2)
               & (a[:, :, None] <= xs) & (xs <= b[:, :, None]))
     xs = np.where(inside, xs, x0[:, :, None])  # outside its stretch: a finite stand-in, discarded
-    h0 = s._h0_value if s.parallel else s._h0(xs.ravel()).reshape(R, 2, 4)
+    h0 = s._h0_value if s.parallel else cases.h0(xs.reshape(R, 8)).reshape(R, 2, 4)
     d = xs - x0[:, :, None]
     c0, c1, c2, c3 = (cm[:, :, k, None] for k in range(4))
     dry_h = np.where(inside, h0 + c0 + d * (c1 + d * (c2 / 2.0 + d * c3 / 6.0)), np.inf)

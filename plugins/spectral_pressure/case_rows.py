@@ -44,27 +44,28 @@ class RowStrips(NamedTuple):
     jumps: np.ndarray | None = None
 
 
-def row_strips(s, y: np.ndarray, t=None, cases: RowCases | None = None) -> RowStrips:
-    """w = l^4 I4[p] + the cubic the support's conditions fix (eq. S16), h = h0 + w, for
-    every row of ``y`` (R, N + 3), as :meth:`.strip.StripMaps._gaps`: with a shear jump, the
-    dry cubics start past it (the conditions solved again), the jumps of each row's effects
-    (``cases``) seeing its drop as it is without them at its ``t``."""
+def row_strips(s, y: np.ndarray, t, cases: RowCases) -> RowStrips:
+    """w = l^4 I4[p] + the cubic the support's conditions fix (eq. S16), h = h0 + w (each
+    row's own h0: ``cases``), for every row of ``y`` (R, N + 3), as
+    :meth:`.strip.StripMaps._gaps`: with a shear jump, the dry cubics start past it (the
+    conditions solved again), the jumps of each row's effects seeing its drop as it is
+    without them at its ``t``."""
     N, Q = s.N, s.zq.size
     xm, xp = y[:, N + 1], y[:, N + 2]
     length, systems, drops = s.support.for_rows(xm, xp)
     l4 = length**4
     mapped = y[:, : N + 1] @ s.p_maps.T
     rhs = s.support.rhs - l4[:, None] * (drops @ mapped[:, 2 * Q + 2 :, None])[:, :, 0]
-    g = _strips(s, y, length, systems, rhs, mapped)
+    g = _strips(s, y, length, systems, rhs, mapped, cases)
     if s.effects is None or not s.effects.shear:
         return g
     jumps = np.stack([np.broadcast_to(j, length.shape) for j in cases.jumps(row_state(s, t, y, g, cases))], axis=1)
     minus_rows, plus_rows = s.support.shear_columns(xm, xp)
     rhs = rhs + np.concatenate([minus_rows * jumps[:, :1], -plus_rows * jumps[:, 1:]], axis=1)
-    return _strips(s, y, length, systems, rhs, mapped)._replace(jumps=jumps)
+    return _strips(s, y, length, systems, rhs, mapped, cases)._replace(jumps=jumps)
 
 
-def _strips(s, y: np.ndarray, length, systems, rhs, mapped) -> RowStrips:
+def _strips(s, y: np.ndarray, length, systems, rhs, mapped, cases: RowCases) -> RowStrips:
     """The strip of each row for the support's ``rhs``: :meth:`.strip.StripMaps._strip`."""
     N, Q, R = s.N, s.zq.size, y.shape[0]
     xm = y[:, N + 1]
@@ -77,9 +78,9 @@ def _strips(s, y: np.ndarray, length, systems, rhs, mapped) -> RowStrips:
     if s.parallel:
         return RowStrips(length, h + s._h0_value, ends + s._h0_ends, c, mapped)
     x = xm[:, None] + length[:, None] * s.zq
-    at = np.stack([xm, xm + length], axis=1).ravel()  # as the single case: x_+ = x_- + l
-    h = h + s._h0(x.ravel()).reshape(R, Q)
-    ends = ends + np.stack([s._h0(at), s._h0(at, 1)], axis=1).reshape(R, 4)
+    at = np.stack([xm, xm + length], axis=1)  # as the single case: x_+ = x_- + l
+    h = h + cases.h0(x)
+    ends = ends + np.stack([cases.h0(at), cases.h0(at, 1)], axis=2).reshape(R, 4)
     return RowStrips(length, h, ends, c, mapped)
 
 

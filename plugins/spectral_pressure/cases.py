@@ -45,16 +45,17 @@ class CaseAxis:
         return self.modes is None and all(type(e).batched for e in self.model.effects)
 
     def batch_layout(self) -> Hashable | None:
-        """``(class, degree, support, geometry, wetting law's class, effects' classes)``: what
-        the cases evaluated together share, the support and geometry with their parameters
-        (they fix the maps), the law and the effects without theirs (each row evaluates its
-        own case's: :class:`.row_plugins.RowCases`); ``None`` with a pinning law, an effect
-        the rows do not carry (:meth:`_shared`), or a law whose ``pressures`` takes one nu
-        for all rows (not ``batched``)."""
+        """``(class, degree, support, geometry's class, its constant gap if parallel, wetting
+        law's class, effects' classes)``: what the cases evaluated together share, the support
+        with its parameters (they fix the maps), the geometry, law and effects without theirs
+        (each row evaluates its own case's: :class:`.row_plugins.RowCases`); ``None`` with a
+        pinning law, an effect the rows do not carry (:meth:`_shared`), or a law whose
+        ``pressures`` takes one nu for all rows (not ``batched``)."""
         model = self.model
         if not self._shared() or not type(model.wetting).batched:
             return None
-        return (type(self), self.N, repr(model.support), repr(model.geometry), type(model.wetting),
+        flat = self._h0_value if self.parallel else None  # the rows' gap where it is one number
+        return (type(self), self.N, repr(model.support), type(model.geometry), flat, type(model.wetting),
                 tuple(type(e) for e in model.effects))
 
     def _strips(self, systems: Sequence, y: np.ndarray, t=None) -> RowStrips:
@@ -97,7 +98,7 @@ class CaseAxis:
         if self.effects is not None and self.effects.shear:
             return None
         N, Q, B = self.N, self.zq.size, y.shape[0]
-        g = row_strips(self, y)
+        g = self._strips(systems, y, t)
         length, matrices, drops = self.support.for_rows(y[:, N + 1], y[:, N + 2])
         shift = self._unit_shift
         l4 = length**4
@@ -116,7 +117,7 @@ class CaseAxis:
         if not self._shared():
             return super().cases_min_gaps(systems, y)
         y = np.asarray(y, dtype=float)
-        return row_min_gaps(self, y, self._strips(systems, y))
+        return row_min_gaps(self, y, self._strips(systems, y), RowCases.of(systems))
 
     def cases_speeds(self, systems: Sequence, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """(dx_-/dt, dx_+/dt) of each case (eq. S18), (B, 2)."""
@@ -157,7 +158,7 @@ class CaseAxis:
         speed = np.maximum(np.abs(here).max(axis=1), np.finfo(float).tiny)
         if self.effects is not None and self.effects.shear:  # the gaps as ``min_gap(y)`` sees them: at t = 0
             here_strips, there_strips = row_strips(self, y, np.zeros(B), cases), row_strips(lower, y_low, np.zeros(B), cases)
-        gap, gap_low = row_min_gaps(self, y, here_strips)[0], row_min_gaps(lower, y_low, there_strips)[0]
+        gap, gap_low = row_min_gaps(self, y, here_strips, cases)[0], row_min_gaps(lower, y_low, there_strips, cases)[0]
         rates = np.where(plateau, 0.0, factor * np.abs(here - there).max(axis=1) / speed)
         gaps = np.where(plateau, 0.0, factor * np.abs(gap - gap_low) / np.abs(gap))
         decay = np.where(plateau, PLATEAU ** (1.0 / N), q ** (1.0 / STEP_DOWN))

@@ -1,12 +1,12 @@
 """What each row of a batch evaluates with: its case's nu, initial volume and plugins.
 
 The cases of one layout (:meth:`.cases.CaseAxis.batch_layout`) share the scheme's maps (the
-degree, the support and the geometry with their parameters) and the kinds of their wetting
-law and effects, but each case keeps its own parameters of those: a sweep over a contact
-angle or a tilt is one layout. So the rows of cases whose law and effects are equal, which
-in most batches is all of them, go through one call of each term (:attr:`RowCases.groups`),
-each group with its own cases' plugin instances, and each term's values are put back in
-the rows' order.
+degree, and the support with its parameters) and the kinds of their geometry, wetting law
+and effects, but each case keeps its own parameters of those: a sweep over a taper, a
+contact angle or a tilt is one layout. So the rows of cases whose geometry, law and effects
+are equal, which in most batches is all of them, go through one call of each term
+(:attr:`RowCases.groups`), each group with its own cases' plugin instances, and each term's
+values are put back in the rows' order.
 """
 
 from __future__ import annotations
@@ -42,7 +42,8 @@ class RowCases:
         mobility = np.repeat(np.array([s.mobility for s in systems], dtype=float), per_case)
         bendability = np.repeat(np.array([s.model.bendability for s in systems], dtype=float), per_case)
         initial = np.repeat(np.array([s.model.volume for s in systems], dtype=float), per_case)
-        keys = [(repr(s.model.wetting), tuple(repr(e) for e in s.model.effects)) for s in systems]
+        keys = [(repr(s.model.geometry), repr(s.model.wetting), tuple(repr(e) for e in s.model.effects))
+                for s in systems]
         if all(key == keys[0] for key in keys):
             groups: tuple = ((systems[0], ALL),)
         else:
@@ -59,6 +60,11 @@ class RowCases:
                        for s, rows in self.groups)
         return RowCases(np.repeat(self.mobility, k), np.repeat(self.bendability, k), np.repeat(self.initial, k),
                         self.systems, self.per_case * k, groups)
+
+    def h0(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Each row's undeformed half-gap h0 (or its ``derivative``) at its positions ``x`` (R, m)."""
+        return _gathered(x.shape, [(rows, system._h0(x[rows].ravel(), derivative).reshape(x[rows].shape))
+                                   for system, rows in self.groups])
 
     def pressures(self, s, side: Side, t, x, h, h_x) -> np.ndarray:
         """The wetting law's pressure (eq. S17) at each row, with its case's law and nu: one

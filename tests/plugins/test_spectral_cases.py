@@ -252,11 +252,13 @@ def test_spatial_errors_equal_the_loop(layouts, name):
 
 
 def test_the_layout_groups_what_shares_every_fixed_map(layouts):
-    """Cases of one degree, support, geometry and wetting law share a layout whatever their nu
-    and drop; a different degree or channel is another layout."""
+    """Cases of one degree, support and kinds of geometry and wetting law share a layout
+    whatever their nu, drop and plugin parameters; a different degree, support or kind of
+    plugin is another layout."""
     keys = {name: [g[0][0].batch_layout() for g in groups] for name, groups in layouts.items()}
     assert len(keys["paper-map"]) >= 2  # error control chose several degrees
-    every = [k for ks in keys.values() for k in ks]
+    assert set(keys["taper-opening"]) & set(keys["taper-closing"])  # two slopes, one layout at a degree both reach
+    every = [k for name, ks in keys.items() if name != "taper-closing" for k in ks]
     assert len(set(every)) == len(every)
     assert len({s.model.bendability for s in layouts["paper-map"][0][0]}) >= 2  # nu varies inside a layout
 
@@ -357,13 +359,14 @@ def test_any_physical_state_agrees(nu, volume, stretch, degree, seed):
 
 
 
-#: Three cases of one layout, each with its own parameters of the law or the effects: the
-#: first and the third alike, so their rows form one group (not contiguous) and the second's
-#: another. All wetting, as line-force's lambda must share the sign of nu.
+#: Three cases of one layout, each with its own parameters of the geometry, the law or the
+#: effects: the first and the third alike, so their rows form one group (not contiguous) and
+#: the second's another. All wetting, as line-force's lambda must share the sign of nu.
 OWN_PARAMETERS = {
     "angles": [{"wetting": {"name": "unequal-angles", "theta_minus": a, "theta_plus": b, "theta_ref": 35.0}}
                for a, b in ((30.0, 40.0), (45.0, 25.0), (30.0, 40.0))],
     "tilt": [{"effects": [{"name": "inclination", "bond": bond, "angle": 10.0}]} for bond in (0.2, 0.6, 0.2)],
+    "taper": [{"channel": {"geometry": {"name": "linear-taper", "alpha": alpha}}} for alpha in (0.1, -0.2, 0.1)],
     "loss-and-line-force": [{"effects": [{"name": "evaporation", "rate": rate}, {"name": "line-force", "ratio": lam}]}
                             for rate, lam in ((0.1, 0.01), (0.3, 0.03), (0.1, 0.01))],
 }
@@ -375,8 +378,8 @@ def test_cases_with_their_own_plugin_parameters_share_a_layout_and_equal_the_loo
     row evaluates its own case's plugins: every ``cases_*`` method equals the loop over the
     cases' single-case ones (the kit's check, to 1e-10 of each array's largest entry)."""
     cases = ((5.0, 0.3, 0.7), (8.0, 0.2, 0.6), (3.0, 0.4, 0.75))
-    systems = [_system(_scene(nu, volume, x_plus, physics=physics))
-               for (nu, volume, x_plus), physics in zip(cases, OWN_PARAMETERS[name])]
+    systems = [_system(_scene(nu, volume, x_plus, **({"physics": own} if "channel" not in own else own)))
+               for (nu, volume, x_plus), own in zip(cases, OWN_PARAMETERS[name])]
     assert systems[0].batch_layout() is not None
     assert len({s.batch_layout() for s in systems}) == 1
     assert len(RowCases.of(systems).groups) == 2

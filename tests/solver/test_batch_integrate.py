@@ -394,9 +394,10 @@ def test_runs_with_a_batched_shear_jump_run_together_as_alone():
 
 
 def test_cases_with_their_own_plugin_parameters_run_together_as_alone(monkeypatch):
-    """A sweep over a tilt and a contact angle is one layout: each case's rows evaluate its
-    own law and effect, and the cases advance together (ticks with more cases than any one
-    parameter set has), each with the work counts and path of its run alone."""
+    """A sweep over a taper, a tilt and a contact angle is one layout: each case's rows
+    evaluate its own geometry, law and effect, and the cases advance together (ticks with
+    more cases than any one parameter set has), each with the work counts and path of its
+    run alone."""
     ticks: list[int] = []
     step = BatchRadau.step
     monkeypatch.setattr(BatchRadau, "step", lambda self, rows, systems: ticks.append(len(rows)) or step(self, rows, systems))
@@ -404,8 +405,9 @@ def test_cases_with_their_own_plugin_parameters_run_together_as_alone(monkeypatc
                            "physics": {"bendability": nu, "effects": [{"name": "inclination", "bond": bond, "angle": 10.0}],
                                        "wetting": {"name": "unequal-angles", "theta_minus": theta, "theta_plus": 35.0,
                                                    "theta_ref": 35.0}},
+                           "channel": {"geometry": {"name": "linear-taper", "alpha": alpha}},
                            "run": {"profiles": 0}})
-              for nu in (5.0, 6.0) for bond, theta in ((0.2, 30.0), (0.5, 35.0), (0.8, 40.0))]
+              for nu in (5.0, 6.0) for bond, theta, alpha in ((0.2, 30.0, 0.05), (0.5, 35.0, 0.1), (0.8, 40.0, 0.15))]
     results = _compare(scenes)
     assert all(r.status == bf.Status.REACHED_X1 for r in results)
     assert max(ticks) > 2  # each parameter set has two cases
