@@ -1,6 +1,7 @@
 """Many runs at once against one at a time, on the targets of docs/performance.md ("Many runs at once").
 
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py map --rounds 3 [--effect inclination]
+    OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py params --rounds 3
     python tests/benchmarks/batch.py fig4 --work /tmp/fig4
     python tests/benchmarks/batch.py sweep --cases 10000 --work /tmp/sweep
     OPENBLAS_NUM_THREADS=1 python tests/benchmarks/batch.py bdf --rounds 3
@@ -13,6 +14,8 @@
 CPU time of each (medians over the rounds), their ratio, the largest difference of t_0.7 and
 of the step counts between the two, and where a batched pass spends its time (cProfile);
 ``--effect`` runs them with a batched effect (``EFFECTS``: a tilt, evaporation, or the line force).
+``params``: the same comparison on a sweep over a plugin's parameter, one layout: 16 cases of
+the map's wetting half, each tilted at the four angles of ``ANGLES``.
 ``fig4`` and ``sweep``: the wall time of ``bendoframe figure fig4`` and of ``bendoframe sweep``
 over a grid of the map, ``-j 2``, with ``--batch 64`` and ``--batch 1``, each from an empty
 work directory. ``bdf``: batches of 2, 6, 10 and 64 runs at a fit's setting (the BDF at
@@ -75,14 +78,41 @@ def _profile(scenes: list[bf.Scene], batch: int, lines: int = 16) -> str:
     return "\n".join(line for line in out.getvalue().splitlines() if line.strip())
 
 
+#: ``params``: the tilt angles (Bo = 0.5) of the sweep over a plugin parameter.
+ANGLES = (0.0, 10.0, 20.0, 30.0)
+
+
+def params_scenes(count: int) -> list[bf.Scene]:
+    """``count`` cases of the map's wetting half (nu = 1, 2, ...), each at every angle of ``ANGLES``."""
+    pairs = [(nu, V) for nu in FULL["nus"] if nu > 0 for V in FULL["volumes"]]
+    return [bf.validate({"drop": {"volume": V, "x_plus": X},
+                         "physics": {"bendability": nu, "effects": [{"name": "inclination", "bond": 0.5, "angle": a}]},
+                         "run": {"t_end": 1000.0, "profiles": 0}})
+            for nu, V in pairs for a in ANGLES][:count]
+
+
+def bench_params(args) -> list[str]:
+    lines = _alone_and_together(params_scenes(args.cases), args.rounds)
+    return [f"{args.cases} tilted cases of the map's wetting half at the angles {ANGLES} (one layout), " + lines[0],
+            *lines[1:]]
+
+
 def bench_map(args) -> list[str]:
-    scenes = map_scenes(args.cases, args.effect)
+    lines = _alone_and_together(map_scenes(args.cases, args.effect), args.rounds)
+    effect = f" with {EFFECTS[args.effect](1.0)}" if args.effect else ""
+    lines[3] += " (target 10)"
+    return [f"{args.cases} cases of the paper's map{effect}, " + lines[0], *lines[1:]]
+
+
+def _alone_and_together(scenes: list[bf.Scene], rounds: int) -> list[str]:
+    """CPU time of ``scenes`` one at a time and in one batch, in turn ``rounds`` times."""
+    cases = len(scenes)
     run_scenes(scenes[:4], batch=4)  # imports and each degree's maps built once, untimed
     alone, together = [], []
-    for _ in range(args.rounds):
+    for _ in range(rounds):
         cpu, single = _cpu(scenes, 1)
         alone.append(cpu)
-        cpu, batched = _cpu(scenes, args.cases)
+        cpu, batched = _cpu(scenes, cases)
         together.append(cpu)
     t1 = np.array([np.nan if r.t_X(X) is None else r.t_X(X) for r in single])
     t2 = np.array([np.nan if r.t_X(X) is None else r.t_X(X) for r in batched])
@@ -90,15 +120,14 @@ def bench_map(args) -> list[str]:
     a, b = statistics.median(alone), statistics.median(together)
     steps = sum(r.stats["steps"] for r in batched)
     return [
-        (f"{args.cases} cases of the paper's map{' with ' + str(EFFECTS[args.effect](1.0)) if args.effect else ''}, "
-         f"{steps} accepted steps in all; CPU s per round: "
+        (f"{steps} accepted steps in all; CPU s per round: "
         f"one at a time {', '.join(f'{v:.3f}' for v in alone)}; batch {', '.join(f'{v:.3f}' for v in together)}"),
-        f"one at a time: {a:.3f} s CPU ({a / args.cases * 1e3:.2f} ms per case)",
-        f"batch of {args.cases}: {b:.3f} s CPU ({b / args.cases * 1e3:.2f} ms per case, {b / steps * 1e6:.0f} us per case-step)",
-        f"throughput ratio {a / b:.2f} (target 10)",
-        (f"same status and work counts: {same} of {args.cases}; largest relative t_0.7 difference "
+        f"one at a time: {a:.3f} s CPU ({a / cases * 1e3:.2f} ms per case)",
+        f"batch of {cases}: {b:.3f} s CPU ({b / cases * 1e3:.2f} ms per case, {b / steps * 1e6:.0f} us per case-step)",
+        f"throughput ratio {a / b:.2f}",
+        (f"same status and work counts: {same} of {cases}; largest relative t_0.7 difference "
         f"{np.nanmax(np.abs(t2 - t1) / t1):.1e}"),
-        "", "where a batched pass spends its time (cProfile, own time):", _profile(scenes, args.cases),
+        "", "where a batched pass spends its time (cProfile, own time):", _profile(scenes, cases),
     ]
 
 
@@ -207,7 +236,7 @@ def bench_posterior(args) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("what", choices=("map", "fig4", "sweep", "bdf", "fit", "posterior"))
+    p.add_argument("what", choices=("map", "params", "fig4", "sweep", "bdf", "fit", "posterior"))
     p.add_argument("--cases", type=int, default=None)
     p.add_argument("--effect", choices=sorted(EFFECTS), default=None, help="map: with this effect (EFFECTS)")
     p.add_argument("--rounds", type=int, default=3)
@@ -215,8 +244,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--work", default="/tmp/bendoframe-batch-benchmark")
     p.add_argument("--out", default=None, help="append the report to this file")
     args = p.parse_args(argv)
-    args.cases = args.cases or (64 if args.what == "map" else 10_000)
-    body = {"map": bench_map, "bdf": bench_bdf, "fit": bench_fit, "posterior": bench_posterior}.get(args.what)
+    args.cases = args.cases or (64 if args.what in ("map", "params") else 10_000)
+    body = {"map": bench_map, "params": bench_params, "bdf": bench_bdf, "fit": bench_fit,
+            "posterior": bench_posterior}.get(args.what)
     lines = body(args) if body else bench_cli(args, args.what)
     emit(head("batch.py", argv) + lines, args.out)
     return 0
