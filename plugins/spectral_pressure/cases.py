@@ -3,15 +3,16 @@
 A batch of runs advanced in lockstep (B cases, a leading case axis) calls the ``cases_*``
 methods of :class:`~bendoframe.interfaces.balance.BalanceSystem` and
 :class:`~bendoframe.interfaces.resolution.Resolvable` on its first case. Cases of one layout
-(:meth:`CaseAxis.batch_layout`: the same degree, support, geometry, wetting law and effects,
-any nu and any drop) share every fixed map, so each evaluation here is one vectorised pass
-over all their rows (:mod:`.case_rows`, :mod:`.case_gaps`); a case with pinning menisci, or
-with an effect that is not ``batched``, has no layout, and its methods are the base class's
-loops over the single-case ones.
+(:meth:`CaseAxis.batch_layout`: the same degree and support, the same kinds of geometry,
+wetting law and effects, any of their parameters, any nu and any drop) share every fixed map,
+so each evaluation here is one vectorised pass over all their rows (:mod:`.case_rows`,
+:mod:`.case_gaps`); a case with pinning menisci, or with an effect that is not ``batched``,
+has no layout, and its methods are the base class's loops over the single-case ones.
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Hashable, Sequence
 
 import numpy as np
@@ -57,6 +58,14 @@ class CaseAxis:
         flat = self._h0_value if self.parallel else None  # the rows' gap where it is one number
         return (type(self), self.N, repr(model.support), type(model.geometry), flat, type(model.wetting),
                 tuple(type(e) for e in model.effects))
+
+    @functools.cached_property
+    def plugin_key(self) -> tuple:
+        """The geometry, wetting law and effects with their parameters: cases with equal keys
+        evaluate as one group of rows (:class:`.row_plugins.RowCases`; a repr costs microseconds,
+        and a batch asks for every case's at every evaluation)."""
+        model = self.model
+        return repr(model.geometry), repr(model.wetting), tuple(repr(e) for e in model.effects)
 
     def _strips(self, systems: Sequence, y: np.ndarray, t=None) -> RowStrips:
         """The strip of each case's state (:func:`.case_rows.row_strips`), its shear jumps at
@@ -116,8 +125,8 @@ class CaseAxis:
         """The narrowest half-gap of each case and where it is (:mod:`.case_gaps`)."""
         if not self._shared():
             return super().cases_min_gaps(systems, y)
-        y = np.asarray(y, dtype=float)
-        return row_min_gaps(self, y, self._strips(systems, y), RowCases.of(systems))
+        y, cases = np.asarray(y, dtype=float), RowCases.of(systems)
+        return row_min_gaps(self, y, row_strips(self, y, np.zeros(y.shape[0]), cases), cases)
 
     def cases_speeds(self, systems: Sequence, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         """(dx_-/dt, dx_+/dt) of each case (eq. S18), (B, 2)."""

@@ -42,8 +42,7 @@ class RowCases:
         mobility = np.repeat(np.array([s.mobility for s in systems], dtype=float), per_case)
         bendability = np.repeat(np.array([s.model.bendability for s in systems], dtype=float), per_case)
         initial = np.repeat(np.array([s.model.volume for s in systems], dtype=float), per_case)
-        keys = [(repr(s.model.geometry), repr(s.model.wetting), tuple(repr(e) for e in s.model.effects))
-                for s in systems]
+        keys = [s.plugin_key for s in systems]
         if all(key == keys[0] for key in keys):
             groups: tuple = ((systems[0], ALL),)
         else:

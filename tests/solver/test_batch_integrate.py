@@ -386,7 +386,7 @@ def test_runs_with_a_batched_shear_jump_run_together_as_alone():
     -nu lambda (the support's conditions solved again per row), and since the jump enters the
     strip, the volume is put back by moving x_- with one complex step for all the cases at
     once, as alone (no closed-form pressure shift). Radau with changes of degree, and the BDF."""
-    radau = [_pulled(nu) for nu in (5.0, 6.0, 1.0, -2.0, -3.0, 8.0)]  # two layouts: lambda has the sign of nu
+    radau = [_pulled(nu) for nu in (5.0, 6.0, 1.0, -2.0, -3.0, 8.0)]  # lambda with the sign of nu: two groups of rows
     results = _compare(radau)
     assert all(r.status in (bf.Status.REACHED_X1, bf.Status.WALLS_TOUCH) for r in results)
     assert sum(len(r.transitions) for r in results) > 0
