@@ -6,8 +6,9 @@ integrator through its ``cases_*`` methods, one call for all the cases of a layo
 :class:`~bendoframe.interfaces.resolution.Resolvable`). A scheme may override them with one
 vectorised pass; each must then give what the base class's default gives, the loop over the
 cases' own single-case methods. The check builds the reference case at three bendabilities,
-volumes and positions (wetting and non-wetting), takes each system's initial state and its
-state after a short run, and compares every ``cases_*`` method with the default on them.
+volumes and positions (wetting and non-wetting; with an effect, those it accepts), takes each
+system's initial state and its state after a short run, and compares every ``cases_*``
+method with the default on them (:func:`check_systems_agree`, also for cases a test builds).
 """
 
 from __future__ import annotations
